@@ -1,0 +1,120 @@
+//! Subcommands, argument parsing and exit codes.
+
+mod commands;
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Exit code: success.
+pub const EXIT_OK: u8 = 0;
+/// Exit code: a check failed (`evaluate --strict` with a violated constraint, `check`).
+pub const EXIT_CHECK_FAILED: u8 = 1;
+/// Exit code: bad input or usage.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code: the problem is infeasible.
+pub const EXIT_INFEASIBLE: u8 = 3;
+/// Exit code: no start converged.
+pub const EXIT_NOT_CONVERGED: u8 = 4;
+
+/// Designs the piezoelectric legs of stick-slip microrobots (Kamali Eigoli & Vossoughi 2010).
+///
+/// Exit codes: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible problem,
+/// 4 no start converged.
+#[derive(Parser)]
+#[command(name = "stickslip", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in piezo ceramics and leg metals.
+    Materials {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Evaluate the fixed [design] of a problem file: performance and constraints.
+    Evaluate {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        /// Print one JSON object instead of tables.
+        #[arg(long)]
+        json: bool,
+        /// Exit 1 when a constraint is violated.
+        #[arg(long)]
+        strict: bool,
+    },
+    /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
+    Paper {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "paper")]
+        out: PathBuf,
+        /// Plot format: svg or png.
+        #[arg(long, default_value = "svg", value_parser = ["svg", "png"])]
+        format: String,
+        /// Points along zeta.
+        #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
+        points: u32,
+    },
+}
+
+/// What went wrong, with its exit code.
+pub struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+impl Failure {
+    /// Bad input (exit 2).
+    pub fn input(error: impl Into<anyhow::Error>) -> Self {
+        Failure { code: EXIT_BAD_INPUT, error: error.into() }
+    }
+}
+
+impl<E: Into<anyhow::Error>> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::input(e)
+    }
+}
+
+/// Writes to stdout; a closed pipe (`| head`) ends the program quietly.
+pub fn emit(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let result = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    if let Err(e) = result {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(i32::from(EXIT_OK));
+        }
+        eprintln!("stickslip: cannot write output: {e}");
+        std::process::exit(i32::from(EXIT_BAD_INPUT));
+    }
+}
+
+/// Runs the command line and returns its exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_BAD_INPUT } else { EXIT_OK };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Materials { json } => commands::materials(json),
+        Command::Evaluate { problem, json, strict } => commands::evaluate(&problem, json, strict),
+        Command::Paper { out, format, points } => commands::paper(&out, &format, points as usize),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(f) => {
+            eprintln!("stickslip: {:#}", f.error);
+            ExitCode::from(f.code)
+        }
+    }
+}

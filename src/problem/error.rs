@@ -1,0 +1,84 @@
+//! Errors in problem files: each names the key, the value and its line and column.
+
+use std::fmt;
+use std::ops::Range;
+
+/// A line and column in a problem file, both from 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Location {
+    /// Line, from 1.
+    pub line: usize,
+    /// Column in characters, from 1.
+    pub column: usize,
+}
+
+impl Location {
+    /// The location of byte offset `offset` in `source`.
+    pub fn of_offset(source: &str, offset: usize) -> Location {
+        let offset = offset.min(source.len());
+        let before = source.get(..offset).unwrap_or(source);
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let column = before[line_start..].chars().count() + 1;
+        Location { line, column }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "line {}, column {}", self.line, self.column)
+    }
+}
+
+/// Something wrong with a problem file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}key `{key}`: {message}", location.map(|l| format!("{l}: ")).unwrap_or_default())]
+pub struct ProblemError {
+    /// The dotted key (`bounds.leg_length`), or the table for a missing key.
+    pub key: String,
+    /// Where in the file; `None` when the file has no place for it.
+    pub location: Option<Location>,
+    /// What is wrong, with the value.
+    pub message: String,
+}
+
+impl ProblemError {
+    /// An error at a span of the source.
+    pub fn at(source: &str, span: Range<usize>, key: impl Into<String>, message: impl Into<String>) -> Self {
+        ProblemError {
+            key: key.into(),
+            location: Some(Location::of_offset(source, span.start)),
+            message: message.into(),
+        }
+    }
+
+    /// An error with no place in the file (a missing top-level table).
+    pub fn nowhere(key: impl Into<String>, message: impl Into<String>) -> Self {
+        ProblemError {
+            key: key.into(),
+            location: None,
+            message: message.into(),
+        }
+    }
+}
+
+/// Why a problem file could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Io {
+        /// the path
+        path: String,
+        /// what the system said
+        message: String,
+    },
+    /// The file was read but is not a valid problem.
+    #[error("{path}: {error}")]
+    Invalid {
+        /// the path
+        path: String,
+        /// what is wrong
+        error: ProblemError,
+    },
+}

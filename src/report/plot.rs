@@ -1,0 +1,165 @@
+//! Line plots with plotters, as SVG or PNG by the file's extension, written atomically.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One line of a chart.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text.
+    pub name: String,
+    /// The points, in order.
+    pub points: Vec<(f64, f64)>,
+    /// Draw markers at the points as well as the line.
+    pub markers: bool,
+}
+
+/// One panel: axes, lines and labelled points.
+#[derive(Debug, Clone, Default)]
+pub struct Chart {
+    /// Title above the panel.
+    pub title: String,
+    /// x axis label.
+    pub x_label: String,
+    /// y axis label.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Points with a text beside them.
+    pub labels: Vec<(f64, f64, String)>,
+}
+
+/// Why a plot could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The extension is neither `.svg` nor `.png`.
+    #[error("plot file `{0}` must end in .svg or .png")]
+    Format(String),
+    /// Nothing to draw.
+    #[error("nothing to plot: no finite points")]
+    Empty,
+    /// plotters failed.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+    /// The file could not be written.
+    #[error("cannot write {path}: {message}")]
+    Io {
+        /// the path
+        path: String,
+        /// what the system said
+        message: String,
+    },
+}
+
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+    PlotError::Draw(e.to_string())
+}
+
+fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return None;
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1e-12) * 0.1 };
+    Some((lo - pad, hi + pad))
+}
+
+fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Chart) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let all = || chart.series.iter().flat_map(|s| s.points.iter().copied()).chain(chart.labels.iter().map(|l| (l.0, l.1)));
+    let (x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
+    let (y0, y1) = range(all().map(|p| p.1)).ok_or(PlotError::Empty)?;
+    let mut ctx = ChartBuilder::on(area)
+        .caption(&chart.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(draw_err)?;
+    ctx.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(draw_err)?;
+    for (i, s) in chart.series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let pts: Vec<_> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        ctx.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .map_err(draw_err)?
+            .label(s.name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+        if s.markers {
+            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled()))).map_err(draw_err)?;
+        }
+    }
+    for (x, y, text) in &chart.labels {
+        ctx.draw_series(std::iter::once(Circle::new((*x, *y), 5, BLACK.filled()))).map_err(draw_err)?;
+        ctx.draw_series(std::iter::once(Text::new(text.clone(), (*x, *y), ("sans-serif", 13))))
+            .map_err(draw_err)?;
+    }
+    if chart.series.iter().any(|s| !s.name.is_empty()) {
+        ctx.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, charts: &[Chart]) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(draw_err)?;
+    let panels = root.split_evenly((charts.len().max(1), 1));
+    for (area, chart) in panels.iter().zip(charts) {
+        draw_chart(area, chart)?;
+    }
+    root.present().map_err(draw_err)
+}
+
+/// Draws the charts stacked vertically into `path` (`.svg` or `.png`), atomically.
+pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let size = (900u32, 560 * charts.len().max(1) as u32);
+    let io = |e: std::io::Error| PlotError::Io { path: path.display().to_string(), message: e.to_string() };
+    match ext.as_deref() {
+        Some("svg") => {
+            let mut text = String::new();
+            draw_all(SVGBackend::with_string(&mut text, size).into_drawing_area(), charts)?;
+            super::write_atomic(path, text.as_bytes()).map_err(io)
+        }
+        Some("png") => {
+            // The bitmap backend writes a file by name: draw into a temporary name beside the
+            // target, then rename it over, so the old file stays whole until the new is done.
+            let dir = match path.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => Path::new("."),
+            };
+            let tmp = tempfile::Builder::new().prefix(".stickslip-").suffix(".png").tempfile_in(dir).map_err(io)?;
+            let tmp_path = tmp.path().to_path_buf();
+            draw_all(BitMapBackend::new(&tmp_path, size).into_drawing_area(), charts)?;
+            tmp.persist(path).map_err(|e| io(e.error))?;
+            Ok(())
+        }
+        _ => Err(PlotError::Format(path.display().to_string())),
+    }
+}
