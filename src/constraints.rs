@@ -107,6 +107,10 @@ pub fn slack<T: DualNum<Primitive = f64> + Copy>(kind: ConstraintKind, value: T,
     }
 }
 
+/// A constraint whose scaled slack is at least `-1e-12` counts as met: a design sitting on a
+/// limit is there only to rounding.
+pub const SATISFIED_TOLERANCE: f64 = 1e-12;
+
 /// One constraint evaluated at a design.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConstraintValue {
@@ -129,7 +133,7 @@ pub fn evaluate(problem: &Problem, design: &Design<f64>, perf: &Performance<f64>
         .map(|kind| {
             let (value, limit) = value_and_limit(kind, problem, design, perf);
             let s = slack(kind, value, limit);
-            ConstraintValue { kind, value, limit, slack: s, satisfied: s >= 0.0 }
+            ConstraintValue { kind, value, limit, slack: s, satisfied: s >= -SATISFIED_TOLERANCE }
         })
         .collect()
 }

@@ -16,6 +16,7 @@
 pub mod constraints;
 pub mod evaluate;
 pub mod materials;
+pub mod optimize;
 pub mod model;
 pub mod paper;
 pub mod problem;

@@ -11,7 +11,9 @@ use stickslip::paper;
 use stickslip::problem::Problem;
 use stickslip::report::{self, plot};
 
-use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
+use stickslip::optimize::{self, OptimizeSettings, Status};
+
+use super::{EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, emit};
 
 fn json_text(v: &serde_json::Value) -> String {
     let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
@@ -92,4 +94,54 @@ pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
         format
     ));
     Ok(EXIT_OK)
+}
+
+/// A rayon pool of the requested size, so results can be compared across thread counts.
+pub fn with_threads<T: Send>(threads: Option<u64>, job: impl FnOnce() -> T + Send) -> Result<T, Failure> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        builder = builder.num_threads(t as usize);
+    }
+    let pool = builder.build().context("cannot start worker threads")?;
+    Ok(pool.install(job))
+}
+
+/// A progress bar on stderr when it is a terminal and the run is long enough to need one.
+pub fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() || total < 64 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} starts {elapsed}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+pub fn settings(run: &RunArgs) -> OptimizeSettings {
+    OptimizeSettings::default().with_starts(run.starts as usize).with_seed(run.seed)
+}
+
+pub fn optimize(path: &Path, run: &RunArgs, as_json: bool, out: Option<&Path>) -> Result<u8, Failure> {
+    let problem = load(path)?;
+    let bar = progress_bar(run.starts, run.quiet);
+    let tick = || bar.inc(1);
+    let optimum = with_threads(run.threads, || optimize::optimize(&problem, &settings(run), &tick))?
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    bar.finish_and_clear();
+    let json = report::optimum::optimum_json(&optimum);
+    if let Some(out) = out {
+        report::write_atomic(out, json_text(&json).as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if as_json {
+        emit(&json_text(&json));
+    } else {
+        emit(&report::optimum::optimum_table(&optimum, &format!("{} ({})", problem.name, path.display())));
+    }
+    Ok(match optimum.status {
+        Status::Optimal => EXIT_OK,
+        Status::Infeasible => EXIT_INFEASIBLE,
+        Status::NotConverged => EXIT_NOT_CONVERGED,
+    })
 }

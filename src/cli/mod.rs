@@ -49,6 +49,19 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
+    /// Find the fastest leg under every constraint, with its KKT certificate.
+    Optimize {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Print one JSON object instead of tables.
+        #[arg(long)]
+        json: bool,
+        /// Also write the JSON to this file (atomically).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
     Paper {
         /// Output folder (created if missing).
@@ -61,6 +74,23 @@ enum Command {
         #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         points: u32,
     },
+}
+
+/// Options shared by the commands that optimise.
+#[derive(clap::Args, Clone)]
+pub struct RunArgs {
+    /// Number of multistart points.
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub starts: u64,
+    /// Seed of the Latin-hypercube starts.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// What went wrong, with its exit code.
@@ -108,6 +138,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Materials { json } => commands::materials(json),
         Command::Evaluate { problem, json, strict } => commands::evaluate(&problem, json, strict),
+        Command::Optimize { problem, run, json, out } => commands::optimize(&problem, &run, json, out.as_deref()),
         Command::Paper { out, format, points } => commands::paper(&out, &format, points as usize),
     };
     match result {

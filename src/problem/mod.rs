@@ -353,16 +353,18 @@ impl Reader<'_> {
                 let raw: raw::RawPiezo = Value::Table(t.clone())
                     .try_into()
                     .map_err(|e: toml::de::Error| self.err(item, KEY, e.message().trim().to_string()))?;
-                let field = |v: &Option<Item>, k: &str, dim| -> Result<Option<f64>, ProblemError> {
+                let field = |v: &Option<Value>, k: &str, dim| -> Result<Option<f64>, ProblemError> {
                     let key = format!("{KEY}.{k}");
-                    v.as_ref().map(|i| self.positive_or_signed(i, &key, dim, k == "d31")).transpose()
+                    v.as_ref()
+                        .map(|v| self.positive_or_signed(&toml::Spanned::new(item.span(), v.clone()), &key, dim, k == "d31"))
+                        .transpose()
                 };
                 let need = |v: Option<f64>, k: &str| {
                     v.ok_or_else(|| self.err(item, &format!("{KEY}.{k}"), "missing in the inline piezo table"))
                 };
                 let d31 = need(field(&raw.d31, "d31", Dimension::PIEZO_COEFFICIENT)?, "d31")?;
                 Ok(Piezo {
-                    name: raw.name.map_or_else(|| "inline".into(), |n| n.into_inner()),
+                    name: raw.name.unwrap_or_else(|| "inline".into()),
                     youngs_modulus: need(field(&raw.youngs_modulus, "youngs_modulus", Dimension::MODULUS)?, "youngs_modulus")?,
                     density: need(field(&raw.density, "density", Dimension::DENSITY)?, "density")?,
                     d31,
@@ -394,15 +396,15 @@ impl Reader<'_> {
                 let raw: raw::RawMetal = Value::Table(t.clone())
                     .try_into()
                     .map_err(|e: toml::de::Error| self.err(item, KEY, e.message().trim().to_string()))?;
-                let field = |v: &Option<Item>, k: &str, dim| -> Result<f64, ProblemError> {
+                let field = |v: &Option<Value>, k: &str, dim| -> Result<f64, ProblemError> {
                     let key = format!("{KEY}.{k}");
                     match v {
-                        Some(i) => self.positive(i, &key, dim),
+                        Some(v) => self.positive(&toml::Spanned::new(item.span(), v.clone()), &key, dim),
                         None => Err(self.err(item, &key, "missing in the inline metal table")),
                     }
                 };
                 Ok(Metal {
-                    name: raw.name.map_or_else(|| "inline".into(), |n| n.into_inner()),
+                    name: raw.name.unwrap_or_else(|| "inline".into()),
                     youngs_modulus: field(&raw.youngs_modulus, "youngs_modulus", Dimension::MODULUS)?,
                     density: field(&raw.density, "density", Dimension::DENSITY)?,
                     source: "problem file".into(),

@@ -28,24 +28,24 @@ pub struct RawMaterials {
     pub metal: Option<Item>,
 }
 
-/// An inline piezo table.
+/// An inline piezo table (its values carry no spans of their own: errors point at the table).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawPiezo {
-    pub name: Option<Spanned<String>>,
-    pub youngs_modulus: Option<Item>,
-    pub density: Option<Item>,
-    pub d31: Option<Item>,
-    pub max_field: Option<Item>,
+    pub name: Option<String>,
+    pub youngs_modulus: Option<Value>,
+    pub density: Option<Value>,
+    pub d31: Option<Value>,
+    pub max_field: Option<Value>,
 }
 
 /// An inline metal table.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMetal {
-    pub name: Option<Spanned<String>>,
-    pub youngs_modulus: Option<Item>,
-    pub density: Option<Item>,
+    pub name: Option<String>,
+    pub youngs_modulus: Option<Value>,
+    pub density: Option<Value>,
 }
 
 /// `[robot]`.

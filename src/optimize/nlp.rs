@@ -1,0 +1,190 @@
+//! The design problem as a smooth nonlinear program in the logarithms of the free design
+//! variables: maximise the speed subject to scaled constraints `g_i(x) >= 0` and a box.
+
+use nalgebra::{DMatrix, DVector};
+use num_dual::{Dual2SVec64, DualNum, DualSVec64, Derivative};
+
+use crate::constraints::{self, ConstraintKind};
+use crate::model::{Design, Variable};
+use crate::problem::{Bounds, Problem};
+
+/// The problem in log variables.
+#[derive(Debug, Clone)]
+pub struct Nlp<'a> {
+    /// The problem (its constraints may carry an extra roughness tolerance).
+    pub problem: &'a Problem,
+    /// The variables that move, in [`Variable::ALL`] order.
+    pub free: Vec<Variable>,
+    /// `ln` of every variable; fixed ones stay at their value.
+    pub base: [f64; 7],
+    /// Lower ends of the free variables, `ln`.
+    pub lower: DVector<f64>,
+    /// Upper ends of the free variables, `ln`.
+    pub upper: DVector<f64>,
+    /// The constraints, in order.
+    pub kinds: Vec<ConstraintKind>,
+}
+
+/// Values at a point: the speed formula and the constraint slacks.
+#[derive(Debug, Clone)]
+pub struct Values {
+    /// The formula's `v` (negative without net motion), m/s.
+    pub speed: f64,
+    /// Scaled slacks `g_i`.
+    pub slacks: DVector<f64>,
+}
+
+/// First derivatives at a point, in the free log variables.
+#[derive(Debug, Clone)]
+pub struct FirstOrder {
+    /// Values.
+    pub values: Values,
+    /// `d v / d x`.
+    pub speed_gradient: DVector<f64>,
+    /// `d g_i / d x`, one row per constraint.
+    pub jacobian: DMatrix<f64>,
+}
+
+/// Second derivatives at a point.
+#[derive(Debug, Clone)]
+pub struct SecondOrder {
+    /// Values and first derivatives.
+    pub first: FirstOrder,
+    /// Hessian of `v`.
+    pub speed_hessian: DMatrix<f64>,
+    /// Hessian of each `g_i`.
+    pub slack_hessians: Vec<DMatrix<f64>>,
+}
+
+impl<'a> Nlp<'a> {
+    /// The program of a problem with bounds.
+    pub fn new(problem: &'a Problem, bounds: &Bounds) -> Self {
+        let mut base = [0.0; 7];
+        let mut free = Vec::new();
+        let (mut lo, mut hi) = (Vec::new(), Vec::new());
+        for v in Variable::ALL {
+            if let Some(r) = bounds.get(v) {
+                base[v.index()] = r.low.ln();
+                if !r.is_fixed() {
+                    free.push(v);
+                    lo.push(r.low.ln());
+                    hi.push(r.high.ln());
+                }
+            }
+        }
+        Nlp {
+            problem,
+            free,
+            base,
+            lower: DVector::from_vec(lo),
+            upper: DVector::from_vec(hi),
+            kinds: constraints::active_kinds(problem),
+        }
+    }
+
+    /// Number of free variables.
+    pub fn dim(&self) -> usize {
+        self.free.len()
+    }
+
+    /// The physical design at a point.
+    pub fn design(&self, x: &DVector<f64>) -> Design<f64> {
+        let mut a = self.base;
+        for (i, v) in self.free.iter().enumerate() {
+            a[v.index()] = x[i];
+        }
+        Design::from_array(a.map(f64::exp))
+    }
+
+    /// The point of a design (its free variables' logarithms).
+    pub fn point(&self, design: &Design<f64>) -> DVector<f64> {
+        DVector::from_iterator(self.dim(), self.free.iter().map(|v| design.get(*v).ln()))
+    }
+
+    /// Speed and slacks with any number type, from the full vector of `ln` values.
+    fn functions<T: DualNum<Primitive = f64> + Copy>(&self, logs: [T; 7]) -> (T, Vec<T>) {
+        let design = Design::from_array(logs.map(|l| l.exp()));
+        let perf = self.problem.model.evaluate(&design, self.problem.friction);
+        let slacks = self
+            .kinds
+            .iter()
+            .map(|&k| {
+                let (value, limit) = constraints::value_and_limit(k, self.problem, &design, &perf);
+                constraints::slack(k, value, limit)
+            })
+            .collect();
+        (perf.speed_formula, slacks)
+    }
+
+    /// Values only.
+    pub fn values(&self, x: &DVector<f64>) -> Values {
+        let mut logs = self.base;
+        for (i, v) in self.free.iter().enumerate() {
+            logs[v.index()] = x[i];
+        }
+        let (speed, slacks) = self.functions(logs);
+        Values { speed, slacks: DVector::from_vec(slacks) }
+    }
+
+    /// Values and exact gradients (forward-mode dual numbers).
+    pub fn first_order(&self, x: &DVector<f64>) -> FirstOrder {
+        let mut logs: [DualSVec64<7>; 7] = self.base.map(DualSVec64::from_re);
+        for (i, v) in self.free.iter().enumerate() {
+            let mut d = DualSVec64::from_re(x[i]);
+            d.eps = Derivative::derivative_generic(nalgebra::Const::<7>, nalgebra::Const::<1>, v.index());
+            logs[v.index()] = d;
+        }
+        let (speed, slacks) = self.functions(logs);
+        let grad = |d: &DualSVec64<7>| {
+            let full = d.eps.unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<1>);
+            DVector::from_iterator(self.dim(), self.free.iter().map(|v| full[v.index()]))
+        };
+        let mut jacobian = DMatrix::zeros(slacks.len(), self.dim());
+        for (r, s) in slacks.iter().enumerate() {
+            jacobian.set_row(r, &grad(s).transpose());
+        }
+        FirstOrder {
+            values: Values { speed: speed.re, slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)) },
+            speed_gradient: grad(&speed),
+            jacobian,
+        }
+    }
+
+    /// Values, gradients and Hessians (second-order dual numbers).
+    pub fn second_order(&self, x: &DVector<f64>) -> SecondOrder {
+        let mut logs: [Dual2SVec64<7>; 7] = self.base.map(Dual2SVec64::from_re);
+        for (i, v) in self.free.iter().enumerate() {
+            let mut d = Dual2SVec64::from_re(x[i]);
+            d.v1 = Derivative::derivative_generic(nalgebra::Const::<1>, nalgebra::Const::<7>, v.index());
+            logs[v.index()] = d;
+        }
+        let (speed, slacks) = self.functions(logs);
+        let n = self.dim();
+        let grad = |d: &Dual2SVec64<7>| {
+            let full = d.v1.unwrap_generic(nalgebra::Const::<1>, nalgebra::Const::<7>);
+            DVector::from_iterator(n, self.free.iter().map(|v| full[v.index()]))
+        };
+        let hess = |d: &Dual2SVec64<7>| {
+            let full = d.v2.unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<7>);
+            DMatrix::from_fn(n, n, |i, j| full[(self.free[i].index(), self.free[j].index())])
+        };
+        let mut jacobian = DMatrix::zeros(slacks.len(), n);
+        for (r, s) in slacks.iter().enumerate() {
+            jacobian.set_row(r, &grad(s).transpose());
+        }
+        SecondOrder {
+            first: FirstOrder {
+                values: Values { speed: speed.re, slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)) },
+                speed_gradient: grad(&speed),
+                jacobian,
+            },
+            speed_hessian: hess(&speed),
+            slack_hessians: slacks.iter().map(hess).collect(),
+        }
+    }
+
+    /// The largest constraint violation at a point, with the constraint.
+    pub fn worst_violation(values: &Values) -> f64 {
+        values.slacks.iter().fold(0.0f64, |m, &s| m.max(-s))
+    }
+}

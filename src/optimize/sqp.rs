@@ -1,0 +1,228 @@
+//! Sequential quadratic programming as an argmin [`Solver`]: exact Hessians of the
+//! Lagrangian from second-order dual numbers, made positive definite without spoiling the
+//! Newton step on the active constraints, Clarabel QP sub-steps, and a line search on the
+//! l1 merit function.
+//!
+//! # Reference
+//! J. Nocedal, S. J. Wright, *Numerical Optimization*, 2nd ed., Springer 2006: ch. 18
+//! (line-search SQP, l1 merit function, elastic mode 18.3).
+
+use argmin::core::{CostFunction, Error, IterState, KV, Problem, Solver, State, TerminationReason, TerminationStatus};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+use super::nlp::{Nlp, SecondOrder};
+use super::qp::{QpError, QpStep};
+
+/// The argmin state of the SQP: parameters and gradients are vectors in log variables.
+pub type SqpState = IterState<DVector<f64>, DVector<f64>, (), DMatrix<f64>, (), f64>;
+
+impl CostFunction for Nlp<'_> {
+    type Param = DVector<f64>;
+    type Output = f64;
+    /// The cost argmin tracks: minus the formula's speed.
+    fn cost(&self, x: &Self::Param) -> Result<f64, Error> {
+        Ok(-self.values(x).speed)
+    }
+}
+
+/// Settings of one SQP run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SqpSettings {
+    /// Largest step per iteration in each log variable (a box trust region).
+    pub step_limit: f64,
+    /// The run has converged when the step and the violation are both below this.
+    pub step_tolerance: f64,
+}
+
+impl Default for SqpSettings {
+    fn default() -> Self {
+        SqpSettings { step_limit: 1.0, step_tolerance: 1e-9 }
+    }
+}
+
+/// The SQP solver.
+#[derive(Debug, Clone)]
+pub struct Sqp {
+    settings: SqpSettings,
+    /// Multipliers of the constraints `g >= 0` for the scaled objective.
+    pub multipliers: DVector<f64>,
+    /// Multipliers of the lower and upper variable bounds.
+    pub bound_multipliers: (DVector<f64>, DVector<f64>),
+    penalty: f64,
+    speed_scale: f64,
+    /// QPs solved.
+    pub qps: usize,
+    /// Steps that needed the elastic QP.
+    pub elastic_steps: usize,
+    /// Whether the last iteration met the convergence test.
+    pub converged: bool,
+    /// A sub-step that failed, ending the run.
+    pub failure: Option<QpError>,
+}
+
+impl Sqp {
+    /// A solver for a program with `m` constraints and `n` variables.
+    pub fn new(settings: SqpSettings, n: usize, m: usize) -> Self {
+        Sqp {
+            settings,
+            multipliers: DVector::zeros(m),
+            bound_multipliers: (DVector::zeros(n), DVector::zeros(n)),
+            penalty: 1.0,
+            speed_scale: 1.0,
+            qps: 0,
+            elastic_steps: 0,
+            converged: false,
+            failure: None,
+        }
+    }
+
+    /// The l1 merit function of the scaled problem.
+    fn merit(&self, nlp: &Nlp, x: &DVector<f64>) -> f64 {
+        let v = nlp.values(x);
+        -v.speed / self.speed_scale + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
+    }
+
+    /// The QP's Hessian: the Lagrangian's exact Hessian plus `sigma*a*a'` for the
+    /// constraints and bounds that look active (which leaves the step on their linearisation
+    /// unchanged), with any eigenvalue still below `delta` lifted to it.
+    fn model_hessian(&self, nlp: &Nlp, x: &DVector<f64>, so: &SecondOrder) -> DMatrix<f64> {
+        let n = x.len();
+        let mut h = -&so.speed_hessian / self.speed_scale;
+        for (i, hg) in so.slack_hessians.iter().enumerate() {
+            h -= hg * self.multipliers[i];
+        }
+        let scale = h.amax().max(1.0);
+        let g = &so.first.values.slacks;
+        // Interior-point duals of inactive rows are small but not zero: a relative threshold.
+        let big = 1e-8 * (1.0 + self.multipliers.amax().max(self.bound_multipliers.0.amax()).max(self.bound_multipliers.1.amax()));
+        // sum a*a'/|a|^2 over the constraints and bounds that look active.
+        let mut normals = DMatrix::zeros(n, n);
+        for i in 0..g.len() {
+            if self.multipliers[i] > big || g[i].abs() < 1e-6 {
+                let a = so.first.jacobian.row(i).transpose();
+                let norm2 = a.norm_squared().max(1e-300);
+                normals += (&a * a.transpose()) / norm2;
+            }
+        }
+        for j in 0..n {
+            let at_lower = x[j] - nlp.lower[j] < 1e-9 || self.bound_multipliers.0[j] > big;
+            let at_upper = nlp.upper[j] - x[j] < 1e-9 || self.bound_multipliers.1[j] > big;
+            if at_lower || at_upper {
+                normals[(j, j)] += 1.0;
+            }
+        }
+        // Where the reduced Hessian is positive definite, a large enough sigma makes the
+        // whole matrix so (Finsler's lemma) and the Newton step is kept exactly.
+        let delta = 1e-6 * scale;
+        let mut sigma = scale;
+        let mut eig = SymmetricEigen::new(&h + &normals * sigma);
+        for _ in 0..4 {
+            if eig.eigenvalues.min() >= delta {
+                break;
+            }
+            sigma *= 10.0;
+            let b = &h + &normals * sigma;
+            eig = SymmetricEigen::new((&b + b.transpose()) * 0.5);
+        }
+        let lifted = eig.eigenvalues.map(|l| l.max(delta));
+        &eig.eigenvectors * DMatrix::from_diagonal(&lifted) * eig.eigenvectors.transpose()
+    }
+}
+
+impl Solver<Nlp<'_>, SqpState> for Sqp {
+    fn name(&self) -> &str {
+        "SQP (exact Hessian, Clarabel sub-steps)"
+    }
+
+    fn init(&mut self, problem: &mut Problem<Nlp<'_>>, state: SqpState) -> Result<(SqpState, Option<KV>), Error> {
+        let nlp = problem.problem.as_ref().ok_or_else(|| Error::msg("SQP needs its program"))?;
+        let x = state.get_param().ok_or_else(|| Error::msg("SQP needs a starting point"))?.clone();
+        let first = nlp.first_order(&x);
+        // The objective is v/v_s with v_s the speed scale theta*a1 at the start, which is
+        // positive even where the formula's speed is not.
+        self.speed_scale = first.values.speed.abs().max(first.speed_gradient.amax()).max(1e-12);
+        let cost = -first.values.speed;
+        Ok((state.param(x).cost(cost), None))
+    }
+
+    fn next_iter(&mut self, problem: &mut Problem<Nlp<'_>>, state: SqpState) -> Result<(SqpState, Option<KV>), Error> {
+        let nlp = problem.problem.as_ref().ok_or_else(|| Error::msg("SQP needs its program"))?;
+        let mut state = state;
+        let x = state.take_param().ok_or_else(|| Error::msg("SQP lost its point"))?;
+        let so = nlp.second_order(&x);
+        let b = self.model_hessian(nlp, &x, &so);
+        let gradient = -&so.first.speed_gradient / self.speed_scale;
+        let limit = self.settings.step_limit;
+        let step = QpStep {
+            hessian: &b,
+            gradient: &gradient,
+            slacks: &so.first.values.slacks,
+            jacobian: &so.first.jacobian,
+            step_lower: DVector::from_fn(x.len(), |j, _| (nlp.lower[j] - x[j]).max(-limit).min(0.0)),
+            step_upper: DVector::from_fn(x.len(), |j, _| (nlp.upper[j] - x[j]).min(limit).max(0.0)),
+        };
+        let elastic_penalty = 1e3 * (1.0 + self.multipliers.amax());
+        let qp = match step.solve(elastic_penalty) {
+            Ok(qp) => qp,
+            Err(e) => {
+                self.failure = Some(e);
+                return Ok((state.param(x), None));
+            }
+        };
+        self.qps += qp.qps;
+        if qp.elastic {
+            self.elastic_steps += 1;
+        }
+        let violation = Nlp::worst_violation(&so.first.values);
+        let d = &qp.step;
+        // First-order test with the QP's multipliers at x (the step itself may stay
+        // large along directions of almost no curvature while the point is already KKT).
+        let (ml, mu) = &qp.bound_multipliers;
+        let residual = &gradient - so.first.jacobian.transpose() * &qp.multipliers - ml + mu;
+        let complementarity = (0..qp.multipliers.len())
+            .map(|i| (qp.multipliers[i] * so.first.values.slacks[i]).abs())
+            .chain((0..x.len()).map(|j| (ml[j] * (x[j] - nlp.lower[j])).abs().max((mu[j] * (nlp.upper[j] - x[j])).abs())))
+            .fold(0.0f64, f64::max);
+        let tol = self.settings.step_tolerance;
+        let kkt_small = residual.amax() < tol * (1.0 + gradient.amax()) && complementarity < tol;
+        if (d.amax() < tol || kkt_small) && violation < tol {
+            self.converged = true;
+            self.multipliers = qp.multipliers;
+            self.bound_multipliers = qp.bound_multipliers;
+            return Ok((state.param(x), None));
+        }
+        // l1 merit line search (Nocedal & Wright, alg. 18.3).
+        self.penalty = self.penalty.max(2.0 * qp.multipliers.amax());
+        let phi0 = self.merit(nlp, &x);
+        let l1 = so.first.values.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>();
+        let slope = gradient.dot(d) - self.penalty * l1;
+        let mut alpha = 1.0;
+        let mut next = &x + d;
+        while alpha > 1e-10 {
+            next = &x + d * alpha;
+            let phi = self.merit(nlp, &next);
+            if slope >= 0.0 || phi <= phi0 + 1e-4 * alpha * slope {
+                break;
+            }
+            alpha *= 0.5;
+        }
+        for j in 0..next.len() {
+            next[j] = next[j].clamp(nlp.lower[j], nlp.upper[j]);
+        }
+        self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
+        self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
+        self.bound_multipliers.1 += (&qp.bound_multipliers.1 - &self.bound_multipliers.1) * alpha;
+        let cost = -nlp.values(&next).speed;
+        Ok((state.param(next).cost(cost), None))
+    }
+
+    fn terminate(&mut self, _state: &SqpState) -> TerminationStatus {
+        if self.converged {
+            TerminationStatus::Terminated(TerminationReason::SolverConverged)
+        } else if let Some(e) = &self.failure {
+            TerminationStatus::Terminated(TerminationReason::SolverExit(e.to_string()))
+        } else {
+            TerminationStatus::NotTerminated
+        }
+    }
+}

@@ -1,0 +1,129 @@
+//! Reports of an optimisation: the design, its certificate and the solver's evidence.
+
+use serde_json::{Value, json};
+
+use super::{constraint_json, evaluation_json, evaluation_table, si};
+use crate::optimize::kkt::End;
+use crate::optimize::{Optimum, Status};
+
+/// The status as written in JSON.
+pub fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Optimal => "optimal",
+        Status::Infeasible => "infeasible",
+        Status::NotConverged => "not_converged",
+    }
+}
+
+/// `optimize --json`: `{"status", "design", "performance", "constraints", "bounds", "solver"}`.
+pub fn optimum_json(o: &Optimum) -> Value {
+    let mut v = evaluation_json(&o.evaluation);
+    let constraints: Vec<Value> = o
+        .evaluation
+        .constraints
+        .iter()
+        .zip(&o.certificate.constraints)
+        .map(|(c, cert)| {
+            let mut j = constraint_json(c);
+            j["active"] = json!(cert.active);
+            j["multiplier"] = json!(cert.multiplier);
+            j["shadow_price"] = json!(cert.shadow_price);
+            j
+        })
+        .collect();
+    let bounds: Vec<Value> = o
+        .certificate
+        .bounds
+        .iter()
+        .map(|b| {
+            json!({
+                "variable": b.variable.key(),
+                "low": b.low,
+                "high": b.high,
+                "value": b.value,
+                "active": b.active.is_some(),
+                "end": b.active,
+                "multiplier": b.multiplier,
+                "shadow_price": b.shadow_price,
+            })
+        })
+        .collect();
+    let mut out = json!({ "status": status_name(o.status) });
+    out["design"] = v["design"].take();
+    out["performance"] = v["performance"].take();
+    out["constraints"] = json!(constraints);
+    out["bounds"] = json!(bounds);
+    out["solver"] = json!({
+        "starts": o.solver.starts,
+        "converged_starts": o.solver.converged_starts,
+        "best_start": o.solver.best_start,
+        "iterations": o.solver.iterations,
+        "qps": o.solver.qps,
+        "best_iterations": o.solver.best_iterations,
+        "best_qps": o.solver.best_qps,
+        "kkt_residual": o.solver.kkt_residual,
+        "stationarity": o.certificate.stationarity,
+        "violation": o.certificate.violation,
+        "complementarity": o.certificate.complementarity,
+        "wall_time": o.solver.wall_time,
+    });
+    if let Some((name, violation)) = &o.infeasibility {
+        out["infeasibility"] = json!({ "constraint": name, "smallest_violation": violation });
+    }
+    out
+}
+
+/// The text report of `optimize`.
+pub fn optimum_table(o: &Optimum, title: &str) -> String {
+    let mut s = format!("status: {}\n", status_name(o.status));
+    if let Some((name, violation)) = &o.infeasibility {
+        s.push_str(&format!(
+            "infeasible: no start satisfied `{name}`; its smallest scaled violation was {violation:.3e}\n\
+             (the design below is the least violating point found)\n"
+        ));
+    }
+    s.push('\n');
+    s.push_str(&evaluation_table(&o.evaluation, title));
+    s.push_str("\nactive constraints and bounds, with shadow prices (speed gained per unit the limit is relaxed)\n");
+    let mut any = false;
+    for c in o.certificate.constraints.iter().filter(|c| c.active) {
+        any = true;
+        let unit = match c.kind.unit() {
+            "1" => "unit".to_string(),
+            u => u.to_string(),
+        };
+        s.push_str(&format!("  {:<22} {} per {unit}\n", c.kind.name(), si(c.shadow_price, "m/s")));
+    }
+    for b in o.certificate.bounds.iter().filter(|b| b.active.is_some()) {
+        any = true;
+        let end = if b.active == Some(End::Lower) { "lower" } else { "upper" };
+        let unit = b.variable.dimension().si_unit();
+        s.push_str(&format!(
+            "  {:<22} {} per {unit} ({end} bound {})\n",
+            b.variable.key(),
+            si(b.shadow_price, "m/s"),
+            si(if b.active == Some(End::Lower) { b.low } else { b.high }, unit)
+        ));
+    }
+    if !any {
+        s.push_str("  none\n");
+    }
+    let r = &o.solver;
+    s.push_str(&format!(
+        "\nsolver: {} starts, {} converged, best start {}, {} SQP iterations and {} QPs in all ({} and {} for the best)\n\
+         KKT residual {:.2e} (stationarity {:.2e}, violation {:.2e}, complementarity {:.2e}), wall time {:.1} ms\n",
+        r.starts,
+        r.converged_starts,
+        r.best_start.map_or("-".to_string(), |b| b.to_string()),
+        r.iterations,
+        r.qps,
+        r.best_iterations,
+        r.best_qps,
+        r.kkt_residual,
+        o.certificate.stationarity,
+        o.certificate.violation,
+        o.certificate.complementarity,
+        r.wall_time * 1e3
+    ));
+    s
+}
