@@ -23,6 +23,8 @@ pub enum ConstraintKind {
     MaxField,
     /// `delta <= max_tip_deflection * L`: the quasi-static tip deflection at `V0`.
     MaxTipDeflection,
+    /// `mu_max >= tau`: a roughness tolerance target (the Pareto sweep's epsilon constraint).
+    MinMuMax,
 }
 
 /// Whether a constraint bounds its value from above or from below.
@@ -44,13 +46,14 @@ impl ConstraintKind {
             ConstraintKind::MaxFrequencyRatio => "max_frequency_ratio",
             ConstraintKind::MaxField => "max_field",
             ConstraintKind::MaxTipDeflection => "max_tip_deflection",
+            ConstraintKind::MinMuMax => "min_mu_max",
         }
     }
 
     /// Lower or upper limit.
     pub fn sense(self) -> Sense {
         match self {
-            ConstraintKind::FrictionMargin | ConstraintKind::MinFrequencyRatio => Sense::Lower,
+            ConstraintKind::FrictionMargin | ConstraintKind::MinFrequencyRatio | ConstraintKind::MinMuMax => Sense::Lower,
             _ => Sense::Upper,
         }
     }
@@ -58,7 +61,10 @@ impl ConstraintKind {
     /// The unit of the value and the limit.
     pub fn unit(self) -> &'static str {
         match self {
-            ConstraintKind::FrictionMargin | ConstraintKind::MinFrequencyRatio | ConstraintKind::MaxFrequencyRatio => "1",
+            ConstraintKind::FrictionMargin
+            | ConstraintKind::MinFrequencyRatio
+            | ConstraintKind::MaxFrequencyRatio
+            | ConstraintKind::MinMuMax => "1",
             ConstraintKind::MaxField => "V/m",
             ConstraintKind::MaxTipDeflection => "m",
         }
@@ -75,6 +81,9 @@ pub fn active_kinds(problem: &Problem) -> Vec<ConstraintKind> {
     kinds.push(ConstraintKind::MaxField);
     if c.max_tip_deflection.is_some() {
         kinds.push(ConstraintKind::MaxTipDeflection);
+    }
+    if c.min_mu_max.is_some() {
+        kinds.push(ConstraintKind::MinMuMax);
     }
     kinds
 }
@@ -96,6 +105,7 @@ pub fn value_and_limit<T: DualNum<Primitive = f64> + Copy>(
             perf.tip_deflection,
             design.leg_length * c.max_tip_deflection.unwrap_or(f64::INFINITY),
         ),
+        ConstraintKind::MinMuMax => (perf.mu_max, T::from(c.min_mu_max.unwrap_or(0.0))),
     }
 }
 

@@ -71,6 +71,9 @@ pub struct Constraints {
     pub max_field: f64,
     /// Optional quasi-static tip deflection limit, a fraction of `L`.
     pub max_tip_deflection: Option<f64>,
+    /// Optional roughness tolerance target `mu_max >= tau`: not a file key; set by the
+    /// Pareto sweep and by library users.
+    pub min_mu_max: Option<f64>,
 }
 
 /// The `[simulation]` settings.
@@ -455,7 +458,7 @@ impl Reader<'_> {
             }
             other => other.map(|(x, _)| x),
         };
-        Ok(Constraints { friction_margin, min_frequency_ratio, max_frequency_ratio, max_field, max_tip_deflection })
+        Ok(Constraints { friction_margin, min_frequency_ratio, max_frequency_ratio, max_field, max_tip_deflection, min_mu_max: None })
     }
 
     fn simulation(&self, raw: Option<&toml::Spanned<raw::RawSimulation>>, friction: f64) -> Result<SimulationSettings, ProblemError> {
