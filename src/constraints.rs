@@ -53,7 +53,9 @@ impl ConstraintKind {
     /// Lower or upper limit.
     pub fn sense(self) -> Sense {
         match self {
-            ConstraintKind::FrictionMargin | ConstraintKind::MinFrequencyRatio | ConstraintKind::MinMuMax => Sense::Lower,
+            ConstraintKind::FrictionMargin
+            | ConstraintKind::MinFrequencyRatio
+            | ConstraintKind::MinMuMax => Sense::Lower,
             _ => Sense::Upper,
         }
     }
@@ -74,7 +76,10 @@ impl ConstraintKind {
 /// The constraints a problem imposes, in a fixed order.
 pub fn active_kinds(problem: &Problem) -> Vec<ConstraintKind> {
     let c = &problem.constraints;
-    let mut kinds = vec![ConstraintKind::FrictionMargin, ConstraintKind::MinFrequencyRatio];
+    let mut kinds = vec![
+        ConstraintKind::FrictionMargin,
+        ConstraintKind::MinFrequencyRatio,
+    ];
     if c.max_frequency_ratio.is_some() {
         kinds.push(ConstraintKind::MaxFrequencyRatio);
     }
@@ -97,9 +102,14 @@ pub fn value_and_limit<T: DualNum<Primitive = f64> + Copy>(
 ) -> (T, T) {
     let c = &problem.constraints;
     match kind {
-        ConstraintKind::FrictionMargin => (perf.mu_max, T::from(c.friction_margin * problem.friction)),
+        ConstraintKind::FrictionMargin => {
+            (perf.mu_max, T::from(c.friction_margin * problem.friction))
+        }
         ConstraintKind::MinFrequencyRatio => (perf.frequency_ratio, T::from(c.min_frequency_ratio)),
-        ConstraintKind::MaxFrequencyRatio => (perf.frequency_ratio, T::from(c.max_frequency_ratio.unwrap_or(f64::INFINITY))),
+        ConstraintKind::MaxFrequencyRatio => (
+            perf.frequency_ratio,
+            T::from(c.max_frequency_ratio.unwrap_or(f64::INFINITY)),
+        ),
         ConstraintKind::MaxField => (perf.electric_field, T::from(c.max_field)),
         ConstraintKind::MaxTipDeflection => (
             perf.tip_deflection,
@@ -137,13 +147,23 @@ pub struct ConstraintValue {
 }
 
 /// Every constraint of the problem at one design.
-pub fn evaluate(problem: &Problem, design: &Design<f64>, perf: &Performance<f64>) -> Vec<ConstraintValue> {
+pub fn evaluate(
+    problem: &Problem,
+    design: &Design<f64>,
+    perf: &Performance<f64>,
+) -> Vec<ConstraintValue> {
     active_kinds(problem)
         .into_iter()
         .map(|kind| {
             let (value, limit) = value_and_limit(kind, problem, design, perf);
             let s = slack(kind, value, limit);
-            ConstraintValue { kind, value, limit, slack: s, satisfied: s >= -SATISFIED_TOLERANCE }
+            ConstraintValue {
+                kind,
+                value,
+                limit,
+                slack: s,
+                satisfied: s >= -SATISFIED_TOLERANCE,
+            }
         })
         .collect()
 }

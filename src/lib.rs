@@ -13,11 +13,12 @@
 //! - **Units** of problem files: [`units`]; **materials**: [`materials`].
 #![warn(missing_docs)]
 
+pub mod check;
 pub mod constraints;
 pub mod evaluate;
 pub mod materials;
-pub mod optimize;
 pub mod model;
+pub mod optimize;
 pub mod paper;
 pub mod problem;
 pub mod report;

@@ -128,10 +128,7 @@ fn same(a: &str, b: &str) -> bool {
 
 /// A built-in piezo by name (case, spaces and dashes do not matter: `pzt5a` is `PZT-5A`).
 pub fn piezo(name: &str) -> Option<Piezo> {
-    PIEZOS
-        .iter()
-        .find(|r| same(r.0, name))
-        .map(piezo_from_row)
+    PIEZOS.iter().find(|r| same(r.0, name)).map(piezo_from_row)
 }
 
 /// A built-in metal by name or alias (`aluminum`, `steel`, `BeCu`).
@@ -153,7 +150,10 @@ mod tests {
         assert_eq!(p.name, "PZT-5A");
         assert!((p.youngs_modulus - 61e9).abs() < 1.0);
         assert_eq!(metal("Aluminum").map(|m| m.name), Some("aluminium".into()));
-        assert_eq!(metal("stainless steel").map(|m| m.name), Some("stainless-steel".into()));
+        assert_eq!(
+            metal("stainless steel").map(|m| m.name),
+            Some("stainless-steel".into())
+        );
         assert!(piezo("PZT-9").is_none());
         assert!(metal("unobtainium").is_none());
     }

@@ -26,7 +26,14 @@ pub fn figure4_levels() -> Vec<f64> {
 pub fn figure4(points: usize) -> Vec<(f64, Vec<(f64, f64)>)> {
     figure4_levels()
         .into_iter()
-        .map(|am| (am, zetas(points).map(|z| (z, normalised_speed(z, am))).collect()))
+        .map(|am| {
+            (
+                am,
+                zetas(points)
+                    .map(|z| (z, normalised_speed(z, am)))
+                    .collect(),
+            )
+        })
         .collect()
 }
 
@@ -36,7 +43,11 @@ pub fn figure3_chart(points: usize) -> Chart {
         title: "Fig. 3: roughness tolerance against leg-mass share".into(),
         x_label: "zeta = m_leg / m".into(),
         y_label: "alpha_F * mu_max".into(),
-        series: vec![Series { name: "alpha_F mu_max (eq. 44)".into(), points: figure3(points), markers: false }],
+        series: vec![Series {
+            name: "alpha_F mu_max (eq. 44)".into(),
+            points: figure3(points),
+            markers: false,
+        }],
         labels: vec![],
     }
 }
@@ -50,8 +61,16 @@ pub fn figure4_chart(points: usize) -> Chart {
         y_label: "v / theta".into(),
         series: figure4(points)
             .into_iter()
-            .map(|(level, pts)| Series { name: format!("alpha_F mu = {level:.4}"), points: pts, markers: false })
+            .map(|(level, pts)| Series {
+                name: format!("alpha_F mu = {level:.4}"),
+                points: pts,
+                markers: false,
+            })
             .collect(),
-        labels: vec![(0.5, v, format!("common point: alpha_F mu = {am:.4}, v/theta = {v:.4}"))],
+        labels: vec![(
+            0.5,
+            v,
+            format!("common point: alpha_F mu = {am:.4}, v/theta = {v:.4}"),
+        )],
     }
 }

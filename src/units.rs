@@ -105,7 +105,9 @@ pub enum UnitError {
     #[error("`{0}` is not a finite number")]
     NotFinite(String),
     /// A unit symbol that is not known.
-    #[error("unknown unit `{unit}` in `{text}` (known: m, g, s, Hz, V, Pa, N, C, mil with SI prefixes p n u µ m c k M G)")]
+    #[error(
+        "unknown unit `{unit}` in `{text}` (known: m, g, s, Hz, V, Pa, N, C, mil with SI prefixes p n u µ m c k M G)"
+    )]
     UnknownUnit {
         /// the symbol
         unit: String,

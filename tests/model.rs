@@ -24,7 +24,11 @@ fn paper_fig3_end_points() {
     // MODEL.md / the paper's Fig. 3: alpha_F*mu_max = a1/a3 = 0.5 at zeta = 0 and
     // a2/a4 = 0.6515 at zeta = 1, to four digits.
     assert!((normalised_mu_max(0.0) - 0.5).abs() < 5e-5);
-    assert!((normalised_mu_max(1.0) - 0.6515).abs() < 5e-5, "{}", normalised_mu_max(1.0));
+    assert!(
+        (normalised_mu_max(1.0) - 0.6515).abs() < 5e-5,
+        "{}",
+        normalised_mu_max(1.0)
+    );
 }
 
 #[test]
@@ -93,13 +97,26 @@ fn design_worked_by_hand() {
         assert!(rel(*got, *want) < 1e-9, "quantity {i}: {got} vs {want}");
     }
     // psi(T/2) of MODEL.md: the deflection at T/2 is (Q/K)(1 - mu/mu_max).
-    assert!(rel(p.tip_deflection_half_period, 3.976915401432874e-05 * (1.0 - 0.2 / 1.8030193260144527)) < 1e-9);
+    assert!(
+        rel(
+            p.tip_deflection_half_period,
+            3.976915401432874e-05 * (1.0 - 0.2 / 1.8030193260144527)
+        ) < 1e-9
+    );
 }
 
 #[test]
 fn no_net_motion_above_mu_max() {
     let model = pzt5a_brass(1, ThicknessRule::Wang);
-    let design = Design { piezo_thickness: 127e-6, metal_thickness: 0.0, leg_length: 10e-3, leg_width: 2e-3, voltage: 100.0, frequency: 1000.0, body_mass: 1e-3 };
+    let design = Design {
+        piezo_thickness: 127e-6,
+        metal_thickness: 0.0,
+        leg_length: 10e-3,
+        leg_width: 2e-3,
+        voltage: 100.0,
+        frequency: 1000.0,
+        body_mass: 1e-3,
+    };
     let p = model.evaluate(&design, 2.0);
     assert!(!p.net_motion());
     assert_eq!(p.speed(), 0.0);
@@ -108,11 +125,32 @@ fn no_net_motion_above_mu_max() {
 
 fn design_strategy() -> impl Strategy<Value = (Design<f64>, f64)> {
     (
-        (50e-6f64..500e-6, 20e-6f64..500e-6, 2e-3f64..20e-3, 0.5e-3f64..5e-3),
-        (10.0f64..200.0, 10.0f64..5000.0, 0.1e-3f64..20e-3, 0.01f64..2.0),
+        (
+            50e-6f64..500e-6,
+            20e-6f64..500e-6,
+            2e-3f64..20e-3,
+            0.5e-3f64..5e-3,
+        ),
+        (
+            10.0f64..200.0,
+            10.0f64..5000.0,
+            0.1e-3f64..20e-3,
+            0.01f64..2.0,
+        ),
     )
         .prop_map(|((hp, hm, l, b), (v, f, mb, mu))| {
-            (Design { piezo_thickness: hp, metal_thickness: hm, leg_length: l, leg_width: b, voltage: v, frequency: f, body_mass: mb }, mu)
+            (
+                Design {
+                    piezo_thickness: hp,
+                    metal_thickness: hm,
+                    leg_length: l,
+                    leg_width: b,
+                    voltage: v,
+                    frequency: f,
+                    body_mass: mb,
+                },
+                mu,
+            )
         })
 }
 

@@ -56,9 +56,17 @@ fn every_shipped_optimum_is_feasible_and_certified() {
             assert!(c.slack >= -1e-9, "{name}: {:?} slack {}", c.kind, c.slack);
         }
         for b in &o.certificate.bounds {
-            assert!(b.value >= b.low * (1.0 - 1e-9) && b.value <= b.high * (1.0 + 1e-9), "{name}: {:?}", b.variable);
+            assert!(
+                b.value >= b.low * (1.0 - 1e-9) && b.value <= b.high * (1.0 + 1e-9),
+                "{name}: {:?}",
+                b.variable
+            );
         }
-        assert!(o.certificate.kkt_residual < 1e-8, "{name}: KKT {}", o.certificate.kkt_residual);
+        assert!(
+            o.certificate.kkt_residual < 1e-8,
+            "{name}: KKT {}",
+            o.certificate.kkt_residual
+        );
         assert!(o.evaluation.performance.speed > 0.0);
     }
 }
@@ -71,11 +79,23 @@ fn shipped_problems_exercise_real_constraints() {
     let mut ratio_and_field = false;
     for (_, p) in shipped() {
         let o = solve(&p);
-        let active = |k: ConstraintKind| o.certificate.constraints.iter().find(|c| c.kind == k).filter(|c| c.active).map(|c| c.shadow_price);
+        let active = |k: ConstraintKind| {
+            o.certificate
+                .constraints
+                .iter()
+                .find(|c| c.kind == k)
+                .filter(|c| c.active)
+                .map(|c| c.shadow_price)
+        };
         if active(ConstraintKind::FrictionMargin).is_some_and(|s| s > 0.0) {
             margin = true;
         }
-        let inside = |v: stickslip::model::Variable| o.certificate.bounds.iter().any(|b| b.variable == v && b.active.is_none());
+        let inside = |v: stickslip::model::Variable| {
+            o.certificate
+                .bounds
+                .iter()
+                .any(|b| b.variable == v && b.active.is_none())
+        };
         if active(ConstraintKind::MaxFrequencyRatio).is_some_and(|s| s > 0.0)
             && active(ConstraintKind::MaxField).is_some_and(|s| s > 0.0)
             && inside(stickslip::model::Variable::Frequency)
@@ -84,7 +104,10 @@ fn shipped_problems_exercise_real_constraints() {
             ratio_and_field = true;
         }
     }
-    assert!(margin && ratio_and_field, "margin {margin}, ratio and field {ratio_and_field}");
+    assert!(
+        margin && ratio_and_field,
+        "margin {margin}, ratio and field {ratio_and_field}"
+    );
 }
 
 fn nlp_points() -> impl Strategy<Value = Vec<f64>> {
@@ -156,11 +179,25 @@ max_frequency_ratio = 3
     let o = solve(&p);
     assert_eq!(o.status, Status::Optimal);
     let f0 = o.evaluation.performance.natural_frequency;
-    assert!((o.evaluation.design.frequency - 3.0 * f0).abs() <= 1e-10 * 3.0 * f0, "{} vs {}", o.evaluation.design.frequency, 3.0 * f0);
+    assert!(
+        (o.evaluation.design.frequency - 3.0 * f0).abs() <= 1e-10 * 3.0 * f0,
+        "{} vs {}",
+        o.evaluation.design.frequency,
+        3.0 * f0
+    );
     // its shadow price: dv/d(ratio) = d*f0 exactly (v = d*ratio*f0).
-    let c = o.certificate.constraints.iter().find(|c| c.kind == ConstraintKind::MaxFrequencyRatio).expect("ratio");
+    let c = o
+        .certificate
+        .constraints
+        .iter()
+        .find(|c| c.kind == ConstraintKind::MaxFrequencyRatio)
+        .expect("ratio");
     let expect = o.evaluation.performance.step_length * f0;
-    assert!((c.shadow_price - expect).abs() <= 1e-8 * expect, "{} vs {expect}", c.shadow_price);
+    assert!(
+        (c.shadow_price - expect).abs() <= 1e-8 * expect,
+        "{} vs {expect}",
+        c.shadow_price
+    );
 }
 
 #[test]
@@ -191,7 +228,10 @@ fn optimum_is_global_on_a_grid() {
         (top, arg)
     };
     let (coarse, arg) = grid(60, &nlp.lower, &nlp.upper);
-    assert!(coarse <= best * (1.0 + 1e-9), "grid {coarse} beats optimum {best}");
+    assert!(
+        coarse <= best * (1.0 + 1e-9),
+        "grid {coarse} beats optimum {best}"
+    );
     // Refining around the grid's best point approaches the optimum from below.
     let w = DVector::from_fn(n, |j, _| (nlp.upper[j] - nlp.lower[j]) / 59.0);
     let lo = DVector::from_fn(n, |j, _| (arg[j] - w[j]).max(nlp.lower[j]));
@@ -200,23 +240,40 @@ fn optimum_is_global_on_a_grid() {
     assert!(fine <= best * (1.0 + 1e-9));
     assert!(best - fine <= (best - coarse).max(0.0) + 1e-15 && fine >= coarse);
     // The optimum sits where curved constraints meet, which a grid only nears.
-    assert!((best - fine) / best < 5e-3, "refined grid {fine} far from optimum {best} (coarse {coarse})");
+    assert!(
+        (best - fine) / best < 5e-3,
+        "refined grid {fine} far from optimum {best} (coarse {coarse})"
+    );
 }
 
 #[test]
 fn free_rule_is_never_slower_than_wang() {
-    for (name, p) in shipped().into_iter().filter(|(_, p)| p.model.thickness_rule == stickslip::model::ThicknessRule::Wang) {
+    for (name, p) in shipped()
+        .into_iter()
+        .filter(|(_, p)| p.model.thickness_rule == stickslip::model::ThicknessRule::Wang)
+    {
         let wang = solve(&p);
         let mut free = p.clone();
         free.model.thickness_rule = stickslip::model::ThicknessRule::Free;
         let mut b = p.bounds.clone().expect("bounds");
-        let hp = b.get(stickslip::model::Variable::PiezoThickness).expect("h_p");
+        let hp = b
+            .get(stickslip::model::Variable::PiezoThickness)
+            .expect("h_p");
         let ratio = (p.model.piezo.youngs_modulus / p.model.metal.youngs_modulus).sqrt();
-        b.set(stickslip::model::Variable::MetalThickness, stickslip::problem::Range { low: hp.low * ratio * 0.5, high: hp.high * ratio * 2.0 });
+        b.set(
+            stickslip::model::Variable::MetalThickness,
+            stickslip::problem::Range {
+                low: hp.low * ratio * 0.5,
+                high: hp.high * ratio * 2.0,
+            },
+        );
         free.bounds = Some(b);
         let free_opt = solve(&free);
         assert_eq!(free_opt.status, Status::Optimal, "{name}");
-        let (vw, vf) = (wang.evaluation.performance.speed, free_opt.evaluation.performance.speed);
+        let (vw, vf) = (
+            wang.evaluation.performance.speed,
+            free_opt.evaluation.performance.speed,
+        );
         assert!(vf >= vw * (1.0 - 1e-9), "{name}: free {vf} < wang {vw}");
     }
 }
@@ -226,21 +283,44 @@ fn shadow_prices_predict_the_change_of_speed() {
     for (name, p) in shipped() {
         let o = solve(&p);
         let v0 = o.evaluation.performance.speed;
-        for c in o.certificate.constraints.iter().filter(|c| c.active && c.shadow_price > 0.0) {
+        for c in o
+            .certificate
+            .constraints
+            .iter()
+            .filter(|c| c.active && c.shadow_price > 0.0)
+        {
             let mut relaxed = p.clone();
             let step = 1e-4; // relative relaxation of the limit
             let dlimit = match c.kind {
-                ConstraintKind::FrictionMargin => { relaxed.constraints.friction_margin *= 1.0 - step; -c.limit * step }
-                ConstraintKind::MaxField => { relaxed.constraints.max_field *= 1.0 + step; c.limit * step }
-                ConstraintKind::MaxFrequencyRatio => { let r = relaxed.constraints.max_frequency_ratio.expect("ratio"); relaxed.constraints.max_frequency_ratio = Some(r * (1.0 + step)); c.limit * step }
-                ConstraintKind::MaxTipDeflection => { let r = relaxed.constraints.max_tip_deflection.expect("tip"); relaxed.constraints.max_tip_deflection = Some(r * (1.0 + step)); c.limit * step }
+                ConstraintKind::FrictionMargin => {
+                    relaxed.constraints.friction_margin *= 1.0 - step;
+                    -c.limit * step
+                }
+                ConstraintKind::MaxField => {
+                    relaxed.constraints.max_field *= 1.0 + step;
+                    c.limit * step
+                }
+                ConstraintKind::MaxFrequencyRatio => {
+                    let r = relaxed.constraints.max_frequency_ratio.expect("ratio");
+                    relaxed.constraints.max_frequency_ratio = Some(r * (1.0 + step));
+                    c.limit * step
+                }
+                ConstraintKind::MaxTipDeflection => {
+                    let r = relaxed.constraints.max_tip_deflection.expect("tip");
+                    relaxed.constraints.max_tip_deflection = Some(r * (1.0 + step));
+                    c.limit * step
+                }
                 ConstraintKind::MinFrequencyRatio => continue,
                 ConstraintKind::MinMuMax => continue,
             };
             let v1 = solve(&relaxed).evaluation.performance.speed;
             let predicted = c.shadow_price * dlimit.abs();
             let actual = v1 - v0;
-            assert!((actual - predicted).abs() <= 2e-3 * predicted.abs() + 1e-15, "{name} {:?}: predicted {predicted}, actual {actual}", c.kind);
+            assert!(
+                (actual - predicted).abs() <= 2e-3 * predicted.abs() + 1e-15,
+                "{name} {:?}: predicted {predicted}, actual {actual}",
+                c.kind
+            );
         }
     }
 }

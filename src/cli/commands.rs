@@ -13,10 +13,13 @@ use stickslip::report::{self, plot};
 
 use stickslip::optimize::{self, OptimizeSettings, Status};
 
-use super::{EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, emit};
+use super::{
+    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, emit,
+};
 
 fn json_text(v: &serde_json::Value) -> String {
-    let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let mut s =
+        serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
 }
@@ -29,17 +32,34 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
         return Ok(EXIT_OK);
     }
     let mut s = String::from("piezo ceramics\n");
-    s.push_str(&format!("  {:<10} {:>10} {:>8} {:>12} {:>10}  {}\n", "name", "Y11E GPa", "kg/m^3", "d31 pm/V", "max V/um", "source"));
+    s.push_str(&format!(
+        "  {:<10} {:>10} {:>8} {:>12} {:>10}  {}\n",
+        "name", "Y11E GPa", "kg/m^3", "d31 pm/V", "max V/um", "source"
+    ));
     for p in &piezos {
         s.push_str(&format!(
             "  {:<10} {:>10.1} {:>8.0} {:>12.0} {:>10.2}  {}\n",
-            p.name, p.youngs_modulus / 1e9, p.density, p.d31 / 1e-12, p.max_field / 1e6, p.source
+            p.name,
+            p.youngs_modulus / 1e9,
+            p.density,
+            p.d31 / 1e-12,
+            p.max_field / 1e6,
+            p.source
         ));
     }
     s.push_str("\nleg metals\n");
-    s.push_str(&format!("  {:<18} {:>8} {:>8}  {}\n", "name", "E GPa", "kg/m^3", "source"));
+    s.push_str(&format!(
+        "  {:<18} {:>8} {:>8}  {}\n",
+        "name", "E GPa", "kg/m^3", "source"
+    ));
     for m in &metals {
-        s.push_str(&format!("  {:<18} {:>8.1} {:>8.0}  {}\n", m.name, m.youngs_modulus / 1e9, m.density, m.source));
+        s.push_str(&format!(
+            "  {:<18} {:>8.1} {:>8.0}  {}\n",
+            m.name,
+            m.youngs_modulus / 1e9,
+            m.density,
+            m.source
+        ));
     }
     emit(&s);
     Ok(EXIT_OK)
@@ -51,14 +71,23 @@ pub fn load(path: &Path) -> Result<Problem, Failure> {
 
 pub fn evaluate(path: &Path, as_json: bool, strict: bool) -> Result<u8, Failure> {
     let problem = load(path)?;
-    let design = problem.require_design().map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let design = problem
+        .require_design()
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
     let e = Evaluation::new(&problem, design);
     if as_json {
         emit(&json_text(&report::evaluation_json(&e)));
     } else {
-        emit(&report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display())));
+        emit(&report::evaluation_table(
+            &e,
+            &format!("{} ({})", problem.name, path.display()),
+        ));
     }
-    Ok(if strict && !e.feasible() { EXIT_CHECK_FAILED } else { EXIT_OK })
+    Ok(if strict && !e.feasible() {
+        EXIT_CHECK_FAILED
+    } else {
+        EXIT_OK
+    })
 }
 
 pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
@@ -71,7 +100,10 @@ pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
     let fig4 = paper::figure4(points);
     let mut csv4 = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["zeta".to_string()];
-    header.extend(fig4.iter().map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4}")));
+    header.extend(
+        fig4.iter()
+            .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4}")),
+    );
     csv4.write_record(&header)?;
     for i in 0..points {
         let mut row = vec![fig4[0].1[i].0.to_string()];
@@ -84,10 +116,17 @@ pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
     ];
     for (name, bytes) in files {
         let p = out.join(name);
-        report::write_atomic(&p, &bytes).with_context(|| format!("cannot write {}", p.display()))?;
+        report::write_atomic(&p, &bytes)
+            .with_context(|| format!("cannot write {}", p.display()))?;
     }
-    plot::save(&out.join(format!("fig3.{format}")), &[paper::figure3_chart(points)])?;
-    plot::save(&out.join(format!("fig4.{format}")), &[paper::figure4_chart(points)])?;
+    plot::save(
+        &out.join(format!("fig3.{format}")),
+        &[paper::figure3_chart(points)],
+    )?;
+    plot::save(
+        &out.join(format!("fig4.{format}")),
+        &[paper::figure4_chart(points)],
+    )?;
     emit(&format!(
         "wrote {0}/fig3.csv, {0}/fig4.csv, {0}/fig3.{1}, {0}/fig4.{1}\n",
         out.display(),
@@ -97,7 +136,10 @@ pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
 }
 
 /// A rayon pool of the requested size, so results can be compared across thread counts.
-pub fn with_threads<T: Send>(threads: Option<u64>, job: impl FnOnce() -> T + Send) -> Result<T, Failure> {
+pub fn with_threads<T: Send>(
+    threads: Option<u64>,
+    job: impl FnOnce() -> T + Send,
+) -> Result<T, Failure> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
         builder = builder.num_threads(t as usize);
@@ -113,35 +155,128 @@ pub fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(total);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} starts {elapsed}") {
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} starts {elapsed}")
+    {
         bar.set_style(style);
     }
     bar
 }
 
 pub fn settings(run: &RunArgs) -> OptimizeSettings {
-    OptimizeSettings::default().with_starts(run.starts as usize).with_seed(run.seed)
+    OptimizeSettings::default()
+        .with_starts(run.starts as usize)
+        .with_seed(run.seed)
 }
 
-pub fn optimize(path: &Path, run: &RunArgs, as_json: bool, out: Option<&Path>) -> Result<u8, Failure> {
+pub fn optimize(
+    path: &Path,
+    run: &RunArgs,
+    as_json: bool,
+    out: Option<&Path>,
+) -> Result<u8, Failure> {
     let problem = load(path)?;
     let bar = progress_bar(run.starts, run.quiet);
     let tick = || bar.inc(1);
-    let optimum = with_threads(run.threads, || optimize::optimize(&problem, &settings(run), &tick))?
-        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let optimum = with_threads(run.threads, || {
+        optimize::optimize(&problem, &settings(run), &tick)
+    })?
+    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
     bar.finish_and_clear();
     let json = report::optimum::optimum_json(&optimum);
     if let Some(out) = out {
-        report::write_atomic(out, json_text(&json).as_bytes()).with_context(|| format!("cannot write {}", out.display()))?;
+        report::write_atomic(out, json_text(&json).as_bytes())
+            .with_context(|| format!("cannot write {}", out.display()))?;
     }
     if as_json {
         emit(&json_text(&json));
     } else {
-        emit(&report::optimum::optimum_table(&optimum, &format!("{} ({})", problem.name, path.display())));
+        emit(&report::optimum::optimum_table(
+            &optimum,
+            &format!("{} ({})", problem.name, path.display()),
+        ));
     }
     Ok(match optimum.status {
         Status::Optimal => EXIT_OK,
         Status::Infeasible => EXIT_INFEASIBLE,
         Status::NotConverged => EXIT_NOT_CONVERGED,
     })
+}
+
+pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -> Result<u8, Failure> {
+    use rayon::prelude::*;
+    use stickslip::check::{self, Expected};
+    if !(rtol.is_finite() && rtol >= 0.0) {
+        return Err(Failure::input(anyhow::anyhow!("--rtol must be a non-negative number, got {rtol}")));
+    }
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read folder {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Failure::input(anyhow::anyhow!("no problem files (*.toml) in {}", dir.display())));
+    }
+    let problems = files.iter().map(|f| load(f)).collect::<Result<Vec<_>, _>>()?;
+    let settings = settings(run);
+    let optima = with_threads(run.threads, || {
+        problems
+            .par_iter()
+            .map(|p| optimize::optimize(p, &settings, &|| {}))
+            .collect::<Vec<_>>()
+    })?;
+    let expected_dir = dir.join("expected");
+    let mut failed = false;
+    let mut rows = Vec::new();
+    let mut text = String::new();
+    for ((file, problem), optimum) in files.iter().zip(&problems).zip(optima) {
+        let optimum = optimum.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
+        let stem = file.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let now = Expected::of(&problem.name, &optimum);
+        let path = expected_dir.join(format!("{stem}.json"));
+        if bless {
+            if Expected::solved(&optimum) {
+                std::fs::create_dir_all(&expected_dir).with_context(|| format!("cannot create {}", expected_dir.display()))?;
+                let body = serde_json::to_string_pretty(&now).context("json")? + "\n";
+                report::write_atomic(&path, body.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+                text.push_str(&format!("blessed {}\n", path.display()));
+                rows.push(json!({"problem": stem, "result": "blessed"}));
+            } else {
+                failed = true;
+                text.push_str(&format!("NOT blessed {stem}: status {}\n", now.status));
+                rows.push(json!({"problem": stem, "result": "not_blessed", "status": now.status}));
+            }
+            continue;
+        }
+        let old: Option<Expected> = std::fs::read_to_string(&path).ok().and_then(|s| serde_json::from_str(&s).ok());
+        match old {
+            None => {
+                failed = true;
+                text.push_str(&format!("{stem}: no expected result ({}); run `stickslip check --bless` on purpose\n", path.display()));
+                rows.push(json!({"problem": stem, "result": "missing_expected"}));
+            }
+            Some(old) => {
+                let changes = check::compare(&old, &now, rtol);
+                if changes.is_empty() {
+                    text.push_str(&format!("{stem}: ok (speed {}, within rtol {rtol:e})\n", report::si(now.speed, "m/s")));
+                    rows.push(json!({"problem": stem, "result": "ok"}));
+                } else {
+                    failed = true;
+                    text.push_str(&format!("{stem}: MOVED\n  {:<18} {:>20} {:>20} {:>12}\n", "quantity", "old", "new", "rel. change"));
+                    for c in &changes {
+                        let r = c.relative_change.map_or("-".to_string(), |r| format!("{r:.3e}"));
+                        text.push_str(&format!("  {:<18} {:>20} {:>20} {:>12}\n", c.quantity, c.old, c.new, r));
+                    }
+                    rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
+                }
+            }
+        }
+    }
+    if as_json {
+        emit(&json_text(&json!({"passed": !failed, "rtol": rtol, "problems": rows})));
+    } else {
+        emit(&text);
+    }
+    Ok(if failed { EXIT_CHECK_FAILED } else { EXIT_OK })
 }

@@ -62,6 +62,27 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Re-optimise every problem in a folder and compare with its expected result.
+    ///
+    /// Expected results live in DIR/expected/NAME.json, written by `--bless`. Exits 1 when
+    /// anything moved beyond the tolerance, a problem has no expected file, or a problem
+    /// that used to solve no longer does.
+    Check {
+        /// The folder of problem files.
+        #[arg(default_value = "problems")]
+        dir: PathBuf,
+        /// Rewrite the expected files (only for problems that solved).
+        #[arg(long)]
+        bless: bool,
+        /// Relative tolerance for speed, mu_max and each design variable.
+        #[arg(long, default_value_t = 1e-6)]
+        rtol: f64,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
     Paper {
         /// Output folder (created if missing).
@@ -102,7 +123,10 @@ pub struct Failure {
 impl Failure {
     /// Bad input (exit 2).
     pub fn input(error: impl Into<anyhow::Error>) -> Self {
-        Failure { code: EXIT_BAD_INPUT, error: error.into() }
+        Failure {
+            code: EXIT_BAD_INPUT,
+            error: error.into(),
+        }
     }
 }
 
@@ -130,16 +154,34 @@ pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { EXIT_BAD_INPUT } else { EXIT_OK };
+            let code = if e.use_stderr() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_OK
+            };
             let _ = e.print();
             return ExitCode::from(code);
         }
     };
     let result = match cli.command {
         Command::Materials { json } => commands::materials(json),
-        Command::Evaluate { problem, json, strict } => commands::evaluate(&problem, json, strict),
-        Command::Optimize { problem, run, json, out } => commands::optimize(&problem, &run, json, out.as_deref()),
-        Command::Paper { out, format, points } => commands::paper(&out, &format, points as usize),
+        Command::Evaluate {
+            problem,
+            json,
+            strict,
+        } => commands::evaluate(&problem, json, strict),
+        Command::Optimize {
+            problem,
+            run,
+            json,
+            out,
+        } => commands::optimize(&problem, &run, json, out.as_deref()),
+        Command::Check { dir, bless, rtol, run, json } => commands::check(&dir, bless, rtol, &run, json),
+        Command::Paper {
+            out,
+            format,
+            points,
+        } => commands::paper(&out, &format, points as usize),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -189,7 +189,12 @@ mod tests {
             assert!((m.beta - k).abs() < 1e-6, "{} vs {k}", m.beta);
         }
         for (i, a) in modes.iter().enumerate() {
-            assert!((a.tip().abs() - 2.0).abs() < 1e-9, "mode {}: {}", i + 1, a.tip());
+            assert!(
+                (a.tip().abs() - 2.0).abs() < 1e-9,
+                "mode {}: {}",
+                i + 1,
+                a.tip()
+            );
             for (j, b) in modes.iter().enumerate() {
                 let dot = integrate(|x| a.shape(x) * b.shape(x));
                 let expect = if i == j { 1.0 } else { 0.0 };

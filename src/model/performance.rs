@@ -128,7 +128,8 @@ impl LegModel {
         let speed_formula = theta * (tip_term - alpha_f * mass_term * friction);
         let step_formula = speed_formula / design.frequency;
         let tip_deflection = piezo_force * (c.a1 * 0.5) / modal_stiffness;
-        let tip_deflection_half_period = (tip_deflection * (-(mu_max.recip() * friction) + 1.0)).abs();
+        let tip_deflection_half_period =
+            (tip_deflection * (-(mu_max.recip() * friction) + 1.0)).abs();
         Performance {
             metal_thickness: h_m,
             neutral_axis: z_n,

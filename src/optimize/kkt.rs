@@ -131,12 +131,17 @@ pub fn certificate(nlp: &Nlp, x: &DVector<f64>) -> Certificate {
     let perf = nlp.problem.model.evaluate(&design, nlp.problem.friction);
     let speed = f.values.speed;
     let slacks = &f.values.slacks;
-    let active_c: Vec<usize> = (0..slacks.len()).filter(|&i| slacks[i] < ACTIVE_SLACK).collect();
+    let active_c: Vec<usize> = (0..slacks.len())
+        .filter(|&i| slacks[i] < ACTIVE_SLACK)
+        .collect();
     let phys = |j: usize| x[j].exp();
     let (lo, hi) = (nlp.lower.map(f64::exp), nlp.upper.map(f64::exp));
     let lower_slack = |j: usize| phys(j) / lo[j] - 1.0;
     let upper_slack = |j: usize| 1.0 - phys(j) / hi[j];
-    let mut columns: Vec<DVector<f64>> = active_c.iter().map(|&i| f.jacobian.row(i).transpose()).collect();
+    let mut columns: Vec<DVector<f64>> = active_c
+        .iter()
+        .map(|&i| f.jacobian.row(i).transpose())
+        .collect();
     let mut bound_cols = Vec::new();
     for j in 0..n {
         if lower_slack(j) < ACTIVE_SLACK {
@@ -163,7 +168,11 @@ pub fn certificate(nlp: &Nlp, x: &DVector<f64>) -> Certificate {
     for (c, col) in columns.iter().enumerate() {
         residual += col * multipliers[c];
     }
-    let stationarity = if residual.is_empty() { 0.0 } else { residual.amax() };
+    let stationarity = if residual.is_empty() {
+        0.0
+    } else {
+        residual.amax()
+    };
     let mut violation = slacks.iter().fold(0.0f64, |m, &s| m.max(-s));
     for j in 0..n {
         violation = violation.max(-lower_slack(j)).max(-upper_slack(j));
@@ -172,7 +181,10 @@ pub fn certificate(nlp: &Nlp, x: &DVector<f64>) -> Certificate {
     let mut constraints_out = Vec::new();
     for (i, &kind) in nlp.kinds.iter().enumerate() {
         let (value, limit) = constraints::value_and_limit(kind, nlp.problem, &design, &perf);
-        let m_scaled = active_c.iter().position(|&c| c == i).map_or(0.0, |c| multipliers[c]);
+        let m_scaled = active_c
+            .iter()
+            .position(|&c| c == i)
+            .map_or(0.0, |c| multipliers[c]);
         complementarity = complementarity.max(m_scaled * slacks[i].abs());
         let multiplier = m_scaled * speed;
         constraints_out.push(ConstraintCertificate {

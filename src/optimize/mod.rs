@@ -43,7 +43,13 @@ pub struct OptimizeSettings {
 
 impl Default for OptimizeSettings {
     fn default() -> Self {
-        OptimizeSettings { starts: 32, seed: 0, max_iterations: 200, kkt_tolerance: 1e-8, feasibility_tolerance: 1e-9 }
+        OptimizeSettings {
+            starts: 32,
+            seed: 0,
+            max_iterations: 200,
+            kkt_tolerance: 1e-8,
+            feasibility_tolerance: 1e-9,
+        }
     }
 }
 
@@ -137,7 +143,12 @@ pub struct Optimum {
 }
 
 /// Runs SQP from one point, then polishes and certifies the result.
-pub fn run_start(nlp: &Nlp, x0: DVector<f64>, index: usize, settings: &OptimizeSettings) -> StartResult {
+pub fn run_start(
+    nlp: &Nlp,
+    x0: DVector<f64>,
+    index: usize,
+    settings: &OptimizeSettings,
+) -> StartResult {
     let m = nlp.kinds.len();
     let solver = Sqp::new(SqpSettings::default(), nlp.dim(), m);
     let outcome = Executor::new(nlp.clone(), solver)
@@ -148,22 +159,48 @@ pub fn run_start(nlp: &Nlp, x0: DVector<f64>, index: usize, settings: &OptimizeS
         Ok(r) => {
             let it = r.state().get_iter();
             let x = r.state().get_param().cloned().unwrap_or_else(|| x0.clone());
-            (x, it, r.solver.qps, r.solver.multipliers.clone(), r.solver.bound_multipliers.clone())
+            (
+                x,
+                it,
+                r.solver.qps,
+                r.solver.multipliers.clone(),
+                r.solver.bound_multipliers.clone(),
+            )
         }
-        Err(_) => (x0.clone(), 0, 0, DVector::zeros(m), (DVector::zeros(nlp.dim()), DVector::zeros(nlp.dim()))),
+        Err(_) => (
+            x0.clone(),
+            0,
+            0,
+            DVector::zeros(m),
+            (DVector::zeros(nlp.dim()), DVector::zeros(nlp.dim())),
+        ),
     };
     // Polish on the active set the SQP ended with.
     let values = nlp.values(&x);
-    let big = 1e-7 * (1.0 + multipliers.amax().max(bound_multipliers.0.amax()).max(bound_multipliers.1.amax()));
+    let big = 1e-7
+        * (1.0
+            + multipliers
+                .amax()
+                .max(bound_multipliers.0.amax())
+                .max(bound_multipliers.1.amax()));
     let active = ActiveSet {
-        constraints: (0..m).filter(|&i| values.slacks[i].abs() < 1e-6 || multipliers[i] > big).collect(),
-        at_lower: (0..nlp.dim()).filter(|&j| x[j] - nlp.lower[j] < 1e-7 || bound_multipliers.0[j] > big).collect(),
-        at_upper: (0..nlp.dim()).filter(|&j| nlp.upper[j] - x[j] < 1e-7 || bound_multipliers.1[j] > big).collect(),
+        constraints: (0..m)
+            .filter(|&i| values.slacks[i].abs() < 1e-6 || multipliers[i] > big)
+            .collect(),
+        at_lower: (0..nlp.dim())
+            .filter(|&j| x[j] - nlp.lower[j] < 1e-7 || bound_multipliers.0[j] > big)
+            .collect(),
+        at_upper: (0..nlp.dim())
+            .filter(|&j| nlp.upper[j] - x[j] < 1e-7 || bound_multipliers.1[j] > big)
+            .collect(),
     };
     if let Some(p) = polish::polish(nlp, &x, &active) {
         let before = kkt::certificate(nlp, &x);
         let after = kkt::certificate(nlp, &p);
-        if after.kkt_residual <= before.kkt_residual || after.violation <= settings.feasibility_tolerance && before.violation > settings.feasibility_tolerance {
+        if after.kkt_residual <= before.kkt_residual
+            || after.violation <= settings.feasibility_tolerance
+                && before.violation > settings.feasibility_tolerance
+        {
             x = p;
         }
     }
@@ -181,13 +218,18 @@ pub fn run_start(nlp: &Nlp, x0: DVector<f64>, index: usize, settings: &OptimizeS
         kkt_residual: cert.kkt_residual,
         iterations,
         qps,
-        converged: cert.violation <= settings.feasibility_tolerance && cert.kkt_residual <= settings.kkt_tolerance,
+        converged: cert.violation <= settings.feasibility_tolerance
+            && cert.kkt_residual <= settings.kkt_tolerance,
         point: x,
     }
 }
 
 /// Optimises a problem from the Latin-hypercube starts of `settings`.
-pub fn optimize(problem: &Problem, settings: &OptimizeSettings, progress: &(dyn Fn() + Sync)) -> Result<Optimum, ProblemError> {
+pub fn optimize(
+    problem: &Problem,
+    settings: &OptimizeSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Optimum, ProblemError> {
     let bounds = problem.require_bounds()?;
     let nlp = Nlp::new(problem, bounds);
     let starts = multistart::latin_hypercube(&nlp, settings.starts.max(1), settings.seed);
@@ -195,7 +237,12 @@ pub fn optimize(problem: &Problem, settings: &OptimizeSettings, progress: &(dyn 
 }
 
 /// Optimises from the given starting points (in the program's log variables).
-pub fn optimize_from(nlp: &Nlp, starts: Vec<DVector<f64>>, settings: &OptimizeSettings, progress: &(dyn Fn() + Sync)) -> Optimum {
+pub fn optimize_from(
+    nlp: &Nlp,
+    starts: Vec<DVector<f64>>,
+    settings: &OptimizeSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Optimum {
     let clock = Instant::now();
     let results: Vec<StartResult> = starts
         .into_par_iter()
@@ -210,7 +257,12 @@ pub fn optimize_from(nlp: &Nlp, starts: Vec<DVector<f64>>, settings: &OptimizeSe
 }
 
 /// Picks the best result and reports it.
-pub fn summarise(nlp: &Nlp, results: Vec<StartResult>, settings: &OptimizeSettings, wall_time: f64) -> Optimum {
+pub fn summarise(
+    nlp: &Nlp,
+    results: Vec<StartResult>,
+    settings: &OptimizeSettings,
+    wall_time: f64,
+) -> Optimum {
     let feasible = |r: &StartResult| r.violation <= settings.feasibility_tolerance;
     let mut best: Option<&StartResult> = None;
     for r in results.iter().filter(|r| feasible(r)) {
@@ -221,7 +273,11 @@ pub fn summarise(nlp: &Nlp, results: Vec<StartResult>, settings: &OptimizeSettin
     }
     let (status, chosen, infeasibility) = match best {
         Some(b) => {
-            let status = if b.kkt_residual <= settings.kkt_tolerance { Status::Optimal } else { Status::NotConverged };
+            let status = if b.kkt_residual <= settings.kkt_tolerance {
+                Status::Optimal
+            } else {
+                Status::NotConverged
+            };
             (status, b, None)
         }
         None => {
@@ -229,7 +285,9 @@ pub fn summarise(nlp: &Nlp, results: Vec<StartResult>, settings: &OptimizeSettin
                 .iter()
                 .min_by(|a, b| a.violation.total_cmp(&b.violation))
                 .unwrap_or(&results[0]);
-            let name = least.worst.map_or_else(|| "variable bounds".to_string(), |k| k.name().to_string());
+            let name = least
+                .worst
+                .map_or_else(|| "variable bounds".to_string(), |k| k.name().to_string());
             (Status::Infeasible, least, Some((name, least.violation)))
         }
     };
@@ -247,5 +305,12 @@ pub fn summarise(nlp: &Nlp, results: Vec<StartResult>, settings: &OptimizeSettin
         kkt_residual: certificate.kkt_residual,
         wall_time,
     };
-    Optimum { status, evaluation, certificate, solver, infeasibility, starts: results }
+    Optimum {
+        status,
+        evaluation,
+        certificate,
+        solver,
+        infeasibility,
+        starts: results,
+    }
 }

@@ -2,7 +2,7 @@
 //! variables: maximise the speed subject to scaled constraints `g_i(x) >= 0` and a box.
 
 use nalgebra::{DMatrix, DVector};
-use num_dual::{Dual2SVec64, DualNum, DualSVec64, Derivative};
+use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
 
 use crate::constraints::{self, ConstraintKind};
 use crate::model::{Design, Variable};
@@ -123,7 +123,10 @@ impl<'a> Nlp<'a> {
             logs[v.index()] = x[i];
         }
         let (speed, slacks) = self.functions(logs);
-        Values { speed, slacks: DVector::from_vec(slacks) }
+        Values {
+            speed,
+            slacks: DVector::from_vec(slacks),
+        }
     }
 
     /// Values and exact gradients (forward-mode dual numbers).
@@ -131,12 +134,18 @@ impl<'a> Nlp<'a> {
         let mut logs: [DualSVec64<7>; 7] = self.base.map(DualSVec64::from_re);
         for (i, v) in self.free.iter().enumerate() {
             let mut d = DualSVec64::from_re(x[i]);
-            d.eps = Derivative::derivative_generic(nalgebra::Const::<7>, nalgebra::Const::<1>, v.index());
+            d.eps = Derivative::derivative_generic(
+                nalgebra::Const::<7>,
+                nalgebra::Const::<1>,
+                v.index(),
+            );
             logs[v.index()] = d;
         }
         let (speed, slacks) = self.functions(logs);
         let grad = |d: &DualSVec64<7>| {
-            let full = d.eps.unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<1>);
+            let full = d
+                .eps
+                .unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<1>);
             DVector::from_iterator(self.dim(), self.free.iter().map(|v| full[v.index()]))
         };
         let mut jacobian = DMatrix::zeros(slacks.len(), self.dim());
@@ -144,7 +153,10 @@ impl<'a> Nlp<'a> {
             jacobian.set_row(r, &grad(s).transpose());
         }
         FirstOrder {
-            values: Values { speed: speed.re, slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)) },
+            values: Values {
+                speed: speed.re,
+                slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)),
+            },
             speed_gradient: grad(&speed),
             jacobian,
         }
@@ -155,18 +167,26 @@ impl<'a> Nlp<'a> {
         let mut logs: [Dual2SVec64<7>; 7] = self.base.map(Dual2SVec64::from_re);
         for (i, v) in self.free.iter().enumerate() {
             let mut d = Dual2SVec64::from_re(x[i]);
-            d.v1 = Derivative::derivative_generic(nalgebra::Const::<1>, nalgebra::Const::<7>, v.index());
+            d.v1 = Derivative::derivative_generic(
+                nalgebra::Const::<1>,
+                nalgebra::Const::<7>,
+                v.index(),
+            );
             logs[v.index()] = d;
         }
         let (speed, slacks) = self.functions(logs);
         let n = self.dim();
         let grad = |d: &Dual2SVec64<7>| {
-            let full = d.v1.unwrap_generic(nalgebra::Const::<1>, nalgebra::Const::<7>);
+            let full =
+                d.v1.unwrap_generic(nalgebra::Const::<1>, nalgebra::Const::<7>);
             DVector::from_iterator(n, self.free.iter().map(|v| full[v.index()]))
         };
         let hess = |d: &Dual2SVec64<7>| {
-            let full = d.v2.unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<7>);
-            DMatrix::from_fn(n, n, |i, j| full[(self.free[i].index(), self.free[j].index())])
+            let full =
+                d.v2.unwrap_generic(nalgebra::Const::<7>, nalgebra::Const::<7>);
+            DMatrix::from_fn(n, n, |i, j| {
+                full[(self.free[i].index(), self.free[j].index())]
+            })
         };
         let mut jacobian = DMatrix::zeros(slacks.len(), n);
         for (r, s) in slacks.iter().enumerate() {
@@ -174,7 +194,10 @@ impl<'a> Nlp<'a> {
         }
         SecondOrder {
             first: FirstOrder {
-                values: Values { speed: speed.re, slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)) },
+                values: Values {
+                    speed: speed.re,
+                    slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)),
+                },
                 speed_gradient: grad(&speed),
                 jacobian,
             },

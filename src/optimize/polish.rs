@@ -91,7 +91,8 @@ pub fn polish(nlp: &Nlp, x0: &DVector<f64>, active: &ActiveSet) -> Option<DVecto
     let feasible = f.values.slacks.iter().all(|&s| s >= -1e-13);
     let signs = lambda.iter().all(|&l| l >= -1e-10);
     let moved = (&x - x0).amax() < 0.1;
-    (inside && feasible && signs && moved).then_some(x.map(|v| v))
+    (inside && feasible && signs && moved)
+        .then_some(x.map(|v| v))
         .map(|mut x| {
             for j in 0..n {
                 x[j] = x[j].clamp(nlp.lower[j], nlp.upper[j]);

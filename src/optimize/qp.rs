@@ -7,7 +7,9 @@
 //! `rho * sum t`, which is always feasible.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// One QP sub-problem.
@@ -84,7 +86,13 @@ fn solve(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64]) -> Result<Out
     }
 }
 
-fn solve_to(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64], tol: f64) -> Result<Outcome, QpError> {
+fn solve_to(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    a: &DMatrix<f64>,
+    b: &[f64],
+    tol: f64,
+) -> Result<Outcome, QpError> {
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
@@ -101,8 +109,12 @@ fn solve_to(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64], tol: f64) 
     solver.solve();
     let s = &solver.solution;
     match s.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(Outcome::Solved(s.x.clone(), s.z.clone())),
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Ok(Outcome::Infeasible),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            Ok(Outcome::Solved(s.x.clone(), s.z.clone()))
+        }
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            Ok(Outcome::Infeasible)
+        }
         other => Err(QpError::Failed(other)),
     }
 }

@@ -7,7 +7,10 @@
 //! J. Nocedal, S. J. Wright, *Numerical Optimization*, 2nd ed., Springer 2006: ch. 18
 //! (line-search SQP, l1 merit function, elastic mode 18.3).
 
-use argmin::core::{CostFunction, Error, IterState, KV, Problem, Solver, State, TerminationReason, TerminationStatus};
+use argmin::core::{
+    CostFunction, Error, IterState, KV, Problem, Solver, State, TerminationReason,
+    TerminationStatus,
+};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::nlp::{Nlp, SecondOrder};
@@ -36,7 +39,10 @@ pub struct SqpSettings {
 
 impl Default for SqpSettings {
     fn default() -> Self {
-        SqpSettings { step_limit: 1.0, step_tolerance: 1e-9 }
+        SqpSettings {
+            step_limit: 1.0,
+            step_tolerance: 1e-9,
+        }
     }
 }
 
@@ -79,7 +85,8 @@ impl Sqp {
     /// The l1 merit function of the scaled problem.
     fn merit(&self, nlp: &Nlp, x: &DVector<f64>) -> f64 {
         let v = nlp.values(x);
-        -v.speed / self.speed_scale + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
+        -v.speed / self.speed_scale
+            + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
     }
 
     /// The QP's Hessian: the Lagrangian's exact Hessian plus `sigma*a*a'` for the
@@ -94,7 +101,13 @@ impl Sqp {
         let scale = h.amax().max(1.0);
         let g = &so.first.values.slacks;
         // Interior-point duals of inactive rows are small but not zero: a relative threshold.
-        let big = 1e-8 * (1.0 + self.multipliers.amax().max(self.bound_multipliers.0.amax()).max(self.bound_multipliers.1.amax()));
+        let big = 1e-8
+            * (1.0
+                + self
+                    .multipliers
+                    .amax()
+                    .max(self.bound_multipliers.0.amax())
+                    .max(self.bound_multipliers.1.amax()));
         // sum a*a'/|a|^2 over the constraints and bounds that look active.
         let mut normals = DMatrix::zeros(n, n);
         for i in 0..g.len() {
@@ -134,21 +147,45 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         "SQP (exact Hessian, Clarabel sub-steps)"
     }
 
-    fn init(&mut self, problem: &mut Problem<Nlp<'_>>, state: SqpState) -> Result<(SqpState, Option<KV>), Error> {
-        let nlp = problem.problem.as_ref().ok_or_else(|| Error::msg("SQP needs its program"))?;
-        let x = state.get_param().ok_or_else(|| Error::msg("SQP needs a starting point"))?.clone();
+    fn init(
+        &mut self,
+        problem: &mut Problem<Nlp<'_>>,
+        state: SqpState,
+    ) -> Result<(SqpState, Option<KV>), Error> {
+        let nlp = problem
+            .problem
+            .as_ref()
+            .ok_or_else(|| Error::msg("SQP needs its program"))?;
+        let x = state
+            .get_param()
+            .ok_or_else(|| Error::msg("SQP needs a starting point"))?
+            .clone();
         let first = nlp.first_order(&x);
         // The objective is v/v_s with v_s the speed scale theta*a1 at the start, which is
         // positive even where the formula's speed is not.
-        self.speed_scale = first.values.speed.abs().max(first.speed_gradient.amax()).max(1e-12);
+        self.speed_scale = first
+            .values
+            .speed
+            .abs()
+            .max(first.speed_gradient.amax())
+            .max(1e-12);
         let cost = -first.values.speed;
         Ok((state.param(x).cost(cost), None))
     }
 
-    fn next_iter(&mut self, problem: &mut Problem<Nlp<'_>>, state: SqpState) -> Result<(SqpState, Option<KV>), Error> {
-        let nlp = problem.problem.as_ref().ok_or_else(|| Error::msg("SQP needs its program"))?;
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<Nlp<'_>>,
+        state: SqpState,
+    ) -> Result<(SqpState, Option<KV>), Error> {
+        let nlp = problem
+            .problem
+            .as_ref()
+            .ok_or_else(|| Error::msg("SQP needs its program"))?;
         let mut state = state;
-        let x = state.take_param().ok_or_else(|| Error::msg("SQP lost its point"))?;
+        let x = state
+            .take_param()
+            .ok_or_else(|| Error::msg("SQP lost its point"))?;
         let so = nlp.second_order(&x);
         let b = self.model_hessian(nlp, &x, &so);
         let gradient = -&so.first.speed_gradient / self.speed_scale;
@@ -158,7 +195,9 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             gradient: &gradient,
             slacks: &so.first.values.slacks,
             jacobian: &so.first.jacobian,
-            step_lower: DVector::from_fn(x.len(), |j, _| (nlp.lower[j] - x[j]).max(-limit).min(0.0)),
+            step_lower: DVector::from_fn(x.len(), |j, _| {
+                (nlp.lower[j] - x[j]).max(-limit).min(0.0)
+            }),
             step_upper: DVector::from_fn(x.len(), |j, _| (nlp.upper[j] - x[j]).min(limit).max(0.0)),
         };
         let elastic_penalty = 1e3 * (1.0 + self.multipliers.amax());
@@ -181,7 +220,11 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let residual = &gradient - so.first.jacobian.transpose() * &qp.multipliers - ml + mu;
         let complementarity = (0..qp.multipliers.len())
             .map(|i| (qp.multipliers[i] * so.first.values.slacks[i]).abs())
-            .chain((0..x.len()).map(|j| (ml[j] * (x[j] - nlp.lower[j])).abs().max((mu[j] * (nlp.upper[j] - x[j])).abs())))
+            .chain((0..x.len()).map(|j| {
+                (ml[j] * (x[j] - nlp.lower[j]))
+                    .abs()
+                    .max((mu[j] * (nlp.upper[j] - x[j])).abs())
+            }))
             .fold(0.0f64, f64::max);
         let tol = self.settings.step_tolerance;
         let kkt_small = residual.amax() < tol * (1.0 + gradient.amax()) && complementarity < tol;
@@ -194,7 +237,13 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         // l1 merit line search (Nocedal & Wright, alg. 18.3).
         self.penalty = self.penalty.max(2.0 * qp.multipliers.amax());
         let phi0 = self.merit(nlp, &x);
-        let l1 = so.first.values.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>();
+        let l1 = so
+            .first
+            .values
+            .slacks
+            .iter()
+            .map(|s| (-s).max(0.0))
+            .sum::<f64>();
         let slope = gradient.dot(d) - self.penalty * l1;
         let mut alpha = 1.0;
         let mut next = &x + d;

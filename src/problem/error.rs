@@ -44,7 +44,12 @@ pub struct ProblemError {
 
 impl ProblemError {
     /// An error at a span of the source.
-    pub fn at(source: &str, span: Range<usize>, key: impl Into<String>, message: impl Into<String>) -> Self {
+    pub fn at(
+        source: &str,
+        span: Range<usize>,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
         ProblemError {
             key: key.into(),
             location: Some(Location::of_offset(source, span.start)),

@@ -34,14 +34,36 @@ pub fn si(value: f64, unit: &str) -> String {
         return format!("0 {unit}");
     }
     // kilograms are shown in grams and milligrams.
-    let (value, unit) = if unit == "kg" { (value * 1e3, "g") } else { (value, unit) };
+    let (value, unit) = if unit == "kg" {
+        (value * 1e3, "g")
+    } else {
+        (value, unit)
+    };
     const PREFIXES: [(f64, &str); 9] = [
-        (1e9, "G"), (1e6, "M"), (1e3, "k"), (1.0, ""), (1e-3, "m"), (1e-6, "u"), (1e-9, "n"), (1e-12, "p"), (1e-15, "f"),
+        (1e9, "G"),
+        (1e6, "M"),
+        (1e3, "k"),
+        (1.0, ""),
+        (1e-3, "m"),
+        (1e-6, "u"),
+        (1e-9, "n"),
+        (1e-12, "p"),
+        (1e-15, "f"),
     ];
     let mag = value.abs();
-    let (scale, p) = PREFIXES.iter().copied().find(|(s, _)| mag >= *s * 0.9995).unwrap_or((1e-15, "f"));
+    let (scale, p) = PREFIXES
+        .iter()
+        .copied()
+        .find(|(s, _)| mag >= *s * 0.9995)
+        .unwrap_or((1e-15, "f"));
     let x = value / scale;
-    let digits = if x.abs() >= 99.95 { 1 } else if x.abs() >= 9.995 { 2 } else { 3 };
+    let digits = if x.abs() >= 99.95 {
+        1
+    } else if x.abs() >= 9.995 {
+        2
+    } else {
+        3
+    };
     format!("{x:.digits$} {p}{unit}")
 }
 
@@ -72,7 +94,11 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         s.push_str(&format!("  {k:<28} {v:>14}\n"));
     }
     s.push_str("\nperformance\n");
-    let motion = if p.net_motion { "yes".to_string() } else { "no (mu >= mu_max: the robot oscillates in place)".to_string() };
+    let motion = if p.net_motion {
+        "yes".to_string()
+    } else {
+        "no (mu >= mu_max: the robot oscillates in place)".to_string()
+    };
     let rows = [
         ("average speed v", si(p.speed, "m/s")),
         ("step length d", si(p.step_length, "m")),
@@ -84,7 +110,10 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         ("alpha_F", format!("{:.6}", p.alpha_f)),
         ("theta", si(p.theta, "m/s")),
         ("tip deflection at V0", si(p.tip_deflection, "m")),
-        ("tip deflection at T/2", si(p.tip_deflection_half_period, "m")),
+        (
+            "tip deflection at T/2",
+            si(p.tip_deflection_half_period, "m"),
+        ),
         ("electric field V0/h_p", si(p.electric_field, "V/m")),
         ("leg mass (all legs)", si(p.leg_mass, "kg")),
         ("total mass m", si(p.total_mass, "kg")),
@@ -93,9 +122,16 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         s.push_str(&format!("  {k:<28} {v:>14}\n"));
     }
     s.push_str("\nconstraints\n");
-    s.push_str(&format!("  {:<22} {:>14} {:>3} {:>14}  {}\n", "name", "value", "", "limit", "status"));
+    s.push_str(&format!(
+        "  {:<22} {:>14} {:>3} {:>14}  {}\n",
+        "name", "value", "", "limit", "status"
+    ));
     for c in &e.constraints {
-        let op = if c.kind.sense() == crate::constraints::Sense::Lower { ">=" } else { "<=" };
+        let op = if c.kind.sense() == crate::constraints::Sense::Lower {
+            ">="
+        } else {
+            "<="
+        };
         let status = if c.satisfied { "ok" } else { "VIOLATED" };
         s.push_str(&format!(
             "  {:<22} {:>14} {:>3} {:>14}  {}\n",

@@ -92,17 +92,32 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
             "1" => "unit".to_string(),
             u => u.to_string(),
         };
-        s.push_str(&format!("  {:<22} {} per {unit}\n", c.kind.name(), si(c.shadow_price, "m/s")));
+        s.push_str(&format!(
+            "  {:<22} {} per {unit}\n",
+            c.kind.name(),
+            si(c.shadow_price, "m/s")
+        ));
     }
     for b in o.certificate.bounds.iter().filter(|b| b.active.is_some()) {
         any = true;
-        let end = if b.active == Some(End::Lower) { "lower" } else { "upper" };
+        let end = if b.active == Some(End::Lower) {
+            "lower"
+        } else {
+            "upper"
+        };
         let unit = b.variable.dimension().si_unit();
         s.push_str(&format!(
             "  {:<22} {} per {unit} ({end} bound {})\n",
             b.variable.key(),
             si(b.shadow_price, "m/s"),
-            si(if b.active == Some(End::Lower) { b.low } else { b.high }, unit)
+            si(
+                if b.active == Some(End::Lower) {
+                    b.low
+                } else {
+                    b.high
+                },
+                unit
+            )
         ));
     }
     if !any {

@@ -69,19 +69,34 @@ fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
 fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
     if !lo.is_finite() {
         return None;
     }
-    let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1e-12) * 0.1 };
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        lo.abs().max(1e-12) * 0.1
+    };
     Some((lo - pad, hi + pad))
 }
 
-fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Chart) -> Result<(), PlotError>
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
-    let all = || chart.series.iter().flat_map(|s| s.points.iter().copied()).chain(chart.labels.iter().map(|l| (l.0, l.1)));
+    let all = || {
+        chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .chain(chart.labels.iter().map(|l| (l.0, l.1)))
+    };
     let (x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
     let (y0, y1) = range(all().map(|p| p.1)).ok_or(PlotError::Empty)?;
     let mut ctx = ChartBuilder::on(area)
@@ -99,19 +114,32 @@ where
         .map_err(draw_err)?;
     for (i, s) in chart.series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
-        let pts: Vec<_> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        let pts: Vec<_> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
         ctx.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
             .map_err(draw_err)?
             .label(s.name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+            });
         if s.markers {
-            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled()))).map_err(draw_err)?;
+            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
+                .map_err(draw_err)?;
         }
     }
     for (x, y, text) in &chart.labels {
-        ctx.draw_series(std::iter::once(Circle::new((*x, *y), 5, BLACK.filled()))).map_err(draw_err)?;
-        ctx.draw_series(std::iter::once(Text::new(text.clone(), (*x, *y), ("sans-serif", 13))))
+        ctx.draw_series(std::iter::once(Circle::new((*x, *y), 5, BLACK.filled())))
             .map_err(draw_err)?;
+        ctx.draw_series(std::iter::once(Text::new(
+            text.clone(),
+            (*x, *y),
+            ("sans-serif", 13),
+        )))
+        .map_err(draw_err)?;
     }
     if chart.series.iter().any(|s| !s.name.is_empty()) {
         ctx.configure_series_labels()
@@ -124,7 +152,10 @@ where
     Ok(())
 }
 
-fn draw_all<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, charts: &[Chart]) -> Result<(), PlotError>
+fn draw_all<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    charts: &[Chart],
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
@@ -138,13 +169,22 @@ where
 
 /// Draws the charts stacked vertically into `path` (`.svg` or `.png`), atomically.
 pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let size = (900u32, 560 * charts.len().max(1) as u32);
-    let io = |e: std::io::Error| PlotError::Io { path: path.display().to_string(), message: e.to_string() };
+    let io = |e: std::io::Error| PlotError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
     match ext.as_deref() {
         Some("svg") => {
             let mut text = String::new();
-            draw_all(SVGBackend::with_string(&mut text, size).into_drawing_area(), charts)?;
+            draw_all(
+                SVGBackend::with_string(&mut text, size).into_drawing_area(),
+                charts,
+            )?;
             super::write_atomic(path, text.as_bytes()).map_err(io)
         }
         Some("png") => {
@@ -154,9 +194,16 @@ pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
                 Some(d) if !d.as_os_str().is_empty() => d,
                 _ => Path::new("."),
             };
-            let tmp = tempfile::Builder::new().prefix(".stickslip-").suffix(".png").tempfile_in(dir).map_err(io)?;
+            let tmp = tempfile::Builder::new()
+                .prefix(".stickslip-")
+                .suffix(".png")
+                .tempfile_in(dir)
+                .map_err(io)?;
             let tmp_path = tmp.path().to_path_buf();
-            draw_all(BitMapBackend::new(&tmp_path, size).into_drawing_area(), charts)?;
+            draw_all(
+                BitMapBackend::new(&tmp_path, size).into_drawing_area(),
+                charts,
+            )?;
             tmp.persist(path).map_err(|e| io(e.error))?;
             Ok(())
         }

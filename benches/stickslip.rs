@@ -1,0 +1,59 @@
+//! Criterion benches: model evaluation, exact gradient and Hessian, one SQP run, and
+//! `optimize` with 32 starts, on the shipped problems. Run with `cargo bench`.
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use stickslip::optimize::nlp::Nlp;
+use stickslip::optimize::{self, OptimizeSettings, multistart};
+use stickslip::problem::Problem;
+
+fn problem(name: &str) -> Problem {
+    Problem::from_file(Path::new(&format!("problems/{name}.toml")))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn model(c: &mut Criterion) {
+    let p = problem("pzt5a_brass_quad");
+    let design = *p.design.as_ref().expect("design");
+    c.bench_function("model evaluation", |b| {
+        b.iter(|| p.model.evaluate(black_box(&design), black_box(p.friction)))
+    });
+    let nlp = Nlp::new(&p, p.bounds.as_ref().expect("bounds"));
+    let x = nlp.point(&design);
+    c.bench_function("gradient (dual numbers)", |b| {
+        b.iter(|| nlp.first_order(black_box(&x)))
+    });
+    c.bench_function("hessian (second-order dual numbers)", |b| {
+        b.iter(|| nlp.second_order(black_box(&x)))
+    });
+}
+
+fn solver(c: &mut Criterion) {
+    for name in ["pzt5a_brass_quad", "pzt4_aluminium_biped"] {
+        let p = problem(name);
+        let nlp = Nlp::new(&p, p.bounds.as_ref().expect("bounds"));
+        let settings = OptimizeSettings::default();
+        let start = multistart::latin_hypercube(&nlp, 32, 0).remove(0);
+        let r = optimize::run_start(&nlp, start.clone(), 0, &settings);
+        eprintln!(
+            "{name}: one SQP run takes {} iterations and {} QPs",
+            r.iterations, r.qps
+        );
+        c.bench_function(&format!("one SQP run ({name})"), |b| {
+            b.iter(|| optimize::run_start(&nlp, black_box(start.clone()), 0, &settings))
+        });
+        let o = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
+        eprintln!(
+            "{name}: optimize with 32 starts: {} iterations, {} QPs",
+            o.solver.iterations, o.solver.qps
+        );
+        c.bench_function(&format!("optimize, 32 starts ({name})"), |b| {
+            b.iter(|| optimize::optimize(&p, &settings, &|| {}))
+        });
+    }
+}
+
+criterion_group!(benches, model, solver);
+criterion_main!(benches);

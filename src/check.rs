@@ -1,0 +1,101 @@
+//! Regression checks of optimal designs: what an optimum was (an expected file written on
+//! purpose, `check --bless`) against what it is now.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::Variable;
+use crate::optimize::kkt::End;
+use crate::optimize::{Optimum, Status};
+use crate::report::optimum::status_name;
+
+/// What a problem's optimum is expected to be.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Expected {
+    /// The problem's name.
+    pub problem: String,
+    /// `optimal`, `infeasible` or `not_converged`.
+    pub status: String,
+    /// Average speed, m/s.
+    pub speed: f64,
+    /// Roughness tolerance.
+    pub mu_max: f64,
+    /// The design variables, SI, by key.
+    pub design: std::collections::BTreeMap<String, f64>,
+    /// Active constraints and bounds (`max_field`, `leg_length:upper`), sorted.
+    pub active: Vec<String>,
+}
+
+impl Expected {
+    /// The expected record of an optimum.
+    pub fn of(problem: &str, o: &Optimum) -> Self {
+        let d = &o.evaluation.design;
+        let design = Variable::ALL.iter().map(|v| (v.key().to_string(), d.get(*v))).collect();
+        let mut active: Vec<String> = o
+            .certificate
+            .constraints
+            .iter()
+            .filter(|c| c.active)
+            .map(|c| c.kind.name().to_string())
+            .chain(o.certificate.bounds.iter().filter_map(|b| {
+                b.active.map(|e| format!("{}:{}", b.variable.key(), if e == End::Lower { "lower" } else { "upper" }))
+            }))
+            .collect();
+        active.sort();
+        Expected {
+            problem: problem.to_string(),
+            status: status_name(o.status).to_string(),
+            speed: o.evaluation.performance.speed,
+            mu_max: o.evaluation.performance.mu_max,
+            design,
+            active,
+        }
+    }
+
+    /// Whether the optimum was solved (only those are blessed).
+    pub fn solved(o: &Optimum) -> bool {
+        o.status == Status::Optimal
+    }
+}
+
+/// One thing that moved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Change {
+    /// What moved: `speed`, `mu_max`, a design variable, `active set` or `status`.
+    pub quantity: String,
+    /// The expected value, as text.
+    pub old: String,
+    /// The value now, as text.
+    pub new: String,
+    /// Relative change, for numbers.
+    pub relative_change: Option<f64>,
+}
+
+fn relative(old: f64, new: f64) -> f64 {
+    if old == new { 0.0 } else { (new - old).abs() / old.abs().max(new.abs()).max(1e-300) }
+}
+
+/// What moved beyond `rtol` from `old` to `new`.
+pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
+    let mut changes = Vec::new();
+    if old.status != new.status {
+        changes.push(Change { quantity: "status".into(), old: old.status.clone(), new: new.status.clone(), relative_change: None });
+    }
+    let mut number = |q: &str, a: f64, b: f64| {
+        let r = relative(a, b);
+        if r > rtol || !r.is_finite() {
+            changes.push(Change { quantity: q.to_string(), old: format!("{a:.10e}"), new: format!("{b:.10e}"), relative_change: Some(r) });
+        }
+    };
+    number("speed", old.speed, new.speed);
+    number("mu_max", old.mu_max, new.mu_max);
+    for (k, &a) in &old.design {
+        match new.design.get(k) {
+            Some(&b) => number(k, a, b),
+            None => number(k, a, f64::NAN),
+        }
+    }
+    if old.active != new.active {
+        changes.push(Change { quantity: "active set".into(), old: old.active.join(" "), new: new.active.join(" "), relative_change: None });
+    }
+    changes
+}

@@ -1,0 +1,570 @@
+//! The real binary (issues 2, 3, 6): every bad input gets exit 2 and a message naming what
+//! is wrong, never a panic; shipped problems evaluate and optimise; results do not depend
+//! on the thread count; a closed pipe is not a panic.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_stickslip"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("run stickslip")
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// A valid problem that bad cases edit.
+const GOOD: &str = r#"name = "good"
+[materials]
+piezo = "PZT-5A"
+metal = "brass"
+[robot]
+legs = 2
+body_mass = "2 g"
+thickness_rule = "wang"
+[substrate]
+friction = 0.3
+[bounds]
+piezo_thickness = ["50 um", "300 um"]
+leg_length = ["4 mm", "12 mm"]
+leg_width = ["1 mm", "3 mm"]
+voltage = ["10 V", "100 V"]
+frequency = ["10 Hz", "2 kHz"]
+[constraints]
+friction_margin = 1.2
+[design]
+piezo_thickness = "127 um"
+leg_length = "10 mm"
+leg_width = "2 mm"
+voltage = "60 V"
+frequency = "1 kHz"
+"#;
+
+fn replace(from: &str, to: &str) -> String {
+    assert!(GOOD.contains(from), "{from}");
+    GOOD.replacen(from, to, 1)
+}
+
+/// (case, file text, what the message must name)
+fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
+    vec![
+        ("syntax error", replace("legs = 2", "legs = = 2"), "line 6"),
+        (
+            "unclosed string",
+            replace("\"PZT-5A\"", "\"PZT-5A"),
+            "line 3",
+        ),
+        (
+            "unknown top-level key",
+            format!("colour = \"red\"\n{GOOD}"),
+            "colour",
+        ),
+        (
+            "unknown table",
+            format!("{GOOD}[extras]\nx = 1\n"),
+            "extras",
+        ),
+        (
+            "unknown key in robot",
+            replace("legs = 2", "legs = 2\nwings = 2"),
+            "wings",
+        ),
+        (
+            "unknown key in bounds",
+            replace(
+                "leg_width = [\"1 mm\", \"3 mm\"]",
+                "leg_width = [\"1 mm\", \"3 mm\"]\nleg_height = \"1 mm\"",
+            ),
+            "leg_height",
+        ),
+        (
+            "unknown unit",
+            replace("\"2 g\"", "\"2 stone\""),
+            "robot.body_mass",
+        ),
+        (
+            "wrong dimension",
+            replace("\"2 g\"", "\"2 mm\""),
+            "robot.body_mass",
+        ),
+        (
+            "unknown piezo",
+            replace("\"PZT-5A\"", "\"PZT-9Z\""),
+            "materials.piezo",
+        ),
+        (
+            "unknown metal",
+            replace("\"brass\"", "\"unobtainium\""),
+            "materials.metal",
+        ),
+        (
+            "negative size",
+            replace("leg_length = \"10 mm\"", "leg_length = \"-10 mm\""),
+            "design.leg_length",
+        ),
+        (
+            "zero size",
+            replace("leg_width = \"2 mm\"", "leg_width = 0"),
+            "design.leg_width",
+        ),
+        (
+            "zero lower bound",
+            replace("[\"10 V\", \"100 V\"]", "[0, \"100 V\"]"),
+            "bounds.voltage",
+        ),
+        (
+            "nan",
+            replace("friction = 0.3", "friction = nan"),
+            "substrate.friction",
+        ),
+        (
+            "nan string",
+            replace("\"2 g\"", "\"NaN g\""),
+            "robot.body_mass",
+        ),
+        (
+            "infinite",
+            replace("friction = 0.3", "friction = inf"),
+            "substrate.friction",
+        ),
+        (
+            "infinite upper frequency",
+            replace("[\"10 Hz\", \"2 kHz\"]", "[\"10 Hz\", inf]"),
+            "bounds.frequency",
+        ),
+        (
+            "low > high",
+            replace("[\"4 mm\", \"12 mm\"]", "[\"12 mm\", \"4 mm\"]"),
+            "bounds.leg_length",
+        ),
+        (
+            "friction too high",
+            replace("friction = 0.3", "friction = 12"),
+            "substrate.friction",
+        ),
+        (
+            "friction zero",
+            replace("friction = 0.3", "friction = 0"),
+            "substrate.friction",
+        ),
+        (
+            "margin below 1",
+            replace("friction_margin = 1.2", "friction_margin = 0.8"),
+            "constraints.friction_margin",
+        ),
+        (
+            "ratio below 2",
+            replace("friction_margin = 1.2", "min_frequency_ratio = 1.5"),
+            "constraints.min_frequency_ratio",
+        ),
+        (
+            "metal thickness under wang",
+            replace(
+                "leg_length = \"10 mm\"",
+                "leg_length = \"10 mm\"\nmetal_thickness = \"100 um\"",
+            ),
+            "design.metal_thickness",
+        ),
+        (
+            "body mass twice",
+            replace(
+                "frequency = [\"10 Hz\", \"2 kHz\"]",
+                "frequency = [\"10 Hz\", \"2 kHz\"]\nbody_mass = [\"1 g\", \"3 g\"]",
+            ),
+            "bounds.body_mass",
+        ),
+        (
+            "missing materials",
+            GOOD.replace("[materials]\npiezo = \"PZT-5A\"\nmetal = \"brass\"\n", ""),
+            "materials",
+        ),
+        (
+            "missing friction",
+            replace("friction = 0.3", ""),
+            "substrate.friction",
+        ),
+        (
+            "missing bound",
+            replace("leg_width = [\"1 mm\", \"3 mm\"]\n", ""),
+            "bounds.leg_width",
+        ),
+        (
+            "wrong type legs",
+            replace("legs = 2", "legs = \"two\""),
+            "robot.legs",
+        ),
+        (
+            "fractional legs",
+            replace("legs = 2", "legs = 2.5"),
+            "robot.legs",
+        ),
+        (
+            "bad thickness rule",
+            replace("thickness_rule = \"wang\"", "thickness_rule = \"thick\""),
+            "robot.thickness_rule",
+        ),
+        (
+            "bound with three values",
+            replace("[\"4 mm\", \"12 mm\"]", "[\"4 mm\", \"8 mm\", \"12 mm\"]"),
+            "bounds.leg_length",
+        ),
+        (
+            "inline piezo missing d31",
+            replace(
+                "piezo = \"PZT-5A\"",
+                "piezo = { youngs_modulus = \"61 GPa\", density = \"7750 kg/m^3\", max_field = \"0.5 V/um\" }",
+            ),
+            "materials.piezo.d31",
+        ),
+        (
+            "inline metal wrong unit",
+            replace(
+                "metal = \"brass\"",
+                "metal = { youngs_modulus = \"100 kg\", density = \"8500 kg/m^3\" }",
+            ),
+            "materials.metal.youngs_modulus",
+        ),
+        (
+            "string where table",
+            replace("[substrate]\nfriction = 0.3", "substrate = \"rough\""),
+            "substrate",
+        ),
+        (
+            "simulation modes out of range",
+            format!("{GOOD}[simulation]\nmodes = 0\n"),
+            "simulation.modes",
+        ),
+        (
+            "kinetic above static",
+            format!("{GOOD}[simulation]\nstatic_friction = 0.2\nkinetic_friction = 0.4\n"),
+            "simulation.kinetic_friction",
+        ),
+        (
+            "tip deflection fraction above 1",
+            replace("friction_margin = 1.2", "max_tip_deflection = 2"),
+            "constraints.max_tip_deflection",
+        ),
+    ]
+}
+
+fn temp_dir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temp dir")
+}
+
+fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::File::create(&p)
+        .and_then(|mut f| f.write_all(text))
+        .expect("write");
+    p
+}
+
+#[test]
+fn every_bad_problem_file_gets_exit_2_and_names_the_key() {
+    let dir = temp_dir();
+    let cases = bad_cases();
+    assert!(cases.len() >= 30);
+    for (i, (case, body, key)) in cases.iter().enumerate() {
+        let p = write(dir.path(), &format!("bad{i}.toml"), body.as_bytes());
+        for cmd in ["evaluate", "optimize"] {
+            let o = run(&[cmd, p.to_str().expect("path"), "--starts", "2"]
+                [..if cmd == "evaluate" { 2 } else { 4 }]);
+            let msg = text(&o);
+            assert_eq!(o.status.code(), Some(2), "{case} ({cmd}): {msg}");
+            assert!(
+                msg.contains(key),
+                "{case} ({cmd}): message does not name `{key}`: {msg}"
+            );
+            assert!(!msg.contains("panicked"), "{case}: {msg}");
+        }
+    }
+}
+
+#[test]
+fn errors_give_line_and_column() {
+    let dir = temp_dir();
+    let p = write(
+        dir.path(),
+        "x.toml",
+        replace("[\"4 mm\", \"12 mm\"]", "[\"12 mm\", \"4 mm\"]").as_bytes(),
+    );
+    let o = run(&["evaluate", p.to_str().expect("path")]);
+    let msg = text(&o);
+    // leg_length is on line 13 of GOOD; its value starts at column 14.
+    assert!(msg.contains("line 13, column 14"), "{msg}");
+    assert!(msg.contains("low 0.012 > high 0.004"), "{msg}");
+}
+
+#[test]
+fn files_that_are_not_problems_get_exit_2() {
+    let dir = temp_dir();
+    let empty = write(dir.path(), "empty.toml", b"");
+    let binary = write(
+        dir.path(),
+        "binary.toml",
+        &[0u8, 159, 146, 150, 255, 0, 1, 2],
+    );
+    let big = write(dir.path(), "big.toml", &vec![b'#'; 10 * 1024 * 1024]);
+    let missing = dir.path().join("missing.toml");
+    for (case, path, needle) in [
+        ("empty", empty, "materials"),
+        ("binary", binary, "not a text file"),
+        ("10 MB", big, "materials"),
+        ("directory", dir.path().to_path_buf(), "cannot read"),
+        ("missing", missing, "cannot read"),
+    ] {
+        let start = std::time::Instant::now();
+        let o = run(&["evaluate", path.to_str().expect("path")]);
+        let msg = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{case}: {msg}");
+        assert!(msg.contains(needle), "{case}: {msg}");
+        assert!(start.elapsed().as_secs() < 20, "{case} took too long");
+    }
+}
+
+#[test]
+fn usage_errors_get_exit_2_and_help_exit_0() {
+    assert_eq!(run(&["frobnicate"]).status.code(), Some(2));
+    assert_eq!(run(&["optimize"]).status.code(), Some(2));
+    assert_eq!(
+        run(&[
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--starts",
+            "0"
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
+    for sub in ["evaluate", "optimize", "materials", "paper"] {
+        let o = run(&[sub, "--help"]);
+        assert_eq!(o.status.code(), Some(0), "{sub}");
+    }
+}
+
+#[test]
+fn shipped_problems_evaluate() {
+    for entry in std::fs::read_dir("problems").expect("problems") {
+        let p = entry.expect("entry").path();
+        if p.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let o = run(&["evaluate", p.to_str().expect("path"), "--json"]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        for key in [
+            "speed",
+            "step_length",
+            "mu_max",
+            "natural_frequency",
+            "zeta",
+            "alpha_f",
+            "theta",
+            "tip_deflection",
+            "total_mass",
+            "leg_mass",
+            "electric_field",
+            "net_motion",
+        ] {
+            assert!(v["performance"].get(key).is_some(), "{key}");
+        }
+        for key in [
+            "piezo_thickness",
+            "metal_thickness",
+            "leg_length",
+            "leg_width",
+            "body_mass",
+            "voltage",
+            "frequency",
+        ] {
+            assert!(v["design"][key].as_f64().is_some_and(|x| x > 0.0), "{key}");
+        }
+        assert!(v["constraints"].as_array().is_some_and(|c| {
+            c.iter()
+                .all(|c| c["name"].is_string() && c["satisfied"].is_boolean())
+        }));
+    }
+}
+
+#[test]
+fn strict_evaluate_fails_on_a_violated_constraint() {
+    let dir = temp_dir();
+    // 150 V over 127 um is 1.18 V/um, above PZT-5A's 0.5 V/um.
+    let p = write(
+        dir.path(),
+        "hot.toml",
+        replace("voltage = \"60 V\"", "voltage = \"150 V\"").as_bytes(),
+    );
+    let path = p.to_str().expect("path");
+    assert_eq!(run(&["evaluate", path]).status.code(), Some(0));
+    let o = run(&["evaluate", path, "--strict"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("VIOLATED"));
+}
+
+#[test]
+fn infeasible_problem_exits_3_naming_the_constraint() {
+    let dir = temp_dir();
+    // A 500 g body on two small legs: mu_max cannot reach 1.2*0.3 anywhere in the bounds.
+    let p = write(
+        dir.path(),
+        "heavy.toml",
+        replace("body_mass = \"2 g\"", "body_mass = \"500 g\"").as_bytes(),
+    );
+    let o = run(&[
+        "optimize",
+        p.to_str().expect("path"),
+        "--json",
+        "--starts",
+        "8",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(v["status"], "infeasible");
+    assert_eq!(v["infeasibility"]["constraint"], "friction_margin");
+    assert!(
+        v["infeasibility"]["smallest_violation"]
+            .as_f64()
+            .is_some_and(|x| x > 0.0)
+    );
+}
+
+fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
+    if let Some(s) = v.get_mut("solver").and_then(|s| s.as_object_mut()) {
+        s.remove("wall_time");
+    }
+    v
+}
+
+#[test]
+fn optimize_json_is_identical_across_thread_counts() {
+    let p = "problems/pzt4_aluminium_biped.toml";
+    let one = run(&["optimize", p, "--json", "--threads", "1", "--seed", "7"]);
+    let two = run(&["optimize", p, "--json", "--threads", "2", "--seed", "7"]);
+    assert_eq!(one.status.code(), Some(0));
+    let a: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
+    let b: serde_json::Value = serde_json::from_slice(&two.stdout).expect("json");
+    assert_eq!(without_wall_time(a), without_wall_time(b));
+}
+
+#[test]
+fn optimize_out_writes_the_json_file() {
+    let dir = temp_dir();
+    let out = dir.path().join("opt.json");
+    let o = run(&[
+        "optimize",
+        "problems/pzt5a_brass_quad.toml",
+        "--out",
+        out.to_str().expect("path"),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&out).expect("file")).expect("json");
+    assert_eq!(v["status"], "optimal");
+    assert!(
+        v["solver"]["kkt_residual"]
+            .as_f64()
+            .is_some_and(|k| k < 1e-8)
+    );
+    assert!(v["bounds"].as_array().is_some_and(|b| {
+        b.iter()
+            .all(|b| b["shadow_price"].is_number() && b["active"].is_boolean())
+    }));
+    // no temporary file is left beside it
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 1);
+}
+
+#[test]
+fn closed_pipe_is_not_a_panic() {
+    let mut child = bin()
+        .args(["materials"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("wait");
+    assert_ne!(
+        o.status.code(),
+        Some(101),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+}
+
+#[test]
+fn paper_figures_are_written() {
+    let dir = temp_dir();
+    let o = run(&[
+        "paper",
+        "--out",
+        dir.path().to_str().expect("path"),
+        "--points",
+        "11",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let fig3 = std::fs::read_to_string(dir.path().join("fig3.csv")).expect("fig3");
+    let last = fig3.lines().last().expect("rows");
+    // zeta = 1: a2/a4 = 0.6515 (Fig. 3's right end)
+    let y: f64 = last
+        .split(',')
+        .nth(1)
+        .expect("col")
+        .parse()
+        .expect("number");
+    assert!((y - 0.6515).abs() < 5e-5);
+    assert!(dir.path().join("fig3.svg").exists() && dir.path().join("fig4.svg").exists());
+    let fig4 = std::fs::read_to_string(dir.path().join("fig4.csv")).expect("fig4");
+    assert!(fig4.lines().next().expect("header").contains("0.3673"));
+}
+
+#[test]
+fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
+    // issue 6: the shipped expected files hold.
+    let o = run(&["check", "problems", "--quiet"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    // A temp copy with the PZT-4 modulus changed from 80 to 82 GPa must fail, naming the
+    // problem and a design variable that moved.
+    let dir = temp_dir();
+    let copy = dir.path().join("problems");
+    std::fs::create_dir_all(copy.join("expected")).expect("mkdir");
+    for name in ["pzt4_aluminium_biped"] {
+        let body = std::fs::read_to_string(format!("problems/{name}.toml")).expect("read");
+        let changed = body.replacen("youngs_modulus = \"80 GPa\"", "youngs_modulus = \"82 GPa\"", 1);
+        assert_ne!(body, changed);
+        write(&copy, &format!("{name}.toml"), changed.as_bytes());
+        std::fs::copy(format!("problems/expected/{name}.json"), copy.join(format!("expected/{name}.json"))).expect("copy");
+    }
+    let o = run(&["check", copy.to_str().expect("path"), "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let p = &v["problems"][0];
+    assert_eq!(p["problem"], "pzt4_aluminium_biped");
+    assert_eq!(p["result"], "moved");
+    let moved: Vec<&str> = p["changes"].as_array().expect("changes").iter().filter_map(|c| c["quantity"].as_str()).collect();
+    assert!(moved.contains(&"speed") && moved.contains(&"frequency"), "{moved:?}");
+    // --bless rewrites it, after which the copy passes.
+    assert_eq!(run(&["check", copy.to_str().expect("path"), "--bless"]).status.code(), Some(0));
+    assert_eq!(run(&["check", copy.to_str().expect("path")]).status.code(), Some(0));
+}
+
+#[test]
+fn check_without_expected_file_fails() {
+    let dir = temp_dir();
+    write(dir.path(), "p.toml", GOOD.as_bytes());
+    let o = run(&["check", dir.path().to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).contains("no expected result"));
+}
