@@ -29,7 +29,10 @@ impl Expected {
     /// The expected record of an optimum.
     pub fn of(problem: &str, o: &Optimum) -> Self {
         let d = &o.evaluation.design;
-        let design = Variable::ALL.iter().map(|v| (v.key().to_string(), d.get(*v))).collect();
+        let design = Variable::ALL
+            .iter()
+            .map(|v| (v.key().to_string(), d.get(*v)))
+            .collect();
         let mut active: Vec<String> = o
             .certificate
             .constraints
@@ -37,7 +40,13 @@ impl Expected {
             .filter(|c| c.active)
             .map(|c| c.kind.name().to_string())
             .chain(o.certificate.bounds.iter().filter_map(|b| {
-                b.active.map(|e| format!("{}:{}", b.variable.key(), if e == End::Lower { "lower" } else { "upper" }))
+                b.active.map(|e| {
+                    format!(
+                        "{}:{}",
+                        b.variable.key(),
+                        if e == End::Lower { "lower" } else { "upper" }
+                    )
+                })
             }))
             .collect();
         active.sort();
@@ -71,19 +80,33 @@ pub struct Change {
 }
 
 fn relative(old: f64, new: f64) -> f64 {
-    if old == new { 0.0 } else { (new - old).abs() / old.abs().max(new.abs()).max(1e-300) }
+    if old == new {
+        0.0
+    } else {
+        (new - old).abs() / old.abs().max(new.abs()).max(1e-300)
+    }
 }
 
 /// What moved beyond `rtol` from `old` to `new`.
 pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
     let mut changes = Vec::new();
     if old.status != new.status {
-        changes.push(Change { quantity: "status".into(), old: old.status.clone(), new: new.status.clone(), relative_change: None });
+        changes.push(Change {
+            quantity: "status".into(),
+            old: old.status.clone(),
+            new: new.status.clone(),
+            relative_change: None,
+        });
     }
     let mut number = |q: &str, a: f64, b: f64| {
         let r = relative(a, b);
         if r > rtol || !r.is_finite() {
-            changes.push(Change { quantity: q.to_string(), old: format!("{a:.10e}"), new: format!("{b:.10e}"), relative_change: Some(r) });
+            changes.push(Change {
+                quantity: q.to_string(),
+                old: format!("{a:.10e}"),
+                new: format!("{b:.10e}"),
+                relative_change: Some(r),
+            });
         }
     };
     number("speed", old.speed, new.speed);
@@ -95,7 +118,12 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
         }
     }
     if old.active != new.active {
-        changes.push(Change { quantity: "active set".into(), old: old.active.join(" "), new: new.active.join(" "), relative_change: None });
+        changes.push(Change {
+            quantity: "active set".into(),
+            old: old.active.join(" "),
+            new: new.active.join(" "),
+            relative_change: None,
+        });
     }
     changes
 }

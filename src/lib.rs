@@ -20,6 +20,7 @@ pub mod materials;
 pub mod model;
 pub mod optimize;
 pub mod paper;
+pub mod pareto;
 pub mod problem;
 pub mod report;
 pub mod units;

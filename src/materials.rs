@@ -171,7 +171,8 @@ mod tests {
         ] {
             let e_m = metal(m).expect("metal").youngs_modulus;
             let r = (e_m / p.youngs_modulus).sqrt();
-            assert!((r - ratio).abs() < 0.005, "{m}: {r}");
+            // "about": REFERENCES.md rounds with 70 GPa aluminium; the library takes 69.
+            assert!((r - ratio).abs() < 0.01, "{m}: {r}");
         }
     }
 }

@@ -540,24 +540,47 @@ fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
     let dir = temp_dir();
     let copy = dir.path().join("problems");
     std::fs::create_dir_all(copy.join("expected")).expect("mkdir");
-    for name in ["pzt4_aluminium_biped"] {
-        let body = std::fs::read_to_string(format!("problems/{name}.toml")).expect("read");
-        let changed = body.replacen("youngs_modulus = \"80 GPa\"", "youngs_modulus = \"82 GPa\"", 1);
-        assert_ne!(body, changed);
-        write(&copy, &format!("{name}.toml"), changed.as_bytes());
-        std::fs::copy(format!("problems/expected/{name}.json"), copy.join(format!("expected/{name}.json"))).expect("copy");
-    }
+    let name = "pzt4_aluminium_biped";
+    let body = std::fs::read_to_string(format!("problems/{name}.toml")).expect("read");
+    let changed = body.replacen(
+        "youngs_modulus = \"80 GPa\"",
+        "youngs_modulus = \"82 GPa\"",
+        1,
+    );
+    assert_ne!(body, changed);
+    write(&copy, &format!("{name}.toml"), changed.as_bytes());
+    std::fs::copy(
+        format!("problems/expected/{name}.json"),
+        copy.join(format!("expected/{name}.json")),
+    )
+    .expect("copy");
     let o = run(&["check", copy.to_str().expect("path"), "--json"]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     let p = &v["problems"][0];
     assert_eq!(p["problem"], "pzt4_aluminium_biped");
     assert_eq!(p["result"], "moved");
-    let moved: Vec<&str> = p["changes"].as_array().expect("changes").iter().filter_map(|c| c["quantity"].as_str()).collect();
-    assert!(moved.contains(&"speed") && moved.contains(&"frequency"), "{moved:?}");
+    let moved: Vec<&str> = p["changes"]
+        .as_array()
+        .expect("changes")
+        .iter()
+        .filter_map(|c| c["quantity"].as_str())
+        .collect();
+    assert!(
+        moved.contains(&"speed") && moved.contains(&"frequency"),
+        "{moved:?}"
+    );
     // --bless rewrites it, after which the copy passes.
-    assert_eq!(run(&["check", copy.to_str().expect("path"), "--bless"]).status.code(), Some(0));
-    assert_eq!(run(&["check", copy.to_str().expect("path")]).status.code(), Some(0));
+    assert_eq!(
+        run(&["check", copy.to_str().expect("path"), "--bless"])
+            .status
+            .code(),
+        Some(0)
+    );
+    assert_eq!(
+        run(&["check", copy.to_str().expect("path")]).status.code(),
+        Some(0)
+    );
 }
 
 #[test]

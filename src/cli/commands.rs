@@ -203,11 +203,19 @@ pub fn optimize(
     })
 }
 
-pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -> Result<u8, Failure> {
+pub fn check(
+    dir: &Path,
+    bless: bool,
+    rtol: f64,
+    run: &RunArgs,
+    as_json: bool,
+) -> Result<u8, Failure> {
     use rayon::prelude::*;
     use stickslip::check::{self, Expected};
     if !(rtol.is_finite() && rtol >= 0.0) {
-        return Err(Failure::input(anyhow::anyhow!("--rtol must be a non-negative number, got {rtol}")));
+        return Err(Failure::input(anyhow::anyhow!(
+            "--rtol must be a non-negative number, got {rtol}"
+        )));
     }
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read folder {}", dir.display()))?
@@ -216,9 +224,15 @@ pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -
         .collect();
     files.sort();
     if files.is_empty() {
-        return Err(Failure::input(anyhow::anyhow!("no problem files (*.toml) in {}", dir.display())));
+        return Err(Failure::input(anyhow::anyhow!(
+            "no problem files (*.toml) in {}",
+            dir.display()
+        )));
     }
-    let problems = files.iter().map(|f| load(f)).collect::<Result<Vec<_>, _>>()?;
+    let problems = files
+        .iter()
+        .map(|f| load(f))
+        .collect::<Result<Vec<_>, _>>()?;
     let settings = settings(run);
     let optima = with_threads(run.threads, || {
         problems
@@ -231,15 +245,20 @@ pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -
     let mut rows = Vec::new();
     let mut text = String::new();
     for ((file, problem), optimum) in files.iter().zip(&problems).zip(optima) {
-        let optimum = optimum.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
-        let stem = file.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let optimum =
+            optimum.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
+        let stem = file
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let now = Expected::of(&problem.name, &optimum);
         let path = expected_dir.join(format!("{stem}.json"));
         if bless {
             if Expected::solved(&optimum) {
-                std::fs::create_dir_all(&expected_dir).with_context(|| format!("cannot create {}", expected_dir.display()))?;
+                std::fs::create_dir_all(&expected_dir)
+                    .with_context(|| format!("cannot create {}", expected_dir.display()))?;
                 let body = serde_json::to_string_pretty(&now).context("json")? + "\n";
-                report::write_atomic(&path, body.as_bytes()).with_context(|| format!("cannot write {}", path.display()))?;
+                report::write_atomic(&path, body.as_bytes())
+                    .with_context(|| format!("cannot write {}", path.display()))?;
                 text.push_str(&format!("blessed {}\n", path.display()));
                 rows.push(json!({"problem": stem, "result": "blessed"}));
             } else {
@@ -249,24 +268,40 @@ pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -
             }
             continue;
         }
-        let old: Option<Expected> = std::fs::read_to_string(&path).ok().and_then(|s| serde_json::from_str(&s).ok());
+        let old: Option<Expected> = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok());
         match old {
             None => {
                 failed = true;
-                text.push_str(&format!("{stem}: no expected result ({}); run `stickslip check --bless` on purpose\n", path.display()));
+                text.push_str(&format!(
+                    "{stem}: no expected result ({}); run `stickslip check --bless` on purpose\n",
+                    path.display()
+                ));
                 rows.push(json!({"problem": stem, "result": "missing_expected"}));
             }
             Some(old) => {
                 let changes = check::compare(&old, &now, rtol);
                 if changes.is_empty() {
-                    text.push_str(&format!("{stem}: ok (speed {}, within rtol {rtol:e})\n", report::si(now.speed, "m/s")));
+                    text.push_str(&format!(
+                        "{stem}: ok (speed {}, within rtol {rtol:e})\n",
+                        report::si(now.speed, "m/s")
+                    ));
                     rows.push(json!({"problem": stem, "result": "ok"}));
                 } else {
                     failed = true;
-                    text.push_str(&format!("{stem}: MOVED\n  {:<18} {:>20} {:>20} {:>12}\n", "quantity", "old", "new", "rel. change"));
+                    text.push_str(&format!(
+                        "{stem}: MOVED\n  {:<18} {:>20} {:>20} {:>12}\n",
+                        "quantity", "old", "new", "rel. change"
+                    ));
                     for c in &changes {
-                        let r = c.relative_change.map_or("-".to_string(), |r| format!("{r:.3e}"));
-                        text.push_str(&format!("  {:<18} {:>20} {:>20} {:>12}\n", c.quantity, c.old, c.new, r));
+                        let r = c
+                            .relative_change
+                            .map_or("-".to_string(), |r| format!("{r:.3e}"));
+                        text.push_str(&format!(
+                            "  {:<18} {:>20} {:>20} {:>12}\n",
+                            c.quantity, c.old, c.new, r
+                        ));
                     }
                     rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
                 }
@@ -274,9 +309,185 @@ pub fn check(dir: &Path, bless: bool, rtol: f64, run: &RunArgs, as_json: bool) -
         }
     }
     if as_json {
-        emit(&json_text(&json!({"passed": !failed, "rtol": rtol, "problems": rows})));
+        emit(&json_text(
+            &json!({"passed": !failed, "rtol": rtol, "problems": rows}),
+        ));
     } else {
         emit(&text);
     }
     Ok(if failed { EXIT_CHECK_FAILED } else { EXIT_OK })
+}
+
+pub fn pareto(
+    path: &Path,
+    points: usize,
+    range: Option<&[f64]>,
+    run: &RunArgs,
+    as_json: bool,
+    csv_out: Option<&Path>,
+    plot_out: Option<&Path>,
+) -> Result<u8, Failure> {
+    use stickslip::pareto::{self, ParetoError, ParetoSettings};
+    let problem = load(path)?;
+    let tolerance_range = match range {
+        Some([a, b]) if a.is_finite() && b.is_finite() && *a > 0.0 && a <= b => Some((*a, *b)),
+        Some(r) => {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--tolerance-range needs 0 < A <= B, got {r:?}"
+            )));
+        }
+        None => None,
+    };
+    let settings = ParetoSettings {
+        points,
+        tolerance_range,
+        optimize: settings(run),
+    };
+    let front = match with_threads(run.threads, || pareto::pareto(&problem, &settings))? {
+        Ok(f) => f,
+        Err(ParetoError::Problem(e)) => {
+            return Err(Failure::input(anyhow::anyhow!("{}: {e}", path.display())));
+        }
+        Err(e @ ParetoError::Infeasible(_)) => {
+            eprintln!("stickslip: {}: {e}", path.display());
+            return Ok(EXIT_INFEASIBLE);
+        }
+        Err(e) => return Err(Failure::input(anyhow::anyhow!("{}: {e}", path.display()))),
+    };
+    if let Some(out) = csv_out {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            "tau [1]",
+            "speed [m/s]",
+            "mu_max [1]",
+            "piezo_thickness [m]",
+            "metal_thickness [m]",
+            "leg_length [m]",
+            "leg_width [m]",
+            "body_mass [kg]",
+            "voltage [V]",
+            "frequency [Hz]",
+            "step_length [m]",
+            "natural_frequency [Hz]",
+            "frequency_ratio [1]",
+            "zeta [1]",
+            "alpha_f [1]",
+            "theta [m/s]",
+            "tip_deflection [m]",
+            "total_mass [kg]",
+            "leg_mass [kg]",
+            "electric_field [V/m]",
+        ])?;
+        for p in &front.points {
+            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
+            let row = [
+                p.tau,
+                q.speed,
+                q.mu_max,
+                d.piezo_thickness,
+                d.metal_thickness,
+                d.leg_length,
+                d.leg_width,
+                d.body_mass,
+                d.voltage,
+                d.frequency,
+                q.step_length,
+                q.natural_frequency,
+                q.frequency_ratio,
+                q.zeta,
+                q.alpha_f,
+                q.theta,
+                q.tip_deflection,
+                q.total_mass,
+                q.leg_mass,
+                q.electric_field,
+            ];
+            w.write_record(row.iter().map(|x| x.to_string()))?;
+        }
+        let bytes = w.into_inner().context("csv")?;
+        report::write_atomic(out, &bytes)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if let Some(out) = plot_out {
+        let series = plot::Series {
+            name: "Pareto front".into(),
+            points: front
+                .points
+                .iter()
+                .map(|p| {
+                    (
+                        p.evaluation.performance.mu_max,
+                        p.evaluation.performance.speed * 1e3,
+                    )
+                })
+                .collect(),
+            markers: true,
+        };
+        let label = |p: &stickslip::pareto::FrontPoint, what: &str| {
+            let d = &p.evaluation.design;
+            (
+                p.evaluation.performance.mu_max,
+                p.evaluation.performance.speed * 1e3,
+                format!(
+                    "{what}: h_p {}, L {}, f {}",
+                    report::si(d.piezo_thickness, "m"),
+                    report::si(d.leg_length, "m"),
+                    report::si(d.frequency, "Hz")
+                ),
+            )
+        };
+        let chart = plot::Chart {
+            title: format!("{}: speed against roughness tolerance", problem.name),
+            x_label: "mu_max (roughness tolerance)".into(),
+            y_label: "average speed (mm/s)".into(),
+            series: vec![series],
+            labels: vec![
+                label(&front.fastest, "fastest"),
+                label(&front.most_tolerant, "most tolerant"),
+            ],
+        };
+        plot::save(out, &[chart])?;
+    }
+    if as_json {
+        let v = json!({
+            "points": front.points.iter().map(|p| p.report()).collect::<Vec<_>>(),
+            "anchors": {"fastest": front.fastest.report(), "most_tolerant": front.most_tolerant.report()},
+            "dropped": front.dropped,
+        });
+        emit(&json_text(&v));
+    } else {
+        let mut s = format!(
+            "{} ({}): Pareto front, {} points ({} dropped as dominated or unsolved)\n",
+            problem.name,
+            path.display(),
+            front.points.len(),
+            front.dropped
+        );
+        s.push_str(&format!(
+            "  {:>10} {:>14} {:>10} {:>12} {:>12} {:>12} {:>10}\n",
+            "tau", "speed", "mu_max", "h_p", "L", "f", "KKT"
+        ));
+        for p in &front.points {
+            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
+            s.push_str(&format!(
+                "  {:>10.5} {:>14} {:>10.5} {:>12} {:>12} {:>12} {:>10.1e}\n",
+                p.tau,
+                report::si(q.speed, "m/s"),
+                q.mu_max,
+                report::si(d.piezo_thickness, "m"),
+                report::si(d.leg_length, "m"),
+                report::si(d.frequency, "Hz"),
+                p.kkt_residual
+            ));
+        }
+        s.push_str(&format!(
+            "anchors: fastest {} at mu_max {:.5}; most tolerant {} at mu_max {:.5}\n",
+            report::si(front.fastest.evaluation.performance.speed, "m/s"),
+            front.fastest.evaluation.performance.mu_max,
+            report::si(front.most_tolerant.evaluation.performance.speed, "m/s"),
+            front.most_tolerant.evaluation.performance.mu_max
+        ));
+        emit(&s);
+    }
+    Ok(EXIT_OK)
 }

@@ -62,6 +62,28 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Pareto front of speed against roughness tolerance mu_max (epsilon-constraint sweep).
+    Pareto {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        /// Number of tolerance targets between the two anchors.
+        #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+        points: u64,
+        /// Only sweep mu_max targets from A to B.
+        #[arg(long, num_args = 2, value_names = ["A", "B"])]
+        tolerance_range: Option<Vec<f64>>,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Write the front as CSV (SI units, unit in each header).
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Plot the front (.svg or .png).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// Re-optimise every problem in a folder and compare with its expected result.
     ///
     /// Expected results live in DIR/expected/NAME.json, written by `--bless`. Exits 1 when
@@ -176,7 +198,30 @@ pub fn main() -> ExitCode {
             json,
             out,
         } => commands::optimize(&problem, &run, json, out.as_deref()),
-        Command::Check { dir, bless, rtol, run, json } => commands::check(&dir, bless, rtol, &run, json),
+        Command::Pareto {
+            problem,
+            points,
+            tolerance_range,
+            run,
+            json,
+            csv,
+            plot,
+        } => commands::pareto(
+            &problem,
+            points as usize,
+            tolerance_range.as_deref(),
+            &run,
+            json,
+            csv.as_deref(),
+            plot.as_deref(),
+        ),
+        Command::Check {
+            dir,
+            bless,
+            rtol,
+            run,
+            json,
+        } => commands::check(&dir, bless, rtol, &run, json),
         Command::Paper {
             out,
             format,

@@ -8,9 +8,20 @@ use crate::constraints::{self, ConstraintKind};
 use crate::model::{Design, Variable};
 use crate::problem::{Bounds, Problem};
 
+/// What the program maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// The average speed `v` (the formula's, negative without net motion).
+    Speed,
+    /// The roughness tolerance `mu_max` (for the Pareto front's most tolerant anchor).
+    MuMax,
+}
+
 /// The problem in log variables.
 #[derive(Debug, Clone)]
 pub struct Nlp<'a> {
+    /// What is maximised; the field called `speed` in [`Values`] holds its value.
+    pub objective: Objective,
     /// The problem (its constraints may carry an extra roughness tolerance).
     pub problem: &'a Problem,
     /// The variables that move, in [`Variable::ALL`] order.
@@ -73,6 +84,7 @@ impl<'a> Nlp<'a> {
             }
         }
         Nlp {
+            objective: Objective::Speed,
             problem,
             free,
             base,
@@ -113,7 +125,11 @@ impl<'a> Nlp<'a> {
                 constraints::slack(k, value, limit)
             })
             .collect();
-        (perf.speed_formula, slacks)
+        let objective = match self.objective {
+            Objective::Speed => perf.speed_formula,
+            Objective::MuMax => perf.mu_max,
+        };
+        (objective, slacks)
     }
 
     /// Values only.

@@ -1,0 +1,246 @@
+//! Pareto fronts of speed against roughness tolerance `mu_max` by the epsilon-constraint
+//! method: the two anchors, then the fastest design with `mu_max >= tau` for targets between
+//! them, solved in parallel and re-started from each point's neighbours.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::evaluate::Evaluation;
+use crate::optimize::nlp::{Nlp, Objective};
+use crate::optimize::{self, OptimizeSettings, Optimum, Status};
+use crate::problem::{Problem, ProblemError};
+
+/// Settings of a front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParetoSettings {
+    /// Number of tolerance targets (at least 2).
+    pub points: usize,
+    /// Only targets in this range of `mu_max`.
+    pub tolerance_range: Option<(f64, f64)>,
+    /// The optimiser's settings for every point.
+    pub optimize: OptimizeSettings,
+}
+
+/// One point of the front.
+#[derive(Debug, Clone)]
+pub struct FrontPoint {
+    /// The tolerance target `tau` (`mu_max >= tau`).
+    pub tau: f64,
+    /// The design and its performance.
+    pub evaluation: Evaluation,
+    /// The optimiser's status for this point.
+    pub status: Status,
+    /// KKT residual of this point.
+    pub kkt_residual: f64,
+}
+
+/// A front.
+#[derive(Debug, Clone)]
+pub struct Front {
+    /// Non-dominated points by increasing `tau`.
+    pub points: Vec<FrontPoint>,
+    /// The fastest design (its `mu_max` is `tau_lo`).
+    pub fastest: FrontPoint,
+    /// The most tolerant design, the fastest among those.
+    pub most_tolerant: FrontPoint,
+    /// Points dropped as dominated or unsolved.
+    pub dropped: usize,
+}
+
+/// Why no front.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParetoError {
+    /// The problem file lacks what a front needs.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// Not even the fastest design is feasible.
+    #[error("the problem is infeasible: no start satisfied `{0}`")]
+    Infeasible(String),
+    /// The requested tolerance range lies outside what the designs reach.
+    #[error(
+        "the tolerance range [{low}, {high}] is outside the reachable mu_max range [{tau_lo}, {tau_hi}]"
+    )]
+    OutOfRange {
+        /// requested low end
+        low: f64,
+        /// requested high end
+        high: f64,
+        /// the fastest design's mu_max
+        tau_lo: f64,
+        /// the largest mu_max
+        tau_hi: f64,
+    },
+}
+
+fn point(tau: f64, o: &Optimum) -> FrontPoint {
+    FrontPoint {
+        tau,
+        evaluation: o.evaluation.clone(),
+        status: o.status,
+        kkt_residual: o.certificate.kkt_residual,
+    }
+}
+
+fn with_tolerance(problem: &Problem, tau: f64) -> Problem {
+    let mut p = problem.clone();
+    p.constraints.min_mu_max = Some(tau);
+    p
+}
+
+fn usable(o: &Optimum) -> bool {
+    o.status != Status::Infeasible
+}
+
+/// The front of a problem.
+pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, ParetoError> {
+    let bounds = problem.require_bounds()?;
+    let opt = &settings.optimize;
+    let none = || {};
+    let fastest = optimize::optimize(problem, opt, &none)?;
+    if !usable(&fastest) {
+        let name = fastest
+            .infeasibility
+            .map_or_else(|| "constraints".into(), |(n, _)| n);
+        return Err(ParetoError::Infeasible(name));
+    }
+    let tau_lo = fastest.evaluation.performance.mu_max;
+    // The most tolerant design: maximise mu_max, then the fastest at (almost) that mu_max.
+    let mut tolerant_nlp = Nlp::new(problem, bounds);
+    tolerant_nlp.objective = Objective::MuMax;
+    let starts = optimize::multistart::latin_hypercube(&tolerant_nlp, opt.starts, opt.seed);
+    let most = optimize::optimize_from(&tolerant_nlp, starts, opt, &none);
+    let tau_max = most.certificate.speed.max(tau_lo);
+    let tau_hi_target = tau_max * (1.0 - 1e-9);
+    let tolerant = optimize::optimize(&with_tolerance(problem, tau_hi_target), opt, &none)?;
+    let tau_hi = if usable(&tolerant) {
+        tolerant.evaluation.performance.mu_max
+    } else {
+        tau_lo
+    };
+
+    let (low, high) = match settings.tolerance_range {
+        Some((a, b)) => {
+            let (l, h) = (a.max(tau_lo), b.min(tau_hi_target));
+            if l > h {
+                return Err(ParetoError::OutOfRange {
+                    low: a,
+                    high: b,
+                    tau_lo,
+                    tau_hi,
+                });
+            }
+            (l, h)
+        }
+        None => (tau_lo, tau_hi_target),
+    };
+    let n = settings.points.max(2);
+    let taus: Vec<f64> = (0..n)
+        .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
+        .collect();
+    let problems: Vec<Problem> = taus.iter().map(|&t| with_tolerance(problem, t)).collect();
+    // Pass 1: every point multistarted, in parallel.
+    let pass1: Vec<Optimum> = problems
+        .par_iter()
+        .map(|p| optimize::optimize(p, opt, &none))
+        .collect::<Result<_, _>>()?;
+    // Pass 2: each point restarted from its neighbours' pass-1 optima; the better is kept.
+    let pass2: Vec<Optimum> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let nlp = Nlp::new(&problems[k], bounds);
+            let starts: Vec<_> = [k.wrapping_sub(1), k + 1]
+                .into_iter()
+                .filter(|&j| j < n && usable(&pass1[j]))
+                .map(|j| nlp.point(&design_of(&pass1[j])))
+                .collect();
+            let first = &pass1[k];
+            if starts.is_empty() {
+                return first.clone();
+            }
+            let again = optimize::optimize_from(&nlp, starts, opt, &none);
+            let better = usable(&again)
+                && (!usable(first)
+                    || again.evaluation.performance.speed
+                        > first.evaluation.performance.speed * (1.0 + 1e-9));
+            if better { again } else { first.clone() }
+        })
+        .collect();
+    let candidates: Vec<FrontPoint> = taus
+        .iter()
+        .zip(&pass2)
+        .filter(|(_, o)| usable(o))
+        .map(|(&t, o)| point(t, o))
+        .collect();
+    let total = n;
+    let mut points: Vec<FrontPoint> = Vec::new();
+    for (i, c) in candidates.iter().enumerate() {
+        let (v, m) = (
+            c.evaluation.performance.speed,
+            c.evaluation.performance.mu_max,
+        );
+        let dominated = candidates.iter().enumerate().any(|(j, o)| {
+            let (vo, mo) = (
+                o.evaluation.performance.speed,
+                o.evaluation.performance.mu_max,
+            );
+            j != i
+                && vo >= v * (1.0 - 1e-12)
+                && mo >= m * (1.0 - 1e-12)
+                && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
+        });
+        if !dominated {
+            points.push(c.clone());
+        }
+    }
+    let dropped = total - points.len();
+    Ok(Front {
+        points,
+        fastest: point(tau_lo, &fastest),
+        most_tolerant: point(tau_hi, &tolerant),
+        dropped,
+    })
+}
+
+fn design_of(o: &Optimum) -> crate::model::Design<f64> {
+    let d = &o.evaluation.design;
+    crate::model::Design {
+        piezo_thickness: d.piezo_thickness,
+        metal_thickness: d.metal_thickness,
+        leg_length: d.leg_length,
+        leg_width: d.leg_width,
+        voltage: d.voltage,
+        frequency: d.frequency,
+        body_mass: d.body_mass,
+    }
+}
+
+/// A point as JSON-ready data.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointReport<'a> {
+    /// Target.
+    pub tau: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Roughness tolerance.
+    pub mu_max: f64,
+    /// The design.
+    pub design: &'a crate::evaluate::DesignReport,
+    /// Its performance.
+    pub performance: &'a crate::evaluate::PerformanceReport,
+    /// KKT residual.
+    pub kkt_residual: f64,
+}
+
+impl FrontPoint {
+    /// The JSON shape of `pareto --json`.
+    pub fn report(&self) -> PointReport<'_> {
+        PointReport {
+            tau: self.tau,
+            speed: self.evaluation.performance.speed,
+            mu_max: self.evaluation.performance.mu_max,
+            design: &self.evaluation.design,
+            performance: &self.evaluation.performance,
+            kkt_residual: self.kkt_residual,
+        }
+    }
+}

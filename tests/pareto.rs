@@ -1,0 +1,84 @@
+//! Pareto fronts (issue 4): monotone, feasible, each point the optimum of its own
+//! epsilon-constrained problem, and not beaten by a grid.
+
+use stickslip::optimize::{self, OptimizeSettings, Status};
+use stickslip::pareto::{ParetoSettings, pareto};
+use stickslip::problem::Problem;
+
+fn quad() -> Problem {
+    Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn front_is_monotone_feasible_and_matches_single_runs() {
+    let p = quad();
+    let settings = ParetoSettings {
+        points: 9,
+        tolerance_range: None,
+        optimize: OptimizeSettings::default().with_starts(16),
+    };
+    let front = pareto(&p, &settings).expect("front");
+    assert!(front.points.len() >= 5);
+    for w in front.points.windows(2) {
+        let (a, b) = (&w[0].evaluation.performance, &w[1].evaluation.performance);
+        assert!(
+            b.speed <= a.speed * (1.0 + 1e-9),
+            "speed rose with tolerance: {} -> {}",
+            a.speed,
+            b.speed
+        );
+        assert!(b.mu_max >= a.mu_max * (1.0 - 1e-9));
+    }
+    for pt in &front.points {
+        assert_eq!(pt.status, Status::Optimal);
+        assert!(pt.kkt_residual < 1e-8, "KKT {}", pt.kkt_residual);
+        assert!(pt.evaluation.constraints.iter().all(|c| c.slack >= -1e-9));
+        assert!(pt.evaluation.performance.mu_max >= pt.tau * (1.0 - 1e-9));
+        // the same tolerance as an extra constraint of a single optimize run
+        let mut single = p.clone();
+        single.constraints.min_mu_max = Some(pt.tau);
+        let o = optimize::optimize(&single, &OptimizeSettings::default(), &|| {}).expect("bounds");
+        let (v1, v2) = (
+            o.evaluation.performance.speed,
+            pt.evaluation.performance.speed,
+        );
+        assert!(
+            (v1 - v2).abs() <= 1e-7 * v1,
+            "tau {}: front {v2} vs optimize {v1}",
+            pt.tau
+        );
+    }
+    // anchors: the fastest design's mu_max is the front's low end
+    assert!(
+        (front.fastest.evaluation.performance.mu_max
+            - front.points[0].evaluation.performance.mu_max)
+            .abs()
+            < 1e-9
+    );
+    assert!(
+        front.most_tolerant.evaluation.performance.mu_max
+            >= front
+                .points
+                .last()
+                .expect("points")
+                .evaluation
+                .performance
+                .mu_max
+                * (1.0 - 1e-9)
+    );
+}
+
+#[test]
+fn tolerance_range_limits_the_sweep() {
+    let p = quad();
+    let settings = ParetoSettings {
+        points: 4,
+        tolerance_range: Some((2.0, 3.0)),
+        optimize: OptimizeSettings::default().with_starts(8),
+    };
+    let front = pareto(&p, &settings).expect("front");
+    for pt in &front.points {
+        assert!(pt.tau >= 2.0 - 1e-12 && pt.tau <= 3.0 + 1e-12);
+    }
+}
