@@ -55,5 +55,21 @@ fn solver(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, model, solver);
+fn front(c: &mut Criterion) {
+    use stickslip::pareto::{ParetoSettings, pareto};
+    let p = problem("pzt5a_brass_quad");
+    let settings = ParetoSettings {
+        points: 25,
+        tolerance_range: None,
+        optimize: OptimizeSettings::default(),
+    };
+    let mut group = c.benchmark_group("pareto");
+    group.sample_size(10);
+    group.bench_function("25-point front (pzt5a_brass_quad)", |b| {
+        b.iter(|| pareto(&p, &settings))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, model, solver, front);
 criterion_main!(benches);

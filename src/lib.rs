@@ -22,5 +22,6 @@ pub mod optimize;
 pub mod paper;
 pub mod pareto;
 pub mod problem;
+pub mod rank;
 pub mod report;
 pub mod units;

@@ -82,3 +82,35 @@ fn tolerance_range_limits_the_sweep() {
         assert!(pt.tau >= 2.0 - 1e-12 && pt.tau <= 3.0 + 1e-12);
     }
 }
+
+#[test]
+fn rank_orders_pairs_by_speed_and_matches_optimize() {
+    use stickslip::rank::rank;
+    let p = quad();
+    let settings = OptimizeSettings::default().with_starts(8);
+    let ranked = rank(
+        &p,
+        &["PZT-5A".into(), "PZT-5H".into()],
+        &["brass".into(), "aluminium".into()],
+        &settings,
+    )
+    .expect("rank");
+    assert_eq!(ranked.len(), 4);
+    for w in ranked.windows(2) {
+        assert!(
+            w[0].optimum.evaluation.performance.speed >= w[1].optimum.evaluation.performance.speed
+        );
+    }
+    // The problem's own pair gives the problem's own optimum.
+    let own = ranked
+        .iter()
+        .find(|r| r.piezo.name == "PZT-5A" && r.metal.name == "brass")
+        .expect("pair");
+    let direct = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
+    let (a, b) = (
+        own.optimum.evaluation.performance.speed,
+        direct.evaluation.performance.speed,
+    );
+    assert!((a - b).abs() <= 1e-9 * b);
+    assert!(rank(&p, &["PZT-99".into()], &[], &settings).is_err());
+}

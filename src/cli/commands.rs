@@ -491,3 +491,132 @@ pub fn pareto(
     }
     Ok(EXIT_OK)
 }
+
+pub fn rank(
+    path: &Path,
+    piezos: &[String],
+    metals: &[String],
+    run: &RunArgs,
+    as_json: bool,
+    csv_out: Option<&Path>,
+) -> Result<u8, Failure> {
+    use stickslip::rank;
+    let problem = load(path)?;
+    let ranked = with_threads(run.threads, || {
+        rank::rank(&problem, piezos, metals, &settings(run))
+    })?
+    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let active = |o: &stickslip::optimize::Optimum| {
+        let mut a: Vec<String> = o
+            .certificate
+            .constraints
+            .iter()
+            .filter(|c| c.active)
+            .map(|c| c.kind.name().to_string())
+            .collect();
+        a.extend(
+            o.certificate
+                .bounds
+                .iter()
+                .filter(|b| b.active.is_some())
+                .map(|b| b.variable.key().to_string()),
+        );
+        a
+    };
+    let rows: Vec<serde_json::Value> = ranked
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let (d, q) = (
+                &r.optimum.evaluation.design,
+                &r.optimum.evaluation.performance,
+            );
+            json!({
+                "rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name,
+                "status": report::optimum::status_name(r.optimum.status),
+                "speed": q.speed, "mu_max": q.mu_max, "design": d, "performance": q,
+                "active": active(&r.optimum),
+            })
+        })
+        .collect();
+    if let Some(out) = csv_out {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            "rank",
+            "piezo",
+            "metal",
+            "status",
+            "speed [m/s]",
+            "mu_max [1]",
+            "piezo_thickness [m]",
+            "metal_thickness [m]",
+            "leg_length [m]",
+            "leg_width [m]",
+            "voltage [V]",
+            "frequency [Hz]",
+            "active",
+        ])?;
+        for (i, r) in ranked.iter().enumerate() {
+            let (d, q) = (
+                &r.optimum.evaluation.design,
+                &r.optimum.evaluation.performance,
+            );
+            w.write_record([
+                (i + 1).to_string(),
+                r.piezo.name.clone(),
+                r.metal.name.clone(),
+                report::optimum::status_name(r.optimum.status).to_string(),
+                q.speed.to_string(),
+                q.mu_max.to_string(),
+                d.piezo_thickness.to_string(),
+                d.metal_thickness.to_string(),
+                d.leg_length.to_string(),
+                d.leg_width.to_string(),
+                d.voltage.to_string(),
+                d.frequency.to_string(),
+                active(&r.optimum).join(" "),
+            ])?;
+        }
+        let bytes = w.into_inner().context("csv")?;
+        report::write_atomic(out, &bytes)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if as_json {
+        emit(&json_text(&json!({ "ranking": rows })));
+    } else {
+        let mut s = format!(
+            "{} ({}): material pairs by optimal speed\n",
+            problem.name,
+            path.display()
+        );
+        s.push_str(&format!(
+            "  {:>3} {:<8} {:<18} {:>13} {:>9} {:>10} {:>10} {:>10}  {}\n",
+            "#", "piezo", "metal", "speed", "mu_max", "h_p", "L", "f", "active"
+        ));
+        for (i, r) in ranked.iter().enumerate() {
+            let (d, q) = (
+                &r.optimum.evaluation.design,
+                &r.optimum.evaluation.performance,
+            );
+            let speed = if r.optimum.status == stickslip::optimize::Status::Infeasible {
+                "infeasible".to_string()
+            } else {
+                report::si(q.speed, "m/s")
+            };
+            s.push_str(&format!(
+                "  {:>3} {:<8} {:<18} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {}\n",
+                i + 1,
+                r.piezo.name,
+                r.metal.name,
+                speed,
+                q.mu_max,
+                report::si(d.piezo_thickness, "m"),
+                report::si(d.leg_length, "m"),
+                report::si(d.frequency, "Hz"),
+                active(&r.optimum).join(" ")
+            ));
+        }
+        emit(&s);
+    }
+    Ok(EXIT_OK)
+}

@@ -84,6 +84,25 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Optimise the problem for every piezo-and-metal pair of the library, ranked by speed.
+    Rank {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        /// Only these piezos (repeat the flag).
+        #[arg(long)]
+        piezo: Vec<String>,
+        /// Only these metals (repeat the flag).
+        #[arg(long)]
+        metal: Vec<String>,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Write the ranking as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
     /// Re-optimise every problem in a folder and compare with its expected result.
     ///
     /// Expected results live in DIR/expected/NAME.json, written by `--bless`. Exits 1 when
@@ -215,6 +234,14 @@ pub fn main() -> ExitCode {
             csv.as_deref(),
             plot.as_deref(),
         ),
+        Command::Rank {
+            problem,
+            piezo,
+            metal,
+            run,
+            json,
+            csv,
+        } => commands::rank(&problem, &piezo, &metal, &run, json, csv.as_deref()),
         Command::Check {
             dir,
             bless,

@@ -1,0 +1,101 @@
+//! Material ranking: the problem optimised for every piezo-and-metal pair, fastest first.
+
+use rayon::prelude::*;
+
+use crate::materials::{self, Metal, Piezo};
+use crate::optimize::{self, OptimizeSettings, Optimum, Status};
+use crate::problem::{Problem, ProblemError};
+
+/// One pair's result.
+#[derive(Debug, Clone)]
+pub struct Ranked {
+    /// The piezo ceramic.
+    pub piezo: Piezo,
+    /// The leg metal.
+    pub metal: Metal,
+    /// Its optimum.
+    pub optimum: Optimum,
+}
+
+/// Why no ranking.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RankError {
+    /// The problem lacks bounds.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// A name given with `--piezo` or `--metal` is not in the library.
+    #[error("unknown {kind} `{name}` (see `stickslip materials`)")]
+    Unknown {
+        /// piezo or metal
+        kind: &'static str,
+        /// the name
+        name: String,
+    },
+}
+
+/// Optimises `problem` for each pair of the listed materials (all of the library when the
+/// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
+/// held to its own piezo's field limit from the library.
+pub fn rank(
+    problem: &Problem,
+    piezos: &[String],
+    metals: &[String],
+    settings: &OptimizeSettings,
+) -> Result<Vec<Ranked>, RankError> {
+    problem.require_bounds()?;
+    let pick_p: Vec<Piezo> = if piezos.is_empty() {
+        materials::piezos()
+    } else {
+        piezos
+            .iter()
+            .map(|n| {
+                materials::piezo(n).ok_or_else(|| RankError::Unknown {
+                    kind: "piezo",
+                    name: n.clone(),
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let pick_m: Vec<Metal> = if metals.is_empty() {
+        materials::metals()
+    } else {
+        metals
+            .iter()
+            .map(|n| {
+                materials::metal(n).ok_or_else(|| RankError::Unknown {
+                    kind: "metal",
+                    name: n.clone(),
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let pairs: Vec<(Piezo, Metal)> = pick_p
+        .iter()
+        .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))
+        .collect();
+    let mut out: Vec<Ranked> = pairs
+        .into_par_iter()
+        .map(|(piezo, metal)| {
+            let mut p = problem.clone();
+            p.constraints.max_field = piezo.max_field;
+            p.model.piezo = piezo.clone();
+            p.model.metal = metal.clone();
+            let optimum = optimize::optimize(&p, settings, &|| {})?;
+            Ok(Ranked {
+                piezo,
+                metal,
+                optimum,
+            })
+        })
+        .collect::<Result<_, ProblemError>>()?;
+    let key = |r: &Ranked| {
+        if r.optimum.status == Status::Infeasible {
+            f64::NEG_INFINITY
+        } else {
+            r.optimum.evaluation.performance.speed
+        }
+    };
+    // stable sort: equal speeds keep library order
+    out.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    Ok(out)
+}
