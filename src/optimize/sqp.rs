@@ -161,8 +161,8 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .ok_or_else(|| Error::msg("SQP needs a starting point"))?
             .clone();
         let first = nlp.first_order(&x);
-        // The objective is v/v_s with v_s the speed scale theta*a1 at the start, which is
-        // positive even where the formula's speed is not.
+        // The objective is v/v_s with v_s = max(|v|, |grad v|) at the start: positive even
+        // where the formula's speed is not, and fixed for the run.
         self.speed_scale = first
             .values
             .speed
