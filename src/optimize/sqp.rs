@@ -89,6 +89,40 @@ impl Sqp {
             + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
     }
 
+    /// The second-order correction of a trial point: `-J_A'(J_A J_A')^-1 g_A(trial)` over
+    /// the constraints the QP made active, on the variables not held at a bound.
+    fn second_order_correction(
+        &self,
+        nlp: &Nlp,
+        x: &DVector<f64>,
+        trial: &DVector<f64>,
+        multipliers: &DVector<f64>,
+        jacobian: &DMatrix<f64>,
+    ) -> Option<DVector<f64>> {
+        let big = 1e-8 * (1.0 + multipliers.amax());
+        let active: Vec<usize> = (0..multipliers.len())
+            .filter(|&i| multipliers[i] > big)
+            .collect();
+        if active.is_empty() {
+            return None;
+        }
+        let moving: Vec<usize> = (0..x.len())
+            .filter(|&j| trial[j] > nlp.lower[j] + 1e-12 && trial[j] < nlp.upper[j] - 1e-12)
+            .collect();
+        let g = nlp.values(trial).slacks;
+        let ja = DMatrix::from_fn(active.len(), moving.len(), |r, c| {
+            jacobian[(active[r], moving[c])]
+        });
+        let ga = DVector::from_fn(active.len(), |r, _| g[active[r]]);
+        let y = (&ja * ja.transpose()).lu().solve(&ga)?;
+        let c = -(ja.transpose() * y);
+        let mut out = trial.clone();
+        for (k, &j) in moving.iter().enumerate() {
+            out[j] = (out[j] + c[k]).clamp(nlp.lower[j], nlp.upper[j]);
+        }
+        out.iter().all(|v| v.is_finite()).then_some(out)
+    }
+
     /// The QP's Hessian: the Lagrangian's exact Hessian plus `sigma*a*a'` for the
     /// constraints and bounds that look active (which leaves the step on their linearisation
     /// unchanged), with any eigenvalue still below `delta` lifted to it.
@@ -129,7 +163,7 @@ impl Sqp {
         let delta = 1e-6 * scale;
         let mut sigma = scale;
         let mut eig = SymmetricEigen::new(&h + &normals * sigma);
-        for _ in 0..4 {
+        for _ in 0..2 {
             if eig.eigenvalues.min() >= delta {
                 break;
             }
@@ -200,14 +234,32 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             }),
             step_upper: DVector::from_fn(x.len(), |j, _| (nlp.upper[j] - x[j]).min(limit).max(0.0)),
         };
-        let elastic_penalty = 1e3 * (1.0 + self.multipliers.amax());
+        // Large enough to make the elastic QP exact when the linearisation is consistent,
+        // capped so that the QP stays well scaled.
+        let elastic_penalty = (100.0 * (1.0 + self.multipliers.amax())).min(1e6);
+        // A QP that Clarabel cannot finish (an ill-conditioned model Hessian) is retried with
+        // a scaled identity in its place: a projected-gradient step that always solves.
+        let mut extra_qps = 0;
         let qp = match step.solve(elastic_penalty) {
             Ok(qp) => qp,
-            Err(e) => {
-                self.failure = Some(e);
-                return Ok((state.param(x), None));
+            Err(_) => {
+                extra_qps = 2;
+                let identity =
+                    DMatrix::identity(x.len(), x.len()) * (b.trace() / x.len() as f64).max(1.0);
+                let simple = QpStep {
+                    hessian: &identity,
+                    ..step.clone()
+                };
+                match simple.solve(elastic_penalty) {
+                    Ok(qp) => qp,
+                    Err(e) => {
+                        self.failure = Some(e);
+                        return Ok((state.param(x), None));
+                    }
+                }
             }
         };
+        self.qps += extra_qps;
         self.qps += qp.qps;
         if qp.elastic {
             self.elastic_steps += 1;
@@ -247,13 +299,30 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let slope = gradient.dot(d) - self.penalty * l1;
         let mut alpha = 1.0;
         let mut next = &x + d;
-        while alpha > 1e-10 {
-            next = &x + d * alpha;
-            let phi = self.merit(nlp, &next);
-            if slope >= 0.0 || phi <= phi0 + 1e-4 * alpha * slope {
-                break;
+        let accept = |phi: f64, alpha: f64| slope >= 0.0 || phi <= phi0 + 1e-4 * alpha * slope;
+        if !accept(self.merit(nlp, &next), 1.0) {
+            // Second-order correction (Nocedal & Wright, eq. 18.24): the full step failed only
+            // because the active constraints curve (the Maratos effect); pull it back onto
+            // them with the least-norm step that zeroes their values at the trial point.
+            if let Some(corrected) =
+                self.second_order_correction(nlp, &x, &next, &qp.multipliers, &so.first.jacobian)
+            {
+                if accept(self.merit(nlp, &corrected), 1.0) {
+                    next = corrected;
+                    alpha = 0.0; // marks the corrected step, taken whole
+                }
             }
-            alpha *= 0.5;
+        }
+        if alpha > 0.0 {
+            while alpha > 1e-10 {
+                next = &x + d * alpha;
+                if accept(self.merit(nlp, &next), alpha) {
+                    break;
+                }
+                alpha *= 0.5;
+            }
+        } else {
+            alpha = 1.0;
         }
         for j in 0..next.len() {
             next[j] = next[j].clamp(nlp.lower[j], nlp.upper[j]);
