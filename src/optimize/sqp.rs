@@ -300,29 +300,26 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let mut alpha = 1.0;
         let mut next = &x + d;
         let accept = |phi: f64, alpha: f64| slope >= 0.0 || phi <= phi0 + 1e-4 * alpha * slope;
-        if !accept(self.merit(nlp, &next), 1.0) {
-            // Second-order correction (Nocedal & Wright, eq. 18.24): the full step failed only
-            // because the active constraints curve (the Maratos effect); pull it back onto
-            // them with the least-norm step that zeroes their values at the trial point.
-            if let Some(corrected) =
-                self.second_order_correction(nlp, &x, &next, &qp.multipliers, &so.first.jacobian)
-            {
-                if accept(self.merit(nlp, &corrected), 1.0) {
-                    next = corrected;
-                    alpha = 0.0; // marks the corrected step, taken whole
-                }
-            }
-        }
-        if alpha > 0.0 {
-            while alpha > 1e-10 {
-                next = &x + d * alpha;
-                if accept(self.merit(nlp, &next), alpha) {
-                    break;
-                }
-                alpha *= 0.5;
-            }
+        // Second-order correction (Nocedal & Wright, eq. 18.24): when the full step fails
+        // only because the active constraints curve (the Maratos effect), pull it back onto
+        // them with the least-norm step that zeroes their values at the trial point.
+        let corrected = if accept(self.merit(nlp, &next), 1.0) {
+            None
         } else {
-            alpha = 1.0;
+            self.second_order_correction(nlp, &x, &next, &qp.multipliers, &so.first.jacobian)
+                .filter(|c| accept(self.merit(nlp, c), 1.0))
+        };
+        match corrected {
+            Some(c) => next = c,
+            None => {
+                while alpha > 1e-10 {
+                    next = &x + d * alpha;
+                    if accept(self.merit(nlp, &next), alpha) {
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+            }
         }
         for j in 0..next.len() {
             next[j] = next[j].clamp(nlp.lower[j], nlp.upper[j]);
