@@ -24,4 +24,5 @@ pub mod pareto;
 pub mod problem;
 pub mod rank;
 pub mod report;
+pub mod simulate;
 pub mod units;

@@ -591,3 +591,96 @@ fn check_without_expected_file_fails() {
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("no expected result"));
 }
+
+#[test]
+fn simulate_json_has_the_documented_fields() {
+    let o = run(&[
+        "simulate",
+        "problems/pzt5a_brass_quad.toml",
+        "--json",
+        "--cycles",
+        "40",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    for k in ["settled", "periods", "modes", "relative_difference"] {
+        assert!(v.get(k).is_some(), "{k}");
+    }
+    for k in [
+        "speed",
+        "step_length",
+        "step_spread",
+        "slip_fraction",
+        "peak_friction",
+        "stick_fundamental",
+    ] {
+        assert!(v["simulated"][k].is_number(), "simulated.{k}");
+    }
+    for k in ["speed", "step_length", "natural_frequency"] {
+        assert!(v["analytic"][k].is_number(), "analytic.{k}");
+    }
+    assert_eq!(v["periods"], 40);
+    assert_eq!(v["modes"], 3);
+    let scan = run(&[
+        "simulate",
+        "problems/pzt5a_brass_quad.toml",
+        "--json",
+        "--cycles",
+        "30",
+        "--frequency-scan",
+        "300 Hz",
+        "1.5 kHz",
+        "4",
+    ]);
+    assert_eq!(scan.status.code(), Some(0), "{}", text(&scan));
+    let s: serde_json::Value = serde_json::from_slice(&scan.stdout).expect("json");
+    assert_eq!(s["points"].as_array().map(Vec::len), Some(4));
+    assert!(s["peak_frequency"].is_number());
+    assert!(s.get("agreement_ceiling").is_some());
+    assert_eq!(
+        run(&[
+            "simulate",
+            "problems/pzt5a_brass_quad.toml",
+            "--frequency-scan",
+            "1 kHz",
+            "10 mm",
+            "3"
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
+    assert_eq!(
+        run(&[
+            "simulate",
+            "problems/pzt5a_brass_quad.toml",
+            "--damping",
+            "1.5"
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn optimize_validate_simulates_the_optimum() {
+    let o = run(&[
+        "optimize",
+        "problems/pzt4_aluminium_biped.toml",
+        "--json",
+        "--validate",
+        "--cycles",
+        "40",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let sim = v["validation"]["simulated"]["speed"]
+        .as_f64()
+        .expect("speed");
+    let formula = v["validation"]["analytic"]["speed"]
+        .as_f64()
+        .expect("speed");
+    assert!((formula - v["performance"]["speed"].as_f64().expect("speed")).abs() < 1e-12);
+    assert!(sim.is_finite());
+}

@@ -14,7 +14,8 @@ use stickslip::report::{self, plot};
 use stickslip::optimize::{self, OptimizeSettings, Status};
 
 use super::{
-    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, emit,
+    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, SimArgs,
+    emit,
 };
 
 fn json_text(v: &serde_json::Value) -> String {
@@ -174,6 +175,7 @@ pub fn optimize(
     run: &RunArgs,
     as_json: bool,
     out: Option<&Path>,
+    validate: Option<&SimArgs>,
 ) -> Result<u8, Failure> {
     let problem = load(path)?;
     let bar = progress_bar(run.starts, run.quiet);
@@ -183,7 +185,16 @@ pub fn optimize(
     })?
     .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
     bar.finish_and_clear();
-    let json = report::optimum::optimum_json(&optimum);
+    let mut json = report::optimum::optimum_json(&optimum);
+    let mut validation_text = String::new();
+    if let (Some(sim), Status::Optimal | Status::NotConverged) = (validate, optimum.status) {
+        let settings = simulation_settings(&problem, sim)?;
+        let design = design_of(&optimum.evaluation.design);
+        let r = stickslip::simulate::report::simulate(&problem, &design, &settings, None)
+            .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
+        json["validation"] = serde_json::to_value(&r).context("json")?;
+        validation_text = simulation_table(&r);
+    }
     if let Some(out) = out {
         report::write_atomic(out, json_text(&json).as_bytes())
             .with_context(|| format!("cannot write {}", out.display()))?;
@@ -195,6 +206,11 @@ pub fn optimize(
             &optimum,
             &format!("{} ({})", problem.name, path.display()),
         ));
+        if !validation_text.is_empty() {
+            emit(&format!(
+                "\ntime-domain check of the optimum\n{validation_text}"
+            ));
+        }
     }
     Ok(match optimum.status {
         Status::Optimal => EXIT_OK,
@@ -617,6 +633,358 @@ pub fn rank(
             ));
         }
         emit(&s);
+    }
+    Ok(EXIT_OK)
+}
+
+fn design_of(d: &stickslip::evaluate::DesignReport) -> stickslip::model::Design<f64> {
+    stickslip::model::Design {
+        piezo_thickness: d.piezo_thickness,
+        metal_thickness: d.metal_thickness,
+        leg_length: d.leg_length,
+        leg_width: d.leg_width,
+        voltage: d.voltage,
+        frequency: d.frequency,
+        body_mass: d.body_mass,
+    }
+}
+
+/// The problem's `[simulation]` with the command line's overrides, checked.
+pub fn simulation_settings(
+    problem: &Problem,
+    a: &SimArgs,
+) -> Result<stickslip::simulate::SimulationSettings, Failure> {
+    let mut s = stickslip::simulate::SimulationSettings::from_problem(&problem.simulation);
+    let bad = |flag: &str, v: f64, rule: &str| {
+        Failure::input(anyhow::anyhow!("{flag} must be {rule}, got {v}"))
+    };
+    if let Some(m) = a.modes {
+        s.modes = m as usize;
+    }
+    if let Some(x) = a.damping {
+        if !(0.0..1.0).contains(&x) {
+            return Err(bad("--damping", x, "in [0, 1)"));
+        }
+        s.damping_ratio = x;
+    }
+    if let Some(x) = a.static_friction {
+        if !(x > 0.0 && x < 10.0) {
+            return Err(bad("--static-friction", x, "in (0, 10)"));
+        }
+        s.static_friction = x;
+        if a.kinetic_friction.is_none() {
+            s.kinetic_friction = s.kinetic_friction.min(x);
+        }
+    }
+    if let Some(x) = a.kinetic_friction {
+        if !(x > 0.0 && x < 10.0) {
+            return Err(bad("--kinetic-friction", x, "in (0, 10)"));
+        }
+        s.kinetic_friction = x;
+    }
+    if s.kinetic_friction > s.static_friction {
+        return Err(bad(
+            "--kinetic-friction",
+            s.kinetic_friction,
+            "at most the static friction",
+        ));
+    }
+    if let Some(c) = a.cycles {
+        s.cycles = c as usize;
+    }
+    if let Some(x) = a.settle {
+        if !(x > 0.0 && x < 1.0) {
+            return Err(bad("--settle", x, "in (0, 1)"));
+        }
+        s.settle = x;
+    }
+    Ok(s)
+}
+
+fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> String {
+    let (s, a) = (&r.simulated, &r.analytic);
+    let mut t = format!(
+        "{} modes, {} periods from rest: {}\n",
+        r.modes,
+        r.periods,
+        if r.settled {
+            format!(
+                "settled (spread of the last {} steps {:.1e} of the mean)",
+                r.averaged_periods,
+                s.step_spread / s.step_length.abs().max(1e-300)
+            )
+        } else {
+            format!(
+                "NOT settled: the last {} steps have mean {} and spread {}",
+                r.averaged_periods,
+                report::si(s.step_length, "m"),
+                report::si(s.step_spread, "m")
+            )
+        }
+    );
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "", "simulated", "formula"
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "average speed",
+        report::si(s.speed, "m/s"),
+        report::si(a.speed, "m/s")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "step length",
+        report::si(s.step_length, "m"),
+        report::si(a.step_length, "m")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "fundamental (stick) / f0",
+        report::si(s.stick_fundamental, "Hz"),
+        report::si(a.natural_frequency, "Hz")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14}\n",
+        "step spread",
+        report::si(s.step_spread, "m")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14.4}\n",
+        "slip fraction", s.slip_fraction
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14}\n",
+        "peak friction",
+        report::si(s.peak_friction, "N")
+    ));
+    t.push_str(&format!(
+        "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
+        100.0 * r.relative_difference
+    ));
+    t
+}
+
+pub fn simulate(
+    path: &Path,
+    sim: &SimArgs,
+    scan: Option<&[String]>,
+    threads: Option<u64>,
+    as_json: bool,
+    csv_out: Option<&Path>,
+    plot_out: Option<&Path>,
+) -> Result<u8, Failure> {
+    use stickslip::simulate::report;
+    use stickslip::units::{Dimension, parse_quantity};
+    let problem = load(path)?;
+    let design = *problem
+        .require_design()
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let settings = simulation_settings(&problem, sim)?;
+    let sim_err = |e: stickslip::simulate::SimulationError| {
+        Failure::input(anyhow::anyhow!("{}: {e}", path.display()))
+    };
+    if let Some(scan) = scan {
+        let freq = |s: &str| -> Result<f64, Failure> {
+            let f = parse_quantity(s, Dimension::FREQUENCY)
+                .map_err(|e| Failure::input(anyhow::anyhow!("--frequency-scan: {e}")))?;
+            if f > 0.0 {
+                Ok(f)
+            } else {
+                Err(Failure::input(anyhow::anyhow!(
+                    "--frequency-scan: frequencies must be positive, got {s}"
+                )))
+            }
+        };
+        let (low, high) = (freq(&scan[0])?, freq(&scan[1])?);
+        let count: usize = scan[2]
+            .parse()
+            .ok()
+            .filter(|&n: &usize| (1..=10_000).contains(&n))
+            .ok_or_else(|| {
+                Failure::input(anyhow::anyhow!(
+                    "--frequency-scan: N must be a whole number from 1 to 10000, got {}",
+                    scan[2]
+                ))
+            })?;
+        if low > high {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--frequency-scan: A = {low} Hz exceeds B = {high} Hz"
+            )));
+        }
+        let result = with_threads(threads, || {
+            report::frequency_scan(&problem, &design, &settings, low, high, count)
+        })?
+        .map_err(sim_err)?;
+        if let Some(out) = csv_out {
+            let mut w = csv::Writer::from_writer(Vec::new());
+            w.write_record([
+                "frequency [Hz]",
+                "simulated_speed [m/s]",
+                "analytic_speed [m/s]",
+                "settled",
+            ])?;
+            for p in &result.points {
+                w.write_record([
+                    p.frequency.to_string(),
+                    p.simulated_speed.to_string(),
+                    p.analytic_speed.to_string(),
+                    p.settled.to_string(),
+                ])?;
+            }
+            let bytes = w.into_inner().context("csv")?;
+            stickslip::report::write_atomic(out, &bytes)
+                .with_context(|| format!("cannot write {}", out.display()))?;
+        }
+        if let Some(out) = plot_out {
+            let chart = plot::Chart {
+                title: format!("{}: speed against drive frequency", problem.name),
+                x_label: "drive frequency (Hz)".into(),
+                y_label: "average speed (mm/s)".into(),
+                series: vec![
+                    plot::Series {
+                        name: format!("simulated, {} modes", settings.modes),
+                        points: result
+                            .points
+                            .iter()
+                            .map(|p| (p.frequency, p.simulated_speed * 1e3))
+                            .collect(),
+                        markers: true,
+                    },
+                    plot::Series {
+                        name: "formula (eqs. 39-42)".into(),
+                        points: result
+                            .points
+                            .iter()
+                            .map(|p| (p.frequency, p.analytic_speed * 1e3))
+                            .collect(),
+                        markers: false,
+                    },
+                ],
+                labels: vec![],
+            };
+            plot::save(out, &[chart])?;
+        }
+        if as_json {
+            emit(&json_text(&serde_json::to_value(&result).context("json")?));
+        } else {
+            let mut t = format!(
+                "{} ({}): frequency scan, {} modes\n  {:>12} {:>14} {:>14} {:>9} {:>8}\n",
+                problem.name,
+                path.display(),
+                settings.modes,
+                "frequency",
+                "simulated",
+                "formula",
+                "diff",
+                "settled"
+            );
+            for p in &result.points {
+                t.push_str(&format!(
+                    "  {:>12} {:>14} {:>14} {:>+8.1}% {:>8}\n",
+                    stickslip::report::si(p.frequency, "Hz"),
+                    stickslip::report::si(p.simulated_speed, "m/s"),
+                    stickslip::report::si(p.analytic_speed, "m/s"),
+                    100.0 * (p.simulated_speed - p.analytic_speed) / p.analytic_speed,
+                    p.settled
+                ));
+            }
+            t.push_str(&format!(
+                "simulated speed peaks at {}\n",
+                stickslip::report::si(result.peak_frequency, "Hz")
+            ));
+            t.push_str(&match result.agreement_ceiling {
+                Some(f) => format!(
+                    "the formula agrees within 10% at every scanned frequency up to {}\n",
+                    stickslip::report::si(f, "Hz")
+                ),
+                None => {
+                    "the formula is off by more than 10% already at the lowest scanned frequency\n"
+                        .to_string()
+                }
+            });
+            emit(&t);
+        }
+        return Ok(EXIT_OK);
+    }
+    let mut samples = Vec::new();
+    let want_samples = csv_out.is_some() || plot_out.is_some();
+    let r = report::simulate(
+        &problem,
+        &design,
+        &settings,
+        want_samples.then_some(&mut samples),
+    )
+    .map_err(sim_err)?;
+    if let Some(out) = csv_out {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            "time [s]",
+            "voltage [V]",
+            "tip_position [m]",
+            "body_position [m]",
+            "centre_of_mass [m]",
+            "friction_force [N]",
+            "phase",
+        ])?;
+        for s in &samples {
+            w.write_record([
+                s.time.to_string(),
+                s.voltage.to_string(),
+                s.tip.to_string(),
+                s.body.to_string(),
+                s.centre_of_mass.to_string(),
+                s.friction.to_string(),
+                if s.slipping { "slip" } else { "stick" }.to_string(),
+            ])?;
+        }
+        let bytes = w.into_inner().context("csv")?;
+        stickslip::report::write_atomic(out, &bytes)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if let Some(out) = plot_out {
+        let period = 1.0 / design.frequency;
+        let t_end = samples.last().map_or(0.0, |s| s.time);
+        let shown: Vec<_> = samples
+            .iter()
+            .filter(|s| s.time >= t_end - 5.0 * period)
+            .collect();
+        let staircase = plot::Chart {
+            title: format!("{}: body position over the last periods", problem.name),
+            x_label: "time (ms)".into(),
+            y_label: "body position (um)".into(),
+            series: vec![plot::Series {
+                name: "body".into(),
+                points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
+                markers: false,
+            }],
+            labels: vec![],
+        };
+        let friction = plot::Chart {
+            title: "friction force on the tip".into(),
+            x_label: "time (ms)".into(),
+            y_label: "friction (mN)".into(),
+            series: vec![plot::Series {
+                name: "friction".into(),
+                points: shown
+                    .iter()
+                    .map(|s| (s.time * 1e3, s.friction * 1e3))
+                    .collect(),
+                markers: false,
+            }],
+            labels: vec![],
+        };
+        plot::save(out, &[staircase, friction])?;
+    }
+    if as_json {
+        emit(&json_text(&serde_json::to_value(&r).context("json")?));
+    } else {
+        emit(&format!(
+            "{} ({}): time-domain simulation\n{}",
+            problem.name,
+            path.display(),
+            simulation_table(&r)
+        ));
     }
     Ok(EXIT_OK)
 }

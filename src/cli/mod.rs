@@ -61,6 +61,11 @@ enum Command {
         /// Also write the JSON to this file (atomically).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Simulate the optimum in the time domain and show it beside the formula.
+        #[arg(long)]
+        validate: bool,
+        #[command(flatten)]
+        sim: SimArgs,
     },
     /// Pareto front of speed against roughness tolerance mu_max (epsilon-constraint sweep).
     Pareto {
@@ -102,6 +107,28 @@ enum Command {
         /// Write the ranking as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
+    },
+    /// Simulate the [design] in the time domain beside the formula; or scan frequencies.
+    Simulate {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        #[command(flatten)]
+        sim: SimArgs,
+        /// Scan N drive frequencies from A to B ("200 Hz") instead of one run.
+        #[arg(long, num_args = 3, value_names = ["A", "B", "N"])]
+        frequency_scan: Option<Vec<String>>,
+        /// Worker threads for a scan (default: all cores).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+        threads: Option<u64>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Write the trajectory (or the scan) as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Plot the staircase and friction force (or the scan), .svg or .png.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Re-optimise every problem in a folder and compare with its expected result.
     ///
@@ -153,6 +180,29 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// Simulation options; each overrides the problem file's `[simulation]`.
+#[derive(clap::Args, Clone, Default)]
+pub struct SimArgs {
+    /// Cantilever modes (1 to 10).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10))]
+    pub modes: Option<u64>,
+    /// Modal damping ratio, in [0, 1).
+    #[arg(long)]
+    pub damping: Option<f64>,
+    /// Static friction coefficient.
+    #[arg(long)]
+    pub static_friction: Option<f64>,
+    /// Kinetic friction coefficient.
+    #[arg(long)]
+    pub kinetic_friction: Option<f64>,
+    /// Periods to simulate.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub cycles: Option<u64>,
+    /// Relative spread of the last steps below which the motion counts as settled.
+    #[arg(long)]
+    pub settle: Option<f64>,
 }
 
 /// What went wrong, with its exit code.
@@ -216,7 +266,15 @@ pub fn main() -> ExitCode {
             run,
             json,
             out,
-        } => commands::optimize(&problem, &run, json, out.as_deref()),
+            validate,
+            sim,
+        } => commands::optimize(
+            &problem,
+            &run,
+            json,
+            out.as_deref(),
+            validate.then_some(&sim),
+        ),
         Command::Pareto {
             problem,
             points,
@@ -242,6 +300,23 @@ pub fn main() -> ExitCode {
             json,
             csv,
         } => commands::rank(&problem, &piezo, &metal, &run, json, csv.as_deref()),
+        Command::Simulate {
+            problem,
+            sim,
+            frequency_scan,
+            threads,
+            json,
+            csv,
+            plot,
+        } => commands::simulate(
+            &problem,
+            &sim,
+            frequency_scan.as_deref(),
+            threads,
+            json,
+            csv.as_deref(),
+            plot.as_deref(),
+        ),
         Command::Check {
             dir,
             bless,

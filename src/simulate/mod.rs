@@ -1,0 +1,498 @@
+//! The time-domain stick-slip simulation: `N` modes, Coulomb friction with static and
+//! kinetic coefficients, stick and slip as separate phases solved exactly between events,
+//! events located by root finding on the exact solution.
+
+pub mod dynamics;
+pub mod report;
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+pub use dynamics::{LegDynamics, Phase};
+
+use crate::model::{Design, LegModel};
+
+/// Settings of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulationSettings {
+    /// Number of cantilever modes.
+    pub modes: usize,
+    /// Modal damping ratio `xi`.
+    pub damping_ratio: f64,
+    /// Static friction coefficient (may be infinite: the tip is pinned).
+    pub static_friction: f64,
+    /// Kinetic friction coefficient.
+    pub kinetic_friction: f64,
+    /// Periods to simulate.
+    pub cycles: usize,
+    /// Relative spread of the last periods' steps below which the motion has settled.
+    pub settle: f64,
+    /// Exact steps per half-period at least; finer where the fastest mode needs it.
+    pub steps_per_half: usize,
+    /// Exact steps per cycle of the fastest mode: how finely the event functions are
+    /// sampled for sign changes (the solution itself is exact at any step).
+    pub samples_per_cycle: f64,
+}
+
+impl SimulationSettings {
+    /// From a problem's `[simulation]` table.
+    pub fn from_problem(s: &crate::problem::SimulationSettings) -> Self {
+        SimulationSettings {
+            modes: s.modes,
+            damping_ratio: s.damping_ratio,
+            static_friction: s.static_friction,
+            kinetic_friction: s.kinetic_friction,
+            cycles: s.cycles,
+            settle: s.settle,
+            steps_per_half: 64,
+            samples_per_cycle: 12.0,
+        }
+    }
+}
+
+/// The state of the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Modal coordinates `psi_n`, m.
+    pub psi: DVector<f64>,
+    /// Their rates, m/s.
+    pub psi_dot: DVector<f64>,
+    /// Tip position `p`, m.
+    pub p: f64,
+    /// Tip velocity, m/s.
+    pub p_dot: f64,
+    /// Time, s.
+    pub time: f64,
+    /// Stick or slip.
+    pub phase: Phase,
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub time: f64,
+    /// Drive voltage of eq. 1, V.
+    pub voltage: f64,
+    /// Tip position, m.
+    pub tip: f64,
+    /// Body position `p - sum phi_n(L) psi_n`, m.
+    pub body: f64,
+    /// Centre of mass `p - sum D_n psi_n / m`, m.
+    pub centre_of_mass: f64,
+    /// Friction force on the tip, N.
+    pub friction: f64,
+    /// Whether the tip slips.
+    pub slipping: bool,
+}
+
+/// Why a simulation could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    /// The slip-phase mass matrix is not positive definite (a leg of no mass).
+    #[error("the slip-phase mass matrix is singular (zeta = {0}): the tip has no inertia")]
+    SingularSlip(f64),
+    /// Events came too fast to follow (stick-slip chatter).
+    #[error("more than {0} stick-slip events in one half-period: the motion chatters")]
+    Chatter(usize),
+}
+
+/// What happened in one period.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PeriodRecord {
+    /// Body displacement over the period, m.
+    pub step: f64,
+    /// Time slipping, s.
+    pub slip_time: f64,
+    /// Largest |friction force|, N.
+    pub peak_friction: f64,
+}
+
+/// A simulator of one design.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    /// The equations.
+    pub dynamics: LegDynamics,
+    settings: SimulationSettings,
+    step_stick: f64,
+    step_slip: f64,
+    cache: HashMap<(u8, i8), Arc<Vec<DMatrix<f64>>>>,
+    /// The holding-force rows of the two half-periods.
+    hold_rows: [DVector<f64>; 2],
+}
+
+const MAX_EVENTS_PER_HALF: usize = 100_000;
+/// Halvings of the exact step used to locate an event: to `h/2^52`, rounding level.
+const BISECTIONS: usize = 52;
+
+/// `w` advanced by `dt <= h` with the propagators `e[k] = exp(A h/2^k)`.
+fn propagate(e: &[DMatrix<f64>], h: f64, w: &DVector<f64>, dt: f64) -> DVector<f64> {
+    let mut out = w.clone();
+    let mut remaining = dt;
+    let mut piece = h;
+    for ek in e {
+        if remaining >= piece {
+            out = ek * out;
+            remaining -= piece;
+        }
+        piece *= 0.5;
+    }
+    out
+}
+
+fn key(phase: Phase, half: usize) -> (u8, i8) {
+    let h = (half % 2) as u8;
+    match phase {
+        Phase::Stick => (h, 0),
+        Phase::Slip(f) => (h, if f > 0.0 { 1 } else { -1 }),
+    }
+}
+
+impl Simulator {
+    /// A simulator of `design` under `settings`.
+    pub fn new(
+        model: &LegModel,
+        design: &Design<f64>,
+        settings: &SimulationSettings,
+    ) -> Result<Self, SimulationError> {
+        let dynamics =
+            LegDynamics::new(model, design, settings.modes.max(1), settings.damping_ratio);
+        let slip_mass = dynamics.effective_mass(Phase::Slip(1.0));
+        if slip_mass.clone().cholesky().is_none() {
+            let zeta = model.evaluate(design, 1.0).zeta;
+            return Err(SimulationError::SingularSlip(zeta));
+        }
+        let half = dynamics.period / 2.0;
+        // Exact steps short enough against the fastest mode that no event is stepped over.
+        let per_cycle = settings.samples_per_cycle.max(2.0);
+        let step_for = |w: f64| {
+            let n = (half * w / (2.0 * std::f64::consts::PI) * per_cycle)
+                .ceil()
+                .max(settings.steps_per_half as f64);
+            half / n.min(1e7)
+        };
+        let step_stick = step_for(dynamics.highest_frequency(Phase::Stick));
+        let step_slip = step_for(dynamics.highest_frequency(Phase::Slip(1.0)));
+        let hold_rows = [
+            dynamics.holding_row(Self::offset(0)),
+            dynamics.holding_row(Self::offset(1)),
+        ];
+        Ok(Simulator {
+            dynamics,
+            settings: *settings,
+            step_stick,
+            step_slip,
+            cache: HashMap::new(),
+            hold_rows,
+        })
+    }
+
+    /// Exact steps per half-period in stick and in slip.
+    pub fn steps_per_half(&self) -> (f64, f64) {
+        let half = self.dynamics.period / 2.0;
+        (half / self.step_stick, half / self.step_slip)
+    }
+
+    /// The robot at rest at time 0, stuck.
+    pub fn rest(&self) -> State {
+        let n = self.dynamics.modes;
+        State {
+            psi: DVector::zeros(n),
+            psi_dot: DVector::zeros(n),
+            p: 0.0,
+            p_dot: 0.0,
+            time: 0.0,
+            phase: Phase::Stick,
+        }
+    }
+
+    /// The half-period `t` falls in; a time within rounding of a boundary belongs to the
+    /// half that starts there.
+    fn half_of(&self, t: f64) -> usize {
+        let x = (t / (self.dynamics.period / 2.0)).max(0.0);
+        let r = x.round();
+        if (x - r).abs() <= 1e-13 * r.max(1.0) {
+            r as usize
+        } else {
+            x.floor() as usize
+        }
+    }
+
+    fn pack(&self, s: &State, tau: f64) -> DVector<f64> {
+        let n = self.dynamics.modes;
+        let mut w = DVector::zeros(self.dynamics.size());
+        w.rows_mut(0, n).copy_from(&s.psi);
+        w.rows_mut(n, n).copy_from(&s.psi_dot);
+        w[2 * n] = s.p;
+        w[2 * n + 1] = s.p_dot;
+        w[2 * n + 2] = 1.0;
+        w[2 * n + 3] = tau;
+        w
+    }
+
+    fn unpack(&self, w: &DVector<f64>, time: f64, phase: Phase) -> State {
+        let n = self.dynamics.modes;
+        State {
+            psi: w.rows(0, n).into_owned(),
+            psi_dot: w.rows(n, n).into_owned(),
+            p: w[2 * n],
+            p_dot: if phase == Phase::Stick {
+                0.0
+            } else {
+                w[2 * n + 1]
+            },
+            time,
+            phase,
+        }
+    }
+
+    /// The normalised sawtooth's offset in a half-period: the drive is `s0 + 2 tau/T`.
+    fn offset(half: usize) -> f64 {
+        if half.is_multiple_of(2) { 0.0 } else { -1.0 }
+    }
+
+    /// The drive voltage of eq. 1 at time `t` for amplitude `v0`.
+    pub fn voltage(&self, t: f64, v0: f64) -> f64 {
+        let half = self.half_of(t);
+        let tau = t - half as f64 * self.dynamics.period / 2.0;
+        -v0 * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
+    }
+
+    /// `exp(A h/2^k)` for `k = 0..=52` for the phase and half: any sub-step is a product of
+    /// these (the binary digits of `dt/h`), and bisection for an event is one product a step.
+    fn propagators(&mut self, phase: Phase, half: usize) -> Arc<Vec<DMatrix<f64>>> {
+        let step = match phase {
+            Phase::Stick => self.step_stick,
+            Phase::Slip(_) => self.step_slip,
+        };
+        let dynamics = &self.dynamics;
+        self.cache
+            .entry(key(phase, half))
+            .or_insert_with(|| {
+                let a = dynamics.system(phase, Self::offset(half));
+                // each from its own exponential: squaring up would compound the rounding
+                Arc::new(
+                    (0..=BISECTIONS)
+                        .map(|k| (&a * (step / 2f64.powi(k as i32))).exp())
+                        .collect(),
+                )
+            })
+            .clone()
+    }
+
+    /// The force holding the tip in stick at a state, N.
+    pub fn holding_force(&self, s: &State) -> f64 {
+        let half = self.half_of(s.time);
+        let tau = s.time - half as f64 * self.dynamics.period / 2.0;
+        self.hold_rows[half % 2].dot(&self.pack(s, tau))
+    }
+
+    /// The friction force on the tip at a state, N.
+    pub fn friction(&self, s: &State) -> f64 {
+        match s.phase {
+            Phase::Stick => self.holding_force(s),
+            Phase::Slip(f) => f,
+        }
+    }
+
+    /// The leg's mechanical energy in the modal coordinates (tip fixed), J.
+    pub fn leg_energy(&self, s: &State) -> f64 {
+        let d = &self.dynamics;
+        0.5 * (s.psi_dot.transpose() * &d.modal_mass * &s.psi_dot)[0]
+            + 0.5 * s.psi.component_mul(&s.psi).dot(&d.stiffness)
+    }
+
+    /// The momentum `m p_dot - sum D_n psi_dot_n`, kg m/s.
+    pub fn momentum(&self, s: &State) -> f64 {
+        self.dynamics.mass * s.p_dot - self.dynamics.coupling.dot(&s.psi_dot)
+    }
+
+    /// The generalised piezo force on each mode at time `t`, N.
+    pub fn modal_forcing(&self, t: f64) -> DVector<f64> {
+        let half = self.half_of(t);
+        let tau = t - half as f64 * self.dynamics.period / 2.0;
+        &self.dynamics.forcing * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
+    }
+
+    /// Body position, m.
+    pub fn body(&self, s: &State) -> f64 {
+        s.p - self.dynamics.tip.dot(&s.psi)
+    }
+
+    /// A sample of a state.
+    pub fn sample(&self, s: &State, v0: f64) -> Sample {
+        Sample {
+            time: s.time,
+            voltage: self.voltage(s.time, v0),
+            tip: s.p,
+            body: self.body(s),
+            centre_of_mass: s.p - self.dynamics.coupling.dot(&s.psi) / self.dynamics.mass,
+            friction: self.friction(s),
+            slipping: matches!(s.phase, Phase::Slip(_)),
+        }
+    }
+
+    /// The phase that follows an event at state `s` (tip at rest or stuck): stick when the
+    /// holding force is within the static limit, otherwise slip against it.
+    fn next_phase(&self, s: &State) -> Phase {
+        let hold = self.holding_force(s);
+        let limit = self.settings.static_friction * self.dynamics.weight;
+        if hold.abs() <= limit {
+            Phase::Stick
+        } else {
+            Phase::Slip(self.settings.kinetic_friction * self.dynamics.weight * hold.signum())
+        }
+    }
+
+    /// A stuck tip whose holding force exceeds the static limit breaks loose (at the
+    /// sawtooth's jump, or where an event landed on a half-period's end).
+    fn recheck_stick(&self, state: &mut State) {
+        if state.phase == Phase::Stick {
+            state.phase = self.next_phase(state);
+        }
+    }
+
+    /// Advances `state` to time `until` exactly, calling `observe(state)` after each step
+    /// and event. Returns the time spent slipping.
+    pub fn advance(
+        &mut self,
+        state: &mut State,
+        until: f64,
+        observe: &mut dyn FnMut(&Simulator, &State),
+    ) -> Result<f64, SimulationError> {
+        let half_len = self.dynamics.period / 2.0;
+        let mut slip_time = 0.0;
+        let mut events = 0usize;
+        let mut current_half = usize::MAX;
+        while state.time < until * (1.0 - 1e-15) - 1e-300 {
+            let half = self.half_of(state.time);
+            if half != current_half {
+                current_half = half;
+                events = 0;
+                // The sawtooth jumps at each half-period: a stuck tip may break loose.
+                if state.phase == Phase::Stick {
+                    state.phase = self.next_phase(state);
+                }
+            }
+            let half_end = (half + 1) as f64 * half_len;
+            let seg_end = half_end.min(until);
+            let tau0 = state.time - half as f64 * half_len;
+            let phase = state.phase;
+            let full = match phase {
+                Phase::Stick => self.step_stick,
+                Phase::Slip(_) => self.step_slip,
+            };
+            let e = self.propagators(phase, half);
+            let hold_row = &self.hold_rows[half % 2];
+            let step = full.min(seg_end - state.time);
+            let w0 = self.pack(state, tau0);
+            let w1 = if step == full {
+                &e[0] * &w0
+            } else {
+                propagate(&e, full, &w0, step)
+            };
+            let n = self.dynamics.modes;
+            // The event function on the exact solution: non-negative while the phase holds.
+            let limit = self.settings.static_friction * self.dynamics.weight;
+            let event = |w: &DVector<f64>| -> f64 {
+                match phase {
+                    Phase::Stick => limit - hold_row.dot(w).abs(),
+                    // slipping against friction f: p_dot has the sign of -f
+                    Phase::Slip(f) => -w[2 * n + 1] * f.signum(),
+                }
+            };
+            if event(&w1) >= 0.0 || (phase == Phase::Stick && !limit.is_finite()) {
+                let t1 = if step == seg_end - state.time {
+                    seg_end
+                } else {
+                    state.time + step
+                };
+                if matches!(phase, Phase::Slip(_)) {
+                    slip_time += t1 - state.time;
+                }
+                *state = self.unpack(&w1, t1, phase);
+                if t1 >= half_end {
+                    state.time = half_end;
+                }
+                self.recheck_stick(state);
+                observe(self, state);
+                continue;
+            }
+            // Locate the event by bisection on the exact solution, each halving one product
+            // with a cached propagator: the last dt where the phase still holds.
+            let (mut lo, mut w_lo) = (0.0, w0.clone());
+            let mut piece = full;
+            for ek in &e[1..] {
+                piece *= 0.5;
+                if lo + piece > step {
+                    continue;
+                }
+                let w_mid = ek * &w_lo;
+                if event(&w_mid) >= 0.0 {
+                    lo += piece;
+                    w_lo = w_mid;
+                }
+            }
+            let dt = lo;
+            let we = w_lo;
+            if matches!(phase, Phase::Slip(_)) {
+                slip_time += dt;
+            }
+            let mut s = self.unpack(&we, state.time + dt, phase);
+            if matches!(phase, Phase::Slip(_)) {
+                s.p_dot = 0.0;
+            }
+            s.phase = Phase::Stick;
+            s.phase = self.next_phase(&s);
+            if let (Phase::Stick, Phase::Stick) = (phase, s.phase) {
+                // the limit was reached but the holding force sits on it: slip in its direction
+                let hold = self.holding_force(&s);
+                s.phase = Phase::Slip(
+                    self.settings.kinetic_friction * self.dynamics.weight * hold.signum(),
+                );
+            }
+            *state = s;
+            self.recheck_stick(state);
+            observe(self, state);
+            events += 1;
+            if events > MAX_EVENTS_PER_HALF {
+                return Err(SimulationError::Chatter(MAX_EVENTS_PER_HALF));
+            }
+        }
+        Ok(slip_time)
+    }
+
+    /// Runs `cycles` periods from `start`, recording each period and, if asked, samples.
+    pub fn run(
+        &mut self,
+        start: State,
+        cycles: usize,
+        v0: f64,
+        mut samples: Option<&mut Vec<Sample>>,
+    ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
+        let mut state = start;
+        let mut records = Vec::with_capacity(cycles);
+        let t0 = state.time;
+        for k in 0..cycles {
+            let body0 = self.body(&state);
+            let mut peak = self.friction(&state).abs();
+            let end = t0 + (k + 1) as f64 * self.dynamics.period;
+            let mut observe = |sim: &Simulator, s: &State| {
+                peak = peak.max(sim.friction(s).abs());
+                if let Some(out) = samples.as_deref_mut() {
+                    out.push(sim.sample(s, v0));
+                }
+            };
+            let slip_time = self.advance(&mut state, end, &mut observe)?;
+            records.push(PeriodRecord {
+                step: self.body(&state) - body0,
+                slip_time,
+                peak_friction: peak,
+            });
+        }
+        Ok((state, records))
+    }
+}

@@ -1,0 +1,265 @@
+//! The time-domain simulation (issue 5): the paper's single-mode solution, energy and
+//! momentum balances, convergence in modes and in step size, and the figures the issue
+//! measured with an independent implementation.
+
+use stickslip::model::modes::constants;
+use stickslip::model::{Design, GRAVITY};
+use stickslip::problem::Problem;
+use stickslip::simulate::report::simulate;
+use stickslip::simulate::{Phase, SimulationSettings, Simulator, State};
+
+/// PZT-5A (61 GPa, -171 pm/V, 7750 kg/m^3) on brass (100 GPa, 8500 kg/m^3), Wang rule,
+/// h_p 127 um, L 10 mm, b 2 mm, one leg, 1 g body, 100 V, mu 0.2: the issue's design.
+const ISSUE: &str = r#"
+[materials]
+piezo = { youngs_modulus = "61 GPa", density = "7750 kg/m^3", d31 = "-171 pm/V", max_field = "1 V/um" }
+metal = { youngs_modulus = "100 GPa", density = "8500 kg/m^3" }
+[robot]
+legs = 1
+body_mass = "1 g"
+[substrate]
+friction = 0.2
+[design]
+piezo_thickness = "127 um"
+leg_length = "10 mm"
+leg_width = "2 mm"
+voltage = "100 V"
+frequency = "1 kHz"
+"#;
+
+fn issue_problem(ratio: f64) -> (Problem, Design<f64>) {
+    let p = Problem::from_toml(ISSUE, "issue").expect("valid");
+    let mut d = p.design.expect("design");
+    d.frequency = ratio * p.model.evaluate(&d, 0.2).natural_frequency;
+    (p, d)
+}
+
+fn settings(modes: usize, xi: f64, mu_s: f64, mu_k: f64) -> SimulationSettings {
+    SimulationSettings {
+        modes,
+        damping_ratio: xi,
+        static_friction: mu_s,
+        kinetic_friction: mu_k,
+        cycles: 200,
+        settle: 1e-6,
+        steps_per_half: 64,
+        samples_per_cycle: 12.0,
+    }
+}
+
+#[test]
+fn one_mode_is_the_papers_model() {
+    // N = 1: D_1 = m(a1(1 - zeta) + a2 zeta), M_11 = M of eq. 28, K_1 = K of eq. 29.
+    let (p, d) = issue_problem(2.0);
+    let perf = p.model.evaluate(&d, 0.2);
+    let c = constants();
+    let sim = Simulator::new(&p.model, &d, &settings(1, 0.0, 0.2, 0.2)).expect("sim");
+    let dy = &sim.dynamics;
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(
+            dy.coupling[0],
+            perf.total_mass * (c.a1 * (1.0 - perf.zeta) + c.a2 * perf.zeta)
+        ) < 1e-12
+    );
+    assert!(rel(dy.modal_mass[(0, 0)], perf.modal_mass) < 1e-12);
+    assert!(rel(dy.stiffness[0], perf.modal_stiffness) < 1e-12);
+    assert!(rel(dy.forcing[0].abs(), perf.piezo_force / 2.0) < 1e-12);
+    assert!(rel(dy.stick_fundamental(), perf.natural_frequency) < 1e-12);
+}
+
+#[test]
+fn first_half_period_from_the_papers_initial_state() {
+    // eqs. 31-34: psi = -(Q/(K T)) t + b sin(w t) with b = mu m g/(D w^2 sin(w T/2)) makes the
+    // friction mu m g sin(w t)/sin(w T/2), reaching mu m g exactly at T/2, where
+    // psi(T/2) = mu g M/(K c1) - Q/(2K) (MODEL.md).
+    let mu = 0.2;
+    let (p, d) = issue_problem(2.5);
+    let perf = p.model.evaluate(&d, mu);
+    let mut sim =
+        Simulator::new(&p.model, &d, &settings(1, 0.0, mu * (1.0 + 1e-9), mu)).expect("sim");
+    let (k, m_modal, q) = (perf.modal_stiffness, perf.modal_mass, perf.piezo_force);
+    let w = (k / m_modal).sqrt();
+    let t_period = 1.0 / d.frequency;
+    let big_d = sim.dynamics.coupling[0];
+    let mg = perf.total_mass * GRAVITY;
+    let b = mu * mg / (big_d * w * w * (w * t_period / 2.0).sin());
+    let mut state = State {
+        psi: nalgebra::DVector::from_element(1, 0.0),
+        psi_dot: nalgebra::DVector::from_element(1, -q / (k * t_period) + b * w),
+        p: 0.0,
+        p_dot: 0.0,
+        time: 0.0,
+        phase: Phase::Stick,
+    };
+    let end = t_period / 2.0 * (1.0 - 1e-12);
+    sim.advance(&mut state, end, &mut |_, _| {})
+        .expect("advance");
+    assert_eq!(state.phase, Phase::Stick);
+    let psi_exact = -q / (k * t_period) * end + b * (w * end).sin();
+    assert!(
+        (state.psi[0] - psi_exact).abs() < 1e-9 * psi_exact.abs(),
+        "{} vs {psi_exact}",
+        state.psi[0]
+    );
+    let c1 = big_d / perf.total_mass;
+    let psi_half = mu * GRAVITY * m_modal / (k * c1) - q / (2.0 * k);
+    assert!(
+        (state.psi[0] - psi_half).abs() < 1e-9 * psi_half.abs(),
+        "{} vs {psi_half}",
+        state.psi[0]
+    );
+    let f = sim.holding_force(&state);
+    assert!((f - mu * mg).abs() < 1e-9 * mu * mg, "{f} vs {}", mu * mg);
+}
+
+#[test]
+fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
+    // Tip pinned (infinite static friction), no damping: E(t) - E(0) = Int f(t)' psi_dot dt.
+    let (p, d) = issue_problem(2.0);
+    let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.0, f64::INFINITY, 0.2)).expect("sim");
+    let period = 1.0 / d.frequency;
+    let start = sim.rest();
+    // 8-point Gauss-Legendre on 400 panels per half-period of the exact solution.
+    let nodes = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    let weights = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    let mut work = 0.0;
+    let panels = 800;
+    let h = period / panels as f64;
+    let mut state = start.clone();
+    for i in 0..panels {
+        let (a, mid) = (i as f64 * h, (i as f64 + 0.5) * h);
+        for (x, wgt) in nodes.iter().zip(weights) {
+            for t in [mid - 0.5 * h * x, mid + 0.5 * h * x] {
+                let mut s = state.clone();
+                sim.advance(&mut s, t, &mut |_, _| {}).expect("advance");
+                work += 0.5 * h * wgt * sim.modal_forcing(t).dot(&s.psi_dot);
+            }
+        }
+        let _ = a;
+        sim.advance(&mut state, (i + 1) as f64 * h, &mut |_, _| {})
+            .expect("advance");
+    }
+    let gained = sim.leg_energy(&state) - sim.leg_energy(&start);
+    assert!(
+        (gained - work).abs() < 1e-9 * work.abs().max(gained.abs()),
+        "energy {gained} vs work {work}"
+    );
+    assert_eq!(state.phase, Phase::Stick);
+}
+
+#[test]
+fn momentum_changes_only_by_the_friction_impulse() {
+    let (p, d) = issue_problem(2.0);
+    let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.01, 0.2, 0.15)).expect("sim");
+    let period = 1.0 / d.frequency;
+    let mut states: Vec<State> = vec![sim.rest()];
+    let mut s = sim.rest();
+    sim.advance(&mut s, 3.0 * period, &mut |_, st| states.push(st.clone()))
+        .expect("advance");
+    let nodes = [
+        -0.861_136_311_594_052_6,
+        -0.339_981_043_584_856,
+        0.339_981_043_584_856,
+        0.861_136_311_594_052_6,
+    ];
+    let weights = [
+        0.347_854_845_137_453_9,
+        0.652_145_154_862_546_1,
+        0.652_145_154_862_546_1,
+        0.347_854_845_137_453_9,
+    ];
+    let mut impulse = 0.0;
+    let mut slips = 0;
+    for pair in states.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let dt = b.time - a.time;
+        match a.phase {
+            Phase::Slip(f) => {
+                impulse += f * dt;
+                slips += 1;
+            }
+            Phase::Stick => {
+                for (x, w) in nodes.iter().zip(weights) {
+                    let mut m = a.clone();
+                    sim.advance(&mut m, a.time + 0.5 * dt * (1.0 + x), &mut |_, _| {})
+                        .expect("advance");
+                    impulse += 0.5 * dt * w * sim.holding_force(&m);
+                }
+            }
+        }
+    }
+    assert!(slips > 0, "the run must slip");
+    let change = sim.momentum(&s) - sim.momentum(&states[0]);
+    let scale = sim.dynamics.weight * 0.2 * 3.0 * period;
+    assert!(
+        (change - impulse).abs() < 1e-9 * scale,
+        "momentum {change} vs impulse {impulse}"
+    );
+}
+
+#[test]
+fn speed_converges_in_modes_and_step_size() {
+    let p = Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
+        .expect("problem");
+    let d = p.design.expect("design");
+    let v = |modes: usize, per_cycle: f64| {
+        let mut s = settings(modes, 0.01, p.friction, p.friction);
+        s.samples_per_cycle = per_cycle;
+        simulate(&p, &d, &s, None)
+            .expect("simulate")
+            .simulated
+            .speed
+    };
+    let speeds: Vec<f64> = (1..=5).map(|n| v(n, 12.0)).collect();
+    assert!(
+        (speeds[4] - speeds[3]).abs() < (speeds[1] - speeds[0]).abs(),
+        "{speeds:?}"
+    );
+    // halving the step (the event sampling tolerance) changes the speed by < 1e-6
+    let fine = v(3, 24.0);
+    assert!(
+        (fine - speeds[2]).abs() < 1e-6 * speeds[2].abs(),
+        "{fine} vs {}",
+        speeds[2]
+    );
+}
+
+#[test]
+fn modes_matter_as_the_issue_measured() {
+    // The issue's independent measurement at f = 2 f0, damping 0.01: one mode gives a step
+    // about 7% above the formula, three modes about 20% above.
+    let (p, d) = issue_problem(2.0);
+    let ratio = |modes| {
+        let r = simulate(&p, &d, &settings(modes, 0.01, 0.2, 0.2), None).expect("simulate");
+        r.simulated.step_length / r.analytic.step_length
+    };
+    let (one, three) = (ratio(1), ratio(3));
+    assert!((one - 1.07).abs() < 0.01, "one mode: {one}");
+    assert!((three - 1.20).abs() < 0.01, "three modes: {three}");
+}
+
+#[test]
+fn friction_never_exceeds_the_static_limit() {
+    let (p, d) = issue_problem(3.0);
+    let mut samples = Vec::new();
+    let r = simulate(&p, &d, &settings(3, 0.01, 0.25, 0.2), Some(&mut samples)).expect("simulate");
+    let weight = p.model.evaluate(&d, 0.2).total_mass * GRAVITY;
+    assert!(
+        samples
+            .iter()
+            .all(|s| s.friction.abs() <= 0.25 * weight * (1.0 + 1e-9))
+    );
+    assert!(r.simulated.peak_friction <= 0.25 * weight * (1.0 + 1e-9));
+    assert!(r.simulated.slip_fraction > 0.0 && r.simulated.slip_fraction < 1.0);
+}
