@@ -25,4 +25,5 @@ pub mod problem;
 pub mod rank;
 pub mod report;
 pub mod simulate;
+pub mod sweep;
 pub mod units;

@@ -114,3 +114,41 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
     assert!((a - b).abs() <= 1e-9 * b);
     assert!(rank(&p, &["PZT-99".into()], &[], &settings).is_err());
 }
+
+#[test]
+fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
+    use stickslip::sweep::{SweepParameter, sweep, values};
+    let p = quad();
+    // Fixed design: v is linear in mu (eq. 42) until mu_max, then 0.
+    let param = SweepParameter::from_name("friction").expect("param");
+    let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None).expect("sweep");
+    let (a, b) = (
+        &pts[0].evaluation.performance,
+        &pts[1].evaluation.performance,
+    );
+    let slope = (b.speed - a.speed) / (pts[1].value - pts[0].value);
+    for w in &pts {
+        let q = &w.evaluation.performance;
+        let linear = a.speed + slope * (w.value - pts[0].value);
+        let expect = if w.value < q.mu_max { linear } else { 0.0 };
+        assert!(
+            (q.speed - expect).abs() <= 1e-12 + 1e-9 * a.speed,
+            "mu {}: {} vs {expect}",
+            w.value,
+            q.speed
+        );
+    }
+    // Optimising: raising the voltage ceiling never lowers the optimal speed.
+    let param = SweepParameter::from_name("max_voltage").expect("param");
+    let s = OptimizeSettings::default().with_starts(8);
+    let pts = sweep(&p, param, &values(param, 20.0, 150.0, 6), Some(&s)).expect("sweep");
+    for w in pts.windows(2) {
+        assert!(
+            w[1].evaluation.performance.speed >= w[0].evaluation.performance.speed * (1.0 - 1e-9)
+        );
+    }
+    assert!(
+        sweep(&p, param, &[30.0], None).is_err(),
+        "a bound moves only when optimising"
+    );
+}

@@ -988,3 +988,158 @@ pub fn simulate(
     }
     Ok(EXIT_OK)
 }
+
+/// What `sweep` was asked for.
+pub struct SweepRequest {
+    pub param: String,
+    pub from: String,
+    pub to: String,
+    pub steps: usize,
+    pub optimize: bool,
+}
+
+pub fn sweep(
+    path: &Path,
+    req: &SweepRequest,
+    run: &RunArgs,
+    as_json: bool,
+    csv_out: Option<&Path>,
+    plot_out: Option<&Path>,
+) -> Result<u8, Failure> {
+    use stickslip::sweep::{self, SweepParameter};
+    let problem = load(path)?;
+    let param = SweepParameter::from_name(&req.param).map_err(Failure::input)?;
+    let parse = |flag: &str, s: &str| {
+        stickslip::units::parse_quantity(s, param.dimension())
+            .map_err(|e| Failure::input(anyhow::anyhow!("{flag}: {e}")))
+    };
+    let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
+    let values = sweep::values(param, from, to, req.steps);
+    let settings = settings(run);
+    let points = with_threads(run.threads, || {
+        sweep::sweep(&problem, param, &values, req.optimize.then_some(&settings))
+    })?
+    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let unit = param.dimension().si_unit();
+    let status = |p: &sweep::SweepPoint| p.status.map_or("evaluated", report::optimum::status_name);
+    if let Some(out) = csv_out {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            format!("{} [{unit}]", param.name()),
+            "status".into(),
+            "speed [m/s]".into(),
+            "mu_max [1]".into(),
+            "natural_frequency [Hz]".into(),
+            "frequency_ratio [1]".into(),
+            "piezo_thickness [m]".into(),
+            "metal_thickness [m]".into(),
+            "leg_length [m]".into(),
+            "leg_width [m]".into(),
+            "voltage [V]".into(),
+            "frequency [Hz]".into(),
+            "body_mass [kg]".into(),
+            "tip_deflection [m]".into(),
+            "electric_field [V/m]".into(),
+            "active".into(),
+        ])?;
+        for p in &points {
+            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
+            let nums = [
+                q.speed,
+                q.mu_max,
+                q.natural_frequency,
+                q.frequency_ratio,
+                d.piezo_thickness,
+                d.metal_thickness,
+                d.leg_length,
+                d.leg_width,
+                d.voltage,
+                d.frequency,
+                d.body_mass,
+                q.tip_deflection,
+                q.electric_field,
+            ];
+            let mut row = vec![p.value.to_string(), status(p).to_string()];
+            row.extend(nums.iter().map(|x| x.to_string()));
+            row.push(p.active.join(" "));
+            w.write_record(&row)?;
+        }
+        let bytes = w.into_inner().context("csv")?;
+        report::write_atomic(out, &bytes)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if let Some(out) = plot_out {
+        let chart = plot::Chart {
+            title: format!("{}: speed against {}", problem.name, param.name()),
+            x_label: format!("{} ({unit})", param.name()),
+            y_label: "average speed (mm/s)".into(),
+            series: vec![plot::Series {
+                name: if req.optimize {
+                    "optimum".into()
+                } else {
+                    "fixed design".into()
+                },
+                points: points
+                    .iter()
+                    .map(|p| (p.value, p.evaluation.performance.speed * 1e3))
+                    .collect(),
+                markers: true,
+            }],
+            labels: vec![],
+        };
+        plot::save(out, &[chart])?;
+    }
+    if as_json {
+        let rows: Vec<serde_json::Value> = points
+            .iter()
+            .map(|p| json!({"value": p.value, "status": status(p), "speed": p.evaluation.performance.speed, "mu_max": p.evaluation.performance.mu_max, "design": p.evaluation.design, "performance": p.evaluation.performance, "active": p.active}))
+            .collect();
+        emit(&json_text(
+            &json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows}),
+        ));
+    } else {
+        let mut s = format!(
+            "{} ({}): sweep of {}{}\n",
+            problem.name,
+            path.display(),
+            param.name(),
+            if req.optimize {
+                ", re-optimised"
+            } else {
+                ", fixed design"
+            }
+        );
+        s.push_str(&format!(
+            "  {:>14} {:>14} {:>10} {:>12} {:>9}  {}\n",
+            param.name(),
+            "speed",
+            "mu_max",
+            "f0",
+            "f/f0",
+            if req.optimize { "status, active" } else { "" }
+        ));
+        for p in &points {
+            let q = &p.evaluation.performance;
+            let v = if unit == "1" {
+                format!("{:.5}", p.value)
+            } else {
+                report::si(p.value, unit)
+            };
+            let extra = if req.optimize {
+                format!("{}: {}", status(p), p.active.join(" "))
+            } else {
+                String::new()
+            };
+            s.push_str(&format!(
+                "  {:>14} {:>14} {:>10.5} {:>12} {:>9.3}  {extra}\n",
+                v,
+                report::si(q.speed, "m/s"),
+                q.mu_max,
+                report::si(q.natural_frequency, "Hz"),
+                q.frequency_ratio
+            ));
+        }
+        emit(&s);
+    }
+    Ok(EXIT_OK)
+}

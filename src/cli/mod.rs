@@ -130,6 +130,40 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// One-parameter study of the fixed design, or with --optimize of the optimum.
+    ///
+    /// Parameters: friction, body_mass, legs, any design variable; with --optimize also
+    /// max_voltage, max_frequency and max_leg_length (the upper ends of those bounds).
+    Sweep {
+        /// The problem file (TOML).
+        problem: PathBuf,
+        /// The parameter to move.
+        #[arg(long)]
+        param: String,
+        /// First value, with units as in problem files ("1 g").
+        #[arg(long, allow_hyphen_values = true)]
+        from: String,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: String,
+        /// Number of values.
+        #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+        steps: u64,
+        /// Re-optimise at each value instead of evaluating the fixed design.
+        #[arg(long)]
+        optimize: bool,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Write the sweep as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Plot speed against the parameter (.svg or .png).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// Re-optimise every problem in a folder and compare with its expected result.
     ///
     /// Expected results live in DIR/expected/NAME.json, written by `--bless`. Exits 1 when
@@ -313,6 +347,31 @@ pub fn main() -> ExitCode {
             &sim,
             frequency_scan.as_deref(),
             threads,
+            json,
+            csv.as_deref(),
+            plot.as_deref(),
+        ),
+        Command::Sweep {
+            problem,
+            param,
+            from,
+            to,
+            steps,
+            optimize,
+            run,
+            json,
+            csv,
+            plot,
+        } => commands::sweep(
+            &problem,
+            &commands::SweepRequest {
+                param,
+                from,
+                to,
+                steps: steps as usize,
+                optimize,
+            },
+            &run,
             json,
             csv.as_deref(),
             plot.as_deref(),
