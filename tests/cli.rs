@@ -684,3 +684,62 @@ fn optimize_validate_simulates_the_optimum() {
     assert!((formula - v["performance"]["speed"].as_f64().expect("speed")).abs() < 1e-12);
     assert!(sim.is_finite());
 }
+
+#[test]
+fn pareto_and_check_json_are_identical_across_thread_counts() {
+    let args = |t: &str| {
+        run(&[
+            "pareto",
+            "problems/pzt4_aluminium_biped.toml",
+            "--json",
+            "--points",
+            "6",
+            "--starts",
+            "8",
+            "--threads",
+            t,
+        ])
+    };
+    let (a, b) = (args("1"), args("2"));
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    assert_eq!(a.stdout, b.stdout);
+    let check = |t: &str| run(&["check", "problems", "--json", "--threads", t]);
+    let (a, b) = (check("1"), check("2"));
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    assert_eq!(a.stdout, b.stdout);
+    // and across runs
+    assert_eq!(check("2").stdout, b.stdout);
+}
+
+#[test]
+fn sigint_leaves_the_old_output_whole() {
+    let dir = temp_dir();
+    let out = dir.path().join("trajectory.csv");
+    std::fs::write(&out, "old contents\n").expect("write");
+    // A run that would take minutes: interrupted long before it writes.
+    let mut child = bin()
+        .args([
+            "simulate",
+            "problems/pzt5a_brass_quad.toml",
+            "--cycles",
+            "1000000",
+            "--csv",
+            out.to_str().expect("path"),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(killed.success());
+    let status = child.wait().expect("wait");
+    assert!(!status.success());
+    assert_eq!(
+        std::fs::read_to_string(&out).expect("read"),
+        "old contents\n"
+    );
+}

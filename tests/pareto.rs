@@ -152,3 +152,58 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
         "a bound moves only when optimising"
     );
 }
+
+#[test]
+fn no_grid_design_beats_a_front_point_at_its_tolerance() {
+    use nalgebra::DVector;
+    use stickslip::optimize::nlp::Nlp;
+    let text = r#"
+[materials]
+piezo = "PZT-5H"
+metal = "brass"
+[robot]
+legs = 2
+body_mass = "2 g"
+[substrate]
+friction = 0.3
+[bounds]
+piezo_thickness = ["60 um", "400 um"]
+leg_length = ["4 mm", "12 mm"]
+leg_width = "2 mm"
+voltage = ["20 V", "100 V"]
+frequency = "1 kHz"
+"#;
+    let p = Problem::from_toml(text, "grid").expect("valid");
+    let settings = ParetoSettings {
+        points: 5,
+        tolerance_range: None,
+        optimize: OptimizeSettings::default().with_starts(16),
+    };
+    let front = pareto(&p, &settings).expect("front");
+    for pt in &front.points {
+        let mut q = p.clone();
+        q.constraints.min_mu_max = Some(pt.tau);
+        let nlp = Nlp::new(&q, q.bounds.as_ref().expect("bounds"));
+        let n = nlp.dim();
+        let steps = 40usize;
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..steps.pow(n as u32) {
+            let mut k = i;
+            let x = DVector::from_fn(n, |j, _| {
+                let t = (k % steps) as f64 / (steps - 1) as f64;
+                k /= steps;
+                nlp.lower[j] + t * (nlp.upper[j] - nlp.lower[j])
+            });
+            let v = nlp.values(&x);
+            if v.slacks.iter().all(|&s| s >= 0.0) {
+                best = best.max(v.speed);
+            }
+        }
+        let speed = pt.evaluation.performance.speed;
+        assert!(
+            best <= speed * (1.0 + 1e-9),
+            "tau {}: grid {best} beats the front's {speed}",
+            pt.tau
+        );
+    }
+}
