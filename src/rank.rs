@@ -35,7 +35,8 @@ pub enum RankError {
 
 /// Optimises `problem` for each pair of the listed materials (all of the library when the
 /// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
-/// held to its own piezo's field limit from the library.
+/// held to its own piezo's field limit from the library, unless the problem file sets
+/// `max_field` itself.
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
@@ -77,7 +78,9 @@ pub fn rank(
         .into_par_iter()
         .map(|(piezo, metal)| {
             let mut p = problem.clone();
-            p.constraints.max_field = piezo.max_field;
+            if !p.constraints.max_field_given {
+                p.constraints.max_field = piezo.max_field;
+            }
             p.model.piezo = piezo.clone();
             p.model.metal = metal.clone();
             let optimum = optimize::optimize(&p, settings, &|| {})?;

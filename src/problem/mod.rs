@@ -69,6 +69,8 @@ pub struct Constraints {
     pub max_frequency_ratio: Option<f64>,
     /// `V0/h_p <= max_field`, V/m.
     pub max_field: f64,
+    /// Whether `max_field` was written in the file (otherwise it is the piezo's own).
+    pub max_field_given: bool,
     /// Optional quasi-static tip deflection limit, a fraction of `L`.
     pub max_tip_deflection: Option<f64>,
     /// Optional roughness tolerance target `mu_max >= tau`: not a file key; set by the
@@ -635,6 +637,7 @@ impl Reader<'_> {
             min_frequency_ratio,
             max_frequency_ratio,
             max_field,
+            max_field_given: c.is_some_and(|c| c.max_field.is_some()),
             max_tip_deflection,
             min_mu_max: None,
         })
