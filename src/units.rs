@@ -191,8 +191,14 @@ pub fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dimension), UnitError>
         if t.is_empty() {
             return Err(unknown(unit));
         }
+        // `m^3`, or `m3` (no symbol ends in a digit)
+        let digits = t.trim_end_matches(|c: char| c.is_ascii_digit());
         let (sym, exp) = match t.split_once('^') {
             Some((s, e)) => (s, e.parse::<i8>().map_err(|_| unknown(t))?),
+            None if digits.len() < t.len() && !digits.is_empty() => (
+                digits,
+                t[digits.len()..].parse::<i8>().map_err(|_| unknown(t))?,
+            ),
             None => (t, 1),
         };
         if !(-4..=4).contains(&exp) {
@@ -205,15 +211,26 @@ pub fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dimension), UnitError>
         token.clear();
         Ok(())
     };
+    // whether a factor stands before the next operator
+    let mut factor = false;
     for c in unit.chars() {
-        match c {
-            '/' => {
+        let operator = matches!(c, '/' | '*' | '.' | '·');
+        if operator || c.is_whitespace() {
+            if !token.is_empty() {
                 flush(&mut token, sign)?;
-                sign = -1;
+                factor = true;
             }
-            '*' | '.' | '·' => flush(&mut token, sign)?,
-            c if c.is_whitespace() => return Err(unknown(unit)),
-            c => token.push(c),
+            if operator {
+                if !factor {
+                    return Err(unknown(unit));
+                }
+                factor = false;
+                if c == '/' {
+                    sign = -1;
+                }
+            }
+        } else {
+            token.push(c);
         }
     }
     flush(&mut token, sign)?;
@@ -290,6 +307,8 @@ mod tests {
             ("10 V/mil", Dimension::FIELD, 10.0 / 25.4e-6),
             ("1e-3 m", Dimension::LENGTH, 1e-3),
             ("0.3", Dimension::DIMENSIONLESS, 0.3),
+            ("7750 kg/m3", Dimension::DENSITY, 7750.0),
+            ("0.5 V / um", Dimension::FIELD, 5e5),
         ];
         for (text, dim, si) in cases {
             let got = parse_quantity(text, dim).unwrap_or_else(|e| panic!("{text}: {e}"));

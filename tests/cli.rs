@@ -458,6 +458,31 @@ fn optimize_json_is_identical_across_thread_counts() {
 }
 
 #[test]
+fn optimize_with_every_variable_fixed_is_an_evaluation() {
+    // regression (issue 3): no free variable used to panic in the SQP's eigen-decomposition
+    let dir = temp_dir();
+    let body = GOOD
+        .replace("[\"50 um\", \"300 um\"]", "\"127 um\"")
+        .replace("[\"4 mm\", \"12 mm\"]", "\"10 mm\"")
+        .replace("[\"1 mm\", \"3 mm\"]", "\"2 mm\"")
+        .replace("[\"10 V\", \"100 V\"]", "\"60 V\"")
+        .replace("[\"10 Hz\", \"2 kHz\"]", "\"1 kHz\"");
+    let p = write(dir.path(), "fixed.toml", body.as_bytes());
+    let o = run(&["optimize", p.to_str().expect("path"), "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let e = run(&["evaluate", p.to_str().expect("path"), "--json"]);
+    let w: serde_json::Value = serde_json::from_slice(&e.stdout).expect("json");
+    // the same design, up to the exp(ln x) round trip of the log variables
+    let (a, b) = (
+        v["performance"]["speed"].as_f64().expect("speed"),
+        w["performance"]["speed"].as_f64().expect("speed"),
+    );
+    assert!((a - b).abs() <= 1e-12 * b, "{a} vs {b}");
+    assert_eq!(v["bounds"].as_array().map(Vec::len), Some(0));
+}
+
+#[test]
 fn optimize_out_writes_the_json_file() {
     let dir = temp_dir();
     let out = dir.path().join("opt.json");
@@ -661,6 +686,17 @@ fn simulate_json_has_the_documented_fields() {
         .code(),
         Some(2)
     );
+    // a trajectory too large to hold is refused up front, not run out of memory
+    let o = run(&[
+        "simulate",
+        "problems/pzt5a_brass_quad.toml",
+        "--cycles",
+        "1000000",
+        "--csv",
+        "/dev/null",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("fewer --cycles"));
 }
 
 #[test]
@@ -714,15 +750,15 @@ fn pareto_and_check_json_are_identical_across_thread_counts() {
 #[test]
 fn sigint_leaves_the_old_output_whole() {
     let dir = temp_dir();
-    let out = dir.path().join("trajectory.csv");
+    let out = dir.path().join("front.csv");
     std::fs::write(&out, "old contents\n").expect("write");
-    // A run that would take minutes: interrupted long before it writes.
+    // A front that would take minutes: interrupted long before it writes.
     let mut child = bin()
         .args([
-            "simulate",
+            "pareto",
             "problems/pzt5a_brass_quad.toml",
-            "--cycles",
-            "1000000",
+            "--points",
+            "5000",
             "--csv",
             out.to_str().expect("path"),
         ])

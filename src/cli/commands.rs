@@ -909,6 +909,19 @@ pub fn simulate(
     }
     let mut samples = Vec::new();
     let want_samples = csv_out.is_some() || plot_out.is_some();
+    if want_samples {
+        // every exact step is a sample: refuse a trajectory that would not fit in memory
+        const MAX_SAMPLES: f64 = 5e6;
+        let sim = stickslip::simulate::Simulator::new(&problem.model, &design, &settings)
+            .map_err(sim_err)?;
+        let (stick, slip) = sim.steps_per_half();
+        let estimate = settings.cycles as f64 * 2.0 * stick.max(slip);
+        if estimate > MAX_SAMPLES {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--csv/--plot would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer --cycles"
+            )));
+        }
+    }
     let r = report::simulate(
         &problem,
         &design,

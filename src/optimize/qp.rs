@@ -54,6 +54,9 @@ pub enum QpError {
     /// Clarabel stopped without a solution.
     #[error("QP sub-step failed: {0:?}")]
     Failed(SolverStatus),
+    /// The model gave a non-finite value or derivative at the point.
+    #[error("the model is not finite at this point")]
+    NonFinite,
 }
 
 fn csc(m: &DMatrix<f64>, upper_only: bool) -> CscMatrix<f64> {

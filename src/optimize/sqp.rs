@@ -221,6 +221,20 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .take_param()
             .ok_or_else(|| Error::msg("SQP lost its point"))?;
         let so = nlp.second_order(&x);
+        let finite = so.first.values.speed.is_finite()
+            && so.first.values.slacks.iter().all(|v| v.is_finite())
+            && so.first.speed_gradient.iter().all(|v| v.is_finite())
+            && so.first.jacobian.iter().all(|v| v.is_finite())
+            && so.speed_hessian.iter().all(|v| v.is_finite())
+            && so
+                .slack_hessians
+                .iter()
+                .all(|h| h.iter().all(|v| v.is_finite()));
+        if !finite || x.is_empty() {
+            self.failure = Some(QpError::NonFinite);
+            self.converged = x.is_empty();
+            return Ok((state.param(x), None));
+        }
         let b = self.model_hessian(nlp, &x, &so);
         let gradient = -&so.first.speed_gradient / self.speed_scale;
         let limit = self.settings.step_limit;
