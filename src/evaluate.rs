@@ -26,6 +26,11 @@ pub struct DesignReport {
 }
 
 impl DesignReport {
+    /// The design back in the model's form (the metal thickness as the rule set it).
+    pub fn to_design(&self) -> Design<f64> {
+        Design::from_array(Variable::ALL.map(|v| self.get(v)))
+    }
+
     /// The value of one variable.
     pub fn get(&self, v: Variable) -> f64 {
         match v {

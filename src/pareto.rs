@@ -151,7 +151,7 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
             let starts: Vec<_> = [k.wrapping_sub(1), k + 1]
                 .into_iter()
                 .filter(|&j| j < n && usable(&pass1[j]))
-                .map(|j| nlp.point(&design_of(&pass1[j])))
+                .map(|j| nlp.point(&pass1[j].evaluation.design.to_design()))
                 .collect();
             let first = &pass1[k];
             if starts.is_empty() {
@@ -199,19 +199,6 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
         most_tolerant: point(tau_hi, &tolerant),
         dropped,
     })
-}
-
-fn design_of(o: &Optimum) -> crate::model::Design<f64> {
-    let d = &o.evaluation.design;
-    crate::model::Design {
-        piezo_thickness: d.piezo_thickness,
-        metal_thickness: d.metal_thickness,
-        leg_length: d.leg_length,
-        leg_width: d.leg_width,
-        voltage: d.voltage,
-        frequency: d.frequency,
-        body_mass: d.body_mass,
-    }
 }
 
 /// A point as JSON-ready data.

@@ -1,6 +1,10 @@
 //! Subcommands, argument parsing and exit codes.
 
-mod commands;
+mod common;
+mod evaluate;
+mod optimize;
+mod simulate;
+mod studies;
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -289,12 +293,12 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
-        Command::Materials { json } => commands::materials(json),
+        Command::Materials { json } => evaluate::materials(json),
         Command::Evaluate {
             problem,
             json,
             strict,
-        } => commands::evaluate(&problem, json, strict),
+        } => evaluate::evaluate(&problem, json, strict),
         Command::Optimize {
             problem,
             run,
@@ -302,7 +306,7 @@ pub fn main() -> ExitCode {
             out,
             validate,
             sim,
-        } => commands::optimize(
+        } => optimize::optimize(
             &problem,
             &run,
             json,
@@ -317,7 +321,7 @@ pub fn main() -> ExitCode {
             json,
             csv,
             plot,
-        } => commands::pareto(
+        } => studies::pareto(
             &problem,
             points as usize,
             tolerance_range.as_deref(),
@@ -333,7 +337,7 @@ pub fn main() -> ExitCode {
             run,
             json,
             csv,
-        } => commands::rank(&problem, &piezo, &metal, &run, json, csv.as_deref()),
+        } => studies::rank(&problem, &piezo, &metal, &run, json, csv.as_deref()),
         Command::Simulate {
             problem,
             sim,
@@ -342,7 +346,7 @@ pub fn main() -> ExitCode {
             json,
             csv,
             plot,
-        } => commands::simulate(
+        } => simulate::simulate(
             &problem,
             &sim,
             frequency_scan.as_deref(),
@@ -362,9 +366,9 @@ pub fn main() -> ExitCode {
             json,
             csv,
             plot,
-        } => commands::sweep(
+        } => studies::sweep(
             &problem,
-            &commands::SweepRequest {
+            &studies::SweepRequest {
                 param,
                 from,
                 to,
@@ -382,12 +386,12 @@ pub fn main() -> ExitCode {
             rtol,
             run,
             json,
-        } => commands::check(&dir, bless, rtol, &run, json),
+        } => optimize::check(&dir, bless, rtol, &run, json),
         Command::Paper {
             out,
             format,
             points,
-        } => commands::paper(&out, &format, points as usize),
+        } => evaluate::paper(&out, &format, points as usize),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -1,0 +1,172 @@
+//! Helpers shared by the subcommands.
+
+use std::path::Path;
+
+use anyhow::Context;
+
+use stickslip::optimize::OptimizeSettings;
+use stickslip::problem::Problem;
+use stickslip::report::{self};
+
+use super::{Failure, RunArgs, SimArgs};
+
+pub fn json_text(v: &serde_json::Value) -> String {
+    let mut s =
+        serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    s.push('\n');
+    s
+}
+
+pub fn load(path: &Path) -> Result<Problem, Failure> {
+    Problem::from_file(path).map_err(Failure::input)
+}
+
+/// A rayon pool of the requested size, so results can be compared across thread counts.
+pub fn with_threads<T: Send>(
+    threads: Option<u64>,
+    job: impl FnOnce() -> T + Send,
+) -> Result<T, Failure> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        builder = builder.num_threads(t as usize);
+    }
+    let pool = builder.build().context("cannot start worker threads")?;
+    Ok(pool.install(job))
+}
+
+/// A progress bar on stderr when it is a terminal and the run is long enough to need one.
+pub fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() || total < 64 {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} starts {elapsed}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+pub fn settings(run: &RunArgs) -> OptimizeSettings {
+    OptimizeSettings::default()
+        .with_starts(run.starts as usize)
+        .with_seed(run.seed)
+}
+
+/// The problem's `[simulation]` with the command line's overrides, checked.
+pub fn simulation_settings(
+    problem: &Problem,
+    a: &SimArgs,
+) -> Result<stickslip::simulate::SimulationSettings, Failure> {
+    let mut s = stickslip::simulate::SimulationSettings::from_problem(&problem.simulation);
+    let bad = |flag: &str, v: f64, rule: &str| {
+        Failure::input(anyhow::anyhow!("{flag} must be {rule}, got {v}"))
+    };
+    if let Some(m) = a.modes {
+        s.modes = m as usize;
+    }
+    if let Some(x) = a.damping {
+        if !(0.0..1.0).contains(&x) {
+            return Err(bad("--damping", x, "in [0, 1)"));
+        }
+        s.damping_ratio = x;
+    }
+    if let Some(x) = a.static_friction {
+        if !(x > 0.0 && x < 10.0) {
+            return Err(bad("--static-friction", x, "in (0, 10)"));
+        }
+        s.static_friction = x;
+        if a.kinetic_friction.is_none() {
+            s.kinetic_friction = s.kinetic_friction.min(x);
+        }
+    }
+    if let Some(x) = a.kinetic_friction {
+        if !(x > 0.0 && x < 10.0) {
+            return Err(bad("--kinetic-friction", x, "in (0, 10)"));
+        }
+        s.kinetic_friction = x;
+    }
+    if s.kinetic_friction > s.static_friction {
+        return Err(bad(
+            "--kinetic-friction",
+            s.kinetic_friction,
+            "at most the static friction",
+        ));
+    }
+    if let Some(c) = a.cycles {
+        s.cycles = c as usize;
+    }
+    if let Some(x) = a.settle {
+        if !(x > 0.0 && x < 1.0) {
+            return Err(bad("--settle", x, "in (0, 1)"));
+        }
+        s.settle = x;
+    }
+    Ok(s)
+}
+
+pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> String {
+    let (s, a) = (&r.simulated, &r.analytic);
+    let mut t = format!(
+        "{} modes, {} periods from rest: {}\n",
+        r.modes,
+        r.periods,
+        if r.settled {
+            format!(
+                "settled (spread of the last {} steps {:.1e} of the mean)",
+                r.averaged_periods,
+                s.step_spread / s.step_length.abs().max(1e-300)
+            )
+        } else {
+            format!(
+                "NOT settled: the last {} steps have mean {} and spread {}",
+                r.averaged_periods,
+                report::si(s.step_length, "m"),
+                report::si(s.step_spread, "m")
+            )
+        }
+    );
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "", "simulated", "formula"
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "average speed",
+        report::si(s.speed, "m/s"),
+        report::si(a.speed, "m/s")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "step length",
+        report::si(s.step_length, "m"),
+        report::si(a.step_length, "m")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14} {:>14}\n",
+        "fundamental (stick) / f0",
+        report::si(s.stick_fundamental, "Hz"),
+        report::si(a.natural_frequency, "Hz")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14}\n",
+        "step spread",
+        report::si(s.step_spread, "m")
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14.4}\n",
+        "slip fraction", s.slip_fraction
+    ));
+    t.push_str(&format!(
+        "  {:<26} {:>14}\n",
+        "peak friction",
+        report::si(s.peak_friction, "N")
+    ));
+    t.push_str(&format!(
+        "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
+        100.0 * r.relative_difference
+    ));
+    t
+}

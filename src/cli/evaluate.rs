@@ -1,0 +1,121 @@
+//! `materials`, `evaluate` and `paper`.
+
+use std::path::Path;
+
+use anyhow::Context;
+use serde_json::json;
+
+use stickslip::evaluate::Evaluation;
+use stickslip::materials;
+use stickslip::paper;
+use stickslip::report::{self, plot};
+
+use super::common::*;
+use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
+
+pub fn materials(as_json: bool) -> Result<u8, Failure> {
+    let piezos = materials::piezos();
+    let metals = materials::metals();
+    if as_json {
+        emit(&json_text(&json!({ "piezos": piezos, "metals": metals })));
+        return Ok(EXIT_OK);
+    }
+    let mut s = String::from("piezo ceramics\n");
+    s.push_str(&format!(
+        "  {:<10} {:>10} {:>8} {:>12} {:>10}  {}\n",
+        "name", "Y11E GPa", "kg/m^3", "d31 pm/V", "max V/um", "source"
+    ));
+    for p in &piezos {
+        s.push_str(&format!(
+            "  {:<10} {:>10.1} {:>8.0} {:>12.0} {:>10.2}  {}\n",
+            p.name,
+            p.youngs_modulus / 1e9,
+            p.density,
+            p.d31 / 1e-12,
+            p.max_field / 1e6,
+            p.source
+        ));
+    }
+    s.push_str("\nleg metals\n");
+    s.push_str(&format!(
+        "  {:<18} {:>8} {:>8}  {}\n",
+        "name", "E GPa", "kg/m^3", "source"
+    ));
+    for m in &metals {
+        s.push_str(&format!(
+            "  {:<18} {:>8.1} {:>8.0}  {}\n",
+            m.name,
+            m.youngs_modulus / 1e9,
+            m.density,
+            m.source
+        ));
+    }
+    emit(&s);
+    Ok(EXIT_OK)
+}
+
+pub fn evaluate(path: &Path, as_json: bool, strict: bool) -> Result<u8, Failure> {
+    let problem = load(path)?;
+    let design = problem
+        .require_design()
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let e = Evaluation::new(&problem, design);
+    if as_json {
+        emit(&json_text(&report::evaluation_json(&e)));
+    } else {
+        emit(&report::evaluation_table(
+            &e,
+            &format!("{} ({})", problem.name, path.display()),
+        ));
+    }
+    Ok(if strict && !e.feasible() {
+        EXIT_CHECK_FAILED
+    } else {
+        EXIT_OK
+    })
+}
+
+pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut csv3 = csv::Writer::from_writer(Vec::new());
+    csv3.write_record(["zeta", "alpha_f_mu_max"])?;
+    for (z, y) in paper::figure3(points) {
+        csv3.write_record([z.to_string(), y.to_string()])?;
+    }
+    let fig4 = paper::figure4(points);
+    let mut csv4 = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["zeta".to_string()];
+    header.extend(
+        fig4.iter()
+            .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4}")),
+    );
+    csv4.write_record(&header)?;
+    for i in 0..points {
+        let mut row = vec![fig4[0].1[i].0.to_string()];
+        row.extend(fig4.iter().map(|(_, pts)| pts[i].1.to_string()));
+        csv4.write_record(&row)?;
+    }
+    let files = [
+        ("fig3.csv", csv3.into_inner().context("csv")?),
+        ("fig4.csv", csv4.into_inner().context("csv")?),
+    ];
+    for (name, bytes) in files {
+        let p = out.join(name);
+        report::write_atomic(&p, &bytes)
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    plot::save(
+        &out.join(format!("fig3.{format}")),
+        &[paper::figure3_chart(points)],
+    )?;
+    plot::save(
+        &out.join(format!("fig4.{format}")),
+        &[paper::figure4_chart(points)],
+    )?;
+    emit(&format!(
+        "wrote {0}/fig3.csv, {0}/fig4.csv, {0}/fig3.{1}, {0}/fig4.{1}\n",
+        out.display(),
+        format
+    ));
+    Ok(EXIT_OK)
+}

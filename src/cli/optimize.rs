@@ -1,0 +1,179 @@
+//! `optimize` and `check`.
+
+use std::path::Path;
+
+use anyhow::Context;
+use serde_json::json;
+
+use stickslip::optimize::{self, Status};
+use stickslip::report::{self};
+
+use super::common::*;
+use super::{
+    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, SimArgs,
+    emit,
+};
+
+pub fn optimize(
+    path: &Path,
+    run: &RunArgs,
+    as_json: bool,
+    out: Option<&Path>,
+    validate: Option<&SimArgs>,
+) -> Result<u8, Failure> {
+    let problem = load(path)?;
+    let bar = progress_bar(run.starts, run.quiet);
+    let tick = || bar.inc(1);
+    let optimum = with_threads(run.threads, || {
+        optimize::optimize(&problem, &settings(run), &tick)
+    })?
+    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    bar.finish_and_clear();
+    let mut json = report::optimum::optimum_json(&optimum);
+    let mut validation_text = String::new();
+    if let (Some(sim), Status::Optimal | Status::NotConverged) = (validate, optimum.status) {
+        let settings = simulation_settings(&problem, sim)?;
+        let design = optimum.evaluation.design.to_design();
+        let r = stickslip::simulate::report::simulate(&problem, &design, &settings, None)
+            .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
+        json["validation"] = serde_json::to_value(&r).context("json")?;
+        validation_text = simulation_table(&r);
+    }
+    if let Some(out) = out {
+        report::write_atomic(out, json_text(&json).as_bytes())
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if as_json {
+        emit(&json_text(&json));
+    } else {
+        emit(&report::optimum::optimum_table(
+            &optimum,
+            &format!("{} ({})", problem.name, path.display()),
+        ));
+        if !validation_text.is_empty() {
+            emit(&format!(
+                "\ntime-domain check of the optimum\n{validation_text}"
+            ));
+        }
+    }
+    Ok(match optimum.status {
+        Status::Optimal => EXIT_OK,
+        Status::Infeasible => EXIT_INFEASIBLE,
+        Status::NotConverged => EXIT_NOT_CONVERGED,
+    })
+}
+
+pub fn check(
+    dir: &Path,
+    bless: bool,
+    rtol: f64,
+    run: &RunArgs,
+    as_json: bool,
+) -> Result<u8, Failure> {
+    use rayon::prelude::*;
+    use stickslip::check::{self, Expected};
+    if !(rtol.is_finite() && rtol >= 0.0) {
+        return Err(Failure::input(anyhow::anyhow!(
+            "--rtol must be a non-negative number, got {rtol}"
+        )));
+    }
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read folder {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Failure::input(anyhow::anyhow!(
+            "no problem files (*.toml) in {}",
+            dir.display()
+        )));
+    }
+    let problems = files
+        .iter()
+        .map(|f| load(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let settings = settings(run);
+    let optima = with_threads(run.threads, || {
+        problems
+            .par_iter()
+            .map(|p| optimize::optimize(p, &settings, &|| {}))
+            .collect::<Vec<_>>()
+    })?;
+    let expected_dir = dir.join("expected");
+    let mut failed = false;
+    let mut rows = Vec::new();
+    let mut text = String::new();
+    for ((file, problem), optimum) in files.iter().zip(&problems).zip(optima) {
+        let optimum =
+            optimum.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
+        let stem = file
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let now = Expected::of(&problem.name, &optimum);
+        let path = expected_dir.join(format!("{stem}.json"));
+        if bless {
+            if Expected::solved(&optimum) {
+                std::fs::create_dir_all(&expected_dir)
+                    .with_context(|| format!("cannot create {}", expected_dir.display()))?;
+                let body = serde_json::to_string_pretty(&now).context("json")? + "\n";
+                report::write_atomic(&path, body.as_bytes())
+                    .with_context(|| format!("cannot write {}", path.display()))?;
+                text.push_str(&format!("blessed {}\n", path.display()));
+                rows.push(json!({"problem": stem, "result": "blessed"}));
+            } else {
+                failed = true;
+                text.push_str(&format!("NOT blessed {stem}: status {}\n", now.status));
+                rows.push(json!({"problem": stem, "result": "not_blessed", "status": now.status}));
+            }
+            continue;
+        }
+        let old: Option<Expected> = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok());
+        match old {
+            None => {
+                failed = true;
+                text.push_str(&format!(
+                    "{stem}: no expected result ({}); run `stickslip check --bless` on purpose\n",
+                    path.display()
+                ));
+                rows.push(json!({"problem": stem, "result": "missing_expected"}));
+            }
+            Some(old) => {
+                let changes = check::compare(&old, &now, rtol);
+                if changes.is_empty() {
+                    text.push_str(&format!(
+                        "{stem}: ok (speed {}, within rtol {rtol:e})\n",
+                        report::si(now.speed, "m/s")
+                    ));
+                    rows.push(json!({"problem": stem, "result": "ok"}));
+                } else {
+                    failed = true;
+                    text.push_str(&format!(
+                        "{stem}: MOVED\n  {:<18} {:>20} {:>20} {:>12}\n",
+                        "quantity", "old", "new", "rel. change"
+                    ));
+                    for c in &changes {
+                        let r = c
+                            .relative_change
+                            .map_or("-".to_string(), |r| format!("{r:.3e}"));
+                        text.push_str(&format!(
+                            "  {:<18} {:>20} {:>20} {:>12}\n",
+                            c.quantity, c.old, c.new, r
+                        ));
+                    }
+                    rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
+                }
+            }
+        }
+    }
+    if as_json {
+        emit(&json_text(
+            &json!({"passed": !failed, "rtol": rtol, "problems": rows}),
+        ));
+    } else {
+        emit(&text);
+    }
+    Ok(if failed { EXIT_CHECK_FAILED } else { EXIT_OK })
+}

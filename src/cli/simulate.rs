@@ -1,0 +1,247 @@
+//! `simulate` and its frequency scan.
+
+use std::path::Path;
+
+use anyhow::Context;
+
+use stickslip::report::plot;
+
+use super::common::*;
+use super::{EXIT_OK, Failure, SimArgs, emit};
+
+pub fn simulate(
+    path: &Path,
+    sim: &SimArgs,
+    scan: Option<&[String]>,
+    threads: Option<u64>,
+    as_json: bool,
+    csv_out: Option<&Path>,
+    plot_out: Option<&Path>,
+) -> Result<u8, Failure> {
+    use stickslip::simulate::report;
+    use stickslip::units::{Dimension, parse_quantity};
+    let problem = load(path)?;
+    let design = *problem
+        .require_design()
+        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let settings = simulation_settings(&problem, sim)?;
+    let sim_err = |e: stickslip::simulate::SimulationError| {
+        Failure::input(anyhow::anyhow!("{}: {e}", path.display()))
+    };
+    if let Some(scan) = scan {
+        let freq = |s: &str| -> Result<f64, Failure> {
+            let f = parse_quantity(s, Dimension::FREQUENCY)
+                .map_err(|e| Failure::input(anyhow::anyhow!("--frequency-scan: {e}")))?;
+            if f > 0.0 {
+                Ok(f)
+            } else {
+                Err(Failure::input(anyhow::anyhow!(
+                    "--frequency-scan: frequencies must be positive, got {s}"
+                )))
+            }
+        };
+        let (low, high) = (freq(&scan[0])?, freq(&scan[1])?);
+        let count: usize = scan[2]
+            .parse()
+            .ok()
+            .filter(|&n: &usize| (1..=10_000).contains(&n))
+            .ok_or_else(|| {
+                Failure::input(anyhow::anyhow!(
+                    "--frequency-scan: N must be a whole number from 1 to 10000, got {}",
+                    scan[2]
+                ))
+            })?;
+        if low > high {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--frequency-scan: A = {low} Hz exceeds B = {high} Hz"
+            )));
+        }
+        let result = with_threads(threads, || {
+            report::frequency_scan(&problem, &design, &settings, low, high, count)
+        })?
+        .map_err(sim_err)?;
+        if let Some(out) = csv_out {
+            let mut w = csv::Writer::from_writer(Vec::new());
+            w.write_record([
+                "frequency [Hz]",
+                "simulated_speed [m/s]",
+                "analytic_speed [m/s]",
+                "settled",
+            ])?;
+            for p in &result.points {
+                w.write_record([
+                    p.frequency.to_string(),
+                    p.simulated_speed.to_string(),
+                    p.analytic_speed.to_string(),
+                    p.settled.to_string(),
+                ])?;
+            }
+            let bytes = w.into_inner().context("csv")?;
+            stickslip::report::write_atomic(out, &bytes)
+                .with_context(|| format!("cannot write {}", out.display()))?;
+        }
+        if let Some(out) = plot_out {
+            let chart = plot::Chart {
+                title: format!("{}: speed against drive frequency", problem.name),
+                x_label: "drive frequency (Hz)".into(),
+                y_label: "average speed (mm/s)".into(),
+                series: vec![
+                    plot::Series {
+                        name: format!("simulated, {} modes", settings.modes),
+                        points: result
+                            .points
+                            .iter()
+                            .map(|p| (p.frequency, p.simulated_speed * 1e3))
+                            .collect(),
+                        markers: true,
+                    },
+                    plot::Series {
+                        name: "formula (eqs. 39-42)".into(),
+                        points: result
+                            .points
+                            .iter()
+                            .map(|p| (p.frequency, p.analytic_speed * 1e3))
+                            .collect(),
+                        markers: false,
+                    },
+                ],
+                labels: vec![],
+            };
+            plot::save(out, &[chart])?;
+        }
+        if as_json {
+            emit(&json_text(&serde_json::to_value(&result).context("json")?));
+        } else {
+            let mut t = format!(
+                "{} ({}): frequency scan, {} modes\n  {:>12} {:>14} {:>14} {:>9} {:>8}\n",
+                problem.name,
+                path.display(),
+                settings.modes,
+                "frequency",
+                "simulated",
+                "formula",
+                "diff",
+                "settled"
+            );
+            for p in &result.points {
+                t.push_str(&format!(
+                    "  {:>12} {:>14} {:>14} {:>+8.1}% {:>8}\n",
+                    stickslip::report::si(p.frequency, "Hz"),
+                    stickslip::report::si(p.simulated_speed, "m/s"),
+                    stickslip::report::si(p.analytic_speed, "m/s"),
+                    100.0 * (p.simulated_speed - p.analytic_speed) / p.analytic_speed,
+                    p.settled
+                ));
+            }
+            t.push_str(&format!(
+                "simulated speed peaks at {}\n",
+                stickslip::report::si(result.peak_frequency, "Hz")
+            ));
+            t.push_str(&match result.agreement_ceiling {
+                Some(f) => format!(
+                    "the formula agrees within 10% at every scanned frequency up to {}\n",
+                    stickslip::report::si(f, "Hz")
+                ),
+                None => {
+                    "the formula is off by more than 10% already at the lowest scanned frequency\n"
+                        .to_string()
+                }
+            });
+            emit(&t);
+        }
+        return Ok(EXIT_OK);
+    }
+    let mut samples = Vec::new();
+    let want_samples = csv_out.is_some() || plot_out.is_some();
+    if want_samples {
+        // every exact step is a sample: refuse a trajectory that would not fit in memory
+        const MAX_SAMPLES: f64 = 5e6;
+        let sim = stickslip::simulate::Simulator::new(&problem.model, &design, &settings)
+            .map_err(sim_err)?;
+        let (stick, slip) = sim.steps_per_half();
+        let estimate = settings.cycles as f64 * 2.0 * stick.max(slip);
+        if estimate > MAX_SAMPLES {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--csv/--plot would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer --cycles"
+            )));
+        }
+    }
+    let r = report::simulate(
+        &problem,
+        &design,
+        &settings,
+        want_samples.then_some(&mut samples),
+    )
+    .map_err(sim_err)?;
+    if let Some(out) = csv_out {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record([
+            "time [s]",
+            "voltage [V]",
+            "tip_position [m]",
+            "body_position [m]",
+            "centre_of_mass [m]",
+            "friction_force [N]",
+            "phase",
+        ])?;
+        for s in &samples {
+            w.write_record([
+                s.time.to_string(),
+                s.voltage.to_string(),
+                s.tip.to_string(),
+                s.body.to_string(),
+                s.centre_of_mass.to_string(),
+                s.friction.to_string(),
+                if s.slipping { "slip" } else { "stick" }.to_string(),
+            ])?;
+        }
+        let bytes = w.into_inner().context("csv")?;
+        stickslip::report::write_atomic(out, &bytes)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    if let Some(out) = plot_out {
+        let period = 1.0 / design.frequency;
+        let t_end = samples.last().map_or(0.0, |s| s.time);
+        let shown: Vec<_> = samples
+            .iter()
+            .filter(|s| s.time >= t_end - 5.0 * period)
+            .collect();
+        let staircase = plot::Chart {
+            title: format!("{}: body position over the last periods", problem.name),
+            x_label: "time (ms)".into(),
+            y_label: "body position (um)".into(),
+            series: vec![plot::Series {
+                name: "body".into(),
+                points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
+                markers: false,
+            }],
+            labels: vec![],
+        };
+        let friction = plot::Chart {
+            title: "friction force on the tip".into(),
+            x_label: "time (ms)".into(),
+            y_label: "friction (mN)".into(),
+            series: vec![plot::Series {
+                name: "friction".into(),
+                points: shown
+                    .iter()
+                    .map(|s| (s.time * 1e3, s.friction * 1e3))
+                    .collect(),
+                markers: false,
+            }],
+            labels: vec![],
+        };
+        plot::save(out, &[staircase, friction])?;
+    }
+    if as_json {
+        emit(&json_text(&serde_json::to_value(&r).context("json")?));
+    } else {
+        emit(&format!(
+            "{} ({}): time-domain simulation\n{}",
+            problem.name,
+            path.display(),
+            simulation_table(&r)
+        ));
+    }
+    Ok(EXIT_OK)
+}
