@@ -254,20 +254,7 @@ pub fn sweep(
             }
             Some(s) => {
                 let o = optimize::optimize(p, s, &|| {})?;
-                let mut active: Vec<String> = o
-                    .certificate
-                    .constraints
-                    .iter()
-                    .filter(|c| c.active)
-                    .map(|c| c.kind.name().to_string())
-                    .collect();
-                active.extend(
-                    o.certificate
-                        .bounds
-                        .iter()
-                        .filter(|b| b.active.is_some())
-                        .map(|b| b.variable.key().to_string()),
-                );
+                let active = o.certificate.active_names();
                 Ok(SweepPoint {
                     value,
                     evaluation: o.evaluation,

@@ -198,23 +198,7 @@ pub fn rank(
         rank::rank(&problem, piezos, metals, &settings(run))
     })?
     .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
-    let active = |o: &stickslip::optimize::Optimum| {
-        let mut a: Vec<String> = o
-            .certificate
-            .constraints
-            .iter()
-            .filter(|c| c.active)
-            .map(|c| c.kind.name().to_string())
-            .collect();
-        a.extend(
-            o.certificate
-                .bounds
-                .iter()
-                .filter(|b| b.active.is_some())
-                .map(|b| b.variable.key().to_string()),
-        );
-        a
-    };
+    let active = |o: &stickslip::optimize::Optimum| o.certificate.active_names();
     let rows: Vec<serde_json::Value> = ranked
         .iter()
         .enumerate()

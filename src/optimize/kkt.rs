@@ -80,6 +80,23 @@ pub struct Certificate {
     pub kkt_residual: f64,
 }
 
+impl Certificate {
+    /// The names of the active constraints, then of the variables on a bound.
+    pub fn active_names(&self) -> Vec<String> {
+        let constraints = self
+            .constraints
+            .iter()
+            .filter(|c| c.active)
+            .map(|c| c.kind.name().to_string());
+        let bounds = self
+            .bounds
+            .iter()
+            .filter(|b| b.active.is_some())
+            .map(|b| b.variable.key().to_string());
+        constraints.chain(bounds).collect()
+    }
+}
+
 /// Lawson-Hanson non-negative least squares: `min |A y - b|` with `y >= 0`.
 pub fn nnls(a: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
     let p = a.ncols();
