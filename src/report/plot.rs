@@ -53,7 +53,9 @@ pub enum PlotError {
     },
 }
 
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
