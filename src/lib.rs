@@ -10,7 +10,53 @@
 //! - **Constraints** of a design: [`constraints`].
 //! - **The paper's figures**: [`paper`].
 //! - **Reports** (tables, JSON, plots, atomic files): [`report`].
+//! - **Optimise**: [`optimize::optimize`] returns the design, its status and its KKT
+//!   [`optimize::Certificate`] with shadow prices.
+//! - **Pareto fronts, ranking and sweeps**: [`pareto`], [`rank`], [`sweep`].
+//! - **Simulate** in the time domain: [`simulate`].
+//! - **Regression checks** of optimal designs: [`check`].
 //! - **Units** of problem files: [`units`]; **materials**: [`materials`].
+//!
+//! ```
+//! use stickslip::evaluate::Evaluation;
+//! use stickslip::optimize::{self, OptimizeSettings, Status};
+//! use stickslip::problem::Problem;
+//!
+//! let text = r#"
+//! [materials]
+//! piezo = "PZT-5A"
+//! metal = "brass"
+//! [robot]
+//! legs = 1
+//! body_mass = "1 g"
+//! [substrate]
+//! friction = 0.2
+//! [bounds]
+//! piezo_thickness = ["60 um", "400 um"]
+//! leg_length = "10 mm"
+//! leg_width = "2 mm"
+//! voltage = "100 V"
+//! frequency = ["10 Hz", "5 kHz"]
+//! [constraints]
+//! max_frequency_ratio = 4
+//! [design]
+//! piezo_thickness = "127 um"
+//! frequency = "1 kHz"
+//! "#;
+//! let problem = Problem::from_toml(text, "example").expect("a valid problem");
+//!
+//! // The fixed design: 69.7 mm/s (the hand-worked design of tests/model.rs).
+//! let design = problem.design.as_ref().expect("a [design] table");
+//! let e = Evaluation::new(&problem, design);
+//! assert!((e.performance.speed - 0.0697393859073412).abs() < 1e-12);
+//!
+//! // The fastest design: f sits on its ceiling 4 f0, and h_p on the drive-field limit.
+//! let o = optimize::optimize(&problem, &OptimizeSettings::default(), &|| {}).expect("bounds");
+//! assert_eq!(o.status, Status::Optimal);
+//! let f0 = o.evaluation.performance.natural_frequency;
+//! assert!((o.evaluation.design.frequency - 4.0 * f0).abs() < 1e-9 * f0);
+//! assert!(o.certificate.kkt_residual < 1e-8);
+//! ```
 #![warn(missing_docs)]
 
 pub mod check;
