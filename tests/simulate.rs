@@ -263,3 +263,39 @@ fn friction_never_exceeds_the_static_limit() {
     assert!(r.simulated.peak_friction <= 0.25 * weight * (1.0 + 1e-9));
     assert!(r.simulated.slip_fraction > 0.0 && r.simulated.slip_fraction < 1.0);
 }
+
+mod random_designs {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+        /// Any design simulates to finite figures, or says clearly why it cannot; the
+        /// friction never exceeds the static limit.
+        #[test]
+        fn simulation_is_finite_or_refused(
+            hp in 50e-6f64..400e-6, l in 3e-3f64..20e-3, b in 0.5e-3f64..4e-3, body in 0.1e-3f64..50e-3,
+            v in 10.0f64..200.0, ratio in 1.0f64..8.0, mu in 0.05f64..1.5, modes in 1usize..5, xi in 0.0f64..0.1,
+        ) {
+            let p = Problem::from_toml(ISSUE, "issue").expect("valid");
+            let mut d = p.design.expect("design");
+            d.piezo_thickness = hp;
+            d.leg_length = l;
+            d.leg_width = b;
+            d.body_mass = body;
+            d.voltage = v;
+            d.frequency = ratio * p.model.evaluate(&d, mu).natural_frequency;
+            let mut s = settings(modes, xi, mu, mu);
+            s.cycles = 30;
+            let mut samples = Vec::new();
+            match simulate(&p, &d, &s, Some(&mut samples)) {
+                Ok(r) => {
+                    prop_assert!(r.simulated.speed.is_finite() && r.simulated.step_spread.is_finite());
+                    let weight = p.model.evaluate(&d, mu).total_mass * GRAVITY;
+                    prop_assert!(samples.iter().all(|x| x.friction.abs() <= mu * weight * (1.0 + 1e-9)));
+                }
+                Err(e) => prop_assert!(!e.to_string().is_empty()),
+            }
+        }
+    }
+}

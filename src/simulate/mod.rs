@@ -95,6 +95,18 @@ pub enum SimulationError {
     /// The slip-phase mass matrix is not positive definite (a leg of no mass).
     #[error("the slip-phase mass matrix is singular (zeta = {0}): the tip has no inertia")]
     SingularSlip(f64),
+    /// The fastest mode needs more exact steps than can be taken in reasonable time.
+    #[error(
+        "the {phase} phase's fastest mode needs {steps:.0} steps per half-period (at most {max:.0}): use fewer modes"
+    )]
+    TooStiff {
+        /// stick or slip
+        phase: &'static str,
+        /// the steps it would take
+        steps: f64,
+        /// the most allowed
+        max: f64,
+    },
     /// Events came too fast to follow (stick-slip chatter).
     #[error("more than {0} stick-slip events in one half-period: the motion chatters")]
     Chatter(usize),
@@ -168,14 +180,22 @@ impl Simulator {
         let half = dynamics.period / 2.0;
         // Exact steps short enough against the fastest mode that no event is stepped over.
         let per_cycle = settings.samples_per_cycle.max(2.0);
-        let step_for = |w: f64| {
+        const MAX_STEPS_PER_HALF: f64 = 2e5;
+        let step_for = |w: f64, phase: &'static str| {
             let n = (half * w / (2.0 * std::f64::consts::PI) * per_cycle)
                 .ceil()
                 .max(settings.steps_per_half as f64);
-            half / n.min(1e7)
+            if n.is_nan() || n > MAX_STEPS_PER_HALF {
+                return Err(SimulationError::TooStiff {
+                    phase,
+                    steps: n,
+                    max: MAX_STEPS_PER_HALF,
+                });
+            }
+            Ok(half / n)
         };
-        let step_stick = step_for(dynamics.highest_frequency(Phase::Stick));
-        let step_slip = step_for(dynamics.highest_frequency(Phase::Slip(1.0)));
+        let step_stick = step_for(dynamics.highest_frequency(Phase::Stick), "stick")?;
+        let step_slip = step_for(dynamics.highest_frequency(Phase::Slip(1.0)), "slip")?;
         let hold_rows = [
             dynamics.holding_row(Self::offset(0)),
             dynamics.holding_row(Self::offset(1)),
