@@ -72,10 +72,10 @@ fn front(c: &mut Criterion) {
 }
 
 fn simulation(c: &mut Criterion) {
-    use stickslip::simulate::{SimulationSettings, report::simulate};
+    use stickslip::simulate::report::simulate;
     let p = problem("pzt5a_brass_quad");
     let design = *p.design.as_ref().expect("design");
-    let settings = SimulationSettings::from_problem(&p.simulation);
+    let settings = p.simulation;
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
     group.bench_function("200 periods, 3 modes (pzt5a_brass_quad)", |b| {

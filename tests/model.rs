@@ -46,6 +46,19 @@ fn paper_eqs_45_46_common_point() {
     assert!(normalised_speed(1.0, 0.45) > normalised_speed(0.0, 0.45));
 }
 
+/// The design worked by hand below (its metal thickness is set by Wang's rule).
+fn hand_design() -> Design<f64> {
+    Design {
+        piezo_thickness: 127e-6,
+        metal_thickness: 0.0,
+        leg_length: 10e-3,
+        leg_width: 2e-3,
+        voltage: 100.0,
+        frequency: 1000.0,
+        body_mass: 1e-3,
+    }
+}
+
 /// PZT-5A (61 GPa, 7750 kg/m^3, |d31| 171 pm/V) on brass (100 GPa, 8500 kg/m^3), Wang rule,
 /// h_p = 127 um, L = 10 mm, b = 2 mm, one leg, m_b = 1 g, V0 = 100 V, f = 1 kHz, mu = 0.2.
 ///
@@ -64,15 +77,7 @@ fn paper_eqs_45_46_common_point() {
 #[test]
 fn design_worked_by_hand() {
     let model = pzt5a_brass(1, ThicknessRule::Wang);
-    let design = Design {
-        piezo_thickness: 127e-6,
-        metal_thickness: 0.0,
-        leg_length: 10e-3,
-        leg_width: 2e-3,
-        voltage: 100.0,
-        frequency: 1000.0,
-        body_mass: 1e-3,
-    };
+    let design = hand_design();
     let p = model.evaluate(&design, 0.2);
     let expect = [
         (p.metal_thickness, 9.91901708840145e-05),
@@ -108,15 +113,7 @@ fn design_worked_by_hand() {
 #[test]
 fn no_net_motion_above_mu_max() {
     let model = pzt5a_brass(1, ThicknessRule::Wang);
-    let design = Design {
-        piezo_thickness: 127e-6,
-        metal_thickness: 0.0,
-        leg_length: 10e-3,
-        leg_width: 2e-3,
-        voltage: 100.0,
-        frequency: 1000.0,
-        body_mass: 1e-3,
-    };
+    let design = hand_design();
     let p = model.evaluate(&design, 2.0);
     assert!(!p.net_motion());
     assert_eq!(p.speed(), 0.0);

@@ -60,7 +60,7 @@ pub fn simulation_settings(
     problem: &Problem,
     a: &SimArgs,
 ) -> Result<stickslip::simulate::SimulationSettings, Failure> {
-    let mut s = stickslip::simulate::SimulationSettings::from_problem(&problem.simulation);
+    let mut s = problem.simulation;
     let bad = |flag: &str, v: f64, rule: &str| {
         Failure::input(anyhow::anyhow!("{flag} must be {rule}, got {v}"))
     };

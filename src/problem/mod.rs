@@ -75,21 +75,42 @@ pub struct Constraints {
     pub min_mu_max: Option<f64>,
 }
 
-/// The `[simulation]` settings.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+/// The `[simulation]` settings, and the simulator's numerical ones (not file keys).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SimulationSettings {
     /// Number of cantilever modes, 1 to 10.
     pub modes: usize,
     /// Modal damping ratio `xi`, in `[0, 1)`.
     pub damping_ratio: f64,
-    /// Static friction coefficient (default: the substrate's).
+    /// Static friction coefficient (default: the substrate's; the library also takes
+    /// infinity, a pinned tip).
     pub static_friction: f64,
     /// Kinetic friction coefficient (default: the substrate's), not above the static one.
     pub kinetic_friction: f64,
     /// Periods to simulate.
     pub cycles: usize,
-    /// Relative change of the step per period below which the motion counts as settled.
+    /// Relative spread of the last periods' steps below which the motion counts as settled.
     pub settle: f64,
+    /// Exact steps per half-period at least; finer where the fastest mode needs it.
+    pub steps_per_half: usize,
+    /// Exact steps per cycle of the fastest mode: how finely the event functions are
+    /// sampled for sign changes (the solution itself is exact at any step).
+    pub samples_per_cycle: f64,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        SimulationSettings {
+            modes: 3,
+            damping_ratio: 0.01,
+            static_friction: 0.3,
+            kinetic_friction: 0.3,
+            cycles: 200,
+            settle: 1e-6,
+            steps_per_half: 64,
+            samples_per_cycle: 12.0,
+        }
+    }
 }
 
 /// A checked problem.

@@ -570,6 +570,7 @@ impl Reader<'_> {
             kinetic_friction,
             cycles,
             settle,
+            ..SimulationSettings::default()
         })
     }
 

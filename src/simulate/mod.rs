@@ -15,43 +15,7 @@ pub use dynamics::{LegDynamics, Phase};
 
 use crate::model::{Design, LegModel};
 
-/// Settings of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SimulationSettings {
-    /// Number of cantilever modes.
-    pub modes: usize,
-    /// Modal damping ratio `xi`.
-    pub damping_ratio: f64,
-    /// Static friction coefficient (may be infinite: the tip is pinned).
-    pub static_friction: f64,
-    /// Kinetic friction coefficient.
-    pub kinetic_friction: f64,
-    /// Periods to simulate.
-    pub cycles: usize,
-    /// Relative spread of the last periods' steps below which the motion has settled.
-    pub settle: f64,
-    /// Exact steps per half-period at least; finer where the fastest mode needs it.
-    pub steps_per_half: usize,
-    /// Exact steps per cycle of the fastest mode: how finely the event functions are
-    /// sampled for sign changes (the solution itself is exact at any step).
-    pub samples_per_cycle: f64,
-}
-
-impl SimulationSettings {
-    /// From a problem's `[simulation]` table.
-    pub fn from_problem(s: &crate::problem::SimulationSettings) -> Self {
-        SimulationSettings {
-            modes: s.modes,
-            damping_ratio: s.damping_ratio,
-            static_friction: s.static_friction,
-            kinetic_friction: s.kinetic_friction,
-            cycles: s.cycles,
-            settle: s.settle,
-            steps_per_half: 64,
-            samples_per_cycle: 12.0,
-        }
-    }
-}
+pub use crate::problem::SimulationSettings;
 
 /// The state of the robot.
 #[derive(Debug, Clone, PartialEq)]
