@@ -257,67 +257,35 @@ impl Reader<'_> {
         })
     }
 
-    fn piezo(&self, item: &Item) -> Result<Piezo, ProblemError> {
-        const KEY: &str = "materials.piezo";
+    /// A material by library name, or an inline table read by `inline`.
+    fn material<M, R: serde::de::DeserializeOwned>(
+        &self,
+        item: &Item,
+        key: &str,
+        kind: &str,
+        lookup: impl Fn(&str) -> Option<M>,
+        known: Vec<String>,
+        inline: impl FnOnce(R) -> Result<M, ProblemError>,
+    ) -> Result<M, ProblemError> {
         match item.get_ref() {
-            Value::String(name) => materials::piezo(name).ok_or_else(|| {
-                let known: Vec<_> = materials::piezos().into_iter().map(|p| p.name).collect();
+            Value::String(name) => lookup(name).ok_or_else(|| {
                 self.err(
                     item,
-                    KEY,
-                    format!("unknown piezo `{name}` (known: {})", known.join(", ")),
+                    key,
+                    format!("unknown {kind} `{name}` (known: {})", known.join(", ")),
                 )
             }),
             Value::Table(t) => {
-                let raw: raw::RawPiezo =
-                    Value::Table(t.clone())
-                        .try_into()
-                        .map_err(|e: toml::de::Error| {
-                            self.err(item, KEY, e.message().trim().to_string())
-                        })?;
-                let field =
-                    |v: &Option<Value>, k: &str, dim| -> Result<Option<f64>, ProblemError> {
-                        let key = format!("{KEY}.{k}");
-                        v.as_ref()
-                            .map(|v| {
-                                self.positive_or_signed(
-                                    &toml::Spanned::new(item.span(), v.clone()),
-                                    &key,
-                                    dim,
-                                    k == "d31",
-                                )
-                            })
-                            .transpose()
-                    };
-                let need = |v: Option<f64>, k: &str| {
-                    v.ok_or_else(|| {
-                        self.err(
-                            item,
-                            &format!("{KEY}.{k}"),
-                            "missing in the inline piezo table",
-                        )
-                    })
-                };
-                let d31 = need(field(&raw.d31, "d31", Dimension::PIEZO_COEFFICIENT)?, "d31")?;
-                Ok(Piezo {
-                    name: raw.name.unwrap_or_else(|| "inline".into()),
-                    youngs_modulus: need(
-                        field(&raw.youngs_modulus, "youngs_modulus", Dimension::MODULUS)?,
-                        "youngs_modulus",
-                    )?,
-                    density: need(
-                        field(&raw.density, "density", Dimension::DENSITY)?,
-                        "density",
-                    )?,
-                    d31,
-                    max_field: field(&raw.max_field, "max_field", Dimension::FIELD)?
-                        .unwrap_or(f64::NAN),
-                    source: "problem file".into(),
-                })
+                let raw: R = Value::Table(t.clone())
+                    .try_into()
+                    .map_err(|e: toml::de::Error| {
+                        self.err(item, key, e.message().trim().to_string())
+                    })?;
+                inline(raw)
             }
             other => Err(self.err(
                 item,
-                KEY,
+                key,
                 format!(
                     "expected a library name or an inline table, found {}",
                     type_name(other)
@@ -326,76 +294,109 @@ impl Reader<'_> {
         }
     }
 
-    /// Items of an inline table lack spans of their own; errors point at the table.
-    fn positive_or_signed(
+    /// One number of an inline material table `table` (key `key.name`), if given: positive,
+    /// or for `d31` nonzero. Items of an inline table lack spans of their own; errors point
+    /// at the table.
+    fn inline_field(
         &self,
-        item: &Item,
+        table: &Item,
         key: &str,
+        name: &str,
+        value: &Option<Value>,
         dim: Dimension,
-        signed: bool,
-    ) -> Result<f64, ProblemError> {
-        let x = self.quantity(item, key, dim)?;
+    ) -> Result<Option<f64>, ProblemError> {
+        let key = format!("{key}.{name}");
+        let Some(v) = value else { return Ok(None) };
+        let item = toml::Spanned::new(table.span(), v.clone());
+        let x = self.quantity(&item, &key, dim)?;
+        let signed = name == "d31";
         if (signed && x == 0.0) || (!signed && x <= 0.0) {
+            let rule = if signed { "nonzero" } else { "positive" };
             return Err(self.err(
-                item,
-                key,
-                format!(
-                    "must be {}, got {x} {}",
-                    if signed { "nonzero" } else { "positive" },
-                    dim.si_unit()
-                ),
+                &item,
+                &key,
+                format!("must be {rule}, got {x} {}", dim.si_unit()),
             ));
         }
-        Ok(x)
+        Ok(Some(x))
+    }
+
+    /// [`Reader::inline_field`] for a number the table must give.
+    fn required_field(
+        &self,
+        table: &Item,
+        key: &str,
+        name: &str,
+        value: &Option<Value>,
+        dim: Dimension,
+    ) -> Result<f64, ProblemError> {
+        self.inline_field(table, key, name, value, dim)?
+            .ok_or_else(|| {
+                self.err(
+                    table,
+                    &format!("{key}.{name}"),
+                    "missing in the inline material table",
+                )
+            })
+    }
+
+    fn piezo(&self, item: &Item) -> Result<Piezo, ProblemError> {
+        const KEY: &str = "materials.piezo";
+        let known = materials::piezos().into_iter().map(|p| p.name).collect();
+        self.material(
+            item,
+            KEY,
+            "piezo",
+            materials::piezo,
+            known,
+            |raw: raw::RawPiezo| {
+                let need = |name: &str, v: &Option<Value>, dim| {
+                    self.required_field(item, KEY, name, v, dim)
+                };
+                Ok(Piezo {
+                    name: raw.name.unwrap_or_else(|| "inline".into()),
+                    youngs_modulus: need(
+                        "youngs_modulus",
+                        &raw.youngs_modulus,
+                        Dimension::MODULUS,
+                    )?,
+                    density: need("density", &raw.density, Dimension::DENSITY)?,
+                    d31: need("d31", &raw.d31, Dimension::PIEZO_COEFFICIENT)?,
+                    // optional: [constraints] max_field may give it instead
+                    max_field: self
+                        .inline_field(item, KEY, "max_field", &raw.max_field, Dimension::FIELD)?
+                        .unwrap_or(f64::NAN),
+                    source: "problem file".into(),
+                })
+            },
+        )
     }
 
     fn metal(&self, item: &Item) -> Result<Metal, ProblemError> {
         const KEY: &str = "materials.metal";
-        match item.get_ref() {
-            Value::String(name) => materials::metal(name).ok_or_else(|| {
-                let known: Vec<_> = materials::metals().into_iter().map(|m| m.name).collect();
-                self.err(
-                    item,
-                    KEY,
-                    format!("unknown metal `{name}` (known: {})", known.join(", ")),
-                )
-            }),
-            Value::Table(t) => {
-                let raw: raw::RawMetal =
-                    Value::Table(t.clone())
-                        .try_into()
-                        .map_err(|e: toml::de::Error| {
-                            self.err(item, KEY, e.message().trim().to_string())
-                        })?;
-                let field = |v: &Option<Value>, k: &str, dim| -> Result<f64, ProblemError> {
-                    let key = format!("{KEY}.{k}");
-                    match v {
-                        Some(v) => {
-                            self.positive(&toml::Spanned::new(item.span(), v.clone()), &key, dim)
-                        }
-                        None => Err(self.err(item, &key, "missing in the inline metal table")),
-                    }
+        let known = materials::metals().into_iter().map(|m| m.name).collect();
+        self.material(
+            item,
+            KEY,
+            "metal",
+            materials::metal,
+            known,
+            |raw: raw::RawMetal| {
+                let need = |name: &str, v: &Option<Value>, dim| {
+                    self.required_field(item, KEY, name, v, dim)
                 };
                 Ok(Metal {
                     name: raw.name.unwrap_or_else(|| "inline".into()),
-                    youngs_modulus: field(
-                        &raw.youngs_modulus,
+                    youngs_modulus: need(
                         "youngs_modulus",
+                        &raw.youngs_modulus,
                         Dimension::MODULUS,
                     )?,
-                    density: field(&raw.density, "density", Dimension::DENSITY)?,
+                    density: need("density", &raw.density, Dimension::DENSITY)?,
                     source: "problem file".into(),
                 })
-            }
-            other => Err(self.err(
-                item,
-                KEY,
-                format!(
-                    "expected a library name or an inline table, found {}",
-                    type_name(other)
-                ),
-            )),
-        }
+            },
+        )
     }
 
     fn dimensionless<'i>(
