@@ -83,15 +83,8 @@ enum Command {
         tolerance_range: Option<Vec<f64>>,
         #[command(flatten)]
         run: RunArgs,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Write the front as CSV (SI units, unit in each header).
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Plot the front (.svg or .png).
-        #[arg(long)]
-        plot: Option<PathBuf>,
+        #[command(flatten)]
+        out: Outputs,
     },
     /// Optimise the problem for every piezo-and-metal pair of the library, ranked by speed.
     Rank {
@@ -113,6 +106,10 @@ enum Command {
         csv: Option<PathBuf>,
     },
     /// Simulate the [design] in the time domain beside the formula; or scan frequencies.
+    ///
+    /// --csv writes the trajectory (time, voltage, tip, body, centre of mass, friction,
+    /// phase), or the scan; --plot draws the staircase of the last periods over the friction
+    /// force, or the scan beside the formula's line.
     Simulate {
         /// The problem file (TOML).
         problem: PathBuf,
@@ -124,15 +121,8 @@ enum Command {
         /// Worker threads for a scan (default: all cores).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Write the trajectory (or the scan) as CSV.
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Plot the staircase and friction force (or the scan), .svg or .png.
-        #[arg(long)]
-        plot: Option<PathBuf>,
+        #[command(flatten)]
+        out: Outputs,
     },
     /// One-parameter study of the fixed design, or with --optimize of the optimum.
     ///
@@ -158,15 +148,8 @@ enum Command {
         optimize: bool,
         #[command(flatten)]
         run: RunArgs,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Write the sweep as CSV.
-        #[arg(long)]
-        csv: Option<PathBuf>,
-        /// Plot speed against the parameter (.svg or .png).
-        #[arg(long)]
-        plot: Option<PathBuf>,
+        #[command(flatten)]
+        out: Outputs,
     },
     /// Re-optimise every problem in a folder and compare with its expected result.
     ///
@@ -241,6 +224,20 @@ pub struct SimArgs {
     /// Relative spread of the last steps below which the motion counts as settled.
     #[arg(long)]
     pub settle: Option<f64>,
+}
+
+/// Where a study's results go: a table on stdout (or JSON), and optionally CSV and a plot.
+#[derive(clap::Args, Clone, Default)]
+pub struct Outputs {
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the results as CSV (SI units, the unit in each column's header).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Plot the results (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 /// What went wrong, with its exit code.
@@ -318,17 +315,13 @@ pub fn main() -> ExitCode {
             points,
             tolerance_range,
             run,
-            json,
-            csv,
-            plot,
+            out,
         } => studies::pareto(
             &problem,
             points as usize,
             tolerance_range.as_deref(),
             &run,
-            json,
-            csv.as_deref(),
-            plot.as_deref(),
+            &out,
         ),
         Command::Rank {
             problem,
@@ -343,18 +336,8 @@ pub fn main() -> ExitCode {
             sim,
             frequency_scan,
             threads,
-            json,
-            csv,
-            plot,
-        } => simulate::simulate(
-            &problem,
-            &sim,
-            frequency_scan.as_deref(),
-            threads,
-            json,
-            csv.as_deref(),
-            plot.as_deref(),
-        ),
+            out,
+        } => simulate::simulate(&problem, &sim, frequency_scan.as_deref(), threads, &out),
         Command::Sweep {
             problem,
             param,
@@ -363,9 +346,7 @@ pub fn main() -> ExitCode {
             steps,
             optimize,
             run,
-            json,
-            csv,
-            plot,
+            out,
         } => studies::sweep(
             &problem,
             &studies::SweepRequest {
@@ -376,9 +357,7 @@ pub fn main() -> ExitCode {
                 optimize,
             },
             &run,
-            json,
-            csv.as_deref(),
-            plot.as_deref(),
+            &out,
         ),
         Command::Check {
             dir,

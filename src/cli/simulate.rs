@@ -7,17 +7,16 @@ use anyhow::Context;
 use stickslip::report::plot;
 
 use super::common::*;
-use super::{EXIT_OK, Failure, SimArgs, emit};
+use super::{EXIT_OK, Failure, Outputs, SimArgs, emit};
 
 pub fn simulate(
     path: &Path,
     sim: &SimArgs,
     scan: Option<&[String]>,
     threads: Option<u64>,
-    as_json: bool,
-    csv_out: Option<&Path>,
-    plot_out: Option<&Path>,
+    out: &Outputs,
 ) -> Result<u8, Failure> {
+    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::simulate::report;
     use stickslip::units::{Dimension, parse_quantity};
     let problem = load(path)?;

@@ -8,17 +8,16 @@ use serde_json::json;
 use stickslip::report::{self, plot};
 
 use super::common::*;
-use super::{EXIT_INFEASIBLE, EXIT_OK, Failure, RunArgs, emit};
+use super::{EXIT_INFEASIBLE, EXIT_OK, Failure, Outputs, RunArgs, emit};
 
 pub fn pareto(
     path: &Path,
     points: usize,
     range: Option<&[f64]>,
     run: &RunArgs,
-    as_json: bool,
-    csv_out: Option<&Path>,
-    plot_out: Option<&Path>,
+    out: &Outputs,
 ) -> Result<u8, Failure> {
+    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::pareto::{self, ParetoError, ParetoSettings};
     let problem = load(path)?;
     let tolerance_range = match range {
@@ -306,14 +305,8 @@ pub struct SweepRequest {
     pub optimize: bool,
 }
 
-pub fn sweep(
-    path: &Path,
-    req: &SweepRequest,
-    run: &RunArgs,
-    as_json: bool,
-    csv_out: Option<&Path>,
-    plot_out: Option<&Path>,
-) -> Result<u8, Failure> {
+pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> Result<u8, Failure> {
+    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::sweep::{self, SweepParameter};
     let problem = load(path)?;
     let param = SweepParameter::from_name(&req.param).map_err(Failure::input)?;
