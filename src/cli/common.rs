@@ -128,42 +128,33 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
             )
         }
     );
-    t.push_str(&format!(
-        "  {:<26} {:>14} {:>14}\n",
-        "", "simulated", "formula"
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14} {:>14}\n",
-        "average speed",
-        report::si(s.speed, "m/s"),
-        report::si(a.speed, "m/s")
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14} {:>14}\n",
-        "step length",
-        report::si(s.step_length, "m"),
-        report::si(a.step_length, "m")
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14} {:>14}\n",
-        "fundamental (stick) / f0",
-        report::si(s.stick_fundamental, "Hz"),
-        report::si(a.natural_frequency, "Hz")
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14}\n",
-        "step spread",
-        report::si(s.step_spread, "m")
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14.4}\n",
-        "slip fraction", s.slip_fraction
-    ));
-    t.push_str(&format!(
-        "  {:<26} {:>14}\n",
-        "peak friction",
-        report::si(s.peak_friction, "N")
-    ));
+    let si = report::si;
+    let rows = [
+        ("", "simulated".to_string(), "formula".to_string()),
+        ("average speed", si(s.speed, "m/s"), si(a.speed, "m/s")),
+        (
+            "step length",
+            si(s.step_length, "m"),
+            si(a.step_length, "m"),
+        ),
+        (
+            "fundamental (stick) / f0",
+            si(s.stick_fundamental, "Hz"),
+            si(a.natural_frequency, "Hz"),
+        ),
+        ("step spread", si(s.step_spread, "m"), String::new()),
+        (
+            "slip fraction",
+            format!("{:.4}", s.slip_fraction),
+            String::new(),
+        ),
+        ("peak friction", si(s.peak_friction, "N"), String::new()),
+    ];
+    for (name, simulated, formula) in rows {
+        let line = format!("  {name:<26} {simulated:>14} {formula:>14}");
+        t.push_str(line.trim_end());
+        t.push('\n');
+    }
     t.push_str(&format!(
         "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
         100.0 * r.relative_difference
