@@ -161,3 +161,34 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
     ));
     t
 }
+
+/// One CSV record from anything displayable.
+pub fn record<T: ToString>(fields: impl IntoIterator<Item = T>) -> Vec<String> {
+    fields.into_iter().map(|f| f.to_string()).collect()
+}
+
+/// Writes `bytes` to `path` atomically, naming the file if it fails.
+pub fn save(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    report::write_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// Writes a CSV file atomically: the header, then the rows.
+pub fn save_csv<H: AsRef<[u8]>>(
+    path: &Path,
+    header: impl IntoIterator<Item = H>,
+    rows: Vec<Vec<String>>,
+) -> Result<(), Failure> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for row in rows {
+        w.write_record(row)?;
+    }
+    save(path, &w.into_inner().context("csv")?)
+}
+
+/// Bad input in a problem file, with its path.
+pub fn in_file<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Failure + '_ {
+    move |e| Failure::input(anyhow::anyhow!("{}: {e}", path.display()))
+}

@@ -56,9 +56,7 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
 
 pub fn evaluate(path: &Path, as_json: bool, strict: bool) -> Result<u8, Failure> {
     let problem = load(path)?;
-    let design = problem
-        .require_design()
-        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let design = problem.require_design().map_err(in_file(path))?;
     let e = Evaluation::new(&problem, design);
     if as_json {
         emit(&json_text(&report::evaluation_json(&e)));
@@ -77,33 +75,23 @@ pub fn evaluate(path: &Path, as_json: bool, strict: bool) -> Result<u8, Failure>
 
 pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut csv3 = csv::Writer::from_writer(Vec::new());
-    csv3.write_record(["zeta", "alpha_f_mu_max"])?;
-    for (z, y) in paper::figure3(points) {
-        csv3.write_record([z.to_string(), y.to_string()])?;
-    }
+    let fig3 = paper::figure3(points)
+        .into_iter()
+        .map(|(z, y)| record([z, y]))
+        .collect();
+    save_csv(&out.join("fig3.csv"), ["zeta", "alpha_f_mu_max"], fig3)?;
     let fig4 = paper::figure4(points);
-    let mut csv4 = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["zeta".to_string()];
     header.extend(
         fig4.iter()
             .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4}")),
     );
-    csv4.write_record(&header)?;
-    for i in 0..points {
-        let mut row = vec![fig4[0].1[i].0.to_string()];
-        row.extend(fig4.iter().map(|(_, pts)| pts[i].1.to_string()));
-        csv4.write_record(&row)?;
-    }
-    let files = [
-        ("fig3.csv", csv3.into_inner().context("csv")?),
-        ("fig4.csv", csv4.into_inner().context("csv")?),
-    ];
-    for (name, bytes) in files {
-        let p = out.join(name);
-        report::write_atomic(&p, &bytes)
-            .with_context(|| format!("cannot write {}", p.display()))?;
-    }
+    let rows = (0..points)
+        .map(|i| {
+            record(std::iter::once(fig4[0].1[i].0).chain(fig4.iter().map(|(_, pts)| pts[i].1)))
+        })
+        .collect();
+    save_csv(&out.join("fig4.csv"), header, rows)?;
     plot::save(
         &out.join(format!("fig3.{format}")),
         &[paper::figure3_chart(points)],

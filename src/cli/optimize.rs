@@ -27,7 +27,7 @@ pub fn optimize(
     let optimum = with_threads(run.threads, || {
         optimize::optimize(&problem, &settings(run), &tick)
     })?
-    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    .map_err(in_file(path))?;
     bar.finish_and_clear();
     let mut json = report::optimum::optimum_json(&optimum);
     let mut validation_text = String::new();
@@ -40,8 +40,7 @@ pub fn optimize(
         validation_text = simulation_table(&r);
     }
     if let Some(out) = out {
-        report::write_atomic(out, json_text(&json).as_bytes())
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        save(out, json_text(&json).as_bytes())?;
     }
     if as_json {
         emit(&json_text(&json));
@@ -105,8 +104,7 @@ pub fn check(
     let mut rows = Vec::new();
     let mut text = String::new();
     for ((file, problem), optimum) in files.iter().zip(&problems).zip(optima) {
-        let optimum =
-            optimum.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
+        let optimum = optimum.map_err(in_file(file))?;
         let stem = file
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
@@ -117,8 +115,7 @@ pub fn check(
                 std::fs::create_dir_all(&expected_dir)
                     .with_context(|| format!("cannot create {}", expected_dir.display()))?;
                 let body = serde_json::to_string_pretty(&now).context("json")? + "\n";
-                report::write_atomic(&path, body.as_bytes())
-                    .with_context(|| format!("cannot write {}", path.display()))?;
+                save(&path, body.as_bytes())?;
                 text.push_str(&format!("blessed {}\n", path.display()));
                 rows.push(json!({"problem": stem, "result": "blessed"}));
             } else {

@@ -20,13 +20,9 @@ pub fn simulate(
     use stickslip::simulate::report;
     use stickslip::units::{Dimension, parse_quantity};
     let problem = load(path)?;
-    let design = *problem
-        .require_design()
-        .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    let design = *problem.require_design().map_err(in_file(path))?;
     let settings = simulation_settings(&problem, sim)?;
-    let sim_err = |e: stickslip::simulate::SimulationError| {
-        Failure::input(anyhow::anyhow!("{}: {e}", path.display()))
-    };
+    let sim_err = in_file::<stickslip::simulate::SimulationError>(path);
     if let Some(scan) = scan {
         let freq = |s: &str| -> Result<f64, Failure> {
             let f = parse_quantity(s, Dimension::FREQUENCY)
@@ -58,26 +54,24 @@ pub fn simulate(
         let result = with_threads(threads, || {
             report::frequency_scan(&problem, &design, &settings, low, high, count)
         })?
-        .map_err(sim_err)?;
+        .map_err(&sim_err)?;
         if let Some(out) = csv_out {
-            let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record([
+            let mut rows: Vec<Vec<String>> = Vec::new();
+            let header = [
                 "frequency [Hz]",
                 "simulated_speed [m/s]",
                 "analytic_speed [m/s]",
                 "settled",
-            ])?;
+            ];
             for p in &result.points {
-                w.write_record([
+                rows.push(record([
                     p.frequency.to_string(),
                     p.simulated_speed.to_string(),
                     p.analytic_speed.to_string(),
                     p.settled.to_string(),
-                ])?;
+                ]));
             }
-            let bytes = w.into_inner().context("csv")?;
-            stickslip::report::write_atomic(out, &bytes)
-                .with_context(|| format!("cannot write {}", out.display()))?;
+            save_csv(out, header, rows)?;
         }
         if let Some(out) = plot_out {
             let chart = plot::Chart {
@@ -156,7 +150,7 @@ pub fn simulate(
         // every exact step is a sample: refuse a trajectory that would not fit in memory
         const MAX_SAMPLES: f64 = 5e6;
         let sim = stickslip::simulate::Simulator::new(&problem.model, &design, &settings)
-            .map_err(sim_err)?;
+            .map_err(&sim_err)?;
         let (stick, slip) = sim.steps_per_half();
         let estimate = settings.cycles as f64 * 2.0 * stick.max(slip);
         if estimate > MAX_SAMPLES {
@@ -171,10 +165,10 @@ pub fn simulate(
         &settings,
         want_samples.then_some(&mut samples),
     )
-    .map_err(sim_err)?;
+    .map_err(&sim_err)?;
     if let Some(out) = csv_out {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record([
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        let header = [
             "time [s]",
             "voltage [V]",
             "tip_position [m]",
@@ -182,9 +176,9 @@ pub fn simulate(
             "centre_of_mass [m]",
             "friction_force [N]",
             "phase",
-        ])?;
+        ];
         for s in &samples {
-            w.write_record([
+            rows.push(record([
                 s.time.to_string(),
                 s.voltage.to_string(),
                 s.tip.to_string(),
@@ -192,11 +186,9 @@ pub fn simulate(
                 s.centre_of_mass.to_string(),
                 s.friction.to_string(),
                 if s.slipping { "slip" } else { "stick" }.to_string(),
-            ])?;
+            ]));
         }
-        let bytes = w.into_inner().context("csv")?;
-        stickslip::report::write_atomic(out, &bytes)
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        save_csv(out, header, rows)?;
     }
     if let Some(out) = plot_out {
         let period = 1.0 / design.frequency;

@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use anyhow::Context;
 use serde_json::json;
 
 use stickslip::report::{self, plot};
@@ -37,17 +36,17 @@ pub fn pareto(
     let front = match with_threads(run.threads, || pareto::pareto(&problem, &settings))? {
         Ok(f) => f,
         Err(ParetoError::Problem(e)) => {
-            return Err(Failure::input(anyhow::anyhow!("{}: {e}", path.display())));
+            return Err(in_file(path)(e));
         }
         Err(e @ ParetoError::Infeasible(_)) => {
             eprintln!("stickslip: {}: {e}", path.display());
             return Ok(EXIT_INFEASIBLE);
         }
-        Err(e) => return Err(Failure::input(anyhow::anyhow!("{}: {e}", path.display()))),
+        Err(e) => return Err(in_file(path)(e)),
     };
     if let Some(out) = csv_out {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record([
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        let header = [
             "tau [1]",
             "speed [m/s]",
             "mu_max [1]",
@@ -68,7 +67,7 @@ pub fn pareto(
             "total_mass [kg]",
             "leg_mass [kg]",
             "electric_field [V/m]",
-        ])?;
+        ];
         for p in &front.points {
             let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
             let row = [
@@ -93,11 +92,9 @@ pub fn pareto(
                 q.leg_mass,
                 q.electric_field,
             ];
-            w.write_record(row.iter().map(|x| x.to_string()))?;
+            rows.push(record(row));
         }
-        let bytes = w.into_inner().context("csv")?;
-        report::write_atomic(out, &bytes)
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        save_csv(out, header, rows)?;
     }
     if let Some(out) = plot_out {
         let series = plot::Series {
@@ -196,7 +193,7 @@ pub fn rank(
     let ranked = with_threads(run.threads, || {
         rank::rank(&problem, piezos, metals, &settings(run))
     })?
-    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    .map_err(in_file(path))?;
     let active = |o: &stickslip::optimize::Optimum| o.certificate.active_names();
     let rows: Vec<serde_json::Value> = ranked
         .iter()
@@ -215,8 +212,8 @@ pub fn rank(
         })
         .collect();
     if let Some(out) = csv_out {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record([
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        let header = [
             "rank",
             "piezo",
             "metal",
@@ -230,13 +227,13 @@ pub fn rank(
             "voltage [V]",
             "frequency [Hz]",
             "active",
-        ])?;
+        ];
         for (i, r) in ranked.iter().enumerate() {
             let (d, q) = (
                 &r.optimum.evaluation.design,
                 &r.optimum.evaluation.performance,
             );
-            w.write_record([
+            rows.push(record([
                 (i + 1).to_string(),
                 r.piezo.name.clone(),
                 r.metal.name.clone(),
@@ -250,11 +247,9 @@ pub fn rank(
                 d.voltage.to_string(),
                 d.frequency.to_string(),
                 active(&r.optimum).join(" "),
-            ])?;
+            ]));
         }
-        let bytes = w.into_inner().context("csv")?;
-        report::write_atomic(out, &bytes)
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        save_csv(out, header, rows)?;
     }
     if as_json {
         emit(&json_text(&json!({ "ranking": rows })));
@@ -320,12 +315,12 @@ pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> R
     let points = with_threads(run.threads, || {
         sweep::sweep(&problem, param, &values, req.optimize.then_some(&settings))
     })?
-    .map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", path.display())))?;
+    .map_err(in_file(path))?;
     let unit = param.dimension().si_unit();
     let status = |p: &sweep::SweepPoint| p.status.map_or("evaluated", report::optimum::status_name);
     if let Some(out) = csv_out {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record([
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        let header = [
             format!("{} [{unit}]", param.name()),
             "status".into(),
             "speed [m/s]".into(),
@@ -342,7 +337,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> R
             "tip_deflection [m]".into(),
             "electric_field [V/m]".into(),
             "active".into(),
-        ])?;
+        ];
         for p in &points {
             let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
             let nums = [
@@ -363,11 +358,9 @@ pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> R
             let mut row = vec![p.value.to_string(), status(p).to_string()];
             row.extend(nums.iter().map(|x| x.to_string()));
             row.push(p.active.join(" "));
-            w.write_record(&row)?;
+            rows.push(record(&row));
         }
-        let bytes = w.into_inner().context("csv")?;
-        report::write_atomic(out, &bytes)
-            .with_context(|| format!("cannot write {}", out.display()))?;
+        save_csv(out, header, rows)?;
     }
     if let Some(out) = plot_out {
         let chart = plot::Chart {
