@@ -194,17 +194,16 @@ pub fn run_start(
             .filter(|&j| nlp.upper[j] - x[j] < 1e-7 || bound_multipliers.1[j] > big)
             .collect(),
     };
+    // Keep the polished point when its certificate is better (or it alone is feasible).
+    let mut cert = kkt::certificate(nlp, &x);
     if let Some(p) = polish::polish(nlp, &x, &active) {
-        let before = kkt::certificate(nlp, &x);
         let after = kkt::certificate(nlp, &p);
-        if after.kkt_residual <= before.kkt_residual
-            || after.violation <= settings.feasibility_tolerance
-                && before.violation > settings.feasibility_tolerance
-        {
+        let feasible = |c: &Certificate| c.violation <= settings.feasibility_tolerance;
+        if after.kkt_residual <= cert.kkt_residual || feasible(&after) && !feasible(&cert) {
             x = p;
+            cert = after;
         }
     }
-    let cert = kkt::certificate(nlp, &x);
     let values = nlp.values(&x);
     let worst = (0..m)
         .filter(|&i| values.slacks[i] < 0.0)
