@@ -6,7 +6,7 @@ use stickslip::model::modes::constants;
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::Problem;
 use stickslip::simulate::report::simulate;
-use stickslip::simulate::{Phase, SimulationSettings, Simulator, State};
+use stickslip::simulate::{Damping, Phase, SimulationSettings, Simulator, State};
 
 /// PZT-5A (61 GPa, -171 pm/V, 7750 kg/m^3) on brass (100 GPa, 8500 kg/m^3), Wang rule,
 /// h_p 127 um, L 10 mm, b 2 mm, one leg, 1 g body, 100 V, mu 0.2: the issue's design.
@@ -37,13 +37,11 @@ fn issue_problem(ratio: f64) -> (Problem, Design<f64>) {
 fn settings(modes: usize, xi: f64, mu_s: f64, mu_k: f64) -> SimulationSettings {
     SimulationSettings {
         modes,
-        damping_ratio: xi,
+        damping_ratio: Damping::Ratio(xi),
         static_friction: mu_s,
         kinetic_friction: mu_k,
-        cycles: 200,
-        settle: 1e-6,
-        steps_per_half: 64,
-        samples_per_cycle: 12.0,
+        cycles: Some(200),
+        ..SimulationSettings::default()
     }
 }
 
@@ -53,7 +51,7 @@ fn one_mode_is_the_papers_model() {
     let (p, d) = issue_problem(2.0);
     let perf = p.model.evaluate(&d, 0.2);
     let c = constants();
-    let sim = Simulator::new(&p.model, &d, &settings(1, 0.0, 0.2, 0.2)).expect("sim");
+    let sim = Simulator::new(&p.model, &d, &settings(1, 0.0, 0.2, 0.2), 0.0).expect("sim");
     let dy = &sim.dynamics;
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
     assert!(
@@ -77,7 +75,7 @@ fn first_half_period_from_the_papers_initial_state() {
     let (p, d) = issue_problem(2.5);
     let perf = p.model.evaluate(&d, mu);
     let mut sim =
-        Simulator::new(&p.model, &d, &settings(1, 0.0, mu * (1.0 + 1e-9), mu)).expect("sim");
+        Simulator::new(&p.model, &d, &settings(1, 0.0, mu * (1.0 + 1e-9), mu), 0.0).expect("sim");
     let (k, m_modal, q) = (perf.modal_stiffness, perf.modal_mass, perf.piezo_force);
     let w = (k / m_modal).sqrt();
     let t_period = 1.0 / d.frequency;
@@ -117,7 +115,8 @@ fn first_half_period_from_the_papers_initial_state() {
 fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
     // Tip pinned (infinite static friction), no damping: E(t) - E(0) = Int f(t)' psi_dot dt.
     let (p, d) = issue_problem(2.0);
-    let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.0, f64::INFINITY, 0.2)).expect("sim");
+    let mut sim =
+        Simulator::new(&p.model, &d, &settings(3, 0.0, f64::INFINITY, 0.2), 0.0).expect("sim");
     let period = 1.0 / d.frequency;
     let start = sim.rest();
     // 8-point Gauss-Legendre on 400 panels per half-period of the exact solution.
@@ -161,7 +160,7 @@ fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
 #[test]
 fn momentum_changes_only_by_the_friction_impulse() {
     let (p, d) = issue_problem(2.0);
-    let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.01, 0.2, 0.15)).expect("sim");
+    let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.01, 0.2, 0.15), 0.01).expect("sim");
     let period = 1.0 / d.frequency;
     let mut states: Vec<State> = vec![sim.rest()];
     let mut s = sim.rest();
@@ -286,7 +285,7 @@ mod random_designs {
             d.voltage = v;
             d.frequency = ratio * p.model.evaluate(&d, mu).natural_frequency;
             let mut s = settings(modes, xi, mu, mu);
-            s.cycles = 30;
+            s.cycles = Some(30);
             let mut samples = Vec::new();
             match simulate(&p, &d, &s, Some(&mut samples)) {
                 Ok(r) => {

@@ -5,8 +5,9 @@ use std::path::Path;
 use anyhow::Context;
 
 use stickslip::optimize::OptimizeSettings;
-use stickslip::problem::Problem;
+use stickslip::problem::{Damping, Problem, SimulationSettings};
 use stickslip::report::{self};
+use stickslip::units::{Dimension, parse_quantity};
 
 use super::{Failure, RunArgs, SimArgs};
 
@@ -55,79 +56,98 @@ pub fn settings(run: &RunArgs) -> OptimizeSettings {
         .with_seed(run.seed)
 }
 
-/// The problem's `[simulation]` with the command line's overrides, checked.
-pub fn simulation_settings(
-    problem: &Problem,
-    a: &SimArgs,
-) -> Result<stickslip::simulate::SimulationSettings, Failure> {
-    let mut s = problem.simulation;
-    let bad = |flag: &str, v: f64, rule: &str| {
-        Failure::input(anyhow::anyhow!("{flag} must be {rule}, got {v}"))
+/// A damping ratio or a range `LOW,HIGH` from the command line.
+fn damping(text: &str) -> Result<Damping, Failure> {
+    let number = |t: &str| {
+        parse_quantity(t.trim(), Dimension::DIMENSIONLESS)
+            .map_err(|e| Failure::input(anyhow::anyhow!("--damping-ratio: {e}")))
     };
+    match text.split_once(',') {
+        Some((a, b)) => Ok(Damping::Range([number(a)?, number(b)?])),
+        None => Ok(Damping::Ratio(number(text)?)),
+    }
+}
+
+/// The problem's `[simulation]` with the command line's overrides, checked once by
+/// [`SimulationSettings::validate`].
+pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationSettings, Failure> {
+    let mut s = problem.simulation;
     if let Some(m) = a.modes {
         s.modes = m as usize;
     }
-    if let Some(x) = a.damping {
-        if !(0.0..1.0).contains(&x) {
-            return Err(bad("--damping", x, "in [0, 1)"));
-        }
-        s.damping_ratio = x;
+    if let Some(x) = &a.damping_ratio {
+        s.damping_ratio = damping(x)?;
     }
     if let Some(x) = a.static_friction {
-        if !(x > 0.0 && x < 10.0) {
-            return Err(bad("--static-friction", x, "in (0, 10)"));
-        }
         s.static_friction = x;
         if a.kinetic_friction.is_none() {
             s.kinetic_friction = s.kinetic_friction.min(x);
         }
     }
     if let Some(x) = a.kinetic_friction {
-        if !(x > 0.0 && x < 10.0) {
-            return Err(bad("--kinetic-friction", x, "in (0, 10)"));
-        }
         s.kinetic_friction = x;
     }
-    if s.kinetic_friction > s.static_friction {
-        return Err(bad(
-            "--kinetic-friction",
-            s.kinetic_friction,
-            "at most the static friction",
-        ));
-    }
     if let Some(c) = a.cycles {
-        s.cycles = c as usize;
+        s.cycles = Some(c as usize);
+    }
+    if let Some(c) = a.max_cycles {
+        s.max_cycles = c as usize;
     }
     if let Some(x) = a.settle {
-        if !(x > 0.0 && x < 1.0) {
-            return Err(bad("--settle", x, "in (0, 1)"));
-        }
         s.settle = x;
     }
+    s.require_settled |= a.require_settled;
+    s.validate().map_err(|e| {
+        Failure::input(anyhow::anyhow!(
+            "--{} must be {}, got {}",
+            e.key.replace('_', "-"),
+            e.rule,
+            e.value
+        ))
+    })?;
     Ok(s)
 }
 
 pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> String {
     let (s, a) = (&r.simulated, &r.analytic);
+    let modes = if r.modes == 1 {
+        "1 mode".to_string()
+    } else {
+        format!("{} modes", r.modes)
+    };
     let mut t = format!(
-        "{} modes, {} periods from rest: {}\n",
-        r.modes,
+        "{modes}, damping ratio {}, {} periods from rest: {}\n",
+        r.damping_ratio,
         r.periods,
-        if r.settled {
+        if r.settled && r.orbit_period == 1 {
+            format!("settled (the last {} steps agree)", r.averaged_periods)
+        } else if r.settled {
             format!(
-                "settled (spread of the last {} steps {:.1e} of the mean)",
-                r.averaged_periods,
-                s.step_spread / s.step_length.abs().max(1e-300)
+                "settled to a period-{} orbit (mean over the last {} steps)",
+                r.orbit_period, r.averaged_periods
             )
         } else {
             format!(
-                "NOT settled: the last {} steps have mean {} and spread {}",
+                "NOT settled: the last {} steps have mean {} and spread {}\n  \
+                 (ended at the period limit; try more --max-cycles, more damping, or a looser --settle)",
                 r.averaged_periods,
                 report::si(s.step_length, "m"),
                 report::si(s.step_spread, "m")
             )
         }
     );
+    if r.cases.len() > 1 {
+        t.push_str("damping cases (the worst is reported below):\n");
+        for c in &r.cases {
+            t.push_str(&format!(
+                "  xi = {:<8.4} {:>14}  slip fraction {:.4}  {}\n",
+                c.damping_ratio,
+                report::si(c.speed, "m/s"),
+                c.slip_fraction,
+                if c.settled { "settled" } else { "NOT settled" }
+            ));
+        }
+    }
     let si = report::si;
     let rows = [
         ("", "simulated".to_string(), "formula".to_string()),
@@ -138,9 +158,9 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
             si(a.step_length, "m"),
         ),
         (
-            "fundamental (stick) / f0",
-            si(s.stick_fundamental, "Hz"),
-            si(a.natural_frequency, "Hz"),
+            "lowest frequency",
+            format!("{} (stuck)", si(s.stick_fundamental, "Hz")),
+            format!("{} (f0)", si(a.natural_frequency, "Hz")),
         ),
         ("step spread", si(s.step_spread, "m"), String::new()),
         (
@@ -155,10 +175,13 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         t.push_str(line.trim_end());
         t.push('\n');
     }
-    t.push_str(&format!(
-        "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
-        100.0 * r.relative_difference
-    ));
+    match r.relative_difference {
+        Some(d) => t.push_str(&format!(
+            "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
+            100.0 * d
+        )),
+        None => t.push_str("  the formula predicts no net motion (speed 0)\n"),
+    }
     t
 }
 

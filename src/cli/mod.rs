@@ -209,21 +209,28 @@ pub struct SimArgs {
     /// Cantilever modes (1 to 10).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10))]
     pub modes: Option<u64>,
-    /// Modal damping ratio, in [0, 1).
-    #[arg(long)]
-    pub damping: Option<f64>,
+    /// Modal damping ratio in [0, 1), or a range LOW,HIGH (its ends and geometric middle
+    /// are simulated; the worst counts).
+    #[arg(long, alias = "damping", value_name = "XI|LOW,HIGH")]
+    pub damping_ratio: Option<String>,
     /// Static friction coefficient.
     #[arg(long)]
     pub static_friction: Option<f64>,
     /// Kinetic friction coefficient.
     #[arg(long)]
     pub kinetic_friction: Option<f64>,
-    /// Periods to simulate.
+    /// A fixed number of periods (default: until settled, at most --max-cycles).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     pub cycles: Option<u64>,
+    /// The most periods of a run until settled (default 2000).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub max_cycles: Option<u64>,
     /// Relative spread of the last steps below which the motion counts as settled.
     #[arg(long)]
     pub settle: Option<f64>,
+    /// In the simulation model, refuse designs whose motion does not settle.
+    #[arg(long)]
+    pub require_settled: bool,
 }
 
 /// Where a study's results go: a table on stdout (or JSON), and optionally CSV and a plot.

@@ -4,11 +4,14 @@
 pub mod error;
 mod raw;
 mod read;
+mod read_simulation;
+pub mod simulation;
 
 use std::path::Path;
 
 pub use error::{LoadError, Location, ProblemError};
 use raw::RawProblem;
+pub use simulation::{Damping, SettingsError, SimulationSettings};
 
 use crate::model::{Design, LegModel, Variable};
 
@@ -62,6 +65,9 @@ pub struct Constraints {
     pub friction_margin: f64,
     /// `f >= min_frequency_ratio * f0`, at least 2 (eq. 34's stick condition).
     pub min_frequency_ratio: f64,
+    /// Whether `min_frequency_ratio` was written in the file (the simulation model applies it
+    /// only then: the simulation itself tells whether the tip sticks).
+    pub min_frequency_ratio_given: bool,
     /// Optional `f <= max_frequency_ratio * f0`.
     pub max_frequency_ratio: Option<f64>,
     /// `V0/h_p <= max_field`, V/m.
@@ -73,44 +79,6 @@ pub struct Constraints {
     /// Optional roughness tolerance target `mu_max >= tau`: not a file key; set by the
     /// Pareto sweep and by library users.
     pub min_mu_max: Option<f64>,
-}
-
-/// The `[simulation]` settings, and the simulator's numerical ones (not file keys).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct SimulationSettings {
-    /// Number of cantilever modes, 1 to 10.
-    pub modes: usize,
-    /// Modal damping ratio `xi`, in `[0, 1)`.
-    pub damping_ratio: f64,
-    /// Static friction coefficient (default: the substrate's; the library also takes
-    /// infinity, a pinned tip).
-    pub static_friction: f64,
-    /// Kinetic friction coefficient (default: the substrate's), not above the static one.
-    pub kinetic_friction: f64,
-    /// Periods to simulate.
-    pub cycles: usize,
-    /// Relative spread of the last periods' steps below which the motion counts as settled.
-    pub settle: f64,
-    /// Exact steps per half-period at least; finer where the fastest mode needs it.
-    pub steps_per_half: usize,
-    /// Exact steps per cycle of the fastest mode: how finely the event functions are
-    /// sampled for sign changes (the solution itself is exact at any step).
-    pub samples_per_cycle: f64,
-}
-
-impl Default for SimulationSettings {
-    fn default() -> Self {
-        SimulationSettings {
-            modes: 3,
-            damping_ratio: 0.01,
-            static_friction: 0.3,
-            kinetic_friction: 0.3,
-            cycles: 200,
-            settle: 1e-6,
-            steps_per_half: 64,
-            samples_per_cycle: 12.0,
-        }
-    }
 }
 
 /// A checked problem.
@@ -132,6 +100,37 @@ pub struct Problem {
     pub design: Option<Design<f64>>,
     /// `[simulation]` with defaults.
     pub simulation: SimulationSettings,
+    /// `[optimize] model`, when the file chooses one.
+    pub speed_model: Option<SpeedModel>,
+}
+
+/// Which speed an optimisation maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpeedModel {
+    /// The closed-form speed of eqs. 39-42.
+    Formula,
+    /// The time-domain simulation's average speed.
+    Simulation,
+}
+
+impl SpeedModel {
+    /// The model of a name (`"formula"`, `"simulation"`, any case).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "formula" => Some(SpeedModel::Formula),
+            "simulation" => Some(SpeedModel::Simulation),
+            _ => None,
+        }
+    }
+
+    /// The name used in reports and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpeedModel::Formula => "formula",
+            SpeedModel::Simulation => "simulation",
+        }
+    }
 }
 
 impl Problem {

@@ -18,6 +18,7 @@ pub struct RawProblem {
     pub constraints: Option<Spanned<RawConstraints>>,
     pub design: Option<Spanned<RawVariables>>,
     pub simulation: Option<Spanned<RawSimulation>>,
+    pub optimize: Option<Spanned<RawOptimize>>,
 }
 
 /// `[materials]`: each a library name or an inline table.
@@ -112,5 +113,14 @@ pub struct RawSimulation {
     pub static_friction: Option<Item>,
     pub kinetic_friction: Option<Item>,
     pub cycles: Option<Item>,
+    pub max_cycles: Option<Item>,
     pub settle: Option<Item>,
+    pub require_settled: Option<Item>,
+}
+
+/// `[optimize]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOptimize {
+    pub model: Option<Item>,
 }

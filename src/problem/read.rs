@@ -4,7 +4,7 @@
 use toml::Value;
 
 use super::raw::{self, Item, RawProblem, RawVariables};
-use super::{Bounds, Constraints, Location, Problem, ProblemError, Range, SimulationSettings};
+use super::{Bounds, Constraints, Location, Problem, ProblemError, Range};
 use crate::materials::{self, Metal, Piezo};
 use crate::model::{Design, LegModel, ThicknessRule, Variable};
 use crate::units::{Dimension, parse_quantity};
@@ -36,7 +36,7 @@ pub(super) fn key_at(source: &str, offset: usize) -> String {
     }
 }
 
-fn type_name(v: &Value) -> &'static str {
+pub(super) fn type_name(v: &Value) -> &'static str {
     match v {
         Value::String(_) => "a string",
         Value::Integer(_) => "an integer",
@@ -54,7 +54,7 @@ pub(super) struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    fn err(&self, item: &Item, key: &str, message: impl Into<String>) -> ProblemError {
+    pub(super) fn err(&self, item: &Item, key: &str, message: impl Into<String>) -> ProblemError {
         ProblemError::at(self.source, item.span(), key, message)
     }
 
@@ -63,7 +63,7 @@ impl Reader<'_> {
     }
 
     /// A number from a TOML value: a plain number is SI, a string carries its unit.
-    fn value_quantity(
+    pub(super) fn value_quantity(
         &self,
         v: &Value,
         item: &Item,
@@ -94,7 +94,12 @@ impl Reader<'_> {
         Ok(x)
     }
 
-    fn quantity(&self, item: &Item, key: &str, dim: Dimension) -> Result<f64, ProblemError> {
+    pub(super) fn quantity(
+        &self,
+        item: &Item,
+        key: &str,
+        dim: Dimension,
+    ) -> Result<f64, ProblemError> {
         self.value_quantity(item.get_ref(), item, key, dim)
     }
 
@@ -110,7 +115,13 @@ impl Reader<'_> {
         Ok(x)
     }
 
-    fn integer(&self, item: &Item, key: &str, low: i64, high: i64) -> Result<i64, ProblemError> {
+    pub(super) fn integer(
+        &self,
+        item: &Item,
+        key: &str,
+        low: i64,
+        high: i64,
+    ) -> Result<i64, ProblemError> {
         match item.get_ref() {
             Value::Integer(i) if (low..=high).contains(i) => Ok(*i),
             Value::Integer(i) => Err(self.err(
@@ -126,7 +137,7 @@ impl Reader<'_> {
         }
     }
 
-    fn string<'v>(&self, item: &'v Item, key: &str) -> Result<&'v str, ProblemError> {
+    pub(super) fn string<'v>(&self, item: &'v Item, key: &str) -> Result<&'v str, ProblemError> {
         match item.get_ref() {
             Value::String(s) => Ok(s),
             other => Err(self.err(
@@ -218,6 +229,7 @@ impl Reader<'_> {
 
         let constraints = self.constraints(raw.constraints.as_ref(), &piezo)?;
         let simulation = self.simulation(raw.simulation.as_ref(), friction)?;
+        let speed_model = self.speed_model(raw.optimize.as_ref())?;
 
         // [bounds]
         if let (Some(b), Some(item)) = (&raw.bounds, &r.body_mass)
@@ -254,6 +266,7 @@ impl Reader<'_> {
             constraints,
             design,
             simulation,
+            speed_model,
         })
     }
 
@@ -486,92 +499,9 @@ impl Reader<'_> {
             max_frequency_ratio,
             max_field,
             max_field_given: c.is_some_and(|c| c.max_field.is_some()),
+            min_frequency_ratio_given: c.is_some_and(|c| c.min_frequency_ratio.is_some()),
             max_tip_deflection,
             min_mu_max: None,
-        })
-    }
-
-    fn simulation(
-        &self,
-        raw: Option<&toml::Spanned<raw::RawSimulation>>,
-        friction: f64,
-    ) -> Result<SimulationSettings, ProblemError> {
-        let s = raw.map(|r| r.get_ref());
-        let modes = match s.and_then(|s| s.modes.as_ref()) {
-            Some(i) => self.integer(i, "simulation.modes", 1, 10)? as usize,
-            None => 3,
-        };
-        let cycles = match s.and_then(|s| s.cycles.as_ref()) {
-            Some(i) => self.integer(i, "simulation.cycles", 1, 1_000_000)? as usize,
-            None => 200,
-        };
-        let number = |item: Option<&Item>,
-                      key: &str,
-                      default: f64,
-                      ok: &dyn Fn(f64) -> bool,
-                      rule: &str|
-         -> Result<f64, ProblemError> {
-            match item {
-                Some(i) => {
-                    let x = self.quantity(i, key, Dimension::DIMENSIONLESS)?;
-                    if ok(x) {
-                        Ok(x)
-                    } else {
-                        Err(self.err(i, key, format!("must be {rule}, got {x}")))
-                    }
-                }
-                None => Ok(default),
-            }
-        };
-        let damping_ratio = number(
-            s.and_then(|s| s.damping_ratio.as_ref()),
-            "simulation.damping_ratio",
-            0.01,
-            &|x| (0.0..1.0).contains(&x),
-            "in [0, 1)",
-        )?;
-        let friction_ok = |x: f64| x > 0.0 && x < 10.0;
-        let static_friction = number(
-            s.and_then(|s| s.static_friction.as_ref()),
-            "simulation.static_friction",
-            friction,
-            &friction_ok,
-            "in (0, 10)",
-        )?;
-        let kinetic_item = s.and_then(|s| s.kinetic_friction.as_ref());
-        let kinetic_friction = number(
-            kinetic_item,
-            "simulation.kinetic_friction",
-            friction.min(static_friction),
-            &friction_ok,
-            "in (0, 10)",
-        )?;
-        if kinetic_friction > static_friction {
-            let span = kinetic_item.map_or_else(|| raw.map_or(0..0, |r| r.span()), |i| i.span());
-            return Err(ProblemError::at(
-                self.source,
-                span,
-                "simulation.kinetic_friction",
-                format!(
-                    "kinetic friction {kinetic_friction} exceeds static friction {static_friction}"
-                ),
-            ));
-        }
-        let settle = number(
-            s.and_then(|s| s.settle.as_ref()),
-            "simulation.settle",
-            1e-6,
-            &|x| x > 0.0 && x < 1.0,
-            "in (0, 1)",
-        )?;
-        Ok(SimulationSettings {
-            modes,
-            damping_ratio,
-            static_friction,
-            kinetic_friction,
-            cycles,
-            settle,
-            ..SimulationSettings::default()
         })
     }
 

@@ -3,19 +3,22 @@
 //! events located by root finding on the exact solution.
 
 pub mod dynamics;
+mod events;
 pub mod report;
+pub mod steady;
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use serde::Serialize;
 
 pub use dynamics::{LegDynamics, Phase};
+use events::PhaseSolution;
 
 use crate::model::{Design, LegModel};
 
-pub use crate::problem::SimulationSettings;
+pub use crate::problem::{Damping, SimulationSettings};
 
 /// The state of the robot.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +74,9 @@ pub enum SimulationError {
         /// the most allowed
         max: f64,
     },
+    /// The damping setting gave no ratio to simulate.
+    #[error("no damping ratio to simulate")]
+    NoCases,
     /// Events came too fast to follow (stick-slip chatter).
     #[error("more than {0} stick-slip events in one half-period: the motion chatters")]
     Chatter(usize),
@@ -95,30 +101,12 @@ pub struct Simulator {
     settings: SimulationSettings,
     step_stick: f64,
     step_slip: f64,
-    cache: HashMap<(u8, i8), Arc<Vec<DMatrix<f64>>>>,
+    cache: HashMap<(u8, i8), Arc<PhaseSolution>>,
     /// The holding-force rows of the two half-periods.
     hold_rows: [DVector<f64>; 2],
 }
 
 const MAX_EVENTS_PER_HALF: usize = 100_000;
-/// Halvings of the exact step used to locate an event: to `h/2^52`, rounding level.
-const BISECTIONS: usize = 52;
-
-/// `w` advanced by `dt <= h` with the propagators `e[k] = exp(A h/2^k)`.
-fn propagate(e: &[DMatrix<f64>], h: f64, w: &DVector<f64>, dt: f64) -> DVector<f64> {
-    let mut out = w.clone();
-    let mut remaining = dt;
-    let mut piece = h;
-    for ek in e {
-        if remaining >= piece {
-            out = ek * out;
-            remaining -= piece;
-        }
-        piece *= 0.5;
-    }
-    out
-}
-
 fn key(phase: Phase, half: usize) -> (u8, i8) {
     let h = (half % 2) as u8;
     match phase {
@@ -128,14 +116,15 @@ fn key(phase: Phase, half: usize) -> (u8, i8) {
 }
 
 impl Simulator {
-    /// A simulator of `design` under `settings`.
+    /// A simulator of `design` under `settings` with the modal damping ratio `xi` (one of
+    /// `settings.damping_ratio.cases()`).
     pub fn new(
         model: &LegModel,
         design: &Design<f64>,
         settings: &SimulationSettings,
+        xi: f64,
     ) -> Result<Self, SimulationError> {
-        let dynamics =
-            LegDynamics::new(model, design, settings.modes.max(1), settings.damping_ratio);
+        let dynamics = LegDynamics::new(model, design, settings.modes.max(1), xi);
         let slip_mass = dynamics.effective_mass(Phase::Slip(1.0));
         if slip_mass.clone().cholesky().is_none() {
             let zeta = model.evaluate(design, 1.0).zeta;
@@ -245,24 +234,32 @@ impl Simulator {
         -v0 * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
     }
 
-    /// `exp(A h/2^k)` for `k = 0..=52` for the phase and half: any sub-step is a product of
-    /// these (the binary digits of `dt/h`), and bisection for an event is one product a step.
-    fn propagators(&mut self, phase: Phase, half: usize) -> Arc<Vec<DMatrix<f64>>> {
-        let step = match phase {
-            Phase::Stick => self.step_stick,
-            Phase::Slip(_) => self.step_slip,
+    /// The exact solution of a phase in a half-period, with its event functionals.
+    fn solution(&mut self, phase: Phase, half: usize) -> Arc<PhaseSolution> {
+        let n = self.dynamics.modes;
+        let size = self.dynamics.size();
+        let limit = self.settings.static_friction * self.dynamics.weight;
+        let (step, events) = match phase {
+            Phase::Stick if limit.is_finite() => {
+                let hold = &self.hold_rows[half % 2];
+                let mut within = DVector::zeros(size);
+                within[2 * n + 2] = limit; // the constant entry of w is 1
+                (self.step_stick, vec![&within - hold, &within + hold])
+            }
+            Phase::Stick => (self.step_stick, vec![]),
+            Phase::Slip(f) => {
+                // slipping against friction f: p_dot has the sign of -f
+                let mut against = DVector::zeros(size);
+                against[2 * n + 1] = -f.signum();
+                (self.step_slip, vec![against])
+            }
         };
         let dynamics = &self.dynamics;
         self.cache
             .entry(key(phase, half))
             .or_insert_with(|| {
                 let a = dynamics.system(phase, Self::offset(half));
-                // each from its own exponential: squaring up would compound the rounding
-                Arc::new(
-                    (0..=BISECTIONS)
-                        .map(|k| (&a * (step / 2f64.powi(k as i32))).exp())
-                        .collect(),
-                )
+                Arc::new(PhaseSolution::new(&a, step, events))
             })
             .clone()
     }
@@ -327,8 +324,13 @@ impl Simulator {
         if hold.abs() <= limit {
             Phase::Stick
         } else {
-            Phase::Slip(self.settings.kinetic_friction * self.dynamics.weight * hold.signum())
+            self.slip_against(hold)
         }
+    }
+
+    /// Slip with the kinetic friction force in the direction of the holding force `hold`.
+    fn slip_against(&self, hold: f64) -> Phase {
+        Phase::Slip(self.settings.kinetic_friction * self.dynamics.weight * hold.signum())
     }
 
     /// A stuck tip whose holding force exceeds the static limit breaks loose (at the
@@ -357,96 +359,55 @@ impl Simulator {
                 current_half = half;
                 events = 0;
                 // The sawtooth jumps at each half-period: a stuck tip may break loose.
-                if state.phase == Phase::Stick {
-                    state.phase = self.next_phase(state);
-                }
+                self.recheck_stick(state);
             }
             let half_end = (half + 1) as f64 * half_len;
             let seg_end = half_end.min(until);
-            let tau0 = state.time - half as f64 * half_len;
             let phase = state.phase;
-            let full = match phase {
-                Phase::Stick => self.step_stick,
-                Phase::Slip(_) => self.step_slip,
+            let solution = self.solution(phase, half);
+            let step = solution.step.min(seg_end - state.time);
+            let w0 = self.pack(state, state.time - half as f64 * half_len);
+            let w1 = solution.propagate(&w0, step);
+            let (dt, w, event) = match solution.first_event(&w0, &w1, step) {
+                None => (step, w1, false),
+                Some((dt, w)) => (dt, w, true),
             };
-            let e = self.propagators(phase, half);
-            let hold_row = &self.hold_rows[half % 2];
-            let step = full.min(seg_end - state.time);
-            let w0 = self.pack(state, tau0);
-            let w1 = if step == full {
-                &e[0] * &w0
-            } else {
-                propagate(&e, full, &w0, step)
-            };
-            let n = self.dynamics.modes;
-            // The event function on the exact solution: non-negative while the phase holds.
-            let limit = self.settings.static_friction * self.dynamics.weight;
-            let event = |w: &DVector<f64>| -> f64 {
-                match phase {
-                    Phase::Stick => limit - hold_row.dot(w).abs(),
-                    // slipping against friction f: p_dot has the sign of -f
-                    Phase::Slip(f) => -w[2 * n + 1] * f.signum(),
+            if matches!(phase, Phase::Slip(_)) {
+                slip_time += dt;
+            }
+            if event {
+                *state = self.after_event(phase, &w, state.time + dt);
+                events += 1;
+                if events > MAX_EVENTS_PER_HALF {
+                    return Err(SimulationError::Chatter(MAX_EVENTS_PER_HALF));
                 }
-            };
-            if event(&w1) >= 0.0 || (phase == Phase::Stick && !limit.is_finite()) {
+            } else {
                 let t1 = if step == seg_end - state.time {
                     seg_end
                 } else {
                     state.time + step
                 };
-                if matches!(phase, Phase::Slip(_)) {
-                    slip_time += t1 - state.time;
-                }
-                *state = self.unpack(&w1, t1, phase);
-                if t1 >= half_end {
-                    state.time = half_end;
-                }
-                self.recheck_stick(state);
-                observe(self, state);
-                continue;
+                *state = self.unpack(&w, t1.min(half_end), phase);
             }
-            // Locate the event by bisection on the exact solution, each halving one product
-            // with a cached propagator: the last dt where the phase still holds.
-            let (mut lo, mut w_lo) = (0.0, w0.clone());
-            let mut piece = full;
-            for ek in &e[1..] {
-                piece *= 0.5;
-                if lo + piece > step {
-                    continue;
-                }
-                let w_mid = ek * &w_lo;
-                if event(&w_mid) >= 0.0 {
-                    lo += piece;
-                    w_lo = w_mid;
-                }
-            }
-            let dt = lo;
-            let we = w_lo;
-            if matches!(phase, Phase::Slip(_)) {
-                slip_time += dt;
-            }
-            let mut s = self.unpack(&we, state.time + dt, phase);
-            if matches!(phase, Phase::Slip(_)) {
-                s.p_dot = 0.0;
-            }
-            s.phase = Phase::Stick;
-            s.phase = self.next_phase(&s);
-            if let (Phase::Stick, Phase::Stick) = (phase, s.phase) {
-                // the limit was reached but the holding force sits on it: slip in its direction
-                let hold = self.holding_force(&s);
-                s.phase = Phase::Slip(
-                    self.settings.kinetic_friction * self.dynamics.weight * hold.signum(),
-                );
-            }
-            *state = s;
             self.recheck_stick(state);
             observe(self, state);
-            events += 1;
-            if events > MAX_EVENTS_PER_HALF {
-                return Err(SimulationError::Chatter(MAX_EVENTS_PER_HALF));
-            }
         }
         Ok(slip_time)
+    }
+
+    /// The state just after an event of `phase` at the augmented state `w`, time `t`: a
+    /// slipping tip comes to rest, then sticks or slips on; a stick that reached the limit
+    /// slips in the holding force's direction.
+    fn after_event(&self, phase: Phase, w: &DVector<f64>, t: f64) -> State {
+        let mut s = self.unpack(w, t, phase);
+        s.p_dot = 0.0;
+        s.phase = Phase::Stick;
+        s.phase = self.next_phase(&s);
+        if let (Phase::Stick, Phase::Stick) = (phase, s.phase) {
+            // the limit was reached but the holding force sits on it: slip in its direction
+            s.phase = self.slip_against(self.holding_force(&s));
+        }
+        s
     }
 
     /// Runs `cycles` periods from `start`, recording each period and, if asked, samples.
@@ -455,10 +416,23 @@ impl Simulator {
         start: State,
         cycles: usize,
         v0: f64,
+        samples: Option<&mut Vec<Sample>>,
+    ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
+        self.run_until(start, cycles, v0, samples, &mut |_| false)
+    }
+
+    /// Runs at most `cycles` periods from `start`, stopping after the first period at whose
+    /// end `done(records)` is true.
+    pub fn run_until(
+        &mut self,
+        start: State,
+        cycles: usize,
+        v0: f64,
         mut samples: Option<&mut Vec<Sample>>,
+        done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
     ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
         let mut state = start;
-        let mut records = Vec::with_capacity(cycles);
+        let mut records = Vec::with_capacity(cycles.min(4096));
         let t0 = state.time;
         for k in 0..cycles {
             let body0 = self.body(&state);
@@ -476,6 +450,9 @@ impl Simulator {
                 slip_time,
                 peak_friction: peak,
             });
+            if done(&records) {
+                break;
+            }
         }
         Ok((state, records))
     }

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::{Sample, SimulationError, SimulationSettings, Simulator};
+use super::{Sample, SimulationError, SimulationSettings, Simulator, steady};
 use crate::model::Design;
 use crate::problem::Problem;
 
@@ -21,6 +21,10 @@ pub struct Simulated {
     pub peak_friction: f64,
     /// Lowest natural frequency of the stuck leg, Hz.
     pub stick_fundamental: f64,
+    /// Whether the steps settled to an orbit.
+    pub settled: bool,
+    /// 1 for a period-1 orbit, k for period-k, 0 if none found.
+    pub orbit_period: usize,
 }
 
 /// The formula's figures of the same design.
@@ -34,6 +38,23 @@ pub struct Analytic {
     pub natural_frequency: f64,
 }
 
+/// One damping ratio's run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Case {
+    /// The modal damping ratio.
+    pub damping_ratio: f64,
+    /// Average speed, m/s.
+    pub speed: f64,
+    /// Whether it settled.
+    pub settled: bool,
+    /// Mean fraction of the period spent slipping.
+    pub slip_fraction: f64,
+    /// 1 for a period-1 orbit, k for period-k, 0 if none found.
+    pub orbit_period: usize,
+    /// Periods run.
+    pub periods: usize,
+}
+
 /// A simulation report: `simulate --json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulationReport {
@@ -43,60 +64,144 @@ pub struct SimulationReport {
     pub periods: usize,
     /// Periods averaged at the end.
     pub averaged_periods: usize,
+    /// 1 for a period-1 orbit, k for period-k, 0 if none found.
+    pub orbit_period: usize,
     /// Modes.
     pub modes: usize,
-    /// Simulated figures.
+    /// The damping ratio of the reported (worst) case.
+    pub damping_ratio: f64,
+    /// Simulated figures of the worst case (the lowest speed).
     pub simulated: Simulated,
     /// Analytic figures.
     pub analytic: Analytic,
-    /// `(simulated - analytic)/analytic` speed.
-    pub relative_difference: f64,
+    /// `(simulated - analytic)/analytic` speed; `None` when the formula's speed is 0.
+    pub relative_difference: Option<f64>,
+    /// Every damping ratio's run, in the order of [`super::Damping::cases`].
+    pub cases: Vec<Case>,
 }
 
-/// Simulates `design` under `problem` from rest; `samples` collects the trajectory.
+/// One run from rest with damping ratio `xi`: until settled, or a fixed count.
+fn run_case(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    xi: f64,
+    samples: Option<&mut Vec<Sample>>,
+) -> Result<CaseRun, SimulationError> {
+    let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
+    let (cycles, window) = match settings.cycles {
+        Some(c) => (c.max(1), steady::fixed_window(c)),
+        None => (settings.max_cycles.max(1), steady::WINDOW),
+    };
+    let until_settled = settings.cycles.is_none();
+    let mut done = |records: &[super::PeriodRecord]| {
+        until_settled && records.len() >= window + steady::MAX_ORBIT && {
+            let steps: Vec<f64> = records[records.len() - window - steady::MAX_ORBIT..]
+                .iter()
+                .map(|r| r.step)
+                .collect();
+            steady::steady(&steps, window, settings.settle).settled
+        }
+    };
+    let start = sim.rest();
+    let (_, records) = sim.run_until(start, cycles, design.voltage, samples, &mut done)?;
+    let steps: Vec<f64> = records.iter().map(|r| r.step).collect();
+    let st = steady::steady(&steps, window, settings.settle);
+    let last = &records[records.len() - st.averaged..];
+    let period = 1.0 / design.frequency;
+    let slip_fraction =
+        last.iter().map(|r| r.slip_time).sum::<f64>() / (last.len() as f64 * period);
+    let speed = st.mean_step * design.frequency;
+    let simulated = Simulated {
+        speed,
+        step_length: st.mean_step,
+        step_spread: st.spread,
+        slip_fraction,
+        peak_friction: last.iter().map(|r| r.peak_friction).fold(0.0, f64::max),
+        stick_fundamental: sim.dynamics.stick_fundamental(),
+        settled: st.settled,
+        orbit_period: st.orbit_period,
+    };
+    let case = Case {
+        damping_ratio: xi,
+        speed,
+        settled: st.settled,
+        slip_fraction,
+        orbit_period: st.orbit_period,
+        periods: records.len(),
+    };
+    Ok(CaseRun {
+        simulated,
+        case,
+        modes: sim.dynamics.modes,
+        averaged: st.averaged,
+        trace: Vec::new(),
+    })
+}
+
+/// One case's run and what the report needs of it.
+struct CaseRun {
+    simulated: Simulated,
+    case: Case,
+    modes: usize,
+    averaged: usize,
+    trace: Vec<Sample>,
+}
+
+/// Simulates `design` under `problem` from rest, once per damping case (the worst, the
+/// lowest speed, is the headline); `samples` collects the worst case's trajectory.
 pub fn simulate(
     problem: &Problem,
     design: &Design<f64>,
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<SimulationReport, SimulationError> {
-    let mut sim = Simulator::new(&problem.model, design, settings)?;
-    let cycles = settings.cycles.max(1);
-    let start = sim.rest();
-    let (_, records) = sim.run(start, cycles, design.voltage, samples)?;
-    let window = (cycles / 4).clamp(1, 20);
-    let last = &records[records.len() - window..];
-    let steps: Vec<f64> = last.iter().map(|r| r.step).collect();
-    let mean = steps.iter().sum::<f64>() / window as f64;
-    let spread = steps.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
-        - steps.iter().cloned().fold(f64::INFINITY, f64::min);
-    let period = 1.0 / design.frequency;
+    let keep = samples.is_some();
+    let mut worst: Option<CaseRun> = None;
+    let mut cases = Vec::new();
+    for xi in settings.damping_ratio.cases() {
+        let mut trace = Vec::new();
+        let mut run = run_case(problem, design, settings, xi, keep.then_some(&mut trace))?;
+        run.trace = trace;
+        cases.push(run.case);
+        if worst
+            .as_ref()
+            .is_none_or(|w| run.simulated.speed < w.simulated.speed)
+        {
+            worst = Some(run);
+        }
+    }
+    let Some(CaseRun {
+        simulated,
+        case,
+        modes,
+        averaged,
+        trace,
+    }) = worst
+    else {
+        return Err(SimulationError::NoCases);
+    };
+    if let Some(out) = samples {
+        *out = trace;
+    }
     let perf = problem.model.evaluate(design, problem.friction);
     let analytic_speed = perf.speed();
-    let simulated_speed = mean * design.frequency;
     Ok(SimulationReport {
-        settled: window >= 2 && spread <= settings.settle * mean.abs(),
-        periods: cycles,
-        averaged_periods: window,
-        modes: sim.dynamics.modes,
-        simulated: Simulated {
-            speed: simulated_speed,
-            step_length: mean,
-            step_spread: spread,
-            slip_fraction: last.iter().map(|r| r.slip_time).sum::<f64>() / (window as f64 * period),
-            peak_friction: last.iter().map(|r| r.peak_friction).fold(0.0, f64::max),
-            stick_fundamental: sim.dynamics.stick_fundamental(),
-        },
+        settled: simulated.settled,
+        periods: case.periods,
+        averaged_periods: averaged,
+        orbit_period: simulated.orbit_period,
+        modes,
+        damping_ratio: case.damping_ratio,
+        simulated,
         analytic: Analytic {
             speed: analytic_speed,
             step_length: perf.step_length(),
             natural_frequency: perf.natural_frequency,
         },
-        relative_difference: if analytic_speed != 0.0 {
-            (simulated_speed - analytic_speed) / analytic_speed
-        } else {
-            f64::NAN
-        },
+        relative_difference: (analytic_speed != 0.0)
+            .then(|| (simulated.speed - analytic_speed) / analytic_speed),
+        cases,
     })
 }
 

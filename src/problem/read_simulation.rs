@@ -1,0 +1,123 @@
+//! Reading `[simulation]` and `[optimize]`: values with units read here, ranges checked once
+//! by [`SimulationSettings::validate`], whose error is placed on the key's line.
+
+use toml::{Spanned, Value};
+
+use super::raw::{Item, RawOptimize, RawSimulation};
+use super::read::{Reader, type_name};
+use super::{Damping, ProblemError, SimulationSettings, SpeedModel};
+use crate::units::Dimension;
+
+impl Reader<'_> {
+    fn damping(&self, item: &Item) -> Result<Damping, ProblemError> {
+        let key = "simulation.damping_ratio";
+        match item.get_ref() {
+            Value::Array(a) if a.len() == 2 => {
+                let low = self.value_quantity(&a[0], item, key, Dimension::DIMENSIONLESS)?;
+                let high = self.value_quantity(&a[1], item, key, Dimension::DIMENSIONLESS)?;
+                Ok(Damping::Range([low, high]))
+            }
+            Value::Array(a) => Err(self.err(
+                item,
+                key,
+                format!(
+                    "expected a ratio or [low, high], found an array of {}",
+                    a.len()
+                ),
+            )),
+            _ => Ok(Damping::Ratio(self.quantity(
+                item,
+                key,
+                Dimension::DIMENSIONLESS,
+            )?)),
+        }
+    }
+
+    fn boolean(&self, item: &Item, key: &str) -> Result<bool, ProblemError> {
+        match item.get_ref() {
+            Value::Boolean(b) => Ok(*b),
+            other => Err(self.err(
+                item,
+                key,
+                format!("expected true or false, found {}", type_name(other)),
+            )),
+        }
+    }
+
+    pub(super) fn simulation(
+        &self,
+        raw: Option<&Spanned<RawSimulation>>,
+        friction: f64,
+    ) -> Result<SimulationSettings, ProblemError> {
+        let mut out = SimulationSettings::default().with_friction(friction);
+        let Some(raw) = raw else {
+            return Ok(out);
+        };
+        let s = raw.get_ref();
+        let whole = |i: &Item, key: &str| -> Result<usize, ProblemError> {
+            Ok(self.integer(i, key, 0, i64::MAX)? as usize)
+        };
+        let number = |i: &Item, key: &str| self.quantity(i, key, Dimension::DIMENSIONLESS);
+        if let Some(i) = &s.modes {
+            out.modes = whole(i, "simulation.modes")?;
+        }
+        if let Some(i) = &s.damping_ratio {
+            out.damping_ratio = self.damping(i)?;
+        }
+        if let Some(i) = &s.static_friction {
+            out.static_friction = number(i, "simulation.static_friction")?;
+            out.kinetic_friction = out.kinetic_friction.min(out.static_friction);
+        }
+        if let Some(i) = &s.kinetic_friction {
+            out.kinetic_friction = number(i, "simulation.kinetic_friction")?;
+        }
+        if let Some(i) = &s.cycles {
+            out.cycles = Some(whole(i, "simulation.cycles")?);
+        }
+        if let Some(i) = &s.max_cycles {
+            out.max_cycles = whole(i, "simulation.max_cycles")?;
+        }
+        if let Some(i) = &s.settle {
+            out.settle = number(i, "simulation.settle")?;
+        }
+        if let Some(i) = &s.require_settled {
+            out.require_settled = self.boolean(i, "simulation.require_settled")?;
+        }
+        out.validate().map_err(|e| {
+            let item = match e.key {
+                "modes" => &s.modes,
+                "damping_ratio" => &s.damping_ratio,
+                "static_friction" => &s.static_friction,
+                "kinetic_friction" => &s.kinetic_friction,
+                "cycles" => &s.cycles,
+                "max_cycles" => &s.max_cycles,
+                _ => &s.settle,
+            };
+            let key = format!("simulation.{}", e.key);
+            let message = format!("must be {}, got {}", e.rule, e.value);
+            match item {
+                Some(i) => self.err(i, &key, message),
+                None => ProblemError::at(self.source, raw.span(), key, message),
+            }
+        })?;
+        Ok(out)
+    }
+
+    pub(super) fn speed_model(
+        &self,
+        raw: Option<&Spanned<RawOptimize>>,
+    ) -> Result<Option<SpeedModel>, ProblemError> {
+        let Some(item) = raw.and_then(|r| r.get_ref().model.as_ref()) else {
+            return Ok(None);
+        };
+        let key = "optimize.model";
+        let name = self.string(item, key)?;
+        SpeedModel::from_name(name).map(Some).ok_or_else(|| {
+            self.err(
+                item,
+                key,
+                format!("expected \"simulation\" or \"formula\", got \"{name}\""),
+            )
+        })
+    }
+}

@@ -1,0 +1,120 @@
+//! One phase solved exactly over sub-steps, and its events.
+//!
+//! In a phase `w' = A w`, and each condition for the phase to go on is a linear functional
+//! `l . w >= 0` of the augmented state (the holding force within the static limit, on either
+//! side; the slip velocity against the friction force). Sampling `l . w` at the exact steps
+//! can step over a short excursion below zero, so each sample interval also brackets every
+//! interior minimum of each event function (where its rate `l A w`, a row on `w` too, turns
+//! from negative to positive) and tests the function there.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Halvings of the exact step used to locate an event: to `h/2^52`, rounding level.
+const BISECTIONS: usize = 52;
+
+/// The exact solution of one phase in one half-period.
+#[derive(Debug, Clone)]
+pub(super) struct PhaseSolution {
+    /// The full exact step `h`, s.
+    pub step: f64,
+    /// `exp(A h/2^k)` for `k = 0..=52`: any sub-step is a product of these (the binary
+    /// digits of `dt/h`), and bisection for an event is one product a halving.
+    e: Vec<DMatrix<f64>>,
+    /// The event functionals `l_j`: the phase holds while every `l_j . w >= 0`.
+    events: Vec<DVector<f64>>,
+    /// Their rates `l_j A`.
+    rates: Vec<DVector<f64>>,
+}
+
+impl PhaseSolution {
+    /// The solution of `w' = a w` with exact step `step` and the given event functionals.
+    pub fn new(a: &DMatrix<f64>, step: f64, events: Vec<DVector<f64>>) -> Self {
+        // each from its own exponential: squaring up would compound the rounding
+        let e = (0..=BISECTIONS)
+            .map(|k| (a * (step / 2f64.powi(k as i32))).exp())
+            .collect();
+        let rates = events.iter().map(|l| a.tr_mul(l)).collect();
+        PhaseSolution {
+            step,
+            e,
+            events,
+            rates,
+        }
+    }
+
+    /// `w` advanced by `dt <= h`.
+    pub fn propagate(&self, w: &DVector<f64>, dt: f64) -> DVector<f64> {
+        if dt == self.step {
+            return &self.e[0] * w;
+        }
+        let mut out = w.clone();
+        let mut remaining = dt;
+        let mut piece = self.step;
+        for ek in &self.e {
+            if remaining >= piece {
+                out = ek * out;
+                remaining -= piece;
+            }
+            piece *= 0.5;
+        }
+        out
+    }
+
+    /// The smallest event function at `w` (infinite when the phase has no events).
+    fn margin(&self, w: &DVector<f64>) -> f64 {
+        self.events
+            .iter()
+            .map(|l| l.dot(w))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The last sub-step `dt <= bound` (a sum of `h/2^k`, `k >= 1`) from `w0` at which
+    /// `holds` is still true, by bisection on the exact solution, and the state there.
+    fn last_holding(
+        &self,
+        w0: &DVector<f64>,
+        bound: f64,
+        holds: impl Fn(&DVector<f64>) -> bool,
+    ) -> (f64, DVector<f64>) {
+        let (mut lo, mut w_lo) = (0.0, w0.clone());
+        let mut piece = self.step;
+        for ek in &self.e[1..] {
+            piece *= 0.5;
+            if lo + piece > bound {
+                continue;
+            }
+            let w_mid = ek * &w_lo;
+            if holds(&w_mid) {
+                lo += piece;
+                w_lo = w_mid;
+            }
+        }
+        (lo, w_lo)
+    }
+
+    /// The first event in the sub-step of length `dt` from `w0` to `w1`: the last time and
+    /// state at which the phase still holds, or `None` when it holds throughout.
+    pub fn first_event(
+        &self,
+        w0: &DVector<f64>,
+        w1: &DVector<f64>,
+        dt: f64,
+    ) -> Option<(f64, DVector<f64>)> {
+        let mut bound = (self.margin(w1) < 0.0).then_some(dt);
+        for (l, r) in self.events.iter().zip(&self.rates) {
+            // an interior minimum: the rate turns from negative to positive (a state on the
+            // boundary, as just after an event, is left to the end-point test)
+            if l.dot(w0) <= 0.0 || r.dot(w0) >= 0.0 || r.dot(w1) <= 0.0 {
+                continue;
+            }
+            let (t_min, w_min) = self.last_holding(w0, dt, |w| r.dot(w) < 0.0);
+            // the minimum lies within h/2^52 after t_min
+            let t_after = (t_min + self.step / 2f64.powi(BISECTIONS as i32)).min(dt);
+            if l.dot(&w_min) < 0.0 && bound.is_none_or(|b| t_after < b) {
+                bound = Some(t_after);
+            }
+        }
+        let bound = bound?;
+        Some(self.last_holding(w0, bound, |w| self.margin(w) >= 0.0))
+    }
+}
