@@ -13,7 +13,8 @@
 //! - **Optimise**: [`optimize::optimize`] returns the design, its status and its KKT
 //!   [`optimize::Certificate`] with shadow prices.
 //! - **Pareto fronts, ranking and sweeps**: [`pareto`], [`rank`], [`sweep`].
-//! - **Simulate** in the time domain: [`simulate`].
+//! - **Simulate** in the time domain: [`simulate`]; the simulation's verdict on a formula
+//!   answer: [`verdict`]; the fastest leg that walks in simulation: [`walk::optimize`].
 //! - **Regression checks** of optimal designs: [`check`].
 //! - **Units** of problem files: [`units`]; **materials**: [`materials`].
 //!
@@ -73,3 +74,5 @@ pub mod report;
 pub mod simulate;
 pub mod sweep;
 pub mod units;
+pub mod verdict;
+pub mod walk;

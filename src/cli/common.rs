@@ -5,11 +5,11 @@ use std::path::Path;
 use anyhow::Context;
 
 use stickslip::optimize::OptimizeSettings;
-use stickslip::problem::{Damping, Problem, SimulationSettings};
+use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
 use stickslip::units::{Dimension, parse_quantity};
 
-use super::{Failure, RunArgs, SimArgs};
+use super::{Failure, ModelArgs, RunArgs, SimArgs};
 
 pub fn json_text(v: &serde_json::Value) -> String {
     let mut s =
@@ -50,7 +50,7 @@ pub fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
     bar
 }
 
-pub fn settings(run: &RunArgs) -> OptimizeSettings {
+pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
     OptimizeSettings::default()
         .with_starts(run.starts as usize)
         .with_seed(run.seed)
@@ -214,4 +214,22 @@ pub fn save_csv<H: AsRef<[u8]>>(
 /// Bad input in a problem file, with its path.
 pub fn in_file<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Failure + '_ {
     move |e| Failure::input(anyhow::anyhow!("{}: {e}", path.display()))
+}
+
+/// The model a command uses: the flag, else the file's `[optimize] model`, else `default`.
+pub fn speed_model(problem: &Problem, args: &ModelArgs, default: SpeedModel) -> SpeedModel {
+    args.model
+        .as_deref()
+        .and_then(SpeedModel::from_name)
+        .or(problem.speed_model)
+        .unwrap_or(default)
+}
+
+/// The simulation model's optimiser settings from the run options.
+pub fn walk_settings(run: &RunArgs) -> stickslip::walk::WalkSettings {
+    stickslip::walk::WalkSettings {
+        starts: run.starts as usize,
+        seed: run.seed,
+        ..Default::default()
+    }
 }

@@ -65,9 +65,8 @@ enum Command {
         /// Also write the JSON to this file (atomically).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Simulate the optimum in the time domain and show it beside the formula.
-        #[arg(long)]
-        validate: bool,
+        #[command(flatten)]
+        model: ModelArgs,
         #[command(flatten)]
         sim: SimArgs,
     },
@@ -203,6 +202,21 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// Which speed is maximised, and the simulation's verdict on formula answers.
+#[derive(clap::Args, Clone, Default)]
+pub struct ModelArgs {
+    /// The speed maximised: the time-domain simulation's, or the closed-form formula's
+    /// (default: the file's `[optimize] model`, else simulation; pareto: formula).
+    #[arg(long, value_parser = ["simulation", "formula"])]
+    pub model: Option<String>,
+    /// Do not simulate formula answers for their verdict (faster).
+    #[arg(long)]
+    pub no_validate: bool,
+    /// Exit 1 when a formula answer's verdict is not `walks`.
+    #[arg(long)]
+    pub strict: bool,
+}
+
 /// Simulation options; each overrides the problem file's `[simulation]`.
 #[derive(clap::Args, Clone, Default)]
 pub struct SimArgs {
@@ -308,15 +322,9 @@ pub fn main() -> ExitCode {
             run,
             json,
             out,
-            validate,
+            model,
             sim,
-        } => optimize::optimize(
-            &problem,
-            &run,
-            json,
-            out.as_deref(),
-            validate.then_some(&sim),
-        ),
+        } => optimize::optimize(&problem, &run, json, out.as_deref(), &model, &sim),
         Command::Pareto {
             problem,
             points,

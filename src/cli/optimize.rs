@@ -6,12 +6,14 @@ use anyhow::Context;
 use serde_json::json;
 
 use stickslip::optimize::{self, Status};
+use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
+use stickslip::{verdict, walk};
 
 use super::common::*;
 use super::{
-    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, RunArgs, SimArgs,
-    emit,
+    EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, ModelArgs, RunArgs,
+    SimArgs, emit,
 };
 
 pub fn optimize(
@@ -19,47 +21,112 @@ pub fn optimize(
     run: &RunArgs,
     as_json: bool,
     out: Option<&Path>,
-    validate: Option<&SimArgs>,
+    model: &ModelArgs,
+    sim: &SimArgs,
 ) -> Result<u8, Failure> {
     let problem = load(path)?;
-    let bar = progress_bar(run.starts, run.quiet);
-    let tick = || bar.inc(1);
-    let optimum = with_threads(run.threads, || {
-        optimize::optimize(&problem, &settings(run), &tick)
-    })?
-    .map_err(in_file(path))?;
-    bar.finish_and_clear();
-    let mut json = report::optimum::optimum_json(&optimum);
-    let mut validation_text = String::new();
-    if let (Some(sim), Status::Optimal | Status::NotConverged) = (validate, optimum.status) {
-        let settings = simulation_settings(&problem, sim)?;
-        let design = optimum.evaluation.design.to_design();
-        let r = stickslip::simulate::report::simulate(&problem, &design, &settings, None)
-            .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
-        json["validation"] = serde_json::to_value(&r).context("json")?;
-        validation_text = simulation_table(&r);
-    }
+    let settings = simulation_settings(&problem, sim)?;
+    let title = format!("{} ({})", problem.name, path.display());
+    let (text, json, code) = match speed_model(&problem, model, SpeedModel::Simulation) {
+        SpeedModel::Simulation => simulated(path, &problem, &settings, run, &title)?,
+        SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
+    };
     if let Some(out) = out {
         save(out, json_text(&json).as_bytes())?;
     }
-    if as_json {
-        emit(&json_text(&json));
-    } else {
-        emit(&report::optimum::optimum_table(
-            &optimum,
-            &format!("{} ({})", problem.name, path.display()),
+    emit(&if as_json { json_text(&json) } else { text });
+    Ok(code)
+}
+
+/// The simulation model's optimum: its table, JSON and exit code.
+fn simulated(
+    path: &Path,
+    problem: &Problem,
+    settings: &SimulationSettings,
+    run: &RunArgs,
+    title: &str,
+) -> Result<(String, serde_json::Value, u8), Failure> {
+    let w = walk_settings(run);
+    let bar = progress_bar(
+        (w.starts + walk::starts::LADDER.len() + 1) as u64,
+        run.quiet,
+    );
+    let tick = || bar.inc(1);
+    let result = with_threads(run.threads, || walk::optimize(problem, settings, &w, &tick))?;
+    bar.finish_and_clear();
+    let o = match result {
+        Ok(o) => o,
+        Err(walk::WalkError::Problem(e)) => return Err(in_file(path)(e)),
+        Err(e @ walk::WalkError::Infeasible(_)) => {
+            eprintln!("stickslip: {}: {e}", path.display());
+            let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()});
+            return Ok((format!("status: infeasible\n{e}\n"), json, EXIT_INFEASIBLE));
+        }
+    };
+    if let Some(w) = report::walk::validation_warning(&o.validation, "the simulated optimum") {
+        eprintln!("{w}");
+    }
+    Ok((
+        report::walk::walk_table(&o, title),
+        report::walk::walk_json(&o),
+        exit_code(o.status),
+    ))
+}
+
+/// The formula model's optimum with the simulation's verdict on it.
+fn formula(
+    path: &Path,
+    problem: &Problem,
+    settings: &SimulationSettings,
+    run: &RunArgs,
+    model: &ModelArgs,
+    title: &str,
+) -> Result<(String, serde_json::Value, u8), Failure> {
+    let bar = progress_bar(run.starts, run.quiet);
+    let tick = || bar.inc(1);
+    let optimum = with_threads(run.threads, || {
+        optimize::optimize(problem, &settings_of(run), &tick)
+    })?
+    .map_err(in_file(path))?;
+    bar.finish_and_clear();
+    let mut json = serde_json::json!({"model": "formula"});
+    for (k, v) in report::optimum::optimum_json(&optimum)
+        .as_object()
+        .into_iter()
+        .flatten()
+    {
+        json[k] = v.clone();
+    }
+    let mut text = format!(
+        "model: formula (eqs. 39-42)\n{}",
+        report::optimum::optimum_table(&optimum, title)
+    );
+    let mut code = exit_code(optimum.status);
+    if !model.no_validate && optimum.status != Status::Infeasible {
+        let design = optimum.evaluation.design.to_design();
+        let (v, _) = verdict::validate(problem, &design, settings)
+            .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
+        json["validation"] = report::walk::validation_json(&v);
+        text.push_str(&format!(
+            "\n{}\n",
+            report::walk::validation_line(&v, optimum.evaluation.performance.speed)
         ));
-        if !validation_text.is_empty() {
-            emit(&format!(
-                "\ntime-domain check of the optimum\n{validation_text}"
-            ));
+        if let Some(w) = report::walk::validation_warning(&v, "the formula optimum") {
+            eprintln!("{w}");
+            if model.strict && code == EXIT_OK {
+                code = EXIT_CHECK_FAILED;
+            }
         }
     }
-    Ok(match optimum.status {
+    Ok((text, json, code))
+}
+
+fn exit_code(s: Status) -> u8 {
+    match s {
         Status::Optimal => EXIT_OK,
         Status::Infeasible => EXIT_INFEASIBLE,
         Status::NotConverged => EXIT_NOT_CONVERGED,
-    })
+    }
 }
 
 pub fn check(
@@ -92,7 +159,7 @@ pub fn check(
         .iter()
         .map(|f| load(f))
         .collect::<Result<Vec<_>, _>>()?;
-    let settings = settings(run);
+    let settings = settings_of(run);
     let optima = with_threads(run.threads, || {
         problems
             .par_iter()

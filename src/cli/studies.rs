@@ -31,7 +31,7 @@ pub fn pareto(
     let settings = ParetoSettings {
         points,
         tolerance_range,
-        optimize: settings(run),
+        optimize: settings_of(run),
     };
     let front = match with_threads(run.threads, || pareto::pareto(&problem, &settings))? {
         Ok(f) => f,
@@ -191,7 +191,7 @@ pub fn rank(
     use stickslip::rank;
     let problem = load(path)?;
     let ranked = with_threads(run.threads, || {
-        rank::rank(&problem, piezos, metals, &settings(run))
+        rank::rank(&problem, piezos, metals, &settings_of(run))
     })?
     .map_err(in_file(path))?;
     let active = |o: &stickslip::optimize::Optimum| o.certificate.active_names();
@@ -311,7 +311,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> R
     };
     let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
     let values = sweep::values(param, from, to, req.steps);
-    let settings = settings(run);
+    let settings = settings_of(run);
     let points = with_threads(run.threads, || {
         sweep::sweep(&problem, param, &values, req.optimize.then_some(&settings))
     })?

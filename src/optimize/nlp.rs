@@ -34,6 +34,9 @@ pub struct Nlp<'a> {
     pub upper: DVector<f64>,
     /// The constraints, in order.
     pub kinds: Vec<ConstraintKind>,
+    /// Each variable's range as the file gives it, so that a fixed value or a bound comes
+    /// back exactly (`exp(ln x)` need not be `x`).
+    ranges: [Option<(f64, f64)>; 7],
 }
 
 /// Values at a point: the speed formula and the constraint slacks.
@@ -71,11 +74,13 @@ impl<'a> Nlp<'a> {
     /// The program of a problem with bounds.
     pub fn new(problem: &'a Problem, bounds: &Bounds) -> Self {
         let mut base = [0.0; 7];
+        let mut ranges = [None; 7];
         let mut free = Vec::new();
         let (mut lo, mut hi) = (Vec::new(), Vec::new());
         for v in Variable::ALL {
             if let Some(r) = bounds.get(v) {
                 base[v.index()] = r.low.ln();
+                ranges[v.index()] = Some((r.low, r.high));
                 if !r.is_fixed() {
                     free.push(v);
                     lo.push(r.low.ln());
@@ -91,6 +96,7 @@ impl<'a> Nlp<'a> {
             lower: DVector::from_vec(lo),
             upper: DVector::from_vec(hi),
             kinds: constraints::active_kinds(problem),
+            ranges,
         }
     }
 
@@ -105,7 +111,17 @@ impl<'a> Nlp<'a> {
         for (i, v) in self.free.iter().enumerate() {
             a[v.index()] = x[i];
         }
-        Design::from_array(a.map(f64::exp))
+        let mut d = a.map(f64::exp);
+        // a fixed variable, or a free one on a bound, is exactly the file's value
+        for (k, range) in self.ranges.iter().enumerate() {
+            match (range, self.free.iter().position(|v| v.index() == k)) {
+                (Some((low, _)), None) => d[k] = *low,
+                (Some((low, _)), Some(i)) if x[i] <= self.lower[i] => d[k] = *low,
+                (Some((_, high)), Some(i)) if x[i] >= self.upper[i] => d[k] = *high,
+                _ => {}
+            }
+        }
+        Design::from_array(d)
     }
 
     /// The point of a design (its free variables' logarithms).

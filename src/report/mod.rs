@@ -2,6 +2,7 @@
 
 pub mod optimum;
 pub mod plot;
+pub mod walk;
 
 use std::io::Write;
 use std::path::Path;

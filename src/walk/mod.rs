@@ -1,0 +1,278 @@
+//! The fastest leg that walks: the optimum of the simulated speed under every constraint.
+//!
+//! 1. **Starts**: the formula's optima under a ladder of caps `f <= r f0` and designs spread
+//!    over the feasible set ([`starts`]), each simulated with the search settings (a looser
+//!    settling tolerance and fewer periods than a report).
+//! 2. **Local searches**: a compass search ([`search`]) from the best few distinct starts, in
+//!    parallel, deterministic for any thread count.
+//! 3. **Confirmation**: the candidates re-simulated with the problem's own settings, the best
+//!    kept, then polled at [`WalkSettings::poll_step`] with those settings until no move
+//!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`.
+//!
+//! Every figure reported is that of a run from rest identical to `simulate` of the design.
+
+pub mod objective;
+pub mod search;
+pub mod starts;
+
+use std::time::Instant;
+
+use argmin::core::{Executor, State};
+use nalgebra::DVector;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::evaluate::Evaluation;
+use crate::model::Variable;
+use crate::optimize::{OptimizeSettings, Status};
+use crate::problem::{Problem, ProblemError};
+use crate::simulate::SimulationSettings;
+use crate::simulate::report::SimulationReport;
+use crate::verdict::Validation;
+use objective::Objective;
+use search::{CompassSearch, poll};
+use starts::Start;
+
+/// Settings of the simulation model's optimiser.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkSettings {
+    /// Designs spread over the feasible set, besides the ladder.
+    pub starts: usize,
+    /// Seed of the spread starts.
+    pub seed: u64,
+    /// Compass searches from the best distinct starts.
+    pub local_searches: usize,
+    /// First step of each compass search, in log variables.
+    pub initial_step: f64,
+    /// The final poll's step, in log variables (0.01: about 1% of each variable).
+    pub poll_step: f64,
+    /// A poll gain above this fraction of the speed is an improvement.
+    pub gain_tolerance: f64,
+    /// Most poll rounds of each compass search.
+    pub max_iterations: u64,
+    /// Most confirmation rounds with the problem's own settings.
+    pub max_confirmations: usize,
+    /// The formula optimiser's settings for the ladder.
+    pub formula: OptimizeSettings,
+}
+
+impl Default for WalkSettings {
+    fn default() -> Self {
+        WalkSettings {
+            starts: 32,
+            seed: 0,
+            local_searches: 4,
+            initial_step: 0.2,
+            poll_step: 0.01,
+            gain_tolerance: 1e-3,
+            max_iterations: 60,
+            max_confirmations: 8,
+            formula: OptimizeSettings::default().with_starts(8),
+        }
+    }
+}
+
+/// The search's settings: settled to `1e-4` (or the problem's, if looser) within at most 300
+/// periods, unless the problem fixes the count.
+pub fn search_settings(s: &SimulationSettings) -> SimulationSettings {
+    let mut out = *s;
+    out.settle = s.settle.max(1e-4);
+    out.max_cycles = s.max_cycles.min(300);
+    out
+}
+
+/// What the optimiser did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkReport {
+    /// Starting points screened (ladder and spread).
+    pub starts: usize,
+    /// Of which formula optima of the ladder.
+    pub ladder_starts: usize,
+    /// Compass searches run.
+    pub local_searches: usize,
+    /// Where the reported design's search started.
+    pub best_origin: String,
+    /// Simulations run in all (search and confirmation).
+    pub simulations: usize,
+    /// The final poll's step, in log variables.
+    pub poll_step: f64,
+    /// The largest relative gain any feasible move of the final poll found.
+    pub poll_gain: f64,
+    /// The gain below which the poll counts as converged.
+    pub gain_tolerance: f64,
+    /// Wall time, s.
+    pub wall_time: f64,
+}
+
+/// The optimum of the simulated speed.
+#[derive(Debug, Clone)]
+pub struct WalkOptimum {
+    /// `optimal` when the final poll found no gain above tolerance.
+    pub status: Status,
+    /// The formula's figures and the constraints at the design.
+    pub evaluation: Evaluation,
+    /// The run from rest of the design.
+    pub simulation: SimulationReport,
+    /// The verdict on the formula's speed of the same design.
+    pub validation: Validation,
+    /// The solver's evidence.
+    pub solver: WalkReport,
+    /// The free variables with their bounds.
+    pub bounds: Vec<(Variable, f64, f64)>,
+    /// Whether the file sets `min_frequency_ratio` (the model applies it only then).
+    pub min_frequency_ratio_given: bool,
+}
+
+/// Why the simulation model has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WalkError {
+    /// The problem file lacks what optimising needs.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// No start met the constraints.
+    #[error("no feasible design found: {0}")]
+    Infeasible(String),
+}
+
+/// The start indices of the best `count` distinct finite values (ties to the lower index).
+fn best_distinct(starts: &[Start], values: &[f64], count: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..starts.len())
+        .filter(|&i| values[i].is_finite())
+        .collect();
+    order.sort_by(|&a, &b| values[b].total_cmp(&values[a]).then(a.cmp(&b)));
+    let mut picked: Vec<usize> = Vec::new();
+    for i in order {
+        let far = picked
+            .iter()
+            .all(|&j| (&starts[i].point - &starts[j].point).amax() > 0.05);
+        if far && picked.len() < count {
+            picked.push(i);
+        }
+    }
+    picked
+}
+
+/// A compass search from `x0`.
+fn local_search(objective: &Objective, x0: &DVector<f64>, w: &WalkSettings) -> DVector<f64> {
+    let solver = CompassSearch {
+        step: w.initial_step,
+        min_step: w.poll_step,
+        max_step: 1.0,
+        gain_tolerance: w.gain_tolerance * 0.1,
+    };
+    let run = Executor::new(objective, solver)
+        .configure(|s| s.param(x0.clone()).max_iters(w.max_iterations))
+        .timer(false)
+        .run();
+    match run {
+        Ok(r) => r
+            .state()
+            .get_best_param()
+            .cloned()
+            .unwrap_or_else(|| x0.clone()),
+        Err(_) => x0.clone(),
+    }
+}
+
+/// Optimises the simulated speed of `problem` under `settings` (the report's simulation).
+pub fn optimize(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    w: &WalkSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Result<WalkOptimum, WalkError> {
+    let clock = Instant::now();
+    let bounds = problem.require_bounds()?;
+    let search = Objective::new(problem, bounds, search_settings(settings));
+    let exact = Objective::new(problem, bounds, *settings);
+    let mut all = starts::ladder(&search, &w.formula);
+    let ladder_starts = all.len();
+    all.extend(starts::spread(&search, w.starts, w.seed));
+    if all.is_empty() {
+        return Err(WalkError::Infeasible(
+            "no formula optimum and no spread start meets the constraints".into(),
+        ));
+    }
+    let values: Vec<f64> = all
+        .par_iter()
+        .map(|s| {
+            let v = search.value(&s.point);
+            progress();
+            v
+        })
+        .collect();
+    let picks = best_distinct(&all, &values, w.local_searches);
+    let found: Vec<DVector<f64>> = picks
+        .par_iter()
+        .map(|&i| local_search(&search, &all[i].point, w))
+        .collect();
+    // confirm with the problem's own settings: the searches' ends and the best ladder start
+    let mut candidates: Vec<(DVector<f64>, String)> = found
+        .into_iter()
+        .zip(&picks)
+        .map(|(x, &i)| (x, all[i].origin.clone()))
+        .collect();
+    if let Some(i) =
+        (0..ladder_starts).max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
+    {
+        candidates.push((all[i].point.clone(), all[i].origin.clone()));
+    }
+    let exact_values: Vec<f64> = candidates.par_iter().map(|(x, _)| exact.value(x)).collect();
+    let best = (0..candidates.len())
+        .filter(|&i| exact_values[i].is_finite())
+        .max_by(|&a, &b| exact_values[a].total_cmp(&exact_values[b]).then(b.cmp(&a)))
+        .ok_or_else(|| {
+            WalkError::Infeasible("no candidate design could be simulated (or settled)".into())
+        })?;
+    let (mut x, origin) = candidates.swap_remove(best);
+    let mut fx = exact_values[best];
+    let mut last = poll(&exact, &x, fx, w.poll_step);
+    for _ in 0..w.max_confirmations {
+        match &last.best {
+            Some((y, fy)) if last.gain > w.gain_tolerance => {
+                (x, fx) = (y.clone(), *fy);
+                last = poll(&exact, &x, fx, w.poll_step);
+            }
+            _ => break,
+        }
+    }
+    let status = if last.gain > w.gain_tolerance {
+        Status::NotConverged
+    } else {
+        Status::Optimal
+    };
+    let design = exact.nlp.design(&x);
+    let simulation = exact
+        .report(&x)
+        .ok_or_else(|| WalkError::Infeasible("the optimum could not be simulated".into()))?;
+    Ok(WalkOptimum {
+        status,
+        evaluation: Evaluation::new(problem, &design),
+        validation: Validation::of_report(&simulation),
+        simulation,
+        bounds: free_bounds(problem),
+        min_frequency_ratio_given: problem.constraints.min_frequency_ratio_given,
+        solver: WalkReport {
+            starts: all.len(),
+            ladder_starts,
+            local_searches: picks.len(),
+            best_origin: origin,
+            simulations: search.simulations() + exact.simulations(),
+            poll_step: w.poll_step,
+            poll_gain: last.gain,
+            gain_tolerance: w.gain_tolerance,
+            wall_time: clock.elapsed().as_secs_f64(),
+        },
+    })
+}
+
+/// The free variables and their bounds, for reports.
+fn free_bounds(problem: &Problem) -> Vec<(Variable, f64, f64)> {
+    let Some(b) = &problem.bounds else {
+        return Vec::new();
+    };
+    b.free_variables()
+        .into_iter()
+        .filter_map(|v| b.get(v).map(|r| (v, r.low, r.high)))
+        .collect()
+}

@@ -1,0 +1,98 @@
+//! The simulated speed as an objective over the program's log variables: feasibility by the
+//! problem's constraints (cheap, from the formula's model), the value by simulation, each
+//! design simulated once (a cache shared by every search).
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::DVector;
+
+use crate::constraints::ConstraintKind;
+use crate::optimize::nlp::Nlp;
+use crate::problem::{Bounds, Problem};
+use crate::simulate::SimulationSettings;
+use crate::simulate::report::{SimulationReport, simulate};
+
+/// Scaled violation below which a design counts as feasible (as in the formula model).
+pub const FEASIBILITY: f64 = 1e-9;
+
+/// The simulated-speed objective of a problem.
+#[derive(Debug)]
+pub struct Objective<'a> {
+    /// The program: its box and the constraints the simulation model keeps.
+    pub nlp: Nlp<'a>,
+    /// The settings every simulation runs with.
+    pub settings: SimulationSettings,
+    cache: Mutex<HashMap<Vec<u64>, f64>>,
+    simulations: AtomicUsize,
+}
+
+/// The program of the simulation model: every constraint of the problem, except the
+/// formula's stick condition `f >= 2 f0` unless the file sets it (the simulation itself tells
+/// whether the tip sticks).
+pub fn program<'a>(problem: &'a Problem, bounds: &Bounds) -> Nlp<'a> {
+    let mut nlp = Nlp::new(problem, bounds);
+    if !problem.constraints.min_frequency_ratio_given {
+        nlp.kinds
+            .retain(|&k| k != ConstraintKind::MinFrequencyRatio);
+    }
+    nlp
+}
+
+impl<'a> Objective<'a> {
+    /// The objective of `problem` under `settings`.
+    pub fn new(problem: &'a Problem, bounds: &Bounds, settings: SimulationSettings) -> Self {
+        Objective {
+            nlp: program(problem, bounds),
+            settings,
+            cache: Mutex::new(HashMap::new()),
+            simulations: AtomicUsize::new(0),
+        }
+    }
+
+    /// Whether `x` lies in the box and meets every constraint.
+    pub fn feasible(&self, x: &DVector<f64>) -> bool {
+        let in_box = (0..x.len()).all(|j| x[j] >= self.nlp.lower[j] && x[j] <= self.nlp.upper[j]);
+        in_box && Nlp::worst_violation(&self.nlp.values(x)) <= FEASIBILITY
+    }
+
+    /// The simulation of the design at `x`, from rest (what `simulate` reports).
+    pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
+        self.simulations.fetch_add(1, Ordering::Relaxed);
+        simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
+    }
+
+    /// The worst simulated speed over the damping cases, m/s; minus infinity where the design
+    /// is infeasible, cannot be simulated, or does not settle when settling is required.
+    pub fn value(&self, x: &DVector<f64>) -> f64 {
+        if !self.feasible(x) {
+            return f64::NEG_INFINITY;
+        }
+        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
+        if let Some(v) = self.cached(&key) {
+            return v;
+        }
+        let v = match self.report(x) {
+            Some(r) if !self.settings.require_settled || r.cases.iter().all(|c| c.settled) => r
+                .cases
+                .iter()
+                .map(|c| c.speed)
+                .fold(f64::INFINITY, f64::min),
+            _ => f64::NEG_INFINITY,
+        };
+        if let Ok(mut c) = self.cache.lock() {
+            c.insert(key, v);
+        }
+        v
+    }
+
+    fn cached(&self, key: &[u64]) -> Option<f64> {
+        self.cache.lock().ok().and_then(|c| c.get(key).copied())
+    }
+
+    /// Simulations run so far.
+    pub fn simulations(&self) -> usize {
+        self.simulations.load(Ordering::Relaxed)
+    }
+}

@@ -1,0 +1,144 @@
+//! Compass search (a generalised pattern search) as an argmin [`Solver`]: poll `x +- s e_j`
+//! along every log variable (moves past a bound stop on it), move to the best feasible
+//! improvement and double `s`, or halve `s` when none improves. It needs no derivatives and
+//! stalls on no kink: the simulated speed has both where the stick-slip pattern changes.
+//! Infeasible polls are discarded (an extreme barrier).
+//!
+//! # Reference
+//! T. G. Kolda, R. M. Lewis, V. Torczon, "Optimization by direct search: new perspectives on
+//! some classical and modern methods", SIAM Review 45 (2003) 385-482, sections 3 and 8.
+
+use argmin::core::{
+    Error, IterState, KV, Problem, Solver, State, TerminationReason, TerminationStatus,
+};
+use nalgebra::DVector;
+use rayon::prelude::*;
+
+use super::objective::Objective;
+
+/// The argmin state: the point in log variables, the cost minus the simulated speed.
+pub type SearchState = IterState<DVector<f64>, (), (), (), (), f64>;
+
+/// One poll around a point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poll {
+    /// The step, in log variables.
+    pub step: f64,
+    /// The best polled point and its simulated speed (`None` when no poll was feasible).
+    pub best: Option<(DVector<f64>, f64)>,
+    /// Its gain relative to the centre's speed (0 when nothing improved).
+    pub gain: f64,
+}
+
+/// The `2n` compass points of `x` at step `s`, each clipped to the box, without repeats of
+/// `x` itself.
+fn compass(objective: &Objective, x: &DVector<f64>, s: f64) -> Vec<DVector<f64>> {
+    let nlp = &objective.nlp;
+    let mut out = Vec::with_capacity(2 * x.len());
+    for j in 0..x.len() {
+        for sign in [1.0, -1.0] {
+            let mut y = x.clone();
+            y[j] = (x[j] + sign * s).clamp(nlp.lower[j], nlp.upper[j]);
+            if y[j] != x[j] {
+                out.push(y);
+            }
+        }
+    }
+    out
+}
+
+/// Polls `x` (simulated speed `fx`) at step `s`, the points in parallel.
+pub fn poll(objective: &Objective, x: &DVector<f64>, fx: f64, s: f64) -> Poll {
+    let points = compass(objective, x, s);
+    let values: Vec<f64> = points.par_iter().map(|y| objective.value(y)).collect();
+    let best = points
+        .into_iter()
+        .zip(values)
+        .filter(|(_, v)| v.is_finite())
+        .fold(None, |b: Option<(DVector<f64>, f64)>, (y, v)| match b {
+            Some((_, bv)) if bv >= v => b,
+            _ => Some((y, v)),
+        });
+    let gain = best
+        .as_ref()
+        .map_or(0.0, |(_, v)| ((v - fx) / fx.abs().max(1e-300)).max(0.0));
+    Poll {
+        step: s,
+        best,
+        gain,
+    }
+}
+
+/// The compass search's settings and step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompassSearch {
+    /// The current step, in log variables.
+    pub step: f64,
+    /// The search ends when the step falls below this.
+    pub min_step: f64,
+    /// The largest step.
+    pub max_step: f64,
+    /// A poll must gain at least this fraction of the speed to count as an improvement.
+    pub gain_tolerance: f64,
+}
+
+impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
+    fn name(&self) -> &str {
+        "compass search of the simulated speed"
+    }
+
+    fn init(
+        &mut self,
+        problem: &mut Problem<&'o Objective<'a>>,
+        state: SearchState,
+    ) -> Result<(SearchState, Option<KV>), Error> {
+        let objective: &Objective = problem
+            .problem
+            .ok_or_else(|| Error::msg("the search needs its objective"))?;
+        let x = state
+            .get_param()
+            .ok_or_else(|| Error::msg("the search needs a starting point"))?
+            .clone();
+        let cost = -objective.value(&x);
+        Ok((state.param(x).cost(cost), None))
+    }
+
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<&'o Objective<'a>>,
+        mut state: SearchState,
+    ) -> Result<(SearchState, Option<KV>), Error> {
+        let objective: &Objective = problem
+            .problem
+            .ok_or_else(|| Error::msg("the search needs its objective"))?;
+        let x = state
+            .take_param()
+            .ok_or_else(|| Error::msg("the search lost its point"))?;
+        let fx = -state.get_cost();
+        let p = poll(objective, &x, fx, self.step);
+        match p.best {
+            Some((y, fy))
+                if p.gain > self.gain_tolerance || (!fx.is_finite() && fy.is_finite()) =>
+            {
+                self.step = (2.0 * self.step).min(self.max_step);
+                Ok((state.param(y).cost(-fy), None))
+            }
+            _ => {
+                self.step *= 0.5;
+                let state = state.param(x).cost(-fx);
+                if self.step < self.min_step {
+                    Ok((
+                        state.terminate_with(TerminationReason::SolverConverged),
+                        None,
+                    ))
+                } else {
+                    Ok((state, None))
+                }
+            }
+        }
+    }
+
+    fn terminate(&mut self, _state: &SearchState) -> TerminationStatus {
+        TerminationStatus::NotTerminated
+    }
+}

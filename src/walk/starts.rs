@@ -1,0 +1,109 @@
+//! Starting points of the simulation model's search: the formula's optima under a ladder of
+//! frequency caps (cheap, certified, and where the formula is most nearly right), and designs
+//! spread over the whole feasible set (the simulated speed has basins far from any formula
+//! optimum).
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+use super::objective::Objective;
+use crate::optimize::nlp::Nlp;
+use crate::optimize::{self, OptimizeSettings, Status, multistart};
+
+/// The frequency-ratio caps `f <= r f0` of the ladder.
+pub const LADDER: [f64; 8] = [2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 12.0];
+
+/// A starting point and where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Start {
+    /// The point, in the program's log variables.
+    pub point: DVector<f64>,
+    /// `"formula optimum, f <= 4 f0"`, `"formula optimum"` or `"spread start 7"`.
+    pub origin: String,
+}
+
+/// The formula's optimum of the problem under each cap of the ladder below its own cap (and
+/// uncapped), where it is feasible in the simulation model.
+pub fn ladder(objective: &Objective, formula: &OptimizeSettings) -> Vec<Start> {
+    let problem = objective.nlp.problem;
+    let own = problem.constraints.max_frequency_ratio;
+    let floor = problem.constraints.min_frequency_ratio;
+    let mut caps: Vec<Option<f64>> = LADDER
+        .iter()
+        .filter(|&&r| own.is_none_or(|c| r < c) && r > floor)
+        .map(|&r| Some(r))
+        .collect();
+    caps.push(None);
+    caps.par_iter()
+        .filter_map(|cap| {
+            let mut p = problem.clone();
+            if cap.is_some() {
+                p.constraints.max_frequency_ratio = *cap;
+            }
+            let o = optimize::optimize(&p, formula, &|| {}).ok()?;
+            let point = objective.nlp.point(&o.evaluation.design.to_design());
+            let usable = o.status != Status::Infeasible && objective.feasible(&point);
+            usable.then(|| Start {
+                point,
+                origin: match cap {
+                    Some(r) => format!("formula optimum, f <= {r} f0"),
+                    None => "formula optimum".to_string(),
+                },
+            })
+        })
+        .collect()
+}
+
+/// A point moved onto the feasible set by Gauss-Newton steps on the violated constraints
+/// (the least change in log variables that meets their linearisation), kept in the box.
+fn restore(nlp: &Nlp, x0: &DVector<f64>) -> DVector<f64> {
+    let mut x = x0.clone();
+    for _ in 0..20 {
+        let f = nlp.first_order(&x);
+        let violated: Vec<usize> = (0..f.values.slacks.len())
+            .filter(|&i| f.values.slacks[i] < 0.0)
+            .collect();
+        if violated.is_empty() {
+            break;
+        }
+        let j = DMatrix::from_fn(violated.len(), x.len(), |r, c| f.jacobian[(violated[r], c)]);
+        // aim a little inside, so that curvature does not leave the point just outside
+        let g = DVector::from_fn(violated.len(), |r, _| -f.values.slacks[violated[r]] + 1e-6);
+        let Some(y) = (&j * j.transpose()).lu().solve(&g) else {
+            break;
+        };
+        x += j.transpose() * y;
+        for k in 0..x.len() {
+            x[k] = x[k].clamp(nlp.lower[k], nlp.upper[k]);
+        }
+    }
+    x
+}
+
+/// Up to `count` feasible points spread over the box: Latin hypercubes (seeded), each point
+/// restored onto the feasible set where it misses it, in order.
+pub fn spread(objective: &Objective, count: usize, seed: u64) -> Vec<Start> {
+    let mut out = Vec::new();
+    // each round a fresh hypercube; a small feasible set needs several
+    for round in 0..4u64 {
+        let cube =
+            multistart::latin_hypercube(&objective.nlp, count.max(1), seed.wrapping_add(round));
+        for x in cube {
+            let x = if objective.feasible(&x) {
+                x
+            } else {
+                restore(&objective.nlp, &x)
+            };
+            if out.len() < count && objective.feasible(&x) {
+                out.push(Start {
+                    point: x,
+                    origin: format!("spread start {}", out.len()),
+                });
+            }
+        }
+        if out.len() >= count {
+            break;
+        }
+    }
+    out
+}
