@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use crate::constraints::ConstraintKind;
 use crate::optimize::nlp::Nlp;
@@ -16,6 +16,32 @@ use crate::simulate::report::{SimulationReport, simulate};
 
 /// Scaled violation below which a design counts as feasible (as in the formula model).
 pub const FEASIBILITY: f64 = 1e-9;
+
+/// A point moved onto the feasible set by Gauss-Newton steps on the violated constraints
+/// (the least change in log variables that meets their linearisation), kept in the box.
+fn restore_into_box(nlp: &Nlp, x0: &DVector<f64>) -> DVector<f64> {
+    let mut x = x0.clone();
+    for _ in 0..20 {
+        let f = nlp.first_order(&x);
+        let violated: Vec<usize> = (0..f.values.slacks.len())
+            .filter(|&i| f.values.slacks[i] < 0.0)
+            .collect();
+        if violated.is_empty() {
+            break;
+        }
+        let j = DMatrix::from_fn(violated.len(), x.len(), |r, c| f.jacobian[(violated[r], c)]);
+        // aim a little inside, so that curvature does not leave the point just outside
+        let g = DVector::from_fn(violated.len(), |r, _| -f.values.slacks[violated[r]] + 1e-6);
+        let Some(y) = (&j * j.transpose()).lu().solve(&g) else {
+            break;
+        };
+        x += j.transpose() * y;
+        for k in 0..x.len() {
+            x[k] = x[k].clamp(nlp.lower[k], nlp.upper[k]);
+        }
+    }
+    x
+}
 
 /// The simulated-speed objective of a problem.
 #[derive(Debug)]
@@ -55,6 +81,12 @@ impl<'a> Objective<'a> {
     pub fn feasible(&self, x: &DVector<f64>) -> bool {
         let in_box = (0..x.len()).all(|j| x[j] >= self.nlp.lower[j] && x[j] <= self.nlp.upper[j]);
         in_box && Nlp::worst_violation(&self.nlp.values(x)) <= FEASIBILITY
+    }
+
+    /// `x` restored onto the feasible set, if that succeeds.
+    pub fn restore(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
+        let y = restore_into_box(&self.nlp, x);
+        self.feasible(&y).then_some(y)
     }
 
     /// The simulation of the design at `x`, from rest (what `simulate` reports).

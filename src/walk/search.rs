@@ -30,16 +30,25 @@ pub struct Poll {
     pub gain: f64,
 }
 
-/// The `2n` compass points of `x` at step `s`, each clipped to the box, without repeats of
-/// `x` itself.
+/// The `2n` compass points of `x` at step `s`, each clipped to the box; one that leaves the
+/// feasible set is restored onto it (a least-change correction: a move along the surface of
+/// the constraints it crossed); without repeats of `x` itself.
 fn compass(objective: &Objective, x: &DVector<f64>, s: f64) -> Vec<DVector<f64>> {
     let nlp = &objective.nlp;
-    let mut out = Vec::with_capacity(2 * x.len());
+    let mut out: Vec<DVector<f64>> = Vec::with_capacity(2 * x.len());
     for j in 0..x.len() {
         for sign in [1.0, -1.0] {
             let mut y = x.clone();
             y[j] = (x[j] + sign * s).clamp(nlp.lower[j], nlp.upper[j]);
-            if y[j] != x[j] {
+            if y[j] == x[j] {
+                continue;
+            }
+            let y = if objective.feasible(&y) {
+                Some(y)
+            } else {
+                objective.restore(&y)
+            };
+            if let Some(y) = y.filter(|y| y != x) {
                 out.push(y);
             }
         }

@@ -3,11 +3,10 @@
 //! spread over the whole feasible set (the simulated speed has basins far from any formula
 //! optimum).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use rayon::prelude::*;
 
 use super::objective::Objective;
-use crate::optimize::nlp::Nlp;
 use crate::optimize::{self, OptimizeSettings, Status, multistart};
 
 /// The frequency-ratio caps `f <= r f0` of the ladder.
@@ -54,32 +53,6 @@ pub fn ladder(objective: &Objective, formula: &OptimizeSettings) -> Vec<Start> {
         .collect()
 }
 
-/// A point moved onto the feasible set by Gauss-Newton steps on the violated constraints
-/// (the least change in log variables that meets their linearisation), kept in the box.
-fn restore(nlp: &Nlp, x0: &DVector<f64>) -> DVector<f64> {
-    let mut x = x0.clone();
-    for _ in 0..20 {
-        let f = nlp.first_order(&x);
-        let violated: Vec<usize> = (0..f.values.slacks.len())
-            .filter(|&i| f.values.slacks[i] < 0.0)
-            .collect();
-        if violated.is_empty() {
-            break;
-        }
-        let j = DMatrix::from_fn(violated.len(), x.len(), |r, c| f.jacobian[(violated[r], c)]);
-        // aim a little inside, so that curvature does not leave the point just outside
-        let g = DVector::from_fn(violated.len(), |r, _| -f.values.slacks[violated[r]] + 1e-6);
-        let Some(y) = (&j * j.transpose()).lu().solve(&g) else {
-            break;
-        };
-        x += j.transpose() * y;
-        for k in 0..x.len() {
-            x[k] = x[k].clamp(nlp.lower[k], nlp.upper[k]);
-        }
-    }
-    x
-}
-
 /// Up to `count` feasible points spread over the box: Latin hypercubes (seeded), each point
 /// restored onto the feasible set where it misses it, in order.
 pub fn spread(objective: &Objective, count: usize, seed: u64) -> Vec<Start> {
@@ -90,11 +63,11 @@ pub fn spread(objective: &Objective, count: usize, seed: u64) -> Vec<Start> {
             multistart::latin_hypercube(&objective.nlp, count.max(1), seed.wrapping_add(round));
         for x in cube {
             let x = if objective.feasible(&x) {
-                x
+                Some(x)
             } else {
-                restore(&objective.nlp, &x)
+                objective.restore(&x)
             };
-            if out.len() < count && objective.feasible(&x) {
+            if let Some(x) = x.filter(|_| out.len() < count) {
                 out.push(Start {
                     point: x,
                     origin: format!("spread start {}", out.len()),
