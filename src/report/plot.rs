@@ -1,9 +1,36 @@
 //! Line plots with plotters, as SVG or PNG by the file's extension, written atomically.
+//!
+//! Text is laid out (and, in PNG, drawn) with DejaVu Sans compiled into the binary
+//! (`assets/fonts/`, with its licence), so plots need no system fonts or font libraries.
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+/// The family every text of a plot uses. The embedded font is registered under this name, so
+/// PNG text is drawn with it and SVG text is measured with it; an SVG names the family and
+/// its viewer draws the text with its own sans-serif face.
+const FONT: &str = "sans-serif";
+
+/// DejaVu Sans 2.37, unmodified (`assets/fonts/LICENSE`).
+static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Registers the embedded font under [`FONT`], once per process.
+fn embedded_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok =
+        *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, DEJAVU_SANS).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Draw(
+            "the embedded font could not be read".into(),
+        ))
+    }
+}
 
 /// One line of a chart.
 #[derive(Debug, Clone)]
@@ -102,7 +129,7 @@ where
     let (x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
     let (y0, y1) = range(all().map(|p| p.1)).ok_or(PlotError::Empty)?;
     let mut ctx = ChartBuilder::on(area)
-        .caption(&chart.title, ("sans-serif", 20))
+        .caption(&chart.title, (FONT, 20))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
@@ -111,7 +138,7 @@ where
     ctx.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
-        .label_style(("sans-serif", 13))
+        .label_style((FONT, 13))
         .draw()
         .map_err(draw_err)?;
     for (i, s) in chart.series.iter().enumerate() {
@@ -139,7 +166,7 @@ where
         ctx.draw_series(std::iter::once(Text::new(
             text.clone(),
             (*x, *y),
-            ("sans-serif", 13),
+            (FONT, 13),
         )))
         .map_err(draw_err)?;
     }
@@ -147,7 +174,7 @@ where
         ctx.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .label_font(("sans-serif", 13))
+            .label_font((FONT, 13))
             .draw()
             .map_err(draw_err)?;
     }
@@ -175,6 +202,7 @@ pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    embedded_font()?;
     let size = (900u32, 560 * charts.len().max(1) as u32);
     let io = |e: std::io::Error| PlotError::Io {
         path: path.display().to_string(),
@@ -210,5 +238,31 @@ pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
             Ok(())
         }
         _ => Err(PlotError::Format(path.display().to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The embedded font draws visible glyphs: dark pixels where the text is, none without it.
+    #[test]
+    fn embedded_font_draws_text() {
+        embedded_font().expect("font");
+        let (w, h) = (200u32, 60u32);
+        let dark = |with_text: bool| {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                if with_text {
+                    root.draw(&Text::new("Ag 0.5 mm/s", (10, 20), (FONT, 20)))
+                        .expect("draw");
+                }
+                root.present().expect("present");
+            }
+            buf.chunks(3).filter(|p| p.iter().all(|&c| c < 128)).count()
+        };
+        assert_eq!(dark(false), 0);
+        assert!(dark(true) > 50, "{} dark pixels", dark(true));
     }
 }
