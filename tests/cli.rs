@@ -779,3 +779,122 @@ fn sigint_leaves_the_old_output_whole() {
         "old contents\n"
     );
 }
+
+/// Runs the binary under `umask` (set by the shell, which then execs it).
+#[cfg(unix)]
+fn run_with_umask(umask: &str, args: &[&str]) -> Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!("umask {umask} && exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_stickslip"))
+        .args(args)
+        .output()
+        .expect("run stickslip under sh")
+}
+
+#[cfg(unix)]
+fn mode(path: &Path) -> u32 {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(path)
+        .expect("written")
+        .permissions()
+        .mode()
+        & 0o777
+}
+
+#[cfg(unix)]
+#[test]
+fn written_files_are_0644_under_umask_022() {
+    let dir = temp_dir();
+    let json = dir.path().join("opt.json");
+    let o = run_with_umask(
+        "022",
+        &[
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--out",
+            json.to_str().expect("path"),
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert_eq!(mode(&json), 0o644, "{:o}", mode(&json));
+    // A CSV and a PNG, which the bitmap backend writes by name.
+    let (csv, png) = (dir.path().join("front.csv"), dir.path().join("front.png"));
+    let o = run_with_umask(
+        "022",
+        &[
+            "pareto",
+            "problems/pzt5a_brass_quad.toml",
+            "--points",
+            "3",
+            "--csv",
+            csv.to_str().expect("path"),
+            "--plot",
+            png.to_str().expect("path"),
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert_eq!((mode(&csv), mode(&png)), (0o644, 0o644));
+    // A file written over keeps its own mode, as with a plain create.
+    std::fs::set_permissions(&json, std::os::unix::fs::PermissionsExt::from_mode(0o640))
+        .expect("chmod");
+    let o = run_with_umask(
+        "022",
+        &[
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--out",
+            json.to_str().expect("path"),
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert_eq!(mode(&json), 0o640, "{:o}", mode(&json));
+    // no temporary file is left beside them
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 3);
+}
+
+#[cfg(unix)]
+#[test]
+fn written_files_are_0600_under_umask_077() {
+    let dir = temp_dir();
+    let json = dir.path().join("opt.json");
+    let o = run_with_umask(
+        "077",
+        &[
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--out",
+            json.to_str().expect("path"),
+            "--quiet",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert_eq!(mode(&json), 0o600, "{:o}", mode(&json));
+}
+
+#[test]
+fn a_write_into_a_missing_folder_names_the_users_path() {
+    let dir = temp_dir();
+    for name in ["opt.json", "front.png"] {
+        let target = dir.path().join("missing").join(name);
+        let target = target.to_str().expect("path");
+        let flag = if name.ends_with(".png") {
+            "--plot"
+        } else {
+            "--out"
+        };
+        let args = if flag == "--plot" {
+            vec!["pareto", "problems/pzt5a_brass_quad.toml", "--points", "3"]
+        } else {
+            vec!["optimize", "problems/pzt5a_brass_quad.toml", "--quiet"]
+        };
+        let o = bin().args(args).args([flag, target]).output().expect("run");
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{message}");
+        assert!(message.contains(target), "{message}");
+        assert!(!message.contains(".stickslip-"), "{message}");
+        assert!(!message.contains("at path"), "{message}");
+    }
+}

@@ -218,24 +218,15 @@ pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
             super::write_atomic(path, text.as_bytes()).map_err(io)
         }
         Some("png") => {
-            // The bitmap backend writes a file by name: draw into a temporary name beside the
+            // The bitmap backend writes a file by name: draw into a temporary file beside the
             // target, then rename it over, so the old file stays whole until the new is done.
-            let dir = match path.parent() {
-                Some(d) if !d.as_os_str().is_empty() => d,
-                _ => Path::new("."),
-            };
-            let tmp = tempfile::Builder::new()
-                .prefix(".stickslip-")
-                .suffix(".png")
-                .tempfile_in(dir)
-                .map_err(io)?;
-            let tmp_path = tmp.path().to_path_buf();
+            // The backend truncates the staged file, which keeps its mode (see write_atomic).
+            let staged = super::Staged::beside(path).map_err(io)?;
             draw_all(
-                BitMapBackend::new(&tmp_path, size).into_drawing_area(),
+                BitMapBackend::new(staged.path(), size).into_drawing_area(),
                 charts,
             )?;
-            tmp.persist(path).map_err(|e| io(e.error))?;
-            Ok(())
+            staged.commit(path).map_err(io)
         }
         _ => Err(PlotError::Format(path.display().to_string())),
     }
