@@ -802,6 +802,7 @@ fn mode(path: &Path) -> u32 {
         & 0o777
 }
 
+/// Written files respect the umask (issue 11): 0644 under 022, as a plain create gives.
 #[cfg(unix)]
 #[test]
 fn written_files_are_0644_under_umask_022() {
@@ -855,6 +856,7 @@ fn written_files_are_0644_under_umask_022() {
     assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 3);
 }
 
+/// ... and 0600 under 077 (issue 11).
 #[cfg(unix)]
 #[test]
 fn written_files_are_0600_under_umask_077() {
@@ -874,6 +876,7 @@ fn written_files_are_0600_under_umask_077() {
     assert_eq!(mode(&json), 0o600, "{:o}", mode(&json));
 }
 
+/// A failed write names the file the user asked for, not a temporary one (issue 11).
 #[test]
 fn a_write_into_a_missing_folder_names_the_users_path() {
     let dir = temp_dir();
