@@ -72,7 +72,7 @@ fn one_mode_is_the_papers_model() {
 fn first_half_period_from_the_papers_initial_state() {
     // eqs. 31-34: psi = -(Q/(K T)) t + b sin(w t) with b = mu m g/(D w^2 sin(w T/2)) makes the
     // friction mu m g sin(w t)/sin(w T/2), reaching mu m g exactly at T/2, where
-    // psi(T/2) = mu g M/(K c1) - Q/(2K) (MODEL.md).
+    // psi(T/2) = mu g M/(K c1) - Q/(2K) (docs/MODEL.md).
     let mu = 0.2;
     let (p, d) = issue_problem(2.5);
     let perf = p.model.evaluate(&d, mu);
