@@ -7,6 +7,7 @@ use crate::model::Variable;
 use crate::optimize::kkt::End;
 use crate::optimize::{Optimum, Status};
 use crate::report::optimum::status_name;
+use crate::walk::WalkOptimum;
 
 /// What a problem's optimum is expected to be.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -60,10 +61,59 @@ impl Expected {
         }
     }
 
+    /// The expected record of the simulation model's optimum (its active set: the limits
+    /// within one poll step, as its report lists them).
+    pub fn of_walk(problem: &str, o: &WalkOptimum) -> Self {
+        let d = &o.evaluation.design;
+        let design = Variable::ALL
+            .iter()
+            .map(|v| (v.key().to_string(), d.get(*v)))
+            .collect();
+        let json = crate::report::walk::walk_json(o);
+        let mut active: Vec<String> = json["constraints"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|c| c["active"] == true)
+            .filter_map(|c| c["name"].as_str().map(String::from))
+            .chain(
+                json["bounds"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|b| {
+                        Some(format!(
+                            "{}:{}",
+                            b["variable"].as_str()?,
+                            b["end"].as_str()?
+                        ))
+                    }),
+            )
+            .collect();
+        active.sort();
+        Expected {
+            problem: problem.to_string(),
+            status: status_name(o.status).to_string(),
+            speed: o.simulation.simulated.speed,
+            mu_max: o.evaluation.performance.mu_max,
+            design,
+            active,
+        }
+    }
+
     /// Whether the optimum was solved (only those are blessed).
     pub fn solved(o: &Optimum) -> bool {
         o.status == Status::Optimal
     }
+}
+
+/// An expected file: each model's optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExpectedFile {
+    /// The formula model's optimum.
+    pub formula: Option<Expected>,
+    /// The simulation model's optimum.
+    pub simulation: Option<Expected>,
 }
 
 /// One thing that moved.

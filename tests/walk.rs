@@ -18,7 +18,12 @@ fn hexapod() -> Problem {
 
 /// The best simulated speed of `count` seeded random feasible designs: half spread over the
 /// box, half within 15% (in each variable) of `centre`.
-fn random_search(objective: &Objective, centre: &DVector<f64>, count: usize, seed: u64) -> f64 {
+fn random_search(
+    objective: &Objective,
+    centre: &DVector<f64>,
+    count: usize,
+    seed: u64,
+) -> (f64, DVector<f64>) {
     let nlp = &objective.nlp;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut points = Vec::new();
@@ -38,11 +43,11 @@ fn random_search(objective: &Objective, centre: &DVector<f64>, count: usize, see
             points.push(x);
         }
     }
-    points
-        .par_iter()
-        .map(|x| objective.value(x))
-        .fold(|| f64::NEG_INFINITY, f64::max)
-        .reduce(|| f64::NEG_INFINITY, f64::max)
+    let values: Vec<f64> = points.par_iter().map(|x| objective.value(x)).collect();
+    let best = (0..points.len())
+        .max_by(|&a, &b| values[a].total_cmp(&values[b]))
+        .expect("feasible designs");
+    (values[best], points[best].clone())
 }
 
 #[test]
@@ -82,9 +87,11 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(40);
     let x = exact.nlp.point(&o.evaluation.design.to_design());
-    let found = random_search(&exact, &x, count, 7);
+    let (found, at) = random_search(&exact, &x, count, 7);
     assert!(
         found <= best * (1.0 + 1e-3),
-        "random search found {found} > {best}"
+        "random search found {found} > {best} at {:?} (optimum {:?})",
+        exact.nlp.design(&at),
+        o.evaluation.design
     );
 }

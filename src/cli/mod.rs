@@ -167,6 +167,9 @@ enum Command {
         rtol: f64,
         #[command(flatten)]
         run: RunArgs,
+        /// Check only this model's optimum (default: both).
+        #[arg(long, value_parser = ["simulation", "formula"])]
+        model: Option<String>,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -379,8 +382,9 @@ pub fn main() -> ExitCode {
             bless,
             rtol,
             run,
+            model,
             json,
-        } => optimize::check(&dir, bless, rtol, &run, json),
+        } => optimize::check(&dir, bless, rtol, &run, model.as_deref(), json),
         Command::Paper {
             out,
             format,

@@ -5,6 +5,7 @@ use std::path::Path;
 use anyhow::Context;
 use serde_json::json;
 
+use stickslip::check::{self, Expected, ExpectedFile};
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
@@ -129,20 +130,35 @@ fn exit_code(s: Status) -> u8 {
     }
 }
 
-pub fn check(
-    dir: &Path,
-    bless: bool,
-    rtol: f64,
+/// Each model's expected record of a problem's optimum now, for the models checked.
+fn optimum_now(
+    problem: &Problem,
+    models: &[SpeedModel],
     run: &RunArgs,
-    as_json: bool,
-) -> Result<u8, Failure> {
-    use rayon::prelude::*;
-    use stickslip::check::{self, Expected};
-    if !(rtol.is_finite() && rtol >= 0.0) {
-        return Err(Failure::input(anyhow::anyhow!(
-            "--rtol must be a non-negative number, got {rtol}"
-        )));
+) -> Result<ExpectedFile, String> {
+    let mut now = ExpectedFile {
+        formula: None,
+        simulation: None,
+    };
+    for m in models {
+        match m {
+            SpeedModel::Formula => {
+                let o = optimize::optimize(problem, &settings_of(run), &|| {})
+                    .map_err(|e| e.to_string())?;
+                now.formula = Some(Expected::of(&problem.name, &o));
+            }
+            SpeedModel::Simulation => {
+                let o = walk::optimize(problem, &problem.simulation, &walk_settings(run), &|| {})
+                    .map_err(|e| e.to_string())?;
+                now.simulation = Some(Expected::of_walk(&problem.name, &o));
+            }
+        }
     }
+    Ok(now)
+}
+
+/// The `*.toml` files of a folder, sorted.
+fn problem_files(dir: &Path) -> Result<Vec<std::path::PathBuf>, Failure> {
     let mut files: Vec<_> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -155,81 +171,151 @@ pub fn check(
             dir.display()
         )));
     }
+    Ok(files)
+}
+
+/// The changes of one model's record, named by model.
+fn model_changes(
+    model: &str,
+    old: Option<&Expected>,
+    now: Option<&Expected>,
+    rtol: f64,
+) -> Vec<check::Change> {
+    match (old, now) {
+        (_, None) => Vec::new(),
+        (None, Some(_)) => vec![check::Change {
+            quantity: format!("{model}: expected record"),
+            old: "missing".into(),
+            new: "present".into(),
+            relative_change: None,
+        }],
+        (Some(o), Some(n)) => check::compare(o, n, rtol)
+            .into_iter()
+            .map(|mut c| {
+                c.quantity = format!("{model}: {}", c.quantity);
+                c
+            })
+            .collect(),
+    }
+}
+
+pub fn check(
+    dir: &Path,
+    bless: bool,
+    rtol: f64,
+    run: &RunArgs,
+    model: Option<&str>,
+    as_json: bool,
+) -> Result<u8, Failure> {
+    use rayon::prelude::*;
+    if !(rtol.is_finite() && rtol >= 0.0) {
+        return Err(Failure::input(anyhow::anyhow!(
+            "--rtol must be a non-negative number, got {rtol}"
+        )));
+    }
+    let models: Vec<SpeedModel> = match model.and_then(SpeedModel::from_name) {
+        Some(m) => vec![m],
+        None => vec![SpeedModel::Formula, SpeedModel::Simulation],
+    };
+    let files = problem_files(dir)?;
     let problems = files
         .iter()
         .map(|f| load(f))
         .collect::<Result<Vec<_>, _>>()?;
-    let settings = settings_of(run);
     let optima = with_threads(run.threads, || {
         problems
             .par_iter()
-            .map(|p| optimize::optimize(p, &settings, &|| {}))
+            .map(|p| optimum_now(p, &models, run))
             .collect::<Vec<_>>()
     })?;
     let expected_dir = dir.join("expected");
     let mut failed = false;
     let mut rows = Vec::new();
     let mut text = String::new();
-    for ((file, problem), optimum) in files.iter().zip(&problems).zip(optima) {
-        let optimum = optimum.map_err(in_file(file))?;
+    for (file, now) in files.iter().zip(optima) {
+        let now = now.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
         let stem = file
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        let now = Expected::of(&problem.name, &optimum);
         let path = expected_dir.join(format!("{stem}.json"));
+        let old: Option<ExpectedFile> = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|s| serde_json::from_str(&s).ok());
         if bless {
-            if Expected::solved(&optimum) {
+            let solved = [&now.formula, &now.simulation]
+                .into_iter()
+                .flatten()
+                .all(|e| e.status == "optimal");
+            if solved {
+                // a model not checked keeps its old record
+                let keep = old.unwrap_or(ExpectedFile {
+                    formula: None,
+                    simulation: None,
+                });
+                let merged = ExpectedFile {
+                    formula: now.formula.or(keep.formula),
+                    simulation: now.simulation.or(keep.simulation),
+                };
                 std::fs::create_dir_all(&expected_dir)
                     .with_context(|| format!("cannot create {}", expected_dir.display()))?;
-                let body = serde_json::to_string_pretty(&now).context("json")? + "\n";
+                let body = serde_json::to_string_pretty(&merged).context("json")? + "\n";
                 save(&path, body.as_bytes())?;
                 text.push_str(&format!("blessed {}\n", path.display()));
                 rows.push(json!({"problem": stem, "result": "blessed"}));
             } else {
                 failed = true;
-                text.push_str(&format!("NOT blessed {stem}: status {}\n", now.status));
-                rows.push(json!({"problem": stem, "result": "not_blessed", "status": now.status}));
+                text.push_str(&format!("NOT blessed {stem}: not every model solved\n"));
+                rows.push(json!({"problem": stem, "result": "not_blessed"}));
             }
             continue;
         }
-        let old: Option<Expected> = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|s| serde_json::from_str(&s).ok());
-        match old {
-            None => {
-                failed = true;
+        let Some(old) = old else {
+            failed = true;
+            text.push_str(&format!(
+                "{stem}: no expected result ({}); run `stickslip check {} --bless` on purpose\n",
+                path.display(),
+                dir.display()
+            ));
+            rows.push(json!({"problem": stem, "result": "missing_expected"}));
+            continue;
+        };
+        let mut changes =
+            model_changes("formula", old.formula.as_ref(), now.formula.as_ref(), rtol);
+        changes.extend(model_changes(
+            "simulation",
+            old.simulation.as_ref(),
+            now.simulation.as_ref(),
+            rtol,
+        ));
+        if changes.is_empty() {
+            let speeds: Vec<String> = [("formula", &now.formula), ("simulation", &now.simulation)]
+                .into_iter()
+                .filter_map(|(m, e)| {
+                    e.as_ref()
+                        .map(|e| format!("{m} {}", report::si(e.speed, "m/s")))
+                })
+                .collect();
+            text.push_str(&format!(
+                "{stem}: ok ({}, within rtol {rtol:e})\n",
+                speeds.join(", ")
+            ));
+            rows.push(json!({"problem": stem, "result": "ok"}));
+        } else {
+            failed = true;
+            text.push_str(&format!(
+                "{stem}: MOVED\n  {:<30} {:>20} {:>20} {:>12}\n",
+                "quantity", "old", "new", "rel. change"
+            ));
+            for c in &changes {
+                let r = c
+                    .relative_change
+                    .map_or("-".to_string(), |r| format!("{r:.3e}"));
                 text.push_str(&format!(
-                    "{stem}: no expected result ({}); run `stickslip check --bless` on purpose\n",
-                    path.display()
+                    "  {:<30} {:>20} {:>20} {:>12}\n",
+                    c.quantity, c.old, c.new, r
                 ));
-                rows.push(json!({"problem": stem, "result": "missing_expected"}));
             }
-            Some(old) => {
-                let changes = check::compare(&old, &now, rtol);
-                if changes.is_empty() {
-                    text.push_str(&format!(
-                        "{stem}: ok (speed {}, within rtol {rtol:e})\n",
-                        report::si(now.speed, "m/s")
-                    ));
-                    rows.push(json!({"problem": stem, "result": "ok"}));
-                } else {
-                    failed = true;
-                    text.push_str(&format!(
-                        "{stem}: MOVED\n  {:<18} {:>20} {:>20} {:>12}\n",
-                        "quantity", "old", "new", "rel. change"
-                    ));
-                    for c in &changes {
-                        let r = c
-                            .relative_change
-                            .map_or("-".to_string(), |r| format!("{r:.3e}"));
-                        text.push_str(&format!(
-                            "  {:<18} {:>20} {:>20} {:>12}\n",
-                            c.quantity, c.old, c.new, r
-                        ));
-                    }
-                    rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
-                }
-            }
+            rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
         }
     }
     if as_json {

@@ -72,12 +72,12 @@ impl Default for WalkSettings {
     }
 }
 
-/// The search's settings: settled to `1e-4` (or the problem's, if looser) within at most 300
+/// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 200
 /// periods, unless the problem fixes the count.
 pub fn search_settings(s: &SimulationSettings) -> SimulationSettings {
     let mut out = *s;
-    out.settle = s.settle.max(1e-4);
-    out.max_cycles = s.max_cycles.min(300);
+    out.settle = s.settle.max(1e-3);
+    out.max_cycles = s.max_cycles.min(200);
     out
 }
 
@@ -152,11 +152,16 @@ fn best_distinct(starts: &[Start], values: &[f64], count: usize) -> Vec<usize> {
     picked
 }
 
-/// A compass search from `x0`.
-fn local_search(objective: &Objective, x0: &DVector<f64>, w: &WalkSettings) -> DVector<f64> {
+/// A compass search from `x0` with steps from `first` down to `last`.
+fn local_search(
+    objective: &Objective,
+    x0: &DVector<f64>,
+    w: &WalkSettings,
+    (first, last): (f64, f64),
+) -> DVector<f64> {
     let solver = CompassSearch {
-        step: w.initial_step,
-        min_step: w.poll_step,
+        step: first,
+        min_step: last,
         max_step: 1.0,
         gain_tolerance: w.gain_tolerance * 0.1,
     };
@@ -204,7 +209,7 @@ pub fn optimize(
     let picks = best_distinct(&all, &values, w.local_searches);
     let found: Vec<DVector<f64>> = picks
         .par_iter()
-        .map(|&i| local_search(&search, &all[i].point, w))
+        .map(|&i| local_search(&search, &all[i].point, w, (w.initial_step, w.poll_step)))
         .collect();
     // confirm with the problem's own settings: the searches' ends and the best ladder start
     let mut candidates: Vec<(DVector<f64>, String)> = found
@@ -224,8 +229,10 @@ pub fn optimize(
         .ok_or_else(|| {
             WalkError::Infeasible("no candidate design could be simulated (or settled)".into())
         })?;
-    let (mut x, origin) = candidates.swap_remove(best);
-    let mut fx = exact_values[best];
+    let (x, origin) = candidates.swap_remove(best);
+    // refine with the problem's own settings, to half the poll step
+    let mut x = local_search(&exact, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
+    let mut fx = exact.value(&x);
     let mut last = poll(&exact, &x, fx, w.poll_step);
     for _ in 0..w.max_confirmations {
         match &last.best {

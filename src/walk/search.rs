@@ -11,7 +11,9 @@
 use argmin::core::{
     Error, IterState, KV, Problem, Solver, State, TerminationReason, TerminationStatus,
 };
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::objective::Objective;
@@ -30,17 +32,36 @@ pub struct Poll {
     pub gain: f64,
 }
 
-/// The `2n` compass points of `x` at step `s`, each clipped to the box; one that leaves the
-/// feasible set is restored onto it (a least-change correction: a move along the surface of
-/// the constraints it crossed); without repeats of `x` itself.
-fn compass(objective: &Objective, x: &DVector<f64>, s: f64) -> Vec<DVector<f64>> {
+/// An orthonormal basis of `n` directions drawn from `seed` (QR of a Gaussian matrix): the
+/// mesh-adaptive direct search's remedy for kinks that no coordinate direction crosses.
+fn rotated_basis(n: usize, seed: u64) -> DMatrix<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let g = DMatrix::from_fn(n, n, |_, _| {
+        // Box-Muller
+        let (u, v): (f64, f64) = (rng.random(), rng.random());
+        (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    });
+    g.qr().q()
+}
+
+/// The `2n` poll points of `x` at step `s` along the columns of `basis`, each clipped to
+/// the box; one that leaves the feasible set is restored onto it (a least-change correction:
+/// a move along the surface of the constraints it crossed); without repeats of `x` itself.
+fn compass(
+    objective: &Objective,
+    x: &DVector<f64>,
+    s: f64,
+    basis: &DMatrix<f64>,
+) -> Vec<DVector<f64>> {
     let nlp = &objective.nlp;
     let mut out: Vec<DVector<f64>> = Vec::with_capacity(2 * x.len());
     for j in 0..x.len() {
         for sign in [1.0, -1.0] {
-            let mut y = x.clone();
-            y[j] = (x[j] + sign * s).clamp(nlp.lower[j], nlp.upper[j]);
-            if y[j] == x[j] {
+            let mut y = x + basis.column(j) * (sign * s);
+            for k in 0..y.len() {
+                y[k] = y[k].clamp(nlp.lower[k], nlp.upper[k]);
+            }
+            if y == *x {
                 continue;
             }
             let y = if objective.feasible(&y) {
@@ -56,9 +77,20 @@ fn compass(objective: &Objective, x: &DVector<f64>, s: f64) -> Vec<DVector<f64>>
     out
 }
 
-/// Polls `x` (simulated speed `fx`) at step `s`, the points in parallel.
+/// Polls `x` (simulated speed `fx`) at step `s` along each variable, the points in parallel.
 pub fn poll(objective: &Objective, x: &DVector<f64>, fx: f64, s: f64) -> Poll {
-    let points = compass(objective, x, s);
+    poll_along(objective, x, fx, s, &DMatrix::identity(x.len(), x.len()))
+}
+
+/// Polls `x` at step `s` along the columns of `basis`.
+fn poll_along(
+    objective: &Objective,
+    x: &DVector<f64>,
+    fx: f64,
+    s: f64,
+    basis: &DMatrix<f64>,
+) -> Poll {
+    let points = compass(objective, x, s, basis);
     let values: Vec<f64> = points.par_iter().map(|y| objective.value(y)).collect();
     let best = points
         .into_iter()
@@ -124,7 +156,14 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
             .take_param()
             .ok_or_else(|| Error::msg("the search lost its point"))?;
         let fx = -state.get_cost();
-        let p = poll(objective, &x, fx, self.step);
+        // every other poll along a seeded rotation of the coordinate directions
+        let k = state.get_iter();
+        let basis = if k % 2 == 0 {
+            DMatrix::identity(x.len(), x.len())
+        } else {
+            rotated_basis(x.len(), k)
+        };
+        let p = poll_along(objective, &x, fx, self.step, &basis);
         match p.best {
             Some((y, fy))
                 if p.gain > self.gain_tolerance || (!fx.is_finite() && fy.is_finite()) =>
