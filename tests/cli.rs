@@ -276,8 +276,14 @@ fn every_bad_problem_file_gets_exit_2_and_names_the_key() {
     for (i, (case, body, key)) in cases.iter().enumerate() {
         let p = write(dir.path(), &format!("bad{i}.toml"), body.as_bytes());
         for cmd in ["evaluate", "optimize"] {
-            let o = run(&[cmd, p.to_str().expect("path"), "--starts", "2"]
-                [..if cmd == "evaluate" { 2 } else { 4 }]);
+            let o = run(&[
+                cmd,
+                p.to_str().expect("path"),
+                "--starts",
+                "2",
+                "--model",
+                "formula",
+            ][..if cmd == "evaluate" { 2 } else { 6 }]);
             let msg = text(&o);
             assert_eq!(o.status.code(), Some(2), "{case} ({cmd}): {msg}");
             assert!(
@@ -338,6 +344,8 @@ fn usage_errors_get_exit_2_and_help_exit_0() {
     assert_eq!(
         run(&[
             "optimize",
+            "--model",
+            "formula",
             "problems/pzt5a_brass_quad.toml",
             "--starts",
             "0"
@@ -423,6 +431,8 @@ fn infeasible_problem_exits_3_naming_the_constraint() {
     );
     let o = run(&[
         "optimize",
+        "--model",
+        "formula",
         p.to_str().expect("path"),
         "--json",
         "--starts",
@@ -449,8 +459,28 @@ fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
 #[test]
 fn optimize_json_is_identical_across_thread_counts() {
     let p = "problems/pzt4_aluminium_biped.toml";
-    let one = run(&["optimize", p, "--json", "--threads", "1", "--seed", "7"]);
-    let two = run(&["optimize", p, "--json", "--threads", "2", "--seed", "7"]);
+    let one = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        p,
+        "--json",
+        "--threads",
+        "1",
+        "--seed",
+        "7",
+    ]);
+    let two = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        p,
+        "--json",
+        "--threads",
+        "2",
+        "--seed",
+        "7",
+    ]);
     assert_eq!(one.status.code(), Some(0));
     let a: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
     let b: serde_json::Value = serde_json::from_slice(&two.stdout).expect("json");
@@ -468,7 +498,13 @@ fn optimize_with_every_variable_fixed_is_an_evaluation() {
         .replace("[\"10 V\", \"100 V\"]", "\"60 V\"")
         .replace("[\"10 Hz\", \"2 kHz\"]", "\"1 kHz\"");
     let p = write(dir.path(), "fixed.toml", body.as_bytes());
-    let o = run(&["optimize", p.to_str().expect("path"), "--json"]);
+    let o = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        p.to_str().expect("path"),
+        "--json",
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     let e = run(&["evaluate", p.to_str().expect("path"), "--json"]);
@@ -488,6 +524,8 @@ fn optimize_out_writes_the_json_file() {
     let out = dir.path().join("opt.json");
     let o = run(&[
         "optimize",
+        "--model",
+        "formula",
         "problems/pzt5a_brass_quad.toml",
         "--out",
         out.to_str().expect("path"),
@@ -558,7 +596,7 @@ fn paper_figures_are_written() {
 #[test]
 fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
     // issue 6: the shipped expected files hold.
-    let o = run(&["check", "problems", "--quiet"]);
+    let o = run(&["check", "problems", "--quiet", "--model", "formula"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     // A temp copy with the PZT-4 modulus changed from 80 to 82 GPa must fail, naming the
     // problem and a design variable that moved.
@@ -579,7 +617,13 @@ fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
         copy.join(format!("expected/{name}.json")),
     )
     .expect("copy");
-    let o = run(&["check", copy.to_str().expect("path"), "--json"]);
+    let o = run(&[
+        "check",
+        copy.to_str().expect("path"),
+        "--json",
+        "--model",
+        "formula",
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
     let p = &v["problems"][0];
@@ -592,18 +636,26 @@ fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
         .filter_map(|c| c["quantity"].as_str())
         .collect();
     assert!(
-        moved.contains(&"speed") && moved.contains(&"frequency"),
+        moved.contains(&"formula: speed") && moved.contains(&"formula: frequency"),
         "{moved:?}"
     );
     // --bless rewrites it, after which the copy passes.
     assert_eq!(
-        run(&["check", copy.to_str().expect("path"), "--bless"])
-            .status
-            .code(),
+        run(&[
+            "check",
+            copy.to_str().expect("path"),
+            "--bless",
+            "--model",
+            "formula"
+        ])
+        .status
+        .code(),
         Some(0)
     );
     assert_eq!(
-        run(&["check", copy.to_str().expect("path")]).status.code(),
+        run(&["check", copy.to_str().expect("path"), "--model", "formula"])
+            .status
+            .code(),
         Some(0)
     );
 }
@@ -612,7 +664,12 @@ fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
 fn check_without_expected_file_fails() {
     let dir = temp_dir();
     write(dir.path(), "p.toml", GOOD.as_bytes());
-    let o = run(&["check", dir.path().to_str().expect("path")]);
+    let o = run(&[
+        "check",
+        dir.path().to_str().expect("path"),
+        "--model",
+        "formula",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(text(&o).contains("no expected result"));
 }
@@ -703,21 +760,20 @@ fn simulate_json_has_the_documented_fields() {
 fn optimize_validate_simulates_the_optimum() {
     let o = run(&[
         "optimize",
+        "--model",
+        "formula",
         "problems/pzt4_aluminium_biped.toml",
         "--json",
-        "--validate",
         "--cycles",
         "40",
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
-    let sim = v["validation"]["simulated"]["speed"]
-        .as_f64()
-        .expect("speed");
-    let formula = v["validation"]["analytic"]["speed"]
-        .as_f64()
-        .expect("speed");
-    assert!((formula - v["performance"]["speed"].as_f64().expect("speed")).abs() < 1e-12);
+    assert_eq!(v["model"], "formula");
+    let sim = v["validation"]["simulated_speed"].as_f64().expect("speed");
+    let formula = v["performance"]["speed"].as_f64().expect("speed");
+    let ratio = v["validation"]["ratio"].as_f64().expect("ratio");
+    assert!((ratio - sim / formula).abs() < 1e-12);
     assert!(sim.is_finite());
 }
 
@@ -739,7 +795,17 @@ fn pareto_and_check_json_are_identical_across_thread_counts() {
     let (a, b) = (args("1"), args("2"));
     assert_eq!(a.status.code(), Some(0), "{}", text(&a));
     assert_eq!(a.stdout, b.stdout);
-    let check = |t: &str| run(&["check", "problems", "--json", "--threads", t]);
+    let check = |t: &str| {
+        run(&[
+            "check",
+            "problems",
+            "--json",
+            "--threads",
+            t,
+            "--model",
+            "formula",
+        ])
+    };
     let (a, b) = (check("1"), check("2"));
     assert_eq!(a.status.code(), Some(0), "{}", text(&a));
     assert_eq!(a.stdout, b.stdout);
@@ -812,6 +878,8 @@ fn written_files_are_0644_under_umask_022() {
         "022",
         &[
             "optimize",
+            "--model",
+            "formula",
             "problems/pzt5a_brass_quad.toml",
             "--out",
             json.to_str().expect("path"),
@@ -844,6 +912,8 @@ fn written_files_are_0644_under_umask_022() {
         "022",
         &[
             "optimize",
+            "--model",
+            "formula",
             "problems/pzt5a_brass_quad.toml",
             "--out",
             json.to_str().expect("path"),
@@ -866,6 +936,8 @@ fn written_files_are_0600_under_umask_077() {
         "077",
         &[
             "optimize",
+            "--model",
+            "formula",
             "problems/pzt5a_brass_quad.toml",
             "--out",
             json.to_str().expect("path"),
@@ -891,7 +963,13 @@ fn a_write_into_a_missing_folder_names_the_users_path() {
         let args = if flag == "--plot" {
             vec!["pareto", "problems/pzt5a_brass_quad.toml", "--points", "3"]
         } else {
-            vec!["optimize", "problems/pzt5a_brass_quad.toml", "--quiet"]
+            vec![
+                "optimize",
+                "--model",
+                "formula",
+                "problems/pzt5a_brass_quad.toml",
+                "--quiet",
+            ]
         };
         let o = bin().args(args).args([flag, target]).output().expect("run");
         let message = text(&o);
@@ -900,4 +978,32 @@ fn a_write_into_a_missing_folder_names_the_users_path() {
         assert!(!message.contains(".stickslip-"), "{message}");
         assert!(!message.contains("at path"), "{message}");
     }
+}
+
+#[test]
+fn simulation_model_json_is_identical_across_thread_counts() {
+    let args = |t: &str| {
+        run(&[
+            "optimize",
+            "problems/pzt4_aluminium_biped.toml",
+            "--json",
+            "--starts",
+            "6",
+            "--modes",
+            "1",
+            "--threads",
+            t,
+        ])
+    };
+    let (a, b) = (args("1"), args("2"));
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    let strip = |o: &std::process::Output| {
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        v["solver"]["wall_time"] = serde_json::Value::Null;
+        v
+    };
+    let (va, vb) = (strip(&a), strip(&b));
+    assert_eq!(va["model"], "simulation");
+    assert!(va["simulated"]["speed"].as_f64().expect("speed") > 0.0);
+    assert_eq!(va, vb);
 }

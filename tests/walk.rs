@@ -7,7 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use stickslip::optimize::Status;
-use stickslip::problem::Problem;
+use stickslip::problem::{Damping, Problem};
 use stickslip::verdict::Verdict;
 use stickslip::walk::objective::Objective;
 use stickslip::walk::{self, WalkSettings, starts};
@@ -93,5 +93,75 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
         "random search found {found} > {best} at {:?} (optimum {:?})",
         exact.nlp.design(&at),
         o.evaluation.design
+    );
+}
+
+#[test]
+fn each_verdict_class_from_its_first_rule() {
+    use Verdict::*;
+    // (simulated, slip fraction, settled, formula) -> the first class that applies
+    let cases = [
+        ((-1e-3, 0.5, true, 0.05), Backwards),
+        ((0.0, 0.2, true, 0.05), Backwards),
+        ((0.01, 0.9995, true, 0.05), Slips),
+        ((0.01, 0.5, false, 0.05), Unsettled),
+        ((0.01, 0.5, true, 0.05), WalksSlower),
+        ((0.01, 0.5, true, 0.0), WalksSlower),
+        ((0.045, 0.5, true, 0.05), Walks),
+        ((0.08, 0.5, true, 0.05), Walks),
+    ];
+    for ((v, s, settled, f), want) in cases {
+        assert_eq!(
+            Verdict::classify(v, s, settled, f),
+            want,
+            "{v} {s} {settled} {f}"
+        );
+    }
+}
+
+#[test]
+fn simulated_verdicts_of_real_designs() {
+    // The hexapod's formula optimum goes backwards with light damping; with heavy damping
+    // the free vibration dies between jumps and the same leg walks as the formula says.
+    let p = hexapod();
+    let f = stickslip::optimize::optimize(&p, &Default::default(), &|| {}).expect("bounds");
+    let d = f.evaluation.design.to_design();
+    let mut s = p.simulation;
+    s.modes = 1;
+    let (light, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
+    assert_eq!(light.verdict, Verdict::Backwards, "{light:?}");
+    s.damping_ratio = Damping::Ratio(0.3);
+    let (heavy, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
+    assert!(heavy.verdict >= Verdict::WalksSlower, "{heavy:?}");
+}
+
+#[test]
+fn the_damping_range_objective_is_the_worst_of_three_runs() {
+    let p = hexapod();
+    let bounds = p.bounds.as_ref().expect("bounds");
+    let mut s = p.simulation;
+    s.modes = 1;
+    s.damping_ratio = Damping::Range([0.01, 0.09]);
+    let o = Objective::new(&p, bounds, s);
+    let f = stickslip::optimize::optimize(&p, &Default::default(), &|| {}).expect("bounds");
+    let x = o.nlp.point(&f.evaluation.design.to_design());
+    let d = o.nlp.design(&x);
+    let runs: Vec<f64> = [0.01, 0.03, 0.09]
+        .iter()
+        .map(|&xi| {
+            let mut one = s;
+            one.damping_ratio = Damping::Ratio(xi);
+            stickslip::simulate::report::simulate(&p, &d, &one, None)
+                .expect("simulates")
+                .simulated
+                .speed
+        })
+        .collect();
+    let worst = runs.iter().copied().fold(f64::INFINITY, f64::min);
+    // the geometric middle of [0.01, 0.09] is 0.03 (to rounding, hence 1e-9)
+    assert!(
+        (o.value(&x) - worst).abs() <= 1e-9 * worst.abs(),
+        "{} vs {runs:?}",
+        o.value(&x)
     );
 }

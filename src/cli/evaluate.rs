@@ -11,7 +11,7 @@ use stickslip::paper;
 use stickslip::report::{self, plot};
 
 use super::common::*;
-use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
+use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, SimArgs, emit};
 
 pub fn materials(as_json: bool) -> Result<u8, Failure> {
     let piezos = materials::piezos();
@@ -54,19 +54,34 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
     Ok(EXIT_OK)
 }
 
-pub fn evaluate(path: &Path, as_json: bool, strict: bool) -> Result<u8, Failure> {
+pub fn evaluate(
+    path: &Path,
+    as_json: bool,
+    strict: bool,
+    validate: Option<&SimArgs>,
+) -> Result<u8, Failure> {
     let problem = load(path)?;
     let design = problem.require_design().map_err(in_file(path))?;
     let e = Evaluation::new(&problem, design);
-    if as_json {
-        emit(&json_text(&report::evaluation_json(&e)));
-    } else {
-        emit(&report::evaluation_table(
-            &e,
-            &format!("{} ({})", problem.name, path.display()),
+    let mut json = report::evaluation_json(&e);
+    let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
+    let mut walks = true;
+    if let Some(sim) = validate {
+        let settings = simulation_settings(&problem, sim)?;
+        let (v, _) =
+            stickslip::verdict::validate(&problem, design, &settings).map_err(in_file(path))?;
+        json["validation"] = report::walk::validation_json(&v);
+        text.push_str(&format!(
+            "\n{}\n",
+            report::walk::validation_line(&v, e.performance.speed)
         ));
+        if let Some(w) = report::walk::validation_warning(&v, "this design") {
+            eprintln!("{w}");
+            walks = false;
+        }
     }
-    Ok(if strict && !e.feasible() {
+    emit(&if as_json { json_text(&json) } else { text });
+    Ok(if strict && (!e.feasible() || !walks) {
         EXIT_CHECK_FAILED
     } else {
         EXIT_OK

@@ -49,9 +49,14 @@ enum Command {
         /// Print one JSON object instead of tables.
         #[arg(long)]
         json: bool,
-        /// Exit 1 when a constraint is violated.
+        /// Exit 1 when a constraint is violated or the simulation's verdict is not `walks`.
         #[arg(long)]
         strict: bool,
+        /// Do not simulate the design for the simulation's verdict.
+        #[arg(long)]
+        no_validate: bool,
+        #[command(flatten)]
+        sim: SimArgs,
     },
     /// Find the fastest leg under every constraint, with its KKT certificate.
     Optimize {
@@ -319,7 +324,9 @@ pub fn main() -> ExitCode {
             problem,
             json,
             strict,
-        } => evaluate::evaluate(&problem, json, strict),
+            no_validate,
+            sim,
+        } => evaluate::evaluate(&problem, json, strict, (!no_validate).then_some(&sim)),
         Command::Optimize {
             problem,
             run,
