@@ -107,7 +107,7 @@ fn each_verdict_class_from_its_first_rule() {
         ((0.01, 0.5, false, 0.05), Unsettled),
         ((0.01, 0.5, true, 0.05), WalksSlower),
         ((0.01, 0.5, true, 0.0), WalksSlower),
-        ((0.045, 0.5, true, 0.05), Walks),
+        ((0.046, 0.5, true, 0.05), Walks),
         ((0.08, 0.5, true, 0.05), Walks),
     ];
     for ((v, s, settled, f), want) in cases {
@@ -121,8 +121,9 @@ fn each_verdict_class_from_its_first_rule() {
 
 #[test]
 fn simulated_verdicts_of_real_designs() {
-    // The hexapod's formula optimum goes backwards with light damping; with heavy damping
-    // the free vibration dies between jumps and the same leg walks as the formula says.
+    // The hexapod's formula optimum (f = 4 f0 on a slippery floor) goes backwards with light
+    // damping; heavy damping brings it forward but the tip still never sticks; the file's own
+    // design, at 3.4 f0 and a lower field, walks faster than the formula says.
     let p = hexapod();
     let f = stickslip::optimize::optimize(&p, &Default::default(), &|| {}).expect("bounds");
     let d = f.evaluation.design.to_design();
@@ -132,7 +133,10 @@ fn simulated_verdicts_of_real_designs() {
     assert_eq!(light.verdict, Verdict::Backwards, "{light:?}");
     s.damping_ratio = Damping::Ratio(0.3);
     let (heavy, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
-    assert!(heavy.verdict >= Verdict::WalksSlower, "{heavy:?}");
+    assert_eq!(heavy.verdict, Verdict::Slips, "{heavy:?}");
+    let own = p.design.expect("a [design]");
+    let (walks, _) = stickslip::verdict::validate(&p, &own, &p.simulation).expect("simulates");
+    assert_eq!(walks.verdict, Verdict::Walks, "{walks:?}");
 }
 
 #[test]

@@ -158,7 +158,7 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
         let fx = -state.get_cost();
         // every other poll along a seeded rotation of the coordinate directions
         let k = state.get_iter();
-        let basis = if k % 2 == 0 {
+        let basis = if k.is_multiple_of(2) {
             DMatrix::identity(x.len(), x.len())
         } else {
             rotated_basis(x.len(), k)
