@@ -3,11 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::evaluate::DesignReport;
 use crate::model::Variable;
-use crate::optimize::kkt::End;
 use crate::optimize::{Optimum, Status};
 use crate::report::optimum::status_name;
-use crate::walk::WalkOptimum;
+use crate::walk::{WalkOptimum, end_name};
 
 /// What a problem's optimum is expected to be.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,83 +27,63 @@ pub struct Expected {
 }
 
 impl Expected {
-    /// The expected record of an optimum.
+    fn new(
+        problem: &str,
+        status: Status,
+        (speed, mu_max): (f64, f64),
+        design: &DesignReport,
+        mut active: Vec<String>,
+    ) -> Self {
+        active.sort();
+        Expected {
+            problem: problem.to_string(),
+            status: status_name(status).to_string(),
+            speed,
+            mu_max,
+            design: Variable::ALL
+                .iter()
+                .map(|v| (v.key().to_string(), design.get(*v)))
+                .collect(),
+            active,
+        }
+    }
+
+    /// The expected record of the formula model's optimum.
     pub fn of(problem: &str, o: &Optimum) -> Self {
-        let d = &o.evaluation.design;
-        let design = Variable::ALL
-            .iter()
-            .map(|v| (v.key().to_string(), d.get(*v)))
-            .collect();
-        let mut active: Vec<String> = o
+        let active = o
             .certificate
             .constraints
             .iter()
             .filter(|c| c.active)
             .map(|c| c.kind.name().to_string())
             .chain(o.certificate.bounds.iter().filter_map(|b| {
-                b.active.map(|e| {
-                    format!(
-                        "{}:{}",
-                        b.variable.key(),
-                        if e == End::Lower { "lower" } else { "upper" }
-                    )
-                })
+                b.active
+                    .map(|e| format!("{}:{}", b.variable.key(), end_name(e)))
             }))
             .collect();
-        active.sort();
-        Expected {
-            problem: problem.to_string(),
-            status: status_name(o.status).to_string(),
-            speed: o.evaluation.performance.speed,
-            mu_max: o.evaluation.performance.mu_max,
-            design,
+        let p = &o.evaluation.performance;
+        Expected::new(
+            problem,
+            o.status,
+            (p.speed, p.mu_max),
+            &o.evaluation.design,
             active,
-        }
+        )
     }
 
-    /// The expected record of the simulation model's optimum (its active set: the limits
-    /// within one poll step, as its report lists them).
+    /// The expected record of the simulation model's optimum (its speed the simulated one).
     pub fn of_walk(problem: &str, o: &WalkOptimum) -> Self {
-        let d = &o.evaluation.design;
-        let design = Variable::ALL
-            .iter()
-            .map(|v| (v.key().to_string(), d.get(*v)))
-            .collect();
-        let json = crate::report::walk::walk_json(o);
-        let mut active: Vec<String> = json["constraints"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter(|c| c["active"] == true)
-            .filter_map(|c| c["name"].as_str().map(String::from))
-            .chain(
-                json["bounds"]
-                    .as_array()
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|b| {
-                        Some(format!(
-                            "{}:{}",
-                            b["variable"].as_str()?,
-                            b["end"].as_str()?
-                        ))
-                    }),
-            )
-            .collect();
-        active.sort();
-        Expected {
-            problem: problem.to_string(),
-            status: status_name(o.status).to_string(),
-            speed: o.simulation.simulated.speed,
-            mu_max: o.evaluation.performance.mu_max,
-            design,
-            active,
-        }
-    }
-
-    /// Whether the optimum was solved (only those are blessed).
-    pub fn solved(o: &Optimum) -> bool {
-        o.status == Status::Optimal
+        let speeds = (
+            o.simulation.simulated.speed,
+            o.evaluation.performance.mu_max,
+        );
+        Expected::new(
+            problem,
+            o.status,
+            speeds,
+            &o.evaluation.design,
+            o.active_names(),
+        )
     }
 }
 
@@ -114,6 +94,16 @@ pub struct ExpectedFile {
     pub formula: Option<Expected>,
     /// The simulation model's optimum.
     pub simulation: Option<Expected>,
+}
+
+impl ExpectedFile {
+    /// Whether every model's optimum was solved (only then is it blessed).
+    pub fn solved(&self) -> bool {
+        [&self.formula, &self.simulation]
+            .into_iter()
+            .flatten()
+            .all(|e| e.status == status_name(Status::Optimal))
+    }
 }
 
 /// One thing that moved.

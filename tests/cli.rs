@@ -868,25 +868,30 @@ fn mode(path: &Path) -> u32 {
         & 0o777
 }
 
+/// `optimize --out FILE` under a umask; it must succeed.
+#[cfg(unix)]
+fn optimize_out_with_umask(umask: &str, out: &Path) {
+    let args = [
+        "optimize",
+        "--model",
+        "formula",
+        "problems/pzt5a_brass_quad.toml",
+        "--quiet",
+    ];
+    let o = run_with_umask(
+        umask,
+        &[&args[..], &["--out", out.to_str().expect("path")]].concat(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+}
+
 /// Written files respect the umask (issue 11): 0644 under 022, as a plain create gives.
 #[cfg(unix)]
 #[test]
 fn written_files_are_0644_under_umask_022() {
     let dir = temp_dir();
     let json = dir.path().join("opt.json");
-    let o = run_with_umask(
-        "022",
-        &[
-            "optimize",
-            "--model",
-            "formula",
-            "problems/pzt5a_brass_quad.toml",
-            "--out",
-            json.to_str().expect("path"),
-            "--quiet",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    optimize_out_with_umask("022", &json);
     assert_eq!(mode(&json), 0o644, "{:o}", mode(&json));
     // A CSV and a PNG, which the bitmap backend writes by name.
     let (csv, png) = (dir.path().join("front.csv"), dir.path().join("front.png"));
@@ -908,19 +913,7 @@ fn written_files_are_0644_under_umask_022() {
     // A file written over keeps its own mode, as with a plain create.
     std::fs::set_permissions(&json, std::os::unix::fs::PermissionsExt::from_mode(0o640))
         .expect("chmod");
-    let o = run_with_umask(
-        "022",
-        &[
-            "optimize",
-            "--model",
-            "formula",
-            "problems/pzt5a_brass_quad.toml",
-            "--out",
-            json.to_str().expect("path"),
-            "--quiet",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    optimize_out_with_umask("022", &json);
     assert_eq!(mode(&json), 0o640, "{:o}", mode(&json));
     // no temporary file is left beside them
     assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 3);
@@ -932,19 +925,7 @@ fn written_files_are_0644_under_umask_022() {
 fn written_files_are_0600_under_umask_077() {
     let dir = temp_dir();
     let json = dir.path().join("opt.json");
-    let o = run_with_umask(
-        "077",
-        &[
-            "optimize",
-            "--model",
-            "formula",
-            "problems/pzt5a_brass_quad.toml",
-            "--out",
-            json.to_str().expect("path"),
-            "--quiet",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    optimize_out_with_umask("077", &json);
     assert_eq!(mode(&json), 0o600, "{:o}", mode(&json));
 }
 

@@ -242,11 +242,7 @@ pub fn check(
             .ok()
             .and_then(|s| serde_json::from_str(&s).ok());
         if bless {
-            let solved = [&now.formula, &now.simulation]
-                .into_iter()
-                .flatten()
-                .all(|e| e.status == "optimal");
-            if solved {
+            if now.solved() {
                 // a model not checked keeps its old record
                 let keep = old.unwrap_or(ExpectedFile {
                     formula: None,

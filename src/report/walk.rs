@@ -3,12 +3,11 @@
 
 use serde_json::{Value, json};
 
+use super::optimum::status_name;
 use super::{constraint_json, evaluation_json, evaluation_table, si};
-use crate::constraints::ConstraintKind;
-use crate::optimize::Status;
 use crate::simulate::report::SimulationReport;
 use crate::verdict::{Validation, Verdict};
-use crate::walk::WalkOptimum;
+use crate::walk::{WalkOptimum, end_name};
 
 /// `"validation": {"verdict", "simulated_speed", "ratio", "settled", "slip_fraction"}`.
 pub fn validation_json(v: &Validation) -> Value {
@@ -67,46 +66,25 @@ pub fn simulated_json(r: &SimulationReport) -> Value {
     })
 }
 
-/// Whether a constraint of the simulation model's optimum is active: within one poll step of
-/// its limit (the poll cannot resolve it more finely).
-fn near(slack: f64, step: f64) -> bool {
-    slack <= step
-}
-
-/// The constraints the simulation model applies.
-fn applies(o: &WalkOptimum, kind: ConstraintKind) -> bool {
-    kind != ConstraintKind::MinFrequencyRatio || o.min_frequency_ratio_given
-}
-
 /// `optimize --model simulation --json`.
 pub fn walk_json(o: &WalkOptimum) -> Value {
     let mut v = evaluation_json(&o.evaluation);
-    let step = o.solver.poll_step;
     let constraints: Vec<Value> = o
-        .evaluation
-        .constraints
-        .iter()
-        .filter(|c| applies(o, c.kind))
-        .map(|c| {
+        .constraints()
+        .into_iter()
+        .map(|(c, active)| {
             let mut j = constraint_json(c);
-            j["active"] = json!(near(c.slack, step));
+            j["active"] = json!(active);
             j
         })
         .collect();
     let bounds: Vec<Value> = o
-        .bounds
-        .iter()
-        .map(|&(var, low, high)| {
-            let value = o.evaluation.design.get(var);
-            let end = if value <= low {
-                Some("lower")
-            } else if value >= high {
-                Some("upper")
-            } else {
-                None
-            };
-            json!({"variable": var.key(), "low": low, "high": high, "value": value,
-                   "active": end.is_some(), "end": end})
+        .bounds()
+        .into_iter()
+        .map(|(var, low, high, end)| {
+            json!({"variable": var.key(), "low": low, "high": high,
+                   "value": o.evaluation.design.get(var),
+                   "active": end.is_some(), "end": end.map(end_name)})
         })
         .collect();
     let mut out = json!({ "model": "simulation", "status": status_name(o.status) });
@@ -118,10 +96,6 @@ pub fn walk_json(o: &WalkOptimum) -> Value {
     out["bounds"] = json!(bounds);
     out["solver"] = serde_json::to_value(&o.solver).unwrap_or(Value::Null);
     out
-}
-
-fn status_name(s: Status) -> &'static str {
-    super::optimum::status_name(s)
 }
 
 /// The text report of `optimize --model simulation`.
@@ -161,27 +135,14 @@ pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
         }
     }
     s.push_str("\nwithin one poll step of their limits (no shadow prices in this model)\n");
-    let mut any = false;
-    for c in o
-        .evaluation
-        .constraints
-        .iter()
-        .filter(|c| applies(o, c.kind))
-    {
-        if near(c.slack, o.solver.poll_step) {
-            any = true;
-            s.push_str(&format!("  {}\n", c.kind.name()));
+    let active = o.active_names();
+    for name in &active {
+        match name.split_once(':') {
+            Some((variable, end)) => s.push_str(&format!("  {variable} ({end} bound)\n")),
+            None => s.push_str(&format!("  {name}\n")),
         }
     }
-    for &(var, low, high) in &o.bounds {
-        let value = o.evaluation.design.get(var);
-        if value <= low || value >= high {
-            any = true;
-            let end = if value <= low { "lower" } else { "upper" };
-            s.push_str(&format!("  {} ({end} bound)\n", var.key()));
-        }
-    }
-    if !any {
+    if active.is_empty() {
         s.push_str("  none\n");
     }
     let w = &o.solver;

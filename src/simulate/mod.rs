@@ -234,8 +234,12 @@ impl Simulator {
         -v0 * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
     }
 
-    /// The exact solution of a phase in a half-period, with its event functionals.
+    /// The exact solution of a phase in a half-period, with its event functionals (built
+    /// once per phase and half, then cached).
     fn solution(&mut self, phase: Phase, half: usize) -> Arc<PhaseSolution> {
+        if let Some(s) = self.cache.get(&key(phase, half)) {
+            return s.clone();
+        }
         let n = self.dynamics.modes;
         let size = self.dynamics.size();
         let limit = self.settings.static_friction * self.dynamics.weight;
@@ -254,14 +258,10 @@ impl Simulator {
                 (self.step_slip, vec![against])
             }
         };
-        let dynamics = &self.dynamics;
-        self.cache
-            .entry(key(phase, half))
-            .or_insert_with(|| {
-                let a = dynamics.system(phase, Self::offset(half));
-                Arc::new(PhaseSolution::new(&a, step, events))
-            })
-            .clone()
+        let a = self.dynamics.system(phase, Self::offset(half));
+        let solution = Arc::new(PhaseSolution::new(&a, step, events));
+        self.cache.insert(key(phase, half), solution.clone());
+        solution
     }
 
     /// The force holding the tip in stick at a state, N.

@@ -22,8 +22,10 @@ use nalgebra::DVector;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::constraints::{ConstraintKind, ConstraintValue};
 use crate::evaluate::Evaluation;
 use crate::model::Variable;
+use crate::optimize::kkt::End;
 use crate::optimize::{OptimizeSettings, Status};
 use crate::problem::{Problem, ProblemError};
 use crate::simulate::SimulationSettings;
@@ -119,8 +121,62 @@ pub struct WalkOptimum {
     pub solver: WalkReport,
     /// The free variables with their bounds.
     pub bounds: Vec<(Variable, f64, f64)>,
-    /// Whether the file sets `min_frequency_ratio` (the model applies it only then).
-    pub min_frequency_ratio_given: bool,
+    /// The constraints this model applies ([`objective::program`]).
+    pub kinds: Vec<ConstraintKind>,
+}
+
+impl WalkOptimum {
+    /// The constraints the model applies, each with whether it is active: within one poll
+    /// step of its limit (the poll cannot resolve it more finely).
+    pub fn constraints(&self) -> Vec<(&ConstraintValue, bool)> {
+        self.evaluation
+            .constraints
+            .iter()
+            .filter(|c| self.kinds.contains(&c.kind))
+            .map(|c| (c, c.slack <= self.solver.poll_step))
+            .collect()
+    }
+
+    /// Each free variable with its bounds and the end it sits on, if any (the search stops
+    /// exactly on a bound).
+    pub fn bounds(&self) -> Vec<(Variable, f64, f64, Option<End>)> {
+        self.bounds
+            .iter()
+            .map(|&(v, low, high)| {
+                let x = self.evaluation.design.get(v);
+                let end = if x <= low {
+                    Some(End::Lower)
+                } else if x >= high {
+                    Some(End::Upper)
+                } else {
+                    None
+                };
+                (v, low, high, end)
+            })
+            .collect()
+    }
+
+    /// The active constraints and bounds by name: `max_field`, `leg_length:upper`.
+    pub fn active_names(&self) -> Vec<String> {
+        let constraints = self
+            .constraints()
+            .into_iter()
+            .filter(|(_, active)| *active)
+            .map(|(c, _)| c.kind.name().to_string());
+        let bounds = self
+            .bounds()
+            .into_iter()
+            .filter_map(|(v, _, _, end)| end.map(|e| format!("{}:{}", v.key(), end_name(e))));
+        constraints.chain(bounds).collect()
+    }
+}
+
+/// `lower` or `upper`.
+pub fn end_name(e: End) -> &'static str {
+    match e {
+        End::Lower => "lower",
+        End::Upper => "upper",
+    }
 }
 
 /// Why the simulation model has no answer.
@@ -258,7 +314,7 @@ pub fn optimize(
         validation: Validation::of_report(&simulation),
         simulation,
         bounds: free_bounds(problem),
-        min_frequency_ratio_given: problem.constraints.min_frequency_ratio_given,
+        kinds: exact.nlp.kinds.clone(),
         solver: WalkReport {
             starts: all.len(),
             ladder_starts,

@@ -123,6 +123,13 @@ pub struct CompassSearch {
     pub gain_tolerance: f64,
 }
 
+/// The objective argmin holds for the solver.
+fn objective_of<'o, 'a>(problem: &Problem<&'o Objective<'a>>) -> Result<&'o Objective<'a>, Error> {
+    problem
+        .problem
+        .ok_or_else(|| Error::msg("the search needs its objective"))
+}
+
 impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
     fn name(&self) -> &str {
         "compass search of the simulated speed"
@@ -133,9 +140,7 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
         problem: &mut Problem<&'o Objective<'a>>,
         state: SearchState,
     ) -> Result<(SearchState, Option<KV>), Error> {
-        let objective: &Objective = problem
-            .problem
-            .ok_or_else(|| Error::msg("the search needs its objective"))?;
+        let objective = objective_of(problem)?;
         let x = state
             .get_param()
             .ok_or_else(|| Error::msg("the search needs a starting point"))?
@@ -149,9 +154,7 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
         problem: &mut Problem<&'o Objective<'a>>,
         mut state: SearchState,
     ) -> Result<(SearchState, Option<KV>), Error> {
-        let objective: &Objective = problem
-            .problem
-            .ok_or_else(|| Error::msg("the search needs its objective"))?;
+        let objective = objective_of(problem)?;
         let x = state
             .take_param()
             .ok_or_else(|| Error::msg("the search lost its point"))?;
