@@ -777,22 +777,23 @@ fn optimize_validate_simulates_the_optimum() {
     assert!(sim.is_finite());
 }
 
+/// The same command with `--threads 1` and with `--threads 2`.
+fn at_one_and_two_threads(args: &[&str]) -> (Output, Output) {
+    let with = |t: &str| run(&[args, &["--threads", t]].concat());
+    (with("1"), with("2"))
+}
+
 #[test]
 fn pareto_and_check_json_are_identical_across_thread_counts() {
-    let args = |t: &str| {
-        run(&[
-            "pareto",
-            "problems/pzt4_aluminium_biped.toml",
-            "--json",
-            "--points",
-            "6",
-            "--starts",
-            "8",
-            "--threads",
-            t,
-        ])
-    };
-    let (a, b) = (args("1"), args("2"));
+    let (a, b) = at_one_and_two_threads(&[
+        "pareto",
+        "problems/pzt4_aluminium_biped.toml",
+        "--json",
+        "--points",
+        "6",
+        "--starts",
+        "8",
+    ]);
     assert_eq!(a.status.code(), Some(0), "{}", text(&a));
     assert_eq!(a.stdout, b.stdout);
     let check = |t: &str| {
@@ -963,20 +964,15 @@ fn a_write_into_a_missing_folder_names_the_users_path() {
 
 #[test]
 fn simulation_model_json_is_identical_across_thread_counts() {
-    let args = |t: &str| {
-        run(&[
-            "optimize",
-            "problems/pzt4_aluminium_biped.toml",
-            "--json",
-            "--starts",
-            "6",
-            "--modes",
-            "1",
-            "--threads",
-            t,
-        ])
-    };
-    let (a, b) = (args("1"), args("2"));
+    let (a, b) = at_one_and_two_threads(&[
+        "optimize",
+        "problems/pzt4_aluminium_biped.toml",
+        "--json",
+        "--starts",
+        "6",
+        "--modes",
+        "1",
+    ]);
     assert_eq!(a.status.code(), Some(0), "{}", text(&a));
     let strip = |o: &std::process::Output| {
         let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
