@@ -72,6 +72,7 @@ pub mod problem;
 pub mod rank;
 pub mod report;
 pub mod simulate;
+pub mod study;
 pub mod sweep;
 pub mod units;
 pub mod verdict;

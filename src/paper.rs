@@ -2,7 +2,7 @@
 //! Fig. 4 (`v/theta` against `zeta` for several `alpha_F*mu`).
 
 use crate::model::performance::{normalised_mu_max, normalised_speed, zeta_independent_point};
-use crate::report::plot::{Chart, Series};
+use crate::report::plot::{Chart, Series, Style};
 
 /// Points of `zeta` from 0 to 1.
 fn zetas(points: usize) -> impl Iterator<Item = f64> {
@@ -46,7 +46,7 @@ pub fn figure3_chart(points: usize) -> Chart {
         series: vec![Series {
             name: "alpha_F mu_max (eq. 44)".into(),
             points: figure3(points),
-            markers: false,
+            style: Style::Line,
         }],
         labels: vec![],
     }
@@ -64,7 +64,7 @@ pub fn figure4_chart(points: usize) -> Chart {
             .map(|(level, pts)| Series {
                 name: format!("alpha_F mu = {level:.4}"),
                 points: pts,
-                markers: false,
+                style: Style::Line,
             })
             .collect(),
         labels: vec![(

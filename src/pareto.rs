@@ -9,6 +9,9 @@ use crate::evaluate::Evaluation;
 use crate::optimize::nlp::{Nlp, Objective};
 use crate::optimize::{self, OptimizeSettings, Optimum, Status};
 use crate::problem::{Problem, ProblemError};
+use crate::simulate::report::{SimulationReport, simulate};
+use crate::study::{self, Answer, Optimiser};
+use crate::walk::WalkSettings;
 
 /// Settings of a front.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +35,8 @@ pub struct FrontPoint {
     pub status: Status,
     /// KKT residual of this point.
     pub kkt_residual: f64,
+    /// The run from rest of the design, once [`validate`] has simulated it.
+    pub simulation: Option<SimulationReport>,
 }
 
 /// A front.
@@ -78,6 +83,7 @@ fn point(tau: f64, o: &Optimum) -> FrontPoint {
         evaluation: o.evaluation.clone(),
         status: o.status,
         kkt_residual: o.certificate.kkt_residual,
+        simulation: None,
     }
 }
 
@@ -199,6 +205,71 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
         most_tolerant: point(tau_hi, &tolerant),
         dropped,
     })
+}
+
+/// Simulates every point and both anchors of a front (in parallel) for the simulation's
+/// verdict on each.
+pub fn validate(problem: &Problem, front: &mut Front) {
+    let mut all: Vec<&mut FrontPoint> = front.points.iter_mut().collect();
+    all.push(&mut front.fastest);
+    all.push(&mut front.most_tolerant);
+    all.par_iter_mut().for_each(|p| {
+        let d = p.evaluation.design.to_design();
+        p.simulation = simulate(problem, &d, &problem.simulation, None).ok();
+    });
+}
+
+/// One point of the simulated front: the fastest design in simulation with `mu_max >= tau`.
+#[derive(Debug, Clone)]
+pub struct SimulatedPoint {
+    /// The tolerance target.
+    pub tau: f64,
+    /// The simulation model's optimum under it.
+    pub answer: Answer,
+}
+
+/// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
+/// by the same epsilon-constraint targets as the formula's `front`: each point in order of
+/// `tau`, started from the formula's point there and from its neighbour's simulated optimum
+/// (continuation), with `w`'s spread starts besides. Returns the non-dominated points and
+/// the number dropped.
+pub fn simulated_front(
+    problem: &Problem,
+    front: &Front,
+    w: &WalkSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Vec<SimulatedPoint>, usize), ParetoError> {
+    let optimiser = Optimiser::Simulation(*w);
+    let mut candidates: Vec<SimulatedPoint> = Vec::new();
+    for fp in &front.points {
+        let mut near = vec![fp.evaluation.design.to_design()];
+        if let Some(prev) = candidates.last() {
+            near.push(prev.answer.evaluation.design.to_design());
+        }
+        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)
+            .map_err(|study::StudyError::Problem(e)| ParetoError::Problem(e))?;
+        progress();
+        if answer.solved() {
+            candidates.push(SimulatedPoint {
+                tau: fp.tau,
+                answer,
+            });
+        }
+    }
+    let key = |p: &SimulatedPoint| (p.answer.speed(), p.answer.evaluation.performance.mu_max);
+    let kept: Vec<SimulatedPoint> = candidates
+        .iter()
+        .filter(|c| {
+            let (v, m) = key(c);
+            !candidates.iter().any(|o| {
+                let (vo, mo) = key(o);
+                vo >= v && mo >= m && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
+            })
+        })
+        .cloned()
+        .collect();
+    let dropped = front.points.len() - kept.len();
+    Ok((kept, dropped))
 }
 
 /// A point as JSON-ready data.

@@ -3,8 +3,9 @@
 use rayon::prelude::*;
 
 use crate::materials::{self, Metal, Piezo};
-use crate::optimize::{self, OptimizeSettings, Optimum, Status};
+use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError};
+use crate::study::{self, Answer, Optimiser, StudyError};
 
 /// One pair's result.
 #[derive(Debug, Clone)]
@@ -14,7 +15,7 @@ pub struct Ranked {
     /// The leg metal.
     pub metal: Metal,
     /// Its optimum.
-    pub optimum: Optimum,
+    pub answer: Answer,
 }
 
 /// Why no ranking.
@@ -24,7 +25,7 @@ pub enum RankError {
     #[error(transparent)]
     Problem(#[from] ProblemError),
     /// A name given with `--piezo` or `--metal` is not in the library.
-    #[error("unknown {kind} `{name}` (see `stickslip materials`)")]
+    #[error("unknown {kind} `{name}` (not in the material library)")]
     Unknown {
         /// piezo or metal
         kind: &'static str,
@@ -36,12 +37,14 @@ pub enum RankError {
 /// Optimises `problem` for each pair of the listed materials (all of the library when the
 /// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
 /// held to its own piezo's field limit from the library, unless the problem file sets
-/// `max_field` itself.
+/// `max_field` itself. With `validate`, each pair's optimum is also simulated (the formula
+/// model's verdict; the simulation model's answers are simulated already).
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
     metals: &[String],
-    settings: &OptimizeSettings,
+    optimiser: &Optimiser,
+    validate: bool,
 ) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
     let pick_p: Vec<Piezo> = if piezos.is_empty() {
@@ -83,19 +86,23 @@ pub fn rank(
             }
             p.model.piezo = piezo.clone();
             p.model.metal = metal.clone();
-            let optimum = optimize::optimize(&p, settings, &|| {})?;
+            let mut answer = study::solve(&p, optimiser, &[])?;
+            if validate {
+                study::validate_all(&mut [(&p, &mut answer)]);
+            }
             Ok(Ranked {
                 piezo,
                 metal,
-                optimum,
+                answer,
             })
         })
-        .collect::<Result<_, ProblemError>>()?;
+        .collect::<Result<_, StudyError>>()
+        .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
     let key = |r: &Ranked| {
-        if r.optimum.status == Status::Infeasible {
+        if r.answer.status == Some(Status::Infeasible) {
             f64::NEG_INFINITY
         } else {
-            r.optimum.evaluation.performance.speed
+            r.answer.speed()
         }
     };
     // stable sort: equal speeds keep library order

@@ -2,10 +2,9 @@
 
 use rayon::prelude::*;
 
-use crate::evaluate::Evaluation;
 use crate::model::Variable;
-use crate::optimize::{self, OptimizeSettings, Status};
-use crate::problem::{Problem, ProblemError, Range};
+use crate::problem::{Damping, Problem, ProblemError, Range};
+use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::units::Dimension;
 
 /// What a sweep moves.
@@ -21,6 +20,10 @@ pub enum SweepParameter {
     MaxFrequency,
     /// The upper end of the leg-length bound (optimising sweeps).
     MaxLegLength,
+    /// The simulation's modal damping ratio (changes the simulation, not the formula).
+    DampingRatio,
+    /// The simulation's number of modes (whole numbers).
+    Modes,
     /// A design variable (`body_mass` included): set in the fixed design, or fixed in the
     /// bounds of an optimising sweep.
     Design(Variable),
@@ -31,11 +34,11 @@ pub enum SweepParameter {
 pub enum SweepError {
     /// The parameter name is not known.
     #[error(
-        "unknown sweep parameter `{0}` (friction, body_mass, max_voltage, max_frequency, legs, max_leg_length, or a design variable)"
+        "unknown sweep parameter `{0}` (friction, body_mass, max_voltage, max_frequency, legs, max_leg_length, damping_ratio, modes, or a design variable)"
     )]
     Unknown(String),
     /// The parameter needs `--optimize`, or cannot have it.
-    #[error("`{0}` moves a bound: it needs --optimize")]
+    #[error("`{0}` moves a bound: it needs an optimising sweep")]
     NeedsOptimize(&'static str),
     /// A value is out of range.
     #[error("{name} = {value} is not allowed: {why}")]
@@ -61,6 +64,8 @@ impl SweepParameter {
             "max_voltage" => SweepParameter::MaxVoltage,
             "max_frequency" => SweepParameter::MaxFrequency,
             "max_leg_length" => SweepParameter::MaxLegLength,
+            "damping_ratio" => SweepParameter::DampingRatio,
+            "modes" => SweepParameter::Modes,
             other => SweepParameter::Design(
                 Variable::from_key(other).ok_or_else(|| SweepError::Unknown(other.to_string()))?,
             ),
@@ -75,6 +80,8 @@ impl SweepParameter {
             SweepParameter::MaxVoltage => "max_voltage",
             SweepParameter::MaxFrequency => "max_frequency",
             SweepParameter::MaxLegLength => "max_leg_length",
+            SweepParameter::DampingRatio => "damping_ratio",
+            SweepParameter::Modes => "modes",
             SweepParameter::Design(v) => v.key(),
         }
     }
@@ -82,7 +89,10 @@ impl SweepParameter {
     /// The dimension of its values.
     pub fn dimension(self) -> Dimension {
         match self {
-            SweepParameter::Friction | SweepParameter::Legs => Dimension::DIMENSIONLESS,
+            SweepParameter::Friction
+            | SweepParameter::Legs
+            | SweepParameter::DampingRatio
+            | SweepParameter::Modes => Dimension::DIMENSIONLESS,
             SweepParameter::MaxVoltage => Dimension::VOLTAGE,
             SweepParameter::MaxFrequency => Dimension::FREQUENCY,
             SweepParameter::MaxLegLength => Dimension::LENGTH,
@@ -135,6 +145,13 @@ impl SweepParameter {
                 if value >= 10.0 {
                     return Err(bad("friction must be in (0, 10)".into()));
                 }
+                // the simulation's coefficients follow the floor's where they are its own
+                let sim = &mut p.simulation;
+                if (sim.static_friction, sim.kinetic_friction)
+                    == (problem.friction, problem.friction)
+                {
+                    *sim = sim.with_friction(value);
+                }
                 p.friction = value;
             }
             SweepParameter::Legs => {
@@ -142,6 +159,18 @@ impl SweepParameter {
                     return Err(bad("legs must be a whole number from 1 to 1000".into()));
                 }
                 p.model.legs = value as u32;
+            }
+            SweepParameter::DampingRatio => {
+                p.simulation.damping_ratio = Damping::Ratio(value);
+                p.simulation
+                    .validate()
+                    .map_err(|e| bad(format!("must be {}", e.rule)))?;
+            }
+            SweepParameter::Modes => {
+                p.simulation.modes = value as usize;
+                if value.fract() != 0.0 || p.simulation.validate().is_err() {
+                    return Err(bad("modes must be a whole number from 1 to 10".into()));
+                }
             }
             SweepParameter::MaxVoltage
             | SweepParameter::MaxFrequency
@@ -201,12 +230,8 @@ impl SweepParameter {
 pub struct SweepPoint {
     /// The parameter's value, SI.
     pub value: f64,
-    /// The design (fixed or optimal) and its performance.
-    pub evaluation: Evaluation,
-    /// For an optimising sweep, how the optimisation ended.
-    pub status: Option<Status>,
-    /// For an optimising sweep, the active constraints and bounds.
-    pub active: Vec<String>,
+    /// The fixed design or the optimum there, with its simulation where run.
+    pub answer: Answer,
 }
 
 /// `steps` values from `from` to `to` (whole numbers for `legs`).
@@ -221,47 +246,65 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
             }
         })
         .collect();
-    if param == SweepParameter::Legs {
+    if matches!(param, SweepParameter::Legs | SweepParameter::Modes) {
         v = v.into_iter().map(f64::round).collect();
         v.dedup();
     }
     v
 }
 
-/// Runs the sweep: evaluates the fixed design, or with `optimize` re-optimises, at each value.
+/// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
+/// value; with `validate` every answer is also simulated. The formula model's steps run in
+/// parallel; the simulation model's in order, each also starting from its neighbour's
+/// optimum (continuation).
 pub fn sweep(
     problem: &Problem,
     param: SweepParameter,
     values: &[f64],
-    optimize: Option<&OptimizeSettings>,
+    optimiser: Option<&Optimiser>,
+    validate: bool,
 ) -> Result<Vec<SweepPoint>, SweepError> {
     let problems: Vec<Problem> = values
         .iter()
-        .map(|&v| param.apply(problem, v, optimize.is_some()))
+        .map(|&v| param.apply(problem, v, optimiser.is_some()))
         .collect::<Result<_, _>>()?;
-    problems
-        .par_iter()
-        .zip(values.par_iter())
-        .map(|(p, &value)| match optimize {
-            None => {
-                let d = p.require_design()?;
-                Ok(SweepPoint {
-                    value,
-                    evaluation: Evaluation::new(p, d),
-                    status: None,
-                    active: vec![],
-                })
+    let mut answers: Vec<Answer> = match optimiser {
+        None => problems
+            .par_iter()
+            .map(|p| Ok(Answer::of_design(p, p.require_design()?)))
+            .collect::<Result<_, ProblemError>>()?,
+        Some(o @ Optimiser::Formula(_)) => problems
+            .par_iter()
+            .map(|p| study::solve(p, o, &[]))
+            .collect::<Result<_, StudyError>>()
+            .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
+        Some(Optimiser::Simulation(w)) => {
+            // continuation: each step also starts from its neighbour, so fewer spread starts
+            let o = &Optimiser::Simulation(study::continuation(w));
+            let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
+            for p in &problems {
+                let near: Vec<_> = out
+                    .last()
+                    .filter(|a| a.solved())
+                    .map(|a| a.evaluation.design.to_design())
+                    .into_iter()
+                    .collect();
+                out.push(
+                    study::solve(p, o, &near)
+                        .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
+                );
             }
-            Some(s) => {
-                let o = optimize::optimize(p, s, &|| {})?;
-                let active = o.certificate.active_names();
-                Ok(SweepPoint {
-                    value,
-                    evaluation: o.evaluation,
-                    status: Some(o.status),
-                    active,
-                })
-            }
-        })
-        .collect()
+            out
+        }
+    };
+    if validate {
+        let mut pairs: Vec<(&Problem, &mut Answer)> =
+            problems.iter().zip(answers.iter_mut()).collect();
+        study::validate_all(&mut pairs);
+    }
+    Ok(values
+        .iter()
+        .zip(answers)
+        .map(|(&value, answer)| SweepPoint { value, answer })
+        .collect())
 }

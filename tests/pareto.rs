@@ -4,6 +4,7 @@
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{ParetoSettings, pareto};
 use stickslip::problem::Problem;
+use stickslip::study::Optimiser;
 
 fn quad() -> Problem {
     Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
@@ -88,17 +89,19 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
     use stickslip::rank::rank;
     let p = quad();
     let settings = OptimizeSettings::default().with_starts(8);
+    let formula = Optimiser::Formula(settings);
     let ranked = rank(
         &p,
         &["PZT-5A".into(), "PZT-5H".into()],
         &["brass".into(), "aluminium".into()],
-        &settings,
+        &formula,
+        false,
     )
     .expect("rank");
     assert_eq!(ranked.len(), 4);
     for w in ranked.windows(2) {
         assert!(
-            w[0].optimum.evaluation.performance.speed >= w[1].optimum.evaluation.performance.speed
+            w[0].answer.evaluation.performance.speed >= w[1].answer.evaluation.performance.speed
         );
     }
     // The problem's own pair gives the problem's own optimum.
@@ -108,11 +111,11 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
         .expect("pair");
     let direct = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
     let (a, b) = (
-        own.optimum.evaluation.performance.speed,
+        own.answer.evaluation.performance.speed,
         direct.evaluation.performance.speed,
     );
     assert!((a - b).abs() <= 1e-9 * b);
-    assert!(rank(&p, &["PZT-99".into()], &[], &settings).is_err());
+    assert!(rank(&p, &["PZT-99".into()], &[], &formula, false).is_err());
 }
 
 #[test]
@@ -121,14 +124,14 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     let p = quad();
     // Fixed design: v is linear in mu (eq. 42) until mu_max, then 0.
     let param = SweepParameter::from_name("friction").expect("param");
-    let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None).expect("sweep");
+    let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None, false).expect("sweep");
     let (a, b) = (
-        &pts[0].evaluation.performance,
-        &pts[1].evaluation.performance,
+        &pts[0].answer.evaluation.performance,
+        &pts[1].answer.evaluation.performance,
     );
     let slope = (b.speed - a.speed) / (pts[1].value - pts[0].value);
     for w in &pts {
-        let q = &w.evaluation.performance;
+        let q = &w.answer.evaluation.performance;
         let linear = a.speed + slope * (w.value - pts[0].value);
         let expect = if w.value < q.mu_max { linear } else { 0.0 };
         assert!(
@@ -140,15 +143,16 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     }
     // Optimising: raising the voltage ceiling never lowers the optimal speed.
     let param = SweepParameter::from_name("max_voltage").expect("param");
-    let s = OptimizeSettings::default().with_starts(8);
-    let pts = sweep(&p, param, &values(param, 20.0, 150.0, 6), Some(&s)).expect("sweep");
+    let s = Optimiser::Formula(OptimizeSettings::default().with_starts(8));
+    let pts = sweep(&p, param, &values(param, 20.0, 150.0, 6), Some(&s), false).expect("sweep");
     for w in pts.windows(2) {
         assert!(
-            w[1].evaluation.performance.speed >= w[0].evaluation.performance.speed * (1.0 - 1e-9)
+            w[1].answer.evaluation.performance.speed
+                >= w[0].answer.evaluation.performance.speed * (1.0 - 1e-9)
         );
     }
     assert!(
-        sweep(&p, param, &[30.0], None).is_err(),
+        sweep(&p, param, &[30.0], None, false).is_err(),
         "a bound moves only when optimising"
     );
 }

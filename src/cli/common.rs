@@ -35,16 +35,15 @@ pub fn with_threads<T: Send>(
     Ok(pool.install(job))
 }
 
-/// A progress bar on stderr when it is a terminal and the run is long enough to need one.
-pub fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
+/// A progress bar on stderr when it is a terminal and the run is long enough to need one
+/// (`total` at least `shown_from`).
+pub fn progress_bar(total: u64, quiet: bool, shown_from: u64) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
-    if quiet || !std::io::stderr().is_terminal() || total < 64 {
+    if quiet || !std::io::stderr().is_terminal() || total < shown_from {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(total);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} starts {elapsed}")
-    {
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed}") {
         bar.set_style(style);
     }
     bar
@@ -231,5 +230,45 @@ pub fn walk_settings(run: &RunArgs) -> stickslip::walk::WalkSettings {
         starts: run.starts as usize,
         seed: run.seed,
         ..Default::default()
+    }
+}
+
+/// A problem file for a study, its `[simulation]` overridden by the command line.
+pub fn load_with(path: &Path, sim: &SimArgs) -> Result<Problem, Failure> {
+    let mut problem = load(path)?;
+    problem.simulation = simulation_settings(&problem, sim)?;
+    Ok(problem)
+}
+
+/// The optimiser of a study: the flag's model, else the file's, else `default`.
+pub fn optimiser(
+    problem: &Problem,
+    model: &ModelArgs,
+    default: SpeedModel,
+    run: &RunArgs,
+) -> stickslip::study::Optimiser {
+    use stickslip::study::Optimiser;
+    match speed_model(problem, model, default) {
+        SpeedModel::Formula => Optimiser::Formula(settings_of(run)),
+        SpeedModel::Simulation => Optimiser::Simulation(walk_settings(run)),
+    }
+}
+
+/// Warns on stderr about answers that do not walk; the exit code `--strict` asks for.
+pub fn verdict_exit<'a>(
+    answers: impl Iterator<Item = &'a stickslip::study::Answer>,
+    what: &str,
+    strict: bool,
+) -> u8 {
+    match report::study::verdict_warning(answers, what) {
+        Some(w) => {
+            eprintln!("{w}");
+            if strict {
+                super::EXIT_CHECK_FAILED
+            } else {
+                super::EXIT_OK
+            }
+        }
+        None => super::EXIT_OK,
     }
 }

@@ -86,6 +86,10 @@ enum Command {
         #[arg(long, num_args = 2, value_names = ["A", "B"])]
         tolerance_range: Option<Vec<f64>>,
         #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        sim: SimArgs,
+        #[command(flatten)]
         run: RunArgs,
         #[command(flatten)]
         out: Outputs,
@@ -100,6 +104,10 @@ enum Command {
         /// Only these metals (repeat the flag).
         #[arg(long)]
         metal: Vec<String>,
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        sim: SimArgs,
         #[command(flatten)]
         run: RunArgs,
         /// Print JSON instead of a table.
@@ -150,6 +158,10 @@ enum Command {
         /// Re-optimise at each value instead of evaluating the fixed design.
         #[arg(long)]
         optimize: bool,
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        sim: SimArgs,
         #[command(flatten)]
         run: RunArgs,
         #[command(flatten)]
@@ -339,23 +351,33 @@ pub fn main() -> ExitCode {
             problem,
             points,
             tolerance_range,
+            model,
+            sim,
             run,
             out,
         } => studies::pareto(
             &problem,
             points as usize,
             tolerance_range.as_deref(),
-            &run,
+            &studies::Study { run, model, sim },
             &out,
         ),
         Command::Rank {
             problem,
             piezo,
             metal,
+            model,
+            sim,
             run,
             json,
             csv,
-        } => studies::rank(&problem, &piezo, &metal, &run, json, csv.as_deref()),
+        } => studies::rank(
+            &problem,
+            (&piezo, &metal),
+            &studies::Study { run, model, sim },
+            json,
+            csv.as_deref(),
+        ),
         Command::Simulate {
             problem,
             sim,
@@ -370,6 +392,8 @@ pub fn main() -> ExitCode {
             to,
             steps,
             optimize,
+            model,
+            sim,
             run,
             out,
         } => studies::sweep(
@@ -381,7 +405,7 @@ pub fn main() -> ExitCode {
                 steps: steps as usize,
                 optimize,
             },
-            &run,
+            &studies::Study { run, model, sim },
             &out,
         ),
         Command::Check {

@@ -51,6 +51,7 @@ fn simulated(
     let bar = progress_bar(
         (w.starts + walk::starts::LADDER.len() + 1) as u64,
         run.quiet,
+        1,
     );
     let tick = || bar.inc(1);
     let result = with_threads(run.threads, || walk::optimize(problem, settings, &w, &tick))?;
@@ -83,7 +84,7 @@ fn formula(
     model: &ModelArgs,
     title: &str,
 ) -> Result<(String, serde_json::Value, u8), Failure> {
-    let bar = progress_bar(run.starts, run.quiet);
+    let bar = progress_bar(run.starts, run.quiet, 64);
     let tick = || bar.inc(1);
     let optimum = with_threads(run.threads, || {
         optimize::optimize(problem, &settings_of(run), &tick)

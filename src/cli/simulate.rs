@@ -86,7 +86,7 @@ pub fn simulate(
                             .iter()
                             .map(|p| (p.frequency, p.simulated_speed * 1e3))
                             .collect(),
-                        markers: true,
+                        style: plot::Style::LineAndMarkers,
                     },
                     plot::Series {
                         name: "formula (eqs. 39-42)".into(),
@@ -95,7 +95,7 @@ pub fn simulate(
                             .iter()
                             .map(|p| (p.frequency, p.analytic_speed * 1e3))
                             .collect(),
-                        markers: false,
+                        style: plot::Style::Line,
                     },
                 ],
                 labels: vec![],
@@ -206,7 +206,7 @@ pub fn simulate(
             series: vec![plot::Series {
                 name: "body".into(),
                 points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
-                markers: false,
+                style: plot::Style::Line,
             }],
             labels: vec![],
         };
@@ -220,7 +220,7 @@ pub fn simulate(
                     .iter()
                     .map(|s| (s.time * 1e3, s.friction * 1e3))
                     .collect(),
-                markers: false,
+                style: plot::Style::Line,
             }],
             labels: vec![],
         };

@@ -4,21 +4,51 @@ use std::path::Path;
 
 use serde_json::json;
 
+use stickslip::problem::SpeedModel;
+use stickslip::report::study::{ANSWER_COLUMNS, answer_cells, answer_json, verdict_cell};
 use stickslip::report::{self, plot};
+use stickslip::study::Answer;
 
 use super::common::*;
-use super::{EXIT_INFEASIBLE, EXIT_OK, Failure, Outputs, RunArgs, emit};
+use super::{EXIT_INFEASIBLE, Failure, ModelArgs, Outputs, RunArgs, SimArgs, emit};
+
+/// The options every study shares: the runs, the model, the simulation.
+pub struct Study {
+    pub run: RunArgs,
+    pub model: ModelArgs,
+    pub sim: SimArgs,
+}
+
+/// One row of a front: the target, the answer, the KKT residual (formula model).
+struct FrontRow {
+    tau: f64,
+    answer: Answer,
+    kkt: Option<f64>,
+}
+
+fn formula_row(p: &stickslip::pareto::FrontPoint) -> FrontRow {
+    FrontRow {
+        tau: p.tau,
+        answer: Answer {
+            model: SpeedModel::Formula,
+            evaluation: p.evaluation.clone(),
+            status: Some(p.status),
+            active: Vec::new(),
+            simulation: p.simulation.clone(),
+        },
+        kkt: Some(p.kkt_residual),
+    }
+}
 
 pub fn pareto(
     path: &Path,
     points: usize,
     range: Option<&[f64]>,
-    run: &RunArgs,
+    study: &Study,
     out: &Outputs,
 ) -> Result<u8, Failure> {
-    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::pareto::{self, ParetoError, ParetoSettings};
-    let problem = load(path)?;
+    let problem = load_with(path, &study.sim)?;
     let tolerance_range = match range {
         Some([a, b]) if a.is_finite() && b.is_finite() && *a > 0.0 && a <= b => Some((*a, *b)),
         Some(r) => {
@@ -31,264 +61,390 @@ pub fn pareto(
     let settings = ParetoSettings {
         points,
         tolerance_range,
-        optimize: settings_of(run),
+        optimize: settings_of(&study.run),
     };
-    let front = match with_threads(run.threads, || pareto::pareto(&problem, &settings))? {
-        Ok(f) => f,
-        Err(ParetoError::Problem(e)) => {
-            return Err(in_file(path)(e));
+    let model = speed_model(&problem, &study.model, SpeedModel::Formula);
+    let computed = with_threads(study.run.threads, || -> Result<_, ParetoError> {
+        let mut front = pareto::pareto(&problem, &settings)?;
+        if model == SpeedModel::Simulation {
+            let w = stickslip::study::continuation(&walk_settings(&study.run));
+            let bar = progress_bar(front.points.len() as u64, study.run.quiet, 1);
+            let tick = || bar.inc(1);
+            let (points, dropped) = pareto::simulated_front(&problem, &front, &w, &tick)?;
+            bar.finish_and_clear();
+            let rows: Vec<FrontRow> = points
+                .into_iter()
+                .map(|p| FrontRow {
+                    tau: p.tau,
+                    answer: p.answer,
+                    kkt: None,
+                })
+                .collect();
+            return Ok((rows, dropped, front));
         }
+        if !study.model.no_validate {
+            pareto::validate(&problem, &mut front);
+        }
+        let rows: Vec<FrontRow> = front.points.iter().map(formula_row).collect();
+        Ok((rows, front.dropped, front))
+    })?;
+    let (rows, dropped, front) = match computed {
+        Ok(c) => c,
         Err(e @ ParetoError::Infeasible(_)) => {
             eprintln!("stickslip: {}: {e}", path.display());
             return Ok(EXIT_INFEASIBLE);
         }
         Err(e) => return Err(in_file(path)(e)),
     };
-    if let Some(out) = csv_out {
-        let mut rows: Vec<Vec<String>> = Vec::new();
-        let header = [
-            "tau [1]",
-            "speed [m/s]",
-            "mu_max [1]",
-            "piezo_thickness [m]",
-            "metal_thickness [m]",
-            "leg_length [m]",
-            "leg_width [m]",
-            "body_mass [kg]",
-            "voltage [V]",
-            "frequency [Hz]",
-            "step_length [m]",
-            "natural_frequency [Hz]",
-            "frequency_ratio [1]",
-            "zeta [1]",
-            "alpha_f [1]",
-            "theta [m/s]",
-            "tip_deflection [m]",
-            "total_mass [kg]",
-            "leg_mass [kg]",
-            "electric_field [V/m]",
-        ];
-        for p in &front.points {
-            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
-            let row = [
-                p.tau,
-                q.speed,
-                q.mu_max,
-                d.piezo_thickness,
-                d.metal_thickness,
-                d.leg_length,
-                d.leg_width,
-                d.body_mass,
-                d.voltage,
-                d.frequency,
-                q.step_length,
-                q.natural_frequency,
-                q.frequency_ratio,
-                q.zeta,
-                q.alpha_f,
-                q.theta,
-                q.tip_deflection,
-                q.total_mass,
-                q.leg_mass,
-                q.electric_field,
-            ];
-            rows.push(record(row));
-        }
-        save_csv(out, header, rows)?;
+    if let Some(out) = out.csv.as_deref() {
+        let mut header: Vec<String> = FRONT_COLUMNS.map(String::from).to_vec();
+        header.extend(ANSWER_COLUMNS.map(String::from));
+        save_csv(out, header, rows.iter().map(front_csv_row).collect())?;
     }
-    if let Some(out) = plot_out {
-        let series = plot::Series {
-            name: "Pareto front".into(),
-            points: front
-                .points
-                .iter()
-                .map(|p| {
-                    (
-                        p.evaluation.performance.mu_max,
-                        p.evaluation.performance.speed * 1e3,
-                    )
-                })
-                .collect(),
-            markers: true,
-        };
-        let label = |p: &stickslip::pareto::FrontPoint, what: &str| {
-            let d = &p.evaluation.design;
-            (
-                p.evaluation.performance.mu_max,
-                p.evaluation.performance.speed * 1e3,
-                format!(
-                    "{what}: h_p {}, L {}, f {}",
-                    report::si(d.piezo_thickness, "m"),
-                    report::si(d.leg_length, "m"),
-                    report::si(d.frequency, "Hz")
-                ),
-            )
-        };
-        let chart = plot::Chart {
-            title: format!("{}: speed against roughness tolerance", problem.name),
-            x_label: "mu_max (roughness tolerance)".into(),
-            y_label: "average speed (mm/s)".into(),
-            series: vec![series],
-            labels: vec![
-                label(&front.fastest, "fastest"),
-                label(&front.most_tolerant, "most tolerant"),
-            ],
-        };
-        plot::save(out, &[chart])?;
+    if let Some(out) = out.plot.as_deref() {
+        plot::save(out, &[front_chart(&problem, model, &rows, &front)])?;
     }
-    if as_json {
+    let anchors = [
+        formula_row(&front.fastest),
+        formula_row(&front.most_tolerant),
+    ];
+    if out.json {
         let v = json!({
-            "points": front.points.iter().map(|p| p.report()).collect::<Vec<_>>(),
-            "anchors": {"fastest": front.fastest.report(), "most_tolerant": front.most_tolerant.report()},
-            "dropped": front.dropped,
+            "model": model.name(),
+            "points": rows.iter().map(front_json).collect::<Vec<_>>(),
+            "anchors": {"fastest": front_json(&anchors[0]), "most_tolerant": front_json(&anchors[1])},
+            "dropped": dropped,
         });
         emit(&json_text(&v));
     } else {
-        let mut s = format!(
-            "{} ({}): Pareto front, {} points ({} dropped as dominated or unsolved)\n",
-            problem.name,
-            path.display(),
-            front.points.len(),
-            front.dropped
-        );
-        s.push_str(&format!(
-            "  {:>10} {:>14} {:>10} {:>12} {:>12} {:>12} {:>10}\n",
-            "tau", "speed", "mu_max", "h_p", "L", "f", "KKT"
+        emit(&front_table(
+            &problem.name,
+            path,
+            model,
+            &rows,
+            dropped,
+            &anchors,
         ));
-        for p in &front.points {
-            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
-            s.push_str(&format!(
-                "  {:>10.5} {:>14} {:>10.5} {:>12} {:>12} {:>12} {:>10.1e}\n",
-                p.tau,
-                report::si(q.speed, "m/s"),
-                q.mu_max,
+    }
+    Ok(verdict_exit(
+        rows.iter().map(|r| &r.answer),
+        "front points",
+        study.model.strict,
+    ))
+}
+
+const FRONT_COLUMNS: [&str; 20] = [
+    "tau [1]",
+    "speed [m/s]",
+    "mu_max [1]",
+    "piezo_thickness [m]",
+    "metal_thickness [m]",
+    "leg_length [m]",
+    "leg_width [m]",
+    "body_mass [kg]",
+    "voltage [V]",
+    "frequency [Hz]",
+    "step_length [m]",
+    "natural_frequency [Hz]",
+    "frequency_ratio [1]",
+    "zeta [1]",
+    "alpha_f [1]",
+    "theta [m/s]",
+    "tip_deflection [m]",
+    "total_mass [kg]",
+    "leg_mass [kg]",
+    "electric_field [V/m]",
+];
+
+fn front_csv_row(r: &FrontRow) -> Vec<String> {
+    let (d, q) = (
+        &r.answer.evaluation.design,
+        &r.answer.evaluation.performance,
+    );
+    let mut row = record([
+        r.tau,
+        r.answer.speed(),
+        q.mu_max,
+        d.piezo_thickness,
+        d.metal_thickness,
+        d.leg_length,
+        d.leg_width,
+        d.body_mass,
+        d.voltage,
+        d.frequency,
+        q.step_length,
+        q.natural_frequency,
+        q.frequency_ratio,
+        q.zeta,
+        q.alpha_f,
+        q.theta,
+        q.tip_deflection,
+        q.total_mass,
+        q.leg_mass,
+        q.electric_field,
+    ]);
+    row.extend(answer_cells(&r.answer));
+    row
+}
+
+fn front_json(r: &FrontRow) -> serde_json::Value {
+    let mut j = json!({"tau": r.tau});
+    for (k, v) in answer_json(&r.answer).as_object().into_iter().flatten() {
+        j[k] = v.clone();
+    }
+    if let Some(k) = r.kkt {
+        j["kkt_residual"] = json!(k);
+    }
+    j
+}
+
+fn front_chart(
+    problem: &stickslip::problem::Problem,
+    model: SpeedModel,
+    rows: &[FrontRow],
+    front: &stickslip::pareto::Front,
+) -> plot::Chart {
+    let at = |r: &FrontRow| {
+        (
+            r.answer.evaluation.performance.mu_max,
+            r.answer.speed() * 1e3,
+        )
+    };
+    let mut series = vec![plot::Series {
+        name: format!("Pareto front ({} model)", model.name()),
+        points: rows.iter().map(at).collect(),
+        style: plot::Style::LineAndMarkers,
+    }];
+    let not_walking: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| {
+            r.answer
+                .validation()
+                .is_some_and(|v| v.verdict != stickslip::verdict::Verdict::Walks)
+        })
+        .map(at)
+        .collect();
+    if model == SpeedModel::Formula && !not_walking.is_empty() {
+        series.push(plot::Series {
+            name: "does not walk as the formula says (simulation)".into(),
+            points: not_walking,
+            style: plot::Style::Rings,
+        });
+    }
+    let label = |p: &stickslip::pareto::FrontPoint, what: &str| {
+        let d = &p.evaluation.design;
+        (
+            p.evaluation.performance.mu_max,
+            p.evaluation.performance.speed * 1e3,
+            format!(
+                "{what}: h_p {}, L {}, f {}",
                 report::si(d.piezo_thickness, "m"),
                 report::si(d.leg_length, "m"),
-                report::si(d.frequency, "Hz"),
-                p.kkt_residual
-            ));
-        }
-        s.push_str(&format!(
-            "anchors: fastest {} at mu_max {:.5}; most tolerant {} at mu_max {:.5}\n",
-            report::si(front.fastest.evaluation.performance.speed, "m/s"),
-            front.fastest.evaluation.performance.mu_max,
-            report::si(front.most_tolerant.evaluation.performance.speed, "m/s"),
-            front.most_tolerant.evaluation.performance.mu_max
-        ));
-        emit(&s);
+                report::si(d.frequency, "Hz")
+            ),
+        )
+    };
+    let labels = if model == SpeedModel::Formula {
+        vec![
+            label(&front.fastest, "fastest"),
+            label(&front.most_tolerant, "most tolerant"),
+        ]
+    } else {
+        vec![]
+    };
+    plot::Chart {
+        title: format!("{}: speed against roughness tolerance", problem.name),
+        x_label: "mu_max (roughness tolerance)".into(),
+        y_label: "average speed (mm/s)".into(),
+        series,
+        labels,
     }
-    Ok(EXIT_OK)
+}
+
+fn front_table(
+    name: &str,
+    path: &Path,
+    model: SpeedModel,
+    rows: &[FrontRow],
+    dropped: usize,
+    anchors: &[FrontRow; 2],
+) -> String {
+    let mut s = format!(
+        "{name} ({}): Pareto front ({} model), {} points ({dropped} dropped as dominated or unsolved)\n",
+        path.display(),
+        model.name(),
+        rows.len(),
+    );
+    s.push_str(&format!(
+        "  {:>10} {:>14} {:>14} {:>10} {:>12} {:>12} {:>12} {:>10}  {}\n",
+        "tau", "speed", "formula", "mu_max", "h_p", "L", "f", "KKT", "verdict"
+    ));
+    for r in rows {
+        let (d, q) = (
+            &r.answer.evaluation.design,
+            &r.answer.evaluation.performance,
+        );
+        s.push_str(&format!(
+            "  {:>10.5} {:>14} {:>14} {:>10.5} {:>12} {:>12} {:>12} {:>10}  {}\n",
+            r.tau,
+            report::si(r.answer.speed(), "m/s"),
+            report::si(q.speed, "m/s"),
+            q.mu_max,
+            report::si(d.piezo_thickness, "m"),
+            report::si(d.leg_length, "m"),
+            report::si(d.frequency, "Hz"),
+            r.kkt.map_or("-".to_string(), |k| format!("{k:.1e}")),
+            verdict_cell(&r.answer)
+        ));
+    }
+    let [fast, tolerant] = anchors;
+    s.push_str(&format!(
+        "formula anchors: fastest {} at mu_max {:.5}; most tolerant {} at mu_max {:.5}\n",
+        report::si(fast.answer.evaluation.performance.speed, "m/s"),
+        fast.answer.evaluation.performance.mu_max,
+        report::si(tolerant.answer.evaluation.performance.speed, "m/s"),
+        tolerant.answer.evaluation.performance.mu_max
+    ));
+    s
 }
 
 pub fn rank(
     path: &Path,
-    piezos: &[String],
-    metals: &[String],
-    run: &RunArgs,
+    (piezos, metals): (&[String], &[String]),
+    study: &Study,
     as_json: bool,
     csv_out: Option<&Path>,
 ) -> Result<u8, Failure> {
     use stickslip::rank;
-    let problem = load(path)?;
-    let ranked = with_threads(run.threads, || {
-        rank::rank(&problem, piezos, metals, &settings_of(run))
+    let problem = load_with(path, &study.sim)?;
+    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
+    let validate = !study.model.no_validate;
+    let ranked = with_threads(study.run.threads, || {
+        rank::rank(&problem, piezos, metals, &optimiser, validate)
     })?
     .map_err(in_file(path))?;
-    let active = |o: &stickslip::optimize::Optimum| o.certificate.active_names();
-    let rows: Vec<serde_json::Value> = ranked
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let (d, q) = (
-                &r.optimum.evaluation.design,
-                &r.optimum.evaluation.performance,
-            );
-            json!({
-                "rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name,
-                "status": report::optimum::status_name(r.optimum.status),
-                "speed": q.speed, "mu_max": q.mu_max, "design": d, "performance": q,
-                "active": active(&r.optimum),
-            })
-        })
-        .collect();
     if let Some(out) = csv_out {
-        let mut rows: Vec<Vec<String>> = Vec::new();
-        let header = [
-            "rank",
-            "piezo",
-            "metal",
-            "status",
-            "speed [m/s]",
-            "mu_max [1]",
-            "piezo_thickness [m]",
-            "metal_thickness [m]",
-            "leg_length [m]",
-            "leg_width [m]",
-            "voltage [V]",
-            "frequency [Hz]",
-            "active",
-        ];
-        for (i, r) in ranked.iter().enumerate() {
-            let (d, q) = (
-                &r.optimum.evaluation.design,
-                &r.optimum.evaluation.performance,
-            );
-            rows.push(record([
-                (i + 1).to_string(),
-                r.piezo.name.clone(),
-                r.metal.name.clone(),
-                report::optimum::status_name(r.optimum.status).to_string(),
-                q.speed.to_string(),
-                q.mu_max.to_string(),
-                d.piezo_thickness.to_string(),
-                d.metal_thickness.to_string(),
-                d.leg_length.to_string(),
-                d.leg_width.to_string(),
-                d.voltage.to_string(),
-                d.frequency.to_string(),
-                active(&r.optimum).join(" "),
-            ]));
-        }
-        save_csv(out, header, rows)?;
+        save_csv(
+            out,
+            rank_header(),
+            ranked.iter().enumerate().map(rank_row).collect(),
+        )?;
     }
     if as_json {
-        emit(&json_text(&json!({ "ranking": rows })));
-    } else {
-        let mut s = format!(
-            "{} ({}): material pairs by optimal speed\n",
-            problem.name,
-            path.display()
-        );
-        s.push_str(&format!(
-            "  {:>3} {:<8} {:<18} {:>13} {:>9} {:>10} {:>10} {:>10}  {}\n",
-            "#", "piezo", "metal", "speed", "mu_max", "h_p", "L", "f", "active"
+        let rows: Vec<serde_json::Value> = ranked
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let mut j = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
+                for (k, v) in answer_json(&r.answer).as_object().into_iter().flatten() {
+                    j[k] = v.clone();
+                }
+                j
+            })
+            .collect();
+        emit(&json_text(
+            &json!({ "model": optimiser.model().name(), "ranking": rows }),
         ));
-        for (i, r) in ranked.iter().enumerate() {
-            let (d, q) = (
-                &r.optimum.evaluation.design,
-                &r.optimum.evaluation.performance,
-            );
-            let speed = if r.optimum.status == stickslip::optimize::Status::Infeasible {
-                "infeasible".to_string()
-            } else {
-                report::si(q.speed, "m/s")
-            };
-            s.push_str(&format!(
-                "  {:>3} {:<8} {:<18} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {}\n",
-                i + 1,
-                r.piezo.name,
-                r.metal.name,
-                speed,
-                q.mu_max,
-                report::si(d.piezo_thickness, "m"),
-                report::si(d.leg_length, "m"),
-                report::si(d.frequency, "Hz"),
-                active(&r.optimum).join(" ")
-            ));
-        }
-        emit(&s);
+    } else {
+        emit(&rank_table(&problem.name, path, optimiser.model(), &ranked));
     }
-    Ok(EXIT_OK)
+    Ok(verdict_exit(
+        ranked.iter().map(|r| &r.answer),
+        "ranked optima",
+        study.model.strict,
+    ))
+}
+
+fn rank_header() -> Vec<String> {
+    let mut h: Vec<String> = [
+        "rank",
+        "piezo",
+        "metal",
+        "status",
+        "speed [m/s]",
+        "mu_max [1]",
+        "piezo_thickness [m]",
+        "metal_thickness [m]",
+        "leg_length [m]",
+        "leg_width [m]",
+        "voltage [V]",
+        "frequency [Hz]",
+        "active",
+    ]
+    .map(String::from)
+    .to_vec();
+    h.extend(ANSWER_COLUMNS.map(String::from));
+    h
+}
+
+fn rank_row((i, r): (usize, &stickslip::rank::Ranked)) -> Vec<String> {
+    let a = &r.answer;
+    let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
+    let mut row = vec![
+        (i + 1).to_string(),
+        r.piezo.name.clone(),
+        r.metal.name.clone(),
+        a.status
+            .map_or("evaluated", report::optimum::status_name)
+            .to_string(),
+    ];
+    row.extend(
+        [
+            a.speed(),
+            q.mu_max,
+            d.piezo_thickness,
+            d.metal_thickness,
+            d.leg_length,
+            d.leg_width,
+            d.voltage,
+            d.frequency,
+        ]
+        .map(|x| x.to_string()),
+    );
+    row.push(a.active.join(" "));
+    row.extend(answer_cells(a));
+    row
+}
+
+fn rank_table(
+    name: &str,
+    path: &Path,
+    model: SpeedModel,
+    ranked: &[stickslip::rank::Ranked],
+) -> String {
+    let mut s = format!(
+        "{name} ({}): material pairs by optimal speed ({} model)\n",
+        path.display(),
+        model.name()
+    );
+    s.push_str(&format!(
+        "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9} {:>10} {:>10} {:>10}  {:<20} {}\n",
+        "#", "piezo", "metal", "speed", "formula", "mu_max", "h_p", "L", "f", "verdict", "active"
+    ));
+    for (i, r) in ranked.iter().enumerate() {
+        let a = &r.answer;
+        let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
+        let speed = if a.solved() {
+            report::si(a.speed(), "m/s")
+        } else {
+            "infeasible".to_string()
+        };
+        s.push_str(&format!(
+            "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {:<20} {}\n",
+            i + 1,
+            r.piezo.name,
+            r.metal.name,
+            speed,
+            report::si(q.speed, "m/s"),
+            q.mu_max,
+            report::si(d.piezo_thickness, "m"),
+            report::si(d.leg_length, "m"),
+            report::si(d.frequency, "Hz"),
+            verdict_cell(a),
+            a.active.join(" ")
+        ));
+    }
+    s
 }
 
 /// What `sweep` was asked for.
@@ -300,10 +456,9 @@ pub struct SweepRequest {
     pub optimize: bool,
 }
 
-pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> Result<u8, Failure> {
-    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
+pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> Result<u8, Failure> {
     use stickslip::sweep::{self, SweepParameter};
-    let problem = load(path)?;
+    let problem = load_with(path, &study.sim)?;
     let param = SweepParameter::from_name(&req.param).map_err(Failure::input)?;
     let parse = |flag: &str, s: &str| {
         stickslip::units::parse_quantity(s, param.dimension())
@@ -311,129 +466,216 @@ pub fn sweep(path: &Path, req: &SweepRequest, run: &RunArgs, out: &Outputs) -> R
     };
     let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
     let values = sweep::values(param, from, to, req.steps);
-    let settings = settings_of(run);
-    let points = with_threads(run.threads, || {
-        sweep::sweep(&problem, param, &values, req.optimize.then_some(&settings))
+    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
+    let points = with_threads(study.run.threads, || {
+        sweep::sweep(
+            &problem,
+            param,
+            &values,
+            req.optimize.then_some(&optimiser),
+            !study.model.no_validate,
+        )
     })?
     .map_err(in_file(path))?;
     let unit = param.dimension().si_unit();
-    let status = |p: &sweep::SweepPoint| p.status.map_or("evaluated", report::optimum::status_name);
-    if let Some(out) = csv_out {
-        let mut rows: Vec<Vec<String>> = Vec::new();
-        let header = [
-            format!("{} [{unit}]", param.name()),
-            "status".into(),
-            "speed [m/s]".into(),
-            "mu_max [1]".into(),
-            "natural_frequency [Hz]".into(),
-            "frequency_ratio [1]".into(),
-            "piezo_thickness [m]".into(),
-            "metal_thickness [m]".into(),
-            "leg_length [m]".into(),
-            "leg_width [m]".into(),
-            "voltage [V]".into(),
-            "frequency [Hz]".into(),
-            "body_mass [kg]".into(),
-            "tip_deflection [m]".into(),
-            "electric_field [V/m]".into(),
-            "active".into(),
-        ];
-        for p in &points {
-            let (d, q) = (&p.evaluation.design, &p.evaluation.performance);
-            let nums = [
-                q.speed,
-                q.mu_max,
-                q.natural_frequency,
-                q.frequency_ratio,
-                d.piezo_thickness,
-                d.metal_thickness,
-                d.leg_length,
-                d.leg_width,
-                d.voltage,
-                d.frequency,
-                d.body_mass,
-                q.tip_deflection,
-                q.electric_field,
-            ];
-            let mut row = vec![p.value.to_string(), status(p).to_string()];
-            row.extend(nums.iter().map(|x| x.to_string()));
-            row.push(p.active.join(" "));
-            rows.push(record(&row));
-        }
-        save_csv(out, header, rows)?;
+    if let Some(out) = out.csv.as_deref() {
+        let mut header = vec![format!("{} [{unit}]", param.name())];
+        header.extend(SWEEP_COLUMNS.map(String::from));
+        header.extend(ANSWER_COLUMNS.map(String::from));
+        save_csv(out, header, points.iter().map(sweep_row).collect())?;
     }
-    if let Some(out) = plot_out {
-        let chart = plot::Chart {
-            title: format!("{}: speed against {}", problem.name, param.name()),
-            x_label: format!("{} ({unit})", param.name()),
-            y_label: "average speed (mm/s)".into(),
-            series: vec![plot::Series {
-                name: if req.optimize {
-                    "optimum".into()
-                } else {
-                    "fixed design".into()
-                },
-                points: points
-                    .iter()
-                    .map(|p| (p.value, p.evaluation.performance.speed * 1e3))
-                    .collect(),
-                markers: true,
-            }],
-            labels: vec![],
-        };
-        plot::save(out, &[chart])?;
+    let label = if req.optimize {
+        format!("optimum ({} model)", optimiser.model().name())
+    } else {
+        "fixed design".to_string()
+    };
+    if let Some(out) = out.plot.as_deref() {
+        plot::save(
+            out,
+            &[sweep_chart(
+                &problem.name,
+                param.name(),
+                unit,
+                &label,
+                &points,
+            )],
+        )?;
     }
-    if as_json {
+    if out.json {
         let rows: Vec<serde_json::Value> = points
             .iter()
-            .map(|p| json!({"value": p.value, "status": status(p), "speed": p.evaluation.performance.speed, "mu_max": p.evaluation.performance.mu_max, "design": p.evaluation.design, "performance": p.evaluation.performance, "active": p.active}))
+            .map(|p| {
+                let mut j = json!({"value": p.value});
+                for (k, v) in answer_json(&p.answer).as_object().into_iter().flatten() {
+                    j[k] = v.clone();
+                }
+                j
+            })
             .collect();
         emit(&json_text(
             &json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows}),
         ));
     } else {
-        let mut s = format!(
-            "{} ({}): sweep of {}{}\n",
+        let title = format!(
+            "{} ({}): sweep of {}, {label}",
             problem.name,
             path.display(),
-            param.name(),
-            if req.optimize {
-                ", re-optimised"
-            } else {
-                ", fixed design"
-            }
+            param.name()
         );
-        s.push_str(&format!(
-            "  {:>14} {:>14} {:>10} {:>12} {:>9}  {}\n",
+        emit(&sweep_table(
+            &title,
             param.name(),
-            "speed",
-            "mu_max",
-            "f0",
-            "f/f0",
-            if req.optimize { "status, active" } else { "" }
+            unit,
+            req.optimize,
+            &points,
         ));
-        for p in &points {
-            let q = &p.evaluation.performance;
-            let v = if unit == "1" {
-                format!("{:.5}", p.value)
-            } else {
-                report::si(p.value, unit)
-            };
-            let extra = if req.optimize {
-                format!("{}: {}", status(p), p.active.join(" "))
-            } else {
-                String::new()
-            };
-            s.push_str(&format!(
-                "  {:>14} {:>14} {:>10.5} {:>12} {:>9.3}  {extra}\n",
-                v,
-                report::si(q.speed, "m/s"),
-                q.mu_max,
-                report::si(q.natural_frequency, "Hz"),
-                q.frequency_ratio
-            ));
-        }
-        emit(&s);
     }
-    Ok(EXIT_OK)
+    Ok(verdict_exit(
+        points.iter().map(|p| &p.answer),
+        "sweep steps",
+        study.model.strict,
+    ))
+}
+
+const SWEEP_COLUMNS: [&str; 16] = [
+    "status",
+    "speed [m/s]",
+    "mu_max [1]",
+    "natural_frequency [Hz]",
+    "frequency_ratio [1]",
+    "piezo_thickness [m]",
+    "metal_thickness [m]",
+    "leg_length [m]",
+    "leg_width [m]",
+    "voltage [V]",
+    "frequency [Hz]",
+    "body_mass [kg]",
+    "tip_deflection [m]",
+    "electric_field [V/m]",
+    "active",
+    "model",
+];
+
+fn sweep_row(p: &stickslip::sweep::SweepPoint) -> Vec<String> {
+    let a = &p.answer;
+    let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
+    let mut row = vec![
+        p.value.to_string(),
+        a.status
+            .map_or("evaluated", report::optimum::status_name)
+            .to_string(),
+    ];
+    row.extend(
+        [
+            a.speed(),
+            q.mu_max,
+            q.natural_frequency,
+            q.frequency_ratio,
+            d.piezo_thickness,
+            d.metal_thickness,
+            d.leg_length,
+            d.leg_width,
+            d.voltage,
+            d.frequency,
+            d.body_mass,
+            q.tip_deflection,
+            q.electric_field,
+        ]
+        .map(|x| x.to_string()),
+    );
+    row.push(a.active.join(" "));
+    row.push(a.model.name().to_string());
+    row.extend(answer_cells(a));
+    row
+}
+
+fn sweep_chart(
+    name: &str,
+    param: &str,
+    unit: &str,
+    label: &str,
+    points: &[stickslip::sweep::SweepPoint],
+) -> plot::Chart {
+    let mut series = vec![plot::Series {
+        name: label.to_string(),
+        points: points
+            .iter()
+            .map(|p| (p.value, p.answer.speed() * 1e3))
+            .collect(),
+        style: plot::Style::LineAndMarkers,
+    }];
+    let simulated: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.answer.model == SpeedModel::Formula)
+        .filter_map(|p| {
+            p.answer
+                .validation()
+                .map(|v| (p.value, v.simulated_speed * 1e3))
+        })
+        .collect();
+    if !simulated.is_empty() {
+        series.push(plot::Series {
+            name: "the same designs, simulated".into(),
+            points: simulated,
+            style: plot::Style::LineAndMarkers,
+        });
+    }
+    plot::Chart {
+        title: format!("{name}: speed against {param}"),
+        x_label: format!("{param} ({unit})"),
+        y_label: "average speed (mm/s)".into(),
+        series,
+        labels: vec![],
+    }
+}
+
+fn sweep_table(
+    title: &str,
+    param: &str,
+    unit: &str,
+    optimizing: bool,
+    points: &[stickslip::sweep::SweepPoint],
+) -> String {
+    let mut s = format!("{title}\n");
+    s.push_str(&format!(
+        "  {:>14} {:>14} {:>14} {:>10} {:>12} {:>9}  {:<20} {}\n",
+        param,
+        "speed",
+        "formula",
+        "mu_max",
+        "f0",
+        "f/f0",
+        "verdict",
+        if optimizing { "status, active" } else { "" }
+    ));
+    for p in points {
+        let a = &p.answer;
+        let q = &a.evaluation.performance;
+        let v = if unit == "1" {
+            format!("{:.5}", p.value)
+        } else {
+            report::si(p.value, unit)
+        };
+        let extra = match a.status {
+            Some(st) => format!(
+                "{}: {}",
+                report::optimum::status_name(st),
+                a.active.join(" ")
+            ),
+            None => String::new(),
+        };
+        let line = format!(
+            "  {:>14} {:>14} {:>14} {:>10.5} {:>12} {:>9.3}  {:<20} {extra}",
+            v,
+            report::si(a.speed(), "m/s"),
+            report::si(q.speed, "m/s"),
+            q.mu_max,
+            report::si(q.natural_frequency, "Hz"),
+            q.frequency_ratio,
+            verdict_cell(a),
+        );
+        s.push_str(line.trim_end());
+        s.push('\n');
+    }
+    s
 }

@@ -2,6 +2,7 @@
 
 pub mod optimum;
 pub mod plot;
+pub mod study;
 pub mod walk;
 
 use std::ffi::OsString;

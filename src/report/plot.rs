@@ -39,8 +39,19 @@ pub struct Series {
     pub name: String,
     /// The points, in order.
     pub points: Vec<(f64, f64)>,
-    /// Draw markers at the points as well as the line.
-    pub markers: bool,
+    /// How the points are drawn.
+    pub style: Style,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A line through the points.
+    Line,
+    /// A line with a dot at each point.
+    LineAndMarkers,
+    /// A ring around each point, no line: marks points of another series.
+    Rings,
 }
 
 /// One panel: axes, lines and labelled points.
@@ -149,13 +160,23 @@ where
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
+        if s.style == Style::Rings {
+            ctx.draw_series(
+                pts.iter()
+                    .map(|&p| Circle::new(p, 7, colour.stroke_width(2))),
+            )
+            .map_err(draw_err)?
+            .label(s.name.clone())
+            .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.stroke_width(2)));
+            continue;
+        }
         ctx.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
             .map_err(draw_err)?
             .label(s.name.clone())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
             });
-        if s.markers {
+        if s.style == Style::LineAndMarkers {
             ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
                 .map_err(draw_err)?;
         }

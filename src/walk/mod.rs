@@ -24,7 +24,7 @@ use serde::Serialize;
 
 use crate::constraints::{ConstraintKind, ConstraintValue};
 use crate::evaluate::Evaluation;
-use crate::model::Variable;
+use crate::model::{Design, Variable};
 use crate::optimize::kkt::End;
 use crate::optimize::{OptimizeSettings, Status};
 use crate::problem::{Problem, ProblemError};
@@ -242,12 +242,24 @@ pub fn optimize(
     w: &WalkSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<WalkOptimum, WalkError> {
+    optimize_near(problem, settings, w, &[], progress)
+}
+
+/// [`optimize`] with the designs `near` (a study's neighbouring optima) as further starts.
+pub fn optimize_near(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    w: &WalkSettings,
+    near: &[Design<f64>],
+    progress: &(dyn Fn() + Sync),
+) -> Result<WalkOptimum, WalkError> {
     let clock = Instant::now();
     let bounds = problem.require_bounds()?;
     let search = Objective::new(problem, bounds, search_settings(settings));
     let exact = Objective::new(problem, bounds, *settings);
     let mut all = starts::ladder(&search, &w.formula);
     let ladder_starts = all.len();
+    all.extend(starts::near(&search, near));
     all.extend(starts::spread(&search, w.starts, w.seed));
     if all.is_empty() {
         return Err(WalkError::Infeasible(

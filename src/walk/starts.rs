@@ -7,6 +7,7 @@ use nalgebra::DVector;
 use rayon::prelude::*;
 
 use super::objective::Objective;
+use crate::model::Design;
 use crate::optimize::{self, OptimizeSettings, Status, multistart};
 
 /// The frequency-ratio caps `f <= r f0` of the ladder.
@@ -48,6 +49,31 @@ pub fn ladder(objective: &Objective, formula: &OptimizeSettings) -> Vec<Start> {
                     Some(r) => format!("formula optimum, f <= {r} f0"),
                     None => "formula optimum".to_string(),
                 },
+            })
+        })
+        .collect()
+}
+
+/// The given designs as starts, each clipped to the box and restored onto the feasible set
+/// where it misses it.
+pub fn near(objective: &Objective, designs: &[Design<f64>]) -> Vec<Start> {
+    let nlp = &objective.nlp;
+    designs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, d)| {
+            let mut x = nlp.point(d);
+            for j in 0..x.len() {
+                x[j] = x[j].clamp(nlp.lower[j], nlp.upper[j]);
+            }
+            let x = if objective.feasible(&x) {
+                Some(x)
+            } else {
+                objective.restore(&x)
+            };
+            x.map(|point| Start {
+                point,
+                origin: format!("neighbouring optimum {i}"),
             })
         })
         .collect()

@@ -1,0 +1,75 @@
+//! The parts of a study's report every study shares: an answer's speeds and verdict as JSON,
+//! CSV columns and table cells, and the verdict summary.
+
+use serde_json::{Value, json};
+
+use super::optimum::status_name;
+use super::walk::{simulated_json, validation_json};
+use crate::study::Answer;
+use crate::verdict::Verdict;
+
+/// `{"model", "status", "speed", "formula_speed", "simulated_speed", "mu_max", "design",
+/// "performance", "active", "simulated", "validation"}`: `speed` is the model's.
+pub fn answer_json(a: &Answer) -> Value {
+    let q = &a.evaluation.performance;
+    json!({
+        "model": a.model.name(),
+        "status": a.status.map_or("evaluated", status_name),
+        "speed": a.speed(),
+        "formula_speed": q.speed,
+        "simulated_speed": a.simulation.as_ref().map(|r| r.simulated.speed),
+        "mu_max": q.mu_max,
+        "design": a.evaluation.design,
+        "performance": q,
+        "active": a.active,
+        "simulated": a.simulation.as_ref().map(simulated_json),
+        "validation": a.validation().as_ref().map(validation_json),
+    })
+}
+
+/// The CSV columns [`answer_cells`] fills.
+pub const ANSWER_COLUMNS: [&str; 4] = [
+    "formula_speed [m/s]",
+    "simulated_speed [m/s]",
+    "verdict",
+    "settled",
+];
+
+/// An answer's cells under [`ANSWER_COLUMNS`] (empty where not simulated).
+pub fn answer_cells(a: &Answer) -> Vec<String> {
+    let v = a.validation();
+    vec![
+        a.evaluation.performance.speed.to_string(),
+        v.map_or(String::new(), |v| v.simulated_speed.to_string()),
+        v.map_or(String::new(), |v| v.verdict.name().to_string()),
+        v.map_or(String::new(), |v| v.settled.to_string()),
+    ]
+}
+
+/// The table cell of an answer's verdict: `walks (1.21)`, or `-` where not simulated.
+pub fn verdict_cell(a: &Answer) -> String {
+    match a.validation() {
+        Some(v) => match v.ratio {
+            Some(r) => format!("{} ({r:.2})", v.verdict.name()),
+            None => v.verdict.name().to_string(),
+        },
+        None => "-".to_string(),
+    }
+}
+
+/// A stderr warning counting the answers whose verdict is not `walks`, if any.
+pub fn verdict_warning<'a>(
+    answers: impl Iterator<Item = &'a Answer>,
+    what: &str,
+) -> Option<String> {
+    let (mut bad, mut all) = (0, 0);
+    for v in answers.filter_map(|a| a.validation()) {
+        all += 1;
+        bad += usize::from(v.verdict != Verdict::Walks);
+    }
+    (bad > 0).then(|| {
+        format!(
+            "warning: {bad} of {all} {what} do not walk as the formula says in simulation (see the verdict column)"
+        )
+    })
+}

@@ -1,0 +1,155 @@
+//! What the studies (ranking, sweeps, fronts) share: one optimiser in either model, and one
+//! answer shape that carries the formula's figures, the run from rest of its design, and so
+//! the simulation's verdict.
+
+use rayon::prelude::*;
+
+use crate::evaluate::Evaluation;
+use crate::model::Design;
+use crate::optimize::{self, OptimizeSettings, Optimum, Status};
+use crate::problem::{Problem, ProblemError, SpeedModel};
+use crate::simulate::report::{SimulationReport, simulate};
+use crate::verdict::Validation;
+use crate::walk::{self, WalkError, WalkOptimum, WalkSettings};
+
+/// How a study optimises each of its problems.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Optimiser {
+    /// The formula's speed, by the certified SQP multistart.
+    Formula(OptimizeSettings),
+    /// The simulated speed, by [`walk::optimize`].
+    Simulation(WalkSettings),
+}
+
+impl Optimiser {
+    /// The model it maximises.
+    pub fn model(&self) -> SpeedModel {
+        match self {
+            Optimiser::Formula(_) => SpeedModel::Formula,
+            Optimiser::Simulation(_) => SpeedModel::Simulation,
+        }
+    }
+}
+
+/// The simulation model's settings for a point of a study that continues from its
+/// neighbour: a quarter of the spread starts (at least 4) and two local searches.
+pub fn continuation(w: &WalkSettings) -> WalkSettings {
+    WalkSettings {
+        starts: (w.starts / 4).max(4),
+        local_searches: 2,
+        ..*w
+    }
+}
+
+/// One answer of a study.
+#[derive(Debug, Clone)]
+pub struct Answer {
+    /// The model that chose the design (the formula for a fixed design).
+    pub model: SpeedModel,
+    /// The design, its formula figures and constraints.
+    pub evaluation: Evaluation,
+    /// How the optimisation ended (`None` for a fixed design).
+    pub status: Option<Status>,
+    /// The active constraints and bounds by name.
+    pub active: Vec<String>,
+    /// The run from rest of the design, where simulated.
+    pub simulation: Option<SimulationReport>,
+}
+
+impl Answer {
+    /// The formula model's optimum (not simulated yet).
+    pub fn of_optimum(o: Optimum) -> Self {
+        Answer {
+            model: SpeedModel::Formula,
+            active: o.certificate.active_names(),
+            evaluation: o.evaluation,
+            status: Some(o.status),
+            simulation: None,
+        }
+    }
+
+    /// The simulation model's optimum.
+    pub fn of_walk(o: WalkOptimum) -> Self {
+        Answer {
+            model: SpeedModel::Simulation,
+            active: o.active_names(),
+            status: Some(o.status),
+            simulation: Some(o.simulation),
+            evaluation: o.evaluation,
+        }
+    }
+
+    /// A fixed design.
+    pub fn of_design(problem: &Problem, design: &Design<f64>) -> Self {
+        Answer {
+            model: SpeedModel::Formula,
+            evaluation: Evaluation::new(problem, design),
+            status: None,
+            active: Vec::new(),
+            simulation: None,
+        }
+    }
+
+    /// The speed the model maximised: simulated or the formula's, m/s.
+    pub fn speed(&self) -> f64 {
+        match (self.model, &self.simulation) {
+            (SpeedModel::Simulation, Some(r)) => r.simulated.speed,
+            _ => self.evaluation.performance.speed,
+        }
+    }
+
+    /// The simulation's verdict on the formula's speed of the design, where simulated.
+    pub fn validation(&self) -> Option<Validation> {
+        self.simulation.as_ref().map(Validation::of_report)
+    }
+
+    /// Whether the answer has a design (an infeasible optimisation has none worth showing).
+    pub fn solved(&self) -> bool {
+        self.status != Some(Status::Infeasible)
+    }
+}
+
+/// Why a study point has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// The problem file lacks what the study needs.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+}
+
+/// Optimises `problem` with `optimiser`; the simulation model also starts from `near`. A
+/// problem the simulation model finds infeasible answers with status `infeasible` and the
+/// formula's least-violating design.
+pub fn solve(
+    problem: &Problem,
+    optimiser: &Optimiser,
+    near: &[Design<f64>],
+) -> Result<Answer, StudyError> {
+    match optimiser {
+        Optimiser::Formula(s) => Ok(Answer::of_optimum(optimize::optimize(problem, s, &|| {})?)),
+        Optimiser::Simulation(w) => {
+            match walk::optimize_near(problem, &problem.simulation, w, near, &|| {}) {
+                Ok(o) => Ok(Answer::of_walk(o)),
+                Err(WalkError::Problem(e)) => Err(e.into()),
+                Err(WalkError::Infeasible(_)) => {
+                    let o = optimize::optimize(problem, &w.formula, &|| {})?;
+                    let mut a = Answer::of_optimum(o);
+                    a.model = SpeedModel::Simulation;
+                    a.status = Some(Status::Infeasible);
+                    Ok(a)
+                }
+            }
+        }
+    }
+}
+
+/// Simulates, in parallel, each solved answer that has no run yet, under its own problem's
+/// `[simulation]` (a design that cannot be simulated keeps none).
+pub fn validate_all(answers: &mut [(&Problem, &mut Answer)]) {
+    answers.par_iter_mut().for_each(|(problem, a)| {
+        if a.simulation.is_none() && a.solved() {
+            let d = a.evaluation.design.to_design();
+            a.simulation = simulate(problem, &d, &problem.simulation, None).ok();
+        }
+    });
+}
