@@ -1,5 +1,6 @@
-//! Criterion benches: model evaluation, exact gradient and Hessian, one SQP run, and
-//! `optimize` with 32 starts, on the shipped problems. Run with `cargo bench`.
+//! Criterion benches: model evaluation, exact gradient and Hessian, one SQP run, `optimize`
+//! with 32 starts, a front, simulations and the simulation model's optimiser, on the shipped
+//! problems. Run with `cargo bench`.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -75,14 +76,46 @@ fn simulation(c: &mut Criterion) {
     use stickslip::simulate::report::simulate;
     let p = problem("pzt5a_brass_quad");
     let design = *p.design.as_ref().expect("design");
-    let settings = p.simulation;
+    let mut settings = p.simulation;
+    settings.cycles = Some(200);
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
     group.bench_function("200 periods, 3 modes (pzt5a_brass_quad)", |b| {
         b.iter(|| simulate(&p, &design, &settings, None))
     });
+    // One simulation as the simulation model's search runs it, against today's fixed
+    // 200-period run, at the hexapod's simulated optimum.
+    let hex = problem("pzt5h_titanium_hexapod");
+    let w = stickslip::walk::WalkSettings::default();
+    let o = stickslip::walk::optimize(&hex, &hex.simulation, &w, &|| {}).expect("feasible");
+    let best = o.evaluation.design.to_design();
+    let search = stickslip::walk::search_settings(&hex.simulation);
+    group.bench_function("search settings (hexapod optimum)", |b| {
+        b.iter(|| simulate(&hex, &best, &search, None))
+    });
+    let mut fixed = hex.simulation;
+    fixed.cycles = Some(200);
+    group.bench_function("200 periods (hexapod optimum)", |b| {
+        b.iter(|| simulate(&hex, &best, &fixed, None))
+    });
     group.finish();
 }
 
-criterion_group!(benches, model, solver, front, simulation);
+fn simulation_model(c: &mut Criterion) {
+    let p = problem("pzt4_aluminium_biped");
+    let w = stickslip::walk::WalkSettings::default();
+    let mut group = c.benchmark_group("simulation model");
+    group.sample_size(10);
+    group.bench_function("optimize (pzt4_aluminium_biped)", |b| {
+        b.iter(|| stickslip::walk::optimize(&p, &p.simulation, &w, &|| {}))
+    });
+    group.finish();
+}
+
+// Criterion's own charts would need system fonts (the plotters build here has none).
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = model, solver, front, simulation, simulation_model
+}
 criterion_main!(benches);

@@ -169,3 +169,52 @@ fn the_damping_range_objective_is_the_worst_of_three_runs() {
         o.value(&x)
     );
 }
+
+fn quad_one_mode() -> Problem {
+    let mut p =
+        Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml")).expect("valid");
+    p.simulation.modes = 1;
+    p
+}
+
+#[test]
+fn a_simulation_model_ranking_equals_its_direct_optimum() {
+    use stickslip::study::Optimiser;
+    let p = quad_one_mode();
+    let w = WalkSettings::default();
+    // the file's own pair, held to the file's own max_field: the same problem
+    let ranked = stickslip::rank::rank(
+        &p,
+        &["PZT-5A".into()],
+        &["brass".into()],
+        &Optimiser::Simulation(w),
+        true,
+    )
+    .expect("rank");
+    let direct = walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
+    let r = &ranked[0].answer;
+    assert_eq!(r.speed(), direct.simulation.simulated.speed);
+    assert_eq!(r.validation(), Some(direct.validation));
+}
+
+#[test]
+fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
+    use stickslip::sweep::{SweepParameter, sweep, values};
+    let p = quad_one_mode();
+    let param = SweepParameter::from_name("modes").expect("param");
+    let pts = sweep(&p, param, &values(param, 1.0, 3.0, 3), None, true).expect("sweep");
+    assert_eq!(
+        pts.iter().map(|s| s.value).collect::<Vec<_>>(),
+        [1.0, 2.0, 3.0]
+    );
+    let design = p.design.expect("design");
+    for s in &pts {
+        let mut settings = p.simulation;
+        settings.modes = s.value as usize;
+        let (direct, _) = stickslip::verdict::validate(&p, &design, &settings).expect("simulates");
+        assert_eq!(s.answer.validation(), Some(direct), "modes {}", s.value);
+    }
+    // the formula does not see the modes: every step's formula speed is the same
+    let speeds: Vec<f64> = pts.iter().map(|s| s.answer.speed()).collect();
+    assert!(speeds.windows(2).all(|w| w[0] == w[1]));
+}

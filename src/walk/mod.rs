@@ -74,12 +74,12 @@ impl Default for WalkSettings {
     }
 }
 
-/// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 200
+/// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 64
 /// periods, unless the problem fixes the count.
 pub fn search_settings(s: &SimulationSettings) -> SimulationSettings {
     let mut out = *s;
     out.settle = s.settle.max(1e-3);
-    out.max_cycles = s.max_cycles.min(200);
+    out.max_cycles = s.max_cycles.min(64);
     out
 }
 
