@@ -38,13 +38,15 @@ pub enum RankError {
 /// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
 /// held to its own piezo's field limit from the library, unless the problem file sets
 /// `max_field` itself. With `validate`, each pair's optimum is also simulated (the formula
-/// model's verdict; the simulation model's answers are simulated already).
+/// model's verdict; the simulation model's answers are simulated already). `progress` is
+/// called as each pair ends.
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
     metals: &[String],
     optimiser: &Optimiser,
     validate: bool,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
     let pick_p: Vec<Piezo> = if piezos.is_empty() {
@@ -90,6 +92,7 @@ pub fn rank(
             if validate {
                 study::validate_all(&mut [(&p, &mut answer)]);
             }
+            progress();
             Ok(Ranked {
                 piezo,
                 metal,

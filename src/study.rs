@@ -143,6 +143,34 @@ pub fn solve(
     }
 }
 
+/// The second pass of a continuation in the simulation model: from the last point back to
+/// the first, each point whose right neighbour is faster is searched again from that
+/// neighbour's design (a compass search, no spread starts), and the better answer kept. A
+/// forward pass can lose a basin that a later point finds; this carries it back.
+pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &Optimiser) {
+    let Optimiser::Simulation(w) = optimiser else {
+        return;
+    };
+    let again = Optimiser::Simulation(WalkSettings {
+        starts: 0,
+        local_searches: 1,
+        ..*w
+    });
+    for i in (0..answers.len().saturating_sub(1)).rev() {
+        let (here, next) = (&answers[i], &answers[i + 1]);
+        if !next.solved() || (here.solved() && here.speed() >= next.speed()) {
+            continue;
+        }
+        let near = [next.evaluation.design.to_design()];
+        if let Ok(a) = solve(&problems[i], &again, &near)
+            && a.solved()
+            && (!here.solved() || a.speed() > here.speed())
+        {
+            answers[i] = a;
+        }
+    }
+}
+
 /// Simulates, in parallel, each solved answer that has no run yet, under its own problem's
 /// `[simulation]` (a design that cannot be simulated keeps none).
 pub fn validate_all(answers: &mut [(&Problem, &mut Answer)]) {

@@ -256,13 +256,15 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
 /// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
 /// value; with `validate` every answer is also simulated. The formula model's steps run in
 /// parallel; the simulation model's in order, each also starting from its neighbour's
-/// optimum (continuation).
+/// optimum (continuation), then back ([`study::backward_pass`]). `progress` is called as
+/// each optimised step ends.
 pub fn sweep(
     problem: &Problem,
     param: SweepParameter,
     values: &[f64],
     optimiser: Option<&Optimiser>,
     validate: bool,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepPoint>, SweepError> {
     let problems: Vec<Problem> = values
         .iter()
@@ -275,7 +277,11 @@ pub fn sweep(
             .collect::<Result<_, ProblemError>>()?,
         Some(o @ Optimiser::Formula(_)) => problems
             .par_iter()
-            .map(|p| study::solve(p, o, &[]))
+            .map(|p| {
+                let a = study::solve(p, o, &[]);
+                progress();
+                a
+            })
             .collect::<Result<_, StudyError>>()
             .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
         Some(Optimiser::Simulation(w)) => {
@@ -293,7 +299,9 @@ pub fn sweep(
                     study::solve(p, o, &near)
                         .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
                 );
+                progress();
             }
+            study::backward_pass(&problems, &mut out, o);
             out
         }
     };

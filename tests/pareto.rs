@@ -96,6 +96,7 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
         &["brass".into(), "aluminium".into()],
         &formula,
         false,
+        &|| {},
     )
     .expect("rank");
     assert_eq!(ranked.len(), 4);
@@ -115,7 +116,7 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
         direct.evaluation.performance.speed,
     );
     assert!((a - b).abs() <= 1e-9 * b);
-    assert!(rank(&p, &["PZT-99".into()], &[], &formula, false).is_err());
+    assert!(rank(&p, &["PZT-99".into()], &[], &formula, false, &|| {}).is_err());
 }
 
 #[test]
@@ -124,7 +125,7 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     let p = quad();
     // Fixed design: v is linear in mu (eq. 42) until mu_max, then 0.
     let param = SweepParameter::from_name("friction").expect("param");
-    let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None, false).expect("sweep");
+    let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None, false, &|| {}).expect("sweep");
     let (a, b) = (
         &pts[0].answer.evaluation.performance,
         &pts[1].answer.evaluation.performance,
@@ -144,7 +145,15 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     // Optimising: raising the voltage ceiling never lowers the optimal speed.
     let param = SweepParameter::from_name("max_voltage").expect("param");
     let s = Optimiser::Formula(OptimizeSettings::default().with_starts(8));
-    let pts = sweep(&p, param, &values(param, 20.0, 150.0, 6), Some(&s), false).expect("sweep");
+    let pts = sweep(
+        &p,
+        param,
+        &values(param, 20.0, 150.0, 6),
+        Some(&s),
+        false,
+        &|| {},
+    )
+    .expect("sweep");
     for w in pts.windows(2) {
         assert!(
             w[1].answer.evaluation.performance.speed
@@ -152,7 +161,7 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
         );
     }
     assert!(
-        sweep(&p, param, &[30.0], None, false).is_err(),
+        sweep(&p, param, &[30.0], None, false, &|| {}).is_err(),
         "a bound moves only when optimising"
     );
 }

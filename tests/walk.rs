@@ -189,6 +189,7 @@ fn a_simulation_model_ranking_equals_its_direct_optimum() {
         &["brass".into()],
         &Optimiser::Simulation(w),
         true,
+        &|| {},
     )
     .expect("rank");
     let direct = walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
@@ -202,7 +203,7 @@ fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
     use stickslip::sweep::{SweepParameter, sweep, values};
     let p = quad_one_mode();
     let param = SweepParameter::from_name("modes").expect("param");
-    let pts = sweep(&p, param, &values(param, 1.0, 3.0, 3), None, true).expect("sweep");
+    let pts = sweep(&p, param, &values(param, 1.0, 3.0, 3), None, true, &|| {}).expect("sweep");
     assert_eq!(
         pts.iter().map(|s| s.value).collect::<Vec<_>>(),
         [1.0, 2.0, 3.0]

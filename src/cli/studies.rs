@@ -319,10 +319,21 @@ pub fn rank(
     let problem = load_with(path, &study.sim)?;
     let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
     let validate = !study.model.no_validate;
+    let count = |given: usize, library: usize| if given == 0 { library } else { given };
+    let pairs = count(piezos.len(), stickslip::materials::piezos().len())
+        * count(metals.len(), stickslip::materials::metals().len());
+    let shown = if optimiser.model() == SpeedModel::Simulation {
+        1
+    } else {
+        u64::MAX
+    };
+    let bar = progress_bar(pairs as u64, study.run.quiet, shown);
+    let tick = || bar.inc(1);
     let ranked = with_threads(study.run.threads, || {
-        rank::rank(&problem, piezos, metals, &optimiser, validate)
+        rank::rank(&problem, piezos, metals, &optimiser, validate, &tick)
     })?
     .map_err(in_file(path))?;
+    bar.finish_and_clear();
     if let Some(out) = csv_out {
         save_csv(
             out,
@@ -467,6 +478,13 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
     let values = sweep::values(param, from, to, req.steps);
     let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
+    let simulated = optimiser.model() == SpeedModel::Simulation && req.optimize;
+    let bar = progress_bar(
+        values.len() as u64,
+        study.run.quiet,
+        if simulated { 1 } else { u64::MAX },
+    );
+    let tick = || bar.inc(1);
     let points = with_threads(study.run.threads, || {
         sweep::sweep(
             &problem,
@@ -474,9 +492,11 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
             &values,
             req.optimize.then_some(&optimiser),
             !study.model.no_validate,
+            &tick,
         )
     })?
     .map_err(in_file(path))?;
+    bar.finish_and_clear();
     let unit = param.dimension().si_unit();
     if let Some(out) = out.csv.as_deref() {
         let mut header = vec![format!("{} [{unit}]", param.name())];

@@ -259,7 +259,9 @@ pub fn optimize_near(
     let exact = Objective::new(problem, bounds, *settings);
     let mut all = starts::ladder(&search, &w.formula);
     let ladder_starts = all.len();
-    all.extend(starts::near(&search, near));
+    let near_starts = starts::near(&search, near);
+    let near_count = near_starts.len();
+    all.extend(near_starts);
     all.extend(starts::spread(&search, w.starts, w.seed));
     if all.is_empty() {
         return Err(WalkError::Infeasible(
@@ -279,7 +281,8 @@ pub fn optimize_near(
         .par_iter()
         .map(|&i| local_search(&search, &all[i].point, w, (w.initial_step, w.poll_step)))
         .collect();
-    // confirm with the problem's own settings: the searches' ends and the best ladder start
+    // confirm with the problem's own settings: the searches' ends, the best ladder start and
+    // every neighbouring optimum (so that a study never falls below its neighbour's design)
     let mut candidates: Vec<(DVector<f64>, String)> = found
         .into_iter()
         .zip(&picks)
@@ -289,6 +292,9 @@ pub fn optimize_near(
         (0..ladder_starts).max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
     {
         candidates.push((all[i].point.clone(), all[i].origin.clone()));
+    }
+    for s in &all[ladder_starts..ladder_starts + near_count] {
+        candidates.push((s.point.clone(), s.origin.clone()));
     }
     let exact_values: Vec<f64> = candidates.par_iter().map(|(x, _)| exact.value(x)).collect();
     let best = (0..candidates.len())
