@@ -298,3 +298,31 @@ mod random_designs {
         }
     }
 }
+
+/// No event between two samples is stepped over: each sample interval brackets every interior
+/// minimum of each event function. With samples a third of the fastest mode's cycle apart
+/// (steps long enough for the holding force to rise past the limit and fall back between
+/// two samples), the run equals one sampled sixteen times as finely. (On this design, three
+/// modes, sampling only the end points of each interval steps over excursions and moves the
+/// speed by 1.2%.)
+#[test]
+fn coarse_event_sampling_misses_no_excursion() {
+    let p = Problem::from_file(std::path::Path::new("problems/pzt4_aluminium_biped.toml"))
+        .expect("problem");
+    let d = p.design.expect("design");
+    let run = |per_cycle: f64| {
+        let mut s = settings(3, 0.01, p.friction, p.friction);
+        s.cycles = Some(40);
+        s.steps_per_half = 1;
+        s.samples_per_cycle = per_cycle;
+        simulate(&p, &d, &s, None).expect("simulate").simulated
+    };
+    let (coarse, fine) = (run(3.0), run(48.0));
+    assert!(
+        (coarse.speed - fine.speed).abs() <= 1e-9 * fine.speed.abs(),
+        "{} vs {}",
+        coarse.speed,
+        fine.speed
+    );
+    assert!((coarse.slip_fraction - fine.slip_fraction).abs() <= 1e-9);
+}

@@ -52,7 +52,11 @@ fn random_search(
 
 #[test]
 fn the_simulated_optimum_walks_and_is_not_beaten() {
-    let p = hexapod();
+    // STICKSLIP_RANDOM_PROBLEM=FILE checks another problem whose formula optimum fails
+    let p = match std::env::var("STICKSLIP_RANDOM_PROBLEM") {
+        Ok(f) => Problem::from_file(std::path::Path::new(&f)).expect("valid"),
+        Err(_) => hexapod(),
+    };
     let settings = p.simulation;
     let o = walk::optimize(&p, &settings, &WalkSettings::default(), &|| {}).expect("feasible");
     assert_eq!(o.status, Status::Optimal);

@@ -11,7 +11,9 @@ use crate::model::Design;
 use crate::optimize::{self, OptimizeSettings, Status, multistart};
 
 /// The frequency-ratio caps `f <= r f0` of the ladder.
-pub const LADDER: [f64; 8] = [2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 12.0];
+pub const LADDER: [f64; 13] = [
+    2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 20.0, 24.0,
+];
 
 /// A starting point and where it came from.
 #[derive(Debug, Clone, PartialEq)]
