@@ -507,7 +507,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     let label = if req.optimize {
         format!("optimum ({} model)", optimiser.model().name())
     } else {
-        "fixed design".to_string()
+        "fixed design, formula speed".to_string()
     };
     if let Some(out) = out.plot.as_deref() {
         plot::save(
