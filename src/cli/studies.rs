@@ -188,10 +188,7 @@ fn front_csv_row(r: &FrontRow) -> Vec<String> {
 }
 
 fn front_json(r: &FrontRow) -> serde_json::Value {
-    let mut j = json!({"tau": r.tau});
-    for (k, v) in answer_json(&r.answer).as_object().into_iter().flatten() {
-        j[k] = v.clone();
-    }
+    let mut j = answer_json(json!({"tau": r.tau}), &r.answer);
     if let Some(k) = r.kkt {
         j["kkt_residual"] = json!(k);
     }
@@ -346,11 +343,8 @@ pub fn rank(
             .iter()
             .enumerate()
             .map(|(i, r)| {
-                let mut j = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
-                for (k, v) in answer_json(&r.answer).as_object().into_iter().flatten() {
-                    j[k] = v.clone();
-                }
-                j
+                let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
+                answer_json(head, &r.answer)
             })
             .collect();
         emit(&json_text(
@@ -524,13 +518,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     if out.json {
         let rows: Vec<serde_json::Value> = points
             .iter()
-            .map(|p| {
-                let mut j = json!({"value": p.value});
-                for (k, v) in answer_json(&p.answer).as_object().into_iter().flatten() {
-                    j[k] = v.clone();
-                }
-                j
-            })
+            .map(|p| answer_json(json!({"value": p.value}), &p.answer))
             .collect();
         emit(&json_text(
             &json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows}),

@@ -8,11 +8,12 @@ use super::walk::{simulated_json, validation_json};
 use crate::study::Answer;
 use crate::verdict::Verdict;
 
-/// `{"model", "status", "speed", "formula_speed", "simulated_speed", "mu_max", "design",
-/// "performance", "active", "simulated", "validation"}`: `speed` is the model's.
-pub fn answer_json(a: &Answer) -> Value {
+/// `head` (a study's own keys: `tau`, `rank`, `value`) followed by `{"model", "status",
+/// "speed", "formula_speed", "simulated_speed", "mu_max", "design", "performance", "active",
+/// "simulated", "validation"}`: `speed` is the model's.
+pub fn answer_json(mut head: Value, a: &Answer) -> Value {
     let q = &a.evaluation.performance;
-    json!({
+    let body = json!({
         "model": a.model.name(),
         "status": a.status.map_or("evaluated", status_name),
         "speed": a.speed(),
@@ -24,7 +25,11 @@ pub fn answer_json(a: &Answer) -> Value {
         "active": a.active,
         "simulated": a.simulation.as_ref().map(simulated_json),
         "validation": a.validation().as_ref().map(validation_json),
-    })
+    });
+    for (k, v) in body.as_object().into_iter().flatten() {
+        head[k] = v.clone();
+    }
+    head
 }
 
 /// The CSV columns [`answer_cells`] fills.
