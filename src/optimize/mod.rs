@@ -9,13 +9,13 @@ pub mod multistart;
 pub mod nlp;
 pub mod polish;
 pub mod qp;
+pub mod qp_active;
+pub mod run;
 pub mod sqp;
 
 use std::time::Instant;
 
-use argmin::core::{Executor, State};
 use nalgebra::DVector;
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::constraints::ConstraintKind;
@@ -23,8 +23,7 @@ use crate::evaluate::Evaluation;
 use crate::problem::{Problem, ProblemError};
 pub use kkt::Certificate;
 use nlp::Nlp;
-use polish::ActiveSet;
-use sqp::{Sqp, SqpSettings};
+use run::Run;
 
 /// Settings of an optimisation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,6 +98,8 @@ pub struct StartResult {
     pub qps: usize,
     /// Whether it met the KKT tolerance while feasible.
     pub converged: bool,
+    /// The earlier start whose basin it entered, where it was stopped for that.
+    pub merged_into: Option<usize>,
 }
 
 /// What the solver did, for the report.
@@ -108,6 +109,8 @@ pub struct SolverReport {
     pub starts: usize,
     /// Starts that converged to a feasible KKT point.
     pub converged_starts: usize,
+    /// Starts stopped on entering the basin of an earlier start.
+    pub merged_starts: usize,
     /// The start whose result is reported.
     pub best_start: Option<usize>,
     /// SQP iterations over all starts.
@@ -142,85 +145,16 @@ pub struct Optimum {
     pub starts: Vec<StartResult>,
 }
 
-/// Runs SQP from one point, then polishes and certifies the result.
+/// Runs SQP from one point straight through, then polishes and certifies the result.
 pub fn run_start(
     nlp: &Nlp,
     x0: DVector<f64>,
     index: usize,
     settings: &OptimizeSettings,
 ) -> StartResult {
-    let m = nlp.kinds.len();
-    let solver = Sqp::new(SqpSettings::default(), nlp.dim(), m);
-    let outcome = Executor::new(nlp.clone(), solver)
-        .configure(|s| s.param(x0.clone()).max_iters(settings.max_iterations))
-        .timer(false)
-        .run();
-    let (mut x, iterations, qps, multipliers, bound_multipliers) = match outcome {
-        Ok(r) => {
-            let it = r.state().get_iter();
-            let x = r.state().get_param().cloned().unwrap_or_else(|| x0.clone());
-            (
-                x,
-                it,
-                r.solver.qps,
-                r.solver.multipliers.clone(),
-                r.solver.bound_multipliers.clone(),
-            )
-        }
-        Err(_) => (
-            x0.clone(),
-            0,
-            0,
-            DVector::zeros(m),
-            (DVector::zeros(nlp.dim()), DVector::zeros(nlp.dim())),
-        ),
-    };
-    // Polish on the active set the SQP ended with.
-    let values = nlp.values(&x);
-    let big = 1e-7
-        * (1.0
-            + multipliers
-                .amax()
-                .max(bound_multipliers.0.amax())
-                .max(bound_multipliers.1.amax()));
-    let active = ActiveSet {
-        constraints: (0..m)
-            .filter(|&i| values.slacks[i].abs() < 1e-6 || multipliers[i] > big)
-            .collect(),
-        at_lower: (0..nlp.dim())
-            .filter(|&j| x[j] - nlp.lower[j] < 1e-7 || bound_multipliers.0[j] > big)
-            .collect(),
-        at_upper: (0..nlp.dim())
-            .filter(|&j| nlp.upper[j] - x[j] < 1e-7 || bound_multipliers.1[j] > big)
-            .collect(),
-    };
-    // Keep the polished point when its certificate is better (or it alone is feasible).
-    let mut cert = kkt::certificate(nlp, &x);
-    if let Some(p) = polish::polish(nlp, &x, &active) {
-        let after = kkt::certificate(nlp, &p);
-        let feasible = |c: &Certificate| c.violation <= settings.feasibility_tolerance;
-        if after.kkt_residual <= cert.kkt_residual || feasible(&after) && !feasible(&cert) {
-            x = p;
-            cert = after;
-        }
-    }
-    let values = nlp.values(&x);
-    let worst = (0..m)
-        .filter(|&i| values.slacks[i] < 0.0)
-        .min_by(|&a, &b| values.slacks[a].total_cmp(&values.slacks[b]))
-        .map(|i| nlp.kinds[i]);
-    StartResult {
-        index,
-        speed: values.speed,
-        violation: cert.violation,
-        worst,
-        kkt_residual: cert.kkt_residual,
-        iterations,
-        qps,
-        converged: cert.violation <= settings.feasibility_tolerance
-            && cert.kkt_residual <= settings.kkt_tolerance,
-        point: x,
-    }
+    let mut run = Run::new(nlp, x0, index);
+    run.advance(nlp, settings.max_iterations, settings);
+    run.finish(nlp, settings)
 }
 
 /// Optimises a problem from the Latin-hypercube starts of `settings`.
@@ -243,15 +177,7 @@ pub fn optimize_from(
     progress: &(dyn Fn() + Sync),
 ) -> Optimum {
     let clock = Instant::now();
-    let results: Vec<StartResult> = starts
-        .into_par_iter()
-        .enumerate()
-        .map(|(i, x0)| {
-            let r = run_start(nlp, x0, i, settings);
-            progress();
-            r
-        })
-        .collect();
+    let results = multistart::run_all(nlp, starts, settings, progress);
     summarise(nlp, results, settings, clock.elapsed().as_secs_f64())
 }
 
@@ -264,7 +190,10 @@ pub fn summarise(
 ) -> Optimum {
     let feasible = |r: &StartResult| r.violation <= settings.feasibility_tolerance;
     let mut best: Option<&StartResult> = None;
-    for r in results.iter().filter(|r| feasible(r)) {
+    for r in results
+        .iter()
+        .filter(|r| feasible(r) && r.merged_into.is_none())
+    {
         best = match best {
             Some(b) if r.speed <= b.speed * (1.0 + 1e-9) + 1e-300 => Some(b),
             _ => Some(r),
@@ -296,6 +225,7 @@ pub fn summarise(
     let solver = SolverReport {
         starts: results.len(),
         converged_starts: results.iter().filter(|r| r.converged).count(),
+        merged_starts: results.iter().filter(|r| r.merged_into.is_some()).count(),
         best_start: Some(chosen.index),
         iterations: results.iter().map(|r| r.iterations).sum(),
         qps: results.iter().map(|r| r.qps).sum(),

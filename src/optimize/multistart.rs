@@ -1,13 +1,29 @@
 //! Multistart: Latin-hypercube starting points over the log bounds, every start run in
 //! parallel with rayon, the best feasible result kept (ties to the lowest start index, so
 //! the answer does not depend on the thread count).
+//!
+//! The runs advance in fixed rounds of iterations. Between rounds, a run that has entered
+//! the basin of an earlier start (its point within [`BASIN`] of that start's in every log
+//! variable, with the same QP active set) stops: from there both reach the same KKT point,
+//! and the earlier start reports it. The rounds are fixed and every decision is made on the
+//! state between them, so the thread count changes no result.
 
 use nalgebra::DVector;
 use rand::seq::SliceRandom;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use super::nlp::Nlp;
+use super::run::Run;
+use super::{OptimizeSettings, StartResult};
+
+/// Distance in every log variable (0.1%) within which two runs with one active set are in
+/// one basin.
+pub const BASIN: f64 = 1e-2;
+
+/// Iterations in each round; the last one repeats until every run has ended.
+const ROUNDS: [u64; 5] = [3, 3, 6, 12, 24];
 
 /// `count` points of a Latin hypercube over the program's box, from `seed`.
 pub fn latin_hypercube(nlp: &Nlp, count: usize, seed: u64) -> Vec<DVector<f64>> {
@@ -28,4 +44,57 @@ pub fn latin_hypercube(nlp: &Nlp, count: usize, seed: u64) -> Vec<DVector<f64>> 
     (0..count)
         .map(|i| DVector::from_iterator(n, columns.iter().map(|col| col[i])))
         .collect()
+}
+
+/// Runs every start in rounds, stopping those that join an earlier start's basin, and
+/// returns each start's result by index. `progress` is called once per start as it ends.
+pub fn run_all(
+    nlp: &Nlp,
+    starts: Vec<DVector<f64>>,
+    settings: &OptimizeSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<StartResult> {
+    let mut runs: Vec<Run> = starts
+        .into_iter()
+        .enumerate()
+        .map(|(i, x0)| Run::new(nlp, x0, i))
+        .collect();
+    for round in 0.. {
+        let length = ROUNDS[round.min(ROUNDS.len() - 1)];
+        runs.par_iter_mut()
+            .filter(|r| r.live())
+            .for_each(|r| r.advance(nlp, length, settings));
+        merge(&mut runs);
+        if !runs.iter().any(Run::live) {
+            break;
+        }
+    }
+    runs.into_par_iter()
+        .map(|r| {
+            let result = r.finish(nlp, settings);
+            progress();
+            result
+        })
+        .collect()
+}
+
+/// Stops each live run that is in the basin of a lower-indexed run that is live or has
+/// converged (and not itself merged).
+fn merge(runs: &mut [Run]) {
+    for j in 0..runs.len() {
+        if !runs[j].live() {
+            continue;
+        }
+        let leader = (0..j).find(|&i| {
+            let (a, b) = (&runs[i], &runs[j]);
+            (a.live() || a.converged())
+                && a.merged_into.is_none()
+                && a.working().is_some()
+                && a.working() == b.working()
+                && (&a.point - &b.point).amax() < BASIN
+        });
+        if let Some(i) = leader {
+            runs[j].merged_into = Some(i);
+        }
+    }
 }

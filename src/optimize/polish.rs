@@ -17,6 +17,15 @@ pub struct ActiveSet {
     pub at_upper: Vec<usize>,
 }
 
+impl ActiveSet {
+    /// Nothing held.
+    pub const EMPTY: ActiveSet = ActiveSet {
+        constraints: Vec::new(),
+        at_lower: Vec::new(),
+        at_upper: Vec::new(),
+    };
+}
+
 /// Newton on `grad v + J_A' lambda = 0` over the variables off their bounds, `g_A = 0`.
 /// Returns the new point when it converges with the inactive constraints still met and
 /// every multiplier non-negative; `None` otherwise (the caller keeps the SQP point).

@@ -100,6 +100,9 @@ fn solve_to(
         .verbose(false)
         .presolve_enable(false)
         .equilibrate_enable(true)
+        // Iterative refinement costs a fifth of each QP; the steps near a solution, where
+        // the accuracy matters, are solved on their active set instead (`qp_active`).
+        .iterative_refinement_enable(false)
         .tol_gap_abs(tol)
         .tol_gap_rel(tol)
         .tol_feas(tol)

@@ -14,6 +14,7 @@ use argmin::core::{
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::nlp::{Nlp, SecondOrder};
+use super::polish::ActiveSet;
 use super::qp::{QpError, QpStep};
 
 /// The argmin state of the SQP: parameters and gradients are vectors in log variables.
@@ -55,7 +56,8 @@ pub struct Sqp {
     /// Multipliers of the lower and upper variable bounds.
     pub bound_multipliers: (DVector<f64>, DVector<f64>),
     penalty: f64,
-    speed_scale: f64,
+    /// The objective's scale, fixed at the first start of the run (a resumed run keeps it).
+    speed_scale: Option<f64>,
     /// QPs solved.
     pub qps: usize,
     /// Steps that needed the elastic QP.
@@ -64,6 +66,10 @@ pub struct Sqp {
     pub converged: bool,
     /// A sub-step that failed, ending the run.
     pub failure: Option<QpError>,
+    /// The last QP's active set: the next QP is first solved on it.
+    working: Option<ActiveSet>,
+    /// Whether the line search found no step that lowers the merit function.
+    stalled: bool,
 }
 
 impl Sqp {
@@ -74,19 +80,35 @@ impl Sqp {
             multipliers: DVector::zeros(m),
             bound_multipliers: (DVector::zeros(n), DVector::zeros(n)),
             penalty: 1.0,
-            speed_scale: 1.0,
+            speed_scale: None,
             qps: 0,
             elastic_steps: 0,
             converged: false,
             failure: None,
+            working: None,
+            stalled: false,
         }
+    }
+
+    /// The objective's scale (1 before the run starts).
+    fn scale(&self) -> f64 {
+        self.speed_scale.unwrap_or(1.0)
+    }
+
+    /// Whether the run has ended (converged, stalled or failed) rather than paused.
+    pub fn finished(&self) -> bool {
+        self.converged || self.stalled || self.failure.is_some()
+    }
+
+    /// The active set of the last QP (none before the first, or after an elastic step).
+    pub fn working(&self) -> Option<&ActiveSet> {
+        self.working.as_ref()
     }
 
     /// The l1 merit function of the scaled problem.
     fn merit(&self, nlp: &Nlp, x: &DVector<f64>) -> f64 {
         let v = nlp.values(x);
-        -v.speed / self.speed_scale
-            + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
+        -v.speed / self.scale() + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
     }
 
     /// The second-order correction of a trial point: `-J_A'(J_A J_A')^-1 g_A(trial)` over
@@ -128,7 +150,7 @@ impl Sqp {
     /// unchanged), with any eigenvalue still below `delta` lifted to it.
     fn model_hessian(&self, nlp: &Nlp, x: &DVector<f64>, so: &SecondOrder) -> DMatrix<f64> {
         let n = x.len();
-        let mut h = -&so.speed_hessian / self.speed_scale;
+        let mut h = -&so.speed_hessian / self.scale();
         for (i, hg) in so.slack_hessians.iter().enumerate() {
             h -= hg * self.multipliers[i];
         }
@@ -197,12 +219,13 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let first = nlp.first_order(&x);
         // The objective is v/v_s with v_s = max(|v|, |grad v|) at the start: positive even
         // where the formula's speed is not, and fixed for the run.
-        self.speed_scale = first
+        let scale = first
             .values
             .speed
             .abs()
             .max(first.speed_gradient.amax())
             .max(1e-12);
+        self.speed_scale.get_or_insert(scale);
         let cost = -first.values.speed;
         Ok((state.param(x).cost(cost), None))
     }
@@ -236,7 +259,7 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             return Ok((state.param(x), None));
         }
         let b = self.model_hessian(nlp, &x, &so);
-        let gradient = -&so.first.speed_gradient / self.speed_scale;
+        let gradient = -&so.first.speed_gradient / self.scale();
         let limit = self.settings.step_limit;
         let step = QpStep {
             hessian: &b,
@@ -254,7 +277,9 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         // A QP that Clarabel cannot finish (an ill-conditioned model Hessian) is retried with
         // a scaled identity in its place: a projected-gradient step that always solves.
         let mut extra_qps = 0;
-        let qp = match step.solve(elastic_penalty) {
+        // The first QP is tried on the empty active set: the corrections often find its own.
+        let predicted = step.solve_near(self.working.as_ref().unwrap_or(&ActiveSet::EMPTY));
+        let qp = match predicted.map_or_else(|| step.solve(elastic_penalty), Ok) {
             Ok(qp) => qp,
             Err(_) => {
                 extra_qps = 2;
@@ -275,6 +300,7 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         };
         self.qps += extra_qps;
         self.qps += qp.qps;
+        self.working = (!qp.elastic).then(|| ActiveSet::of_solution(&qp));
         if qp.elastic {
             self.elastic_steps += 1;
         }
@@ -326,17 +352,29 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         match corrected {
             Some(c) => next = c,
             None => {
-                while alpha > 1e-10 {
+                let mut accepted = false;
+                while alpha > 1e-10 && !accepted {
                     next = &x + d * alpha;
-                    if accept(self.merit(nlp, &next), alpha) {
-                        break;
+                    accepted = accept(self.merit(nlp, &next), alpha);
+                    if !accepted {
+                        alpha *= 0.5;
                     }
-                    alpha *= 0.5;
+                }
+                // No step lowers the merit function: the point is as good as rounding
+                // allows, and the next iteration would solve the same QP again.
+                if !accepted {
+                    self.stalled = true;
+                    return Ok((state.param(x), None));
                 }
             }
         }
         for j in 0..next.len() {
             next[j] = next[j].clamp(nlp.lower[j], nlp.upper[j]);
+        }
+        // A step that the bounds cancel leaves the point where it is, and so the next QP.
+        if next == x {
+            self.stalled = true;
+            return Ok((state.param(x), None));
         }
         self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
         self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
@@ -348,6 +386,8 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
     fn terminate(&mut self, _state: &SqpState) -> TerminationStatus {
         if self.converged {
             TerminationStatus::Terminated(TerminationReason::SolverConverged)
+        } else if self.stalled {
+            TerminationStatus::Terminated(TerminationReason::SolverExit("no progress".into()))
         } else if let Some(e) = &self.failure {
             TerminationStatus::Terminated(TerminationReason::SolverExit(e.to_string()))
         } else {

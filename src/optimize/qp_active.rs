@@ -1,0 +1,242 @@
+//! The SQP sub-step solved on a predicted active set. Near a solution the QP's active set
+//! stops changing from one iteration to the next, and on a known active set the QP is one
+//! linear KKT solve. The solution is accepted only where it satisfies every KKT condition of
+//! the whole QP (primal feasibility, signs of the multipliers); the QP being strictly convex,
+//! that makes it the QP's unique solution, the same one Clarabel would approach. Otherwise
+//! the caller solves the QP with Clarabel.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::polish::ActiveSet;
+use super::qp::{QpSolution, QpStep};
+
+/// Relative tolerance of the KKT conditions checked on a predicted active set.
+const ACCEPT: f64 = 1e-12;
+
+/// Most active-set corrections before the QP goes to Clarabel.
+const CORRECTIONS: usize = 6;
+
+impl ActiveSet {
+    /// The constraints and step limits a QP solution holds with a positive multiplier (above
+    /// `1e-8` of the largest, as interior-point duals of inactive rows are small, not zero).
+    pub fn of_solution(qp: &QpSolution) -> Self {
+        let (ml, mu) = &qp.bound_multipliers;
+        let big = 1e-8 * (1.0 + qp.multipliers.amax().max(ml.amax()).max(mu.amax()));
+        let above = |v: &DVector<f64>| (0..v.len()).filter(|&i| v[i] > big).collect();
+        ActiveSet {
+            constraints: above(&qp.multipliers),
+            at_lower: above(ml),
+            at_upper: above(mu),
+        }
+    }
+}
+
+impl QpStep<'_> {
+    /// The QP's solution from a predicted active set, corrected by a few primal-dual
+    /// active-set steps (rows that the step violates join, rows with a negative multiplier
+    /// leave); `None` if that does not reach a point meeting every KKT condition.
+    pub fn solve_near(&self, guess: &ActiveSet) -> Option<QpSolution> {
+        let mut working = guess.clone();
+        for _ in 0..CORRECTIONS {
+            let s = self.solve_on(&working)?;
+            if self.satisfies_kkt(&s) {
+                return Some(s);
+            }
+            let next = self.corrected(&working, &s);
+            if next == working {
+                return None;
+            }
+            working = next;
+        }
+        None
+    }
+
+    /// The active set after one primal-dual step from `s`, the solution on `working`.
+    fn corrected(&self, working: &ActiveSet, s: &QpSolution) -> ActiveSet {
+        let (ml, mu) = &s.bound_multipliers;
+        let (primal, dual) = self.tolerances(s);
+        let linearised = self.slacks + self.jacobian * &s.step;
+        let keep = |set: &[usize], mult: &DVector<f64>| -> Vec<usize> {
+            set.iter().copied().filter(|&i| mult[i] >= -dual).collect()
+        };
+        let mut next = ActiveSet {
+            constraints: keep(&working.constraints, &s.multipliers),
+            at_lower: keep(&working.at_lower, ml),
+            at_upper: keep(&working.at_upper, mu),
+        };
+        for i in 0..linearised.len() {
+            if linearised[i] < -primal && !next.constraints.contains(&i) {
+                next.constraints.push(i);
+            }
+        }
+        next.constraints.sort_unstable();
+        for j in 0..s.step.len() {
+            if s.step[j] < self.step_lower[j] - primal && !next.at_lower.contains(&j) {
+                next.at_lower.push(j);
+            } else if s.step[j] > self.step_upper[j] + primal && !next.at_upper.contains(&j) {
+                next.at_upper.push(j);
+            }
+        }
+        next.at_lower.sort_unstable();
+        next.at_upper.sort_unstable();
+        next
+    }
+
+    /// The solution on the active set `guess`, whether or not it is the QP's; `None` where
+    /// the KKT system on it is singular.
+    fn solve_on(&self, guess: &ActiveSet) -> Option<QpSolution> {
+        let n = self.gradient.len();
+        let mut d = DVector::zeros(n);
+        let mut fixed = vec![false; n];
+        for (set, ends) in [
+            (&guess.at_lower, &self.step_lower),
+            (&guess.at_upper, &self.step_upper),
+        ] {
+            for &j in set {
+                if fixed[j] {
+                    return None;
+                }
+                d[j] = ends[j];
+                fixed[j] = true;
+            }
+        }
+        let free: Vec<usize> = (0..n).filter(|&j| !fixed[j]).collect();
+        let lambda_w = self.solve_equalities(&free, &guess.constraints, &mut d)?;
+        let mut multipliers = DVector::zeros(self.slacks.len());
+        for (k, &i) in guess.constraints.iter().enumerate() {
+            multipliers[i] = lambda_w[k];
+        }
+        // The bound multipliers from stationarity B d + c - J' lambda - ml + mu = 0.
+        let r = self.hessian * &d + self.gradient - self.jacobian.transpose() * &multipliers;
+        let mut ml = DVector::zeros(n);
+        let mut mu = DVector::zeros(n);
+        guess.at_lower.iter().for_each(|&j| ml[j] = r[j]);
+        guess.at_upper.iter().for_each(|&j| mu[j] = -r[j]);
+        let solution = QpSolution {
+            step: d,
+            multipliers,
+            bound_multipliers: (ml, mu),
+            elastic: false,
+            qps: 1,
+        };
+        Some(solution)
+    }
+
+    /// Solves `B_FF d_F - J_WF' l = -c_F - B_Fx d_x`, `-J_WF d_F = g_W + J_Wx d_x` for the
+    /// free components of `d` (written into it) and returns the multipliers `l`.
+    fn solve_equalities(
+        &self,
+        free: &[usize],
+        working: &[usize],
+        d: &mut DVector<f64>,
+    ) -> Option<DVector<f64>> {
+        let (k, a) = (free.len(), working.len());
+        if a > k {
+            return None;
+        }
+        if k == 0 {
+            return Some(DVector::zeros(0));
+        }
+        let bd = self.hessian * &*d;
+        let jd = self.jacobian * &*d;
+        let mut kkt = DMatrix::zeros(k + a, k + a);
+        let mut rhs = DVector::zeros(k + a);
+        for (r, &i) in free.iter().enumerate() {
+            for (c, &j) in free.iter().enumerate() {
+                kkt[(r, c)] = self.hessian[(i, j)];
+            }
+            for (c, &w) in working.iter().enumerate() {
+                kkt[(r, k + c)] = -self.jacobian[(w, i)];
+                kkt[(k + c, r)] = -self.jacobian[(w, i)];
+            }
+            rhs[r] = -self.gradient[i] - bd[i];
+        }
+        for (c, &w) in working.iter().enumerate() {
+            rhs[k + c] = self.slacks[w] + jd[w];
+        }
+        let z = kkt.lu().solve(&rhs)?;
+        if !z.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        for (r, &i) in free.iter().enumerate() {
+            d[i] = z[r];
+        }
+        Some(z.rows(k, a).into_owned())
+    }
+
+    /// Whether a candidate meets the whole QP's KKT conditions: every linearised constraint
+    /// and step limit holds, every multiplier is non-negative (to [`ACCEPT`], relative).
+    fn satisfies_kkt(&self, s: &QpSolution) -> bool {
+        let (ml, mu) = &s.bound_multipliers;
+        let (primal, dual) = self.tolerances(s);
+        let linearised = self.slacks + self.jacobian * &s.step;
+        let signs = s.multipliers.iter().chain(ml.iter()).chain(mu.iter());
+        let within = (0..s.step.len()).all(|j| {
+            s.step[j] >= self.step_lower[j] - primal && s.step[j] <= self.step_upper[j] + primal
+        });
+        within
+            && linearised.iter().all(|&v| v >= -primal)
+            && signs.clone().all(|&v| v >= -dual)
+            && signs.into_iter().all(|v| v.is_finite())
+    }
+
+    /// The primal and dual tolerances of the KKT test at `s`: [`ACCEPT`] relative.
+    fn tolerances(&self, s: &QpSolution) -> (f64, f64) {
+        let primal = ACCEPT * (1.0 + self.slacks.amax());
+        let dual = ACCEPT * (1.0 + self.gradient.amax().max(s.multipliers.amax()));
+        (primal, dual)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A strictly convex QP (`B = L L' + I/2`) with `m` random linear constraints and a box.
+    fn qp(
+        n: usize,
+        m: usize,
+        data: &[f64],
+    ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>) {
+        let mut k = 0;
+        let mut next = || {
+            k += 1;
+            data[k % data.len()] * (1.0 + (k % 7) as f64 / 7.0)
+        };
+        let l = DMatrix::from_fn(n, n, |_, _| next());
+        let b = &l * l.transpose() + DMatrix::identity(n, n) * 0.5;
+        let c = DVector::from_fn(n, |_, _| next());
+        let g = DVector::from_fn(m, |_, _| next());
+        let j = DMatrix::from_fn(m, n, |_, _| next());
+        (b, c, g, j)
+    }
+
+    proptest! {
+        /// On the active set Clarabel's solution shows, and from the empty set when the
+        /// corrections succeed, the linear solve gives Clarabel's solution: the QP being
+        /// strictly convex, a point meeting its KKT conditions is its unique solution.
+        /// Tolerance 1e-6: Clarabel stops at a duality gap of 1e-11 on order-one data.
+        #[test]
+        fn agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
+                                data in prop::collection::vec(-1.0f64..1.0, 16)) {
+            let (b, c, g, j) = qp(n, m, &data);
+            let step = QpStep {
+                hessian: &b,
+                gradient: &c,
+                slacks: &g,
+                jacobian: &j,
+                step_lower: DVector::from_element(n, -1.0),
+                step_upper: DVector::from_element(n, 1.0),
+            };
+            let Ok(reference) = step.solve(1e6) else { return Ok(()) };
+            prop_assume!(!reference.elastic);
+            let on_its_set = step.solve_near(&ActiveSet::of_solution(&reference));
+            prop_assert!(on_its_set.is_some());
+            for s in on_its_set.iter().chain(step.solve_near(&ActiveSet::EMPTY).iter()) {
+                prop_assert!((&s.step - &reference.step).amax() < 1e-6);
+                prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6);
+            }
+        }
+    }
+}
