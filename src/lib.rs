@@ -62,6 +62,7 @@
 
 pub mod check;
 pub mod constraints;
+pub mod continuation;
 pub mod evaluate;
 pub mod materials;
 pub mod model;

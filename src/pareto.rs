@@ -1,10 +1,11 @@
 //! Pareto fronts of speed against roughness tolerance `mu_max` by the epsilon-constraint
 //! method: the two anchors, then the fastest design with `mu_max >= tau` for targets between
-//! them, solved in parallel and re-started from each point's neighbours.
+//! them, solved by continuation from both ends ([`continuation`]).
 
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::continuation;
 use crate::evaluate::Evaluation;
 use crate::optimize::nlp::{Nlp, Objective};
 use crate::optimize::{self, OptimizeSettings, Optimum, Status};
@@ -97,12 +98,29 @@ fn usable(o: &Optimum) -> bool {
     o.status != Status::Infeasible
 }
 
-/// The front of a problem.
-pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, ParetoError> {
+/// The ends of a front: the fastest design and the most tolerant one.
+struct Anchors {
+    fastest: Optimum,
+    tolerant: Optimum,
+    /// The fastest design's `mu_max`.
+    tau_lo: f64,
+    /// Just below the largest `mu_max` any design reaches.
+    tau_hi_target: f64,
+}
+
+/// Solves both anchors: the fastest design, and beside it (in parallel) the largest
+/// `mu_max`, then the fastest design at (almost) that `mu_max`.
+fn anchors(problem: &Problem, opt: &OptimizeSettings) -> Result<Anchors, ParetoError> {
     let bounds = problem.require_bounds()?;
-    let opt = &settings.optimize;
     let none = || {};
-    let fastest = optimize::optimize(problem, opt, &none)?;
+    let most_tolerant = || {
+        let mut nlp = Nlp::new(problem, bounds);
+        nlp.objective = Objective::MuMax;
+        let starts = optimize::multistart::latin_hypercube(&nlp, opt.starts, opt.seed);
+        optimize::optimize_from(&nlp, starts, opt, &none)
+    };
+    let (fastest, most) = rayon::join(|| optimize::optimize(problem, opt, &none), most_tolerant);
+    let fastest = fastest?;
     if !usable(&fastest) {
         let name = fastest
             .infeasibility
@@ -110,100 +128,98 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
         return Err(ParetoError::Infeasible(name));
     }
     let tau_lo = fastest.evaluation.performance.mu_max;
-    // The most tolerant design: maximise mu_max, then the fastest at (almost) that mu_max.
-    let mut tolerant_nlp = Nlp::new(problem, bounds);
-    tolerant_nlp.objective = Objective::MuMax;
-    let starts = optimize::multistart::latin_hypercube(&tolerant_nlp, opt.starts, opt.seed);
-    let most = optimize::optimize_from(&tolerant_nlp, starts, opt, &none);
-    let tau_max = most.certificate.speed.max(tau_lo);
-    let tau_hi_target = tau_max * (1.0 - 1e-9);
+    let tau_hi_target = most.certificate.speed.max(tau_lo) * (1.0 - 1e-9);
     let tolerant = optimize::optimize(&with_tolerance(problem, tau_hi_target), opt, &none)?;
-    let tau_hi = if usable(&tolerant) {
-        tolerant.evaluation.performance.mu_max
-    } else {
-        tau_lo
-    };
+    Ok(Anchors {
+        fastest,
+        tolerant,
+        tau_lo,
+        tau_hi_target,
+    })
+}
 
-    let (low, high) = match settings.tolerance_range {
-        Some((a, b)) => {
-            let (l, h) = (a.max(tau_lo), b.min(tau_hi_target));
-            if l > h {
-                return Err(ParetoError::OutOfRange {
-                    low: a,
-                    high: b,
-                    tau_lo,
-                    tau_hi,
-                });
-            }
-            (l, h)
-        }
-        None => (tau_lo, tau_hi_target),
+/// The targets' range: the settings' range cut to what the designs reach.
+fn target_range(
+    settings: &ParetoSettings,
+    a: &Anchors,
+    tau_hi: f64,
+) -> Result<(f64, f64), ParetoError> {
+    let Some((low, high)) = settings.tolerance_range else {
+        return Ok((a.tau_lo, a.tau_hi_target));
     };
+    let (l, h) = (low.max(a.tau_lo), high.min(a.tau_hi_target));
+    if l > h {
+        return Err(ParetoError::OutOfRange {
+            low,
+            high,
+            tau_lo: a.tau_lo,
+            tau_hi,
+        });
+    }
+    Ok((l, h))
+}
+
+/// The points no other point beats in both speed and `mu_max`.
+fn non_dominated(candidates: &[FrontPoint]) -> Vec<FrontPoint> {
+    let key = |p: &FrontPoint| {
+        (
+            p.evaluation.performance.speed,
+            p.evaluation.performance.mu_max,
+        )
+    };
+    candidates
+        .iter()
+        .enumerate()
+        .filter(|&(i, c)| {
+            let (v, m) = key(c);
+            !candidates.iter().enumerate().any(|(j, o)| {
+                let (vo, mo) = key(o);
+                j != i
+                    && vo >= v * (1.0 - 1e-12)
+                    && mo >= m * (1.0 - 1e-12)
+                    && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
+            })
+        })
+        .map(|(_, c)| c.clone())
+        .collect()
+}
+
+/// The front of a problem.
+pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, ParetoError> {
+    let opt = &settings.optimize;
+    let a = anchors(problem, opt)?;
+    let tau_hi = if usable(&a.tolerant) {
+        a.tolerant.evaluation.performance.mu_max
+    } else {
+        a.tau_lo
+    };
+    let (low, high) = target_range(settings, &a, tau_hi)?;
     let n = settings.points.max(2);
     let taus: Vec<f64> = (0..n)
         .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
         .collect();
     let problems: Vec<Problem> = taus.iter().map(|&t| with_tolerance(problem, t)).collect();
-    // Pass 1: every point multistarted, in parallel.
-    let pass1: Vec<Optimum> = problems
-        .par_iter()
-        .map(|p| optimize::optimize(p, opt, &none))
-        .collect::<Result<_, _>>()?;
-    // Pass 2: each point restarted from its neighbours' pass-1 optima; the better is kept.
-    let pass2: Vec<Optimum> = (0..n)
-        .into_par_iter()
-        .map(|k| {
-            let nlp = Nlp::new(&problems[k], bounds);
-            let starts: Vec<_> = [k.wrapping_sub(1), k + 1]
-                .into_iter()
-                .filter(|&j| j < n && usable(&pass1[j]))
-                .map(|j| nlp.point(&pass1[j].evaluation.design.to_design()))
-                .collect();
-            let first = &pass1[k];
-            if starts.is_empty() {
-                return first.clone();
-            }
-            let again = optimize::optimize_from(&nlp, starts, opt, &none);
-            let better = usable(&again)
-                && (!usable(first)
-                    || again.evaluation.performance.speed
-                        > first.evaluation.performance.speed * (1.0 + 1e-9));
-            if better { again } else { first.clone() }
-        })
-        .collect();
+    // The ends of the sequence where they are problems solved already: the fastest design
+    // is the optimum at tau_lo (its own mu_max), the tolerant one at tau_hi.
+    let first = if low == a.tau_lo {
+        Some(continuation::warm(&problems[0], opt, problem, &a.fastest)?)
+    } else {
+        None
+    };
+    let last = (high == a.tau_hi_target && usable(&a.tolerant)).then(|| a.tolerant.clone());
+    let solved = continuation::solve_sequence(&problems, opt, (first, last), &|| {})?;
     let candidates: Vec<FrontPoint> = taus
         .iter()
-        .zip(&pass2)
+        .zip(&solved)
         .filter(|(_, o)| usable(o))
         .map(|(&t, o)| point(t, o))
         .collect();
-    let total = n;
-    let mut points: Vec<FrontPoint> = Vec::new();
-    for (i, c) in candidates.iter().enumerate() {
-        let (v, m) = (
-            c.evaluation.performance.speed,
-            c.evaluation.performance.mu_max,
-        );
-        let dominated = candidates.iter().enumerate().any(|(j, o)| {
-            let (vo, mo) = (
-                o.evaluation.performance.speed,
-                o.evaluation.performance.mu_max,
-            );
-            j != i
-                && vo >= v * (1.0 - 1e-12)
-                && mo >= m * (1.0 - 1e-12)
-                && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
-        });
-        if !dominated {
-            points.push(c.clone());
-        }
-    }
-    let dropped = total - points.len();
+    let points = non_dominated(&candidates);
     Ok(Front {
+        dropped: n - points.len(),
         points,
-        fastest: point(tau_lo, &fastest),
-        most_tolerant: point(tau_hi, &tolerant),
-        dropped,
+        fastest: point(a.tau_lo, &a.fastest),
+        most_tolerant: point(tau_hi, &a.tolerant),
     })
 }
 

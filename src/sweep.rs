@@ -2,6 +2,7 @@
 
 use rayon::prelude::*;
 
+use crate::continuation;
 use crate::model::Variable;
 use crate::problem::{Damping, Problem, ProblemError, Range};
 use crate::study::{self, Answer, Optimiser, StudyError};
@@ -254,9 +255,9 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
 }
 
 /// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
-/// value; with `validate` every answer is also simulated. The formula model's steps run in
-/// parallel; the simulation model's in order, each also starting from its neighbour's
-/// optimum (continuation), then back ([`study::backward_pass`]). `progress` is called as
+/// value; with `validate` every answer is also simulated. The formula model's steps are
+/// solved by [`continuation::solve_sequence`]; the simulation model's in order, each also
+/// starting from its neighbour's optimum, then back ([`study::backward_pass`]). `progress` is called as
 /// each optimised step ends.
 pub fn sweep(
     problem: &Problem,
@@ -275,15 +276,12 @@ pub fn sweep(
             .par_iter()
             .map(|p| Ok(Answer::of_design(p, p.require_design()?)))
             .collect::<Result<_, ProblemError>>()?,
-        Some(o @ Optimiser::Formula(_)) => problems
-            .par_iter()
-            .map(|p| {
-                let a = study::solve(p, o, &[]);
-                progress();
-                a
-            })
-            .collect::<Result<_, StudyError>>()
-            .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
+        Some(Optimiser::Formula(s)) => {
+            continuation::solve_sequence(&problems, s, (None, None), progress)?
+                .into_iter()
+                .map(Answer::of_optimum)
+                .collect()
+        }
         Some(Optimiser::Simulation(w)) => {
             // continuation: each step also starts from its neighbour, so fewer spread starts
             let o = &Optimiser::Simulation(study::continuation(w));

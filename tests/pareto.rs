@@ -220,3 +220,51 @@ frequency = "1 kHz"
         );
     }
 }
+
+/// Along the quad's front the binding constraints change (the friction margin lets go after
+/// the fastest point; further on the field limit gives way to the leg-length bound). On both
+/// sides of every such switch the continued point equals its own full multistart (1e-9
+/// relative: the same certified KKT point).
+#[test]
+fn continuation_lands_on_the_global_point_on_both_sides_of_an_active_set_switch() {
+    let p = quad();
+    let settings = ParetoSettings {
+        points: 25,
+        tolerance_range: None,
+        optimize: OptimizeSettings::default(),
+    };
+    let front = pareto(&p, &settings).expect("front");
+    let binding = |pt: &stickslip::pareto::FrontPoint| -> Vec<String> {
+        pt.evaluation
+            .constraints
+            .iter()
+            .filter(|c| c.slack.abs() < 1e-7 && c.kind.name() != "min_mu_max")
+            .map(|c| c.kind.name().to_string())
+            .collect()
+    };
+    let mut switches = 0;
+    for w in front.points.windows(2) {
+        if binding(&w[0]) == binding(&w[1]) {
+            continue;
+        }
+        switches += 1;
+        for pt in w {
+            let mut single = p.clone();
+            single.constraints.min_mu_max = Some(pt.tau);
+            let o = optimize::optimize(&single, &OptimizeSettings::default(), &|| {}).expect("run");
+            let (v1, v2) = (
+                o.evaluation.performance.speed,
+                pt.evaluation.performance.speed,
+            );
+            assert!(
+                (v1 - v2).abs() <= 1e-9 * v1,
+                "tau {}: front {v2} vs optimize {v1}",
+                pt.tau
+            );
+        }
+    }
+    assert!(
+        switches >= 2,
+        "the quad's front switches its binding constraints twice, saw {switches}"
+    );
+}
