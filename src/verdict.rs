@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::model::Design;
 use crate::problem::Problem;
-use crate::simulate::report::{Case, SimulationReport, simulate};
+use crate::simulate::report::{Case, SimulationReport, VerticalFigures, simulate};
 use crate::simulate::{SimulationError, SimulationSettings};
 
 /// A slip fraction above this means no stick phase to speak of.
@@ -74,6 +74,8 @@ pub struct Validation {
     pub settled: bool,
     /// Fraction of the period slipping.
     pub slip_fraction: f64,
+    /// The vertical motion of the case.
+    pub vertical: Option<VerticalFigures>,
 }
 
 impl Validation {
@@ -85,6 +87,7 @@ impl Validation {
             ratio: (formula != 0.0).then(|| c.speed / formula),
             settled: c.settled,
             slip_fraction: c.slip_fraction,
+            vertical: Some(c.vertical),
         }
     }
 
@@ -105,6 +108,7 @@ impl Validation {
                 ratio: None,
                 settled: false,
                 slip_fraction: 1.0,
+                vertical: None,
             })
     }
 }

@@ -75,7 +75,9 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
         s.modes = m as usize;
     }
     if let Some(x) = &a.damping_ratio {
+        // a modal ratio from the command line replaces the file's damping, of either model
         s.damping_ratio = damping(x)?;
+        s.damping_model = stickslip::problem::DampingModel::Modal;
     }
     if let Some(x) = a.static_friction {
         s.static_friction = x;
@@ -96,6 +98,7 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
         s.settle = x;
     }
     s.require_settled |= a.require_settled;
+    s.vertical |= a.vertical;
     s.validate().map_err(|e| {
         Failure::input(anyhow::anyhow!(
             "--{} must be {}, got {}",

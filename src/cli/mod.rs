@@ -265,6 +265,10 @@ pub struct SimArgs {
     /// In the simulation model, refuse designs whose motion does not settle.
     #[arg(long)]
     pub require_settled: bool,
+    /// Simulate the tip's vertical motion: the normal force of the bending leg, lift-off,
+    /// flight and touchdown.
+    #[arg(long)]
+    pub vertical: bool,
 }
 
 /// Where a study's results go: a table on stdout (or JSON), and optionally CSV and a plot.

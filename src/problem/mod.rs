@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub use error::{LoadError, Location, ProblemError};
 use raw::RawProblem;
-pub use simulation::{Damping, SettingsError, SimulationSettings};
+pub use simulation::{Damping, DampingModel, SettingsError, SimulationSettings};
 
 use crate::model::{Design, LegModel, Variable};
 

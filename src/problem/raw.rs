@@ -116,6 +116,10 @@ pub struct RawSimulation {
     pub max_cycles: Option<Item>,
     pub settle: Option<Item>,
     pub require_settled: Option<Item>,
+    pub vertical: Option<Item>,
+    pub damping_model: Option<Item>,
+    pub rayleigh_ratios: Option<Item>,
+    pub rayleigh_frequencies: Option<Item>,
 }
 
 /// `[optimize]`.

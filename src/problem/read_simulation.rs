@@ -5,7 +5,7 @@ use toml::{Spanned, Value};
 
 use super::raw::{Item, RawOptimize, RawSimulation};
 use super::read::{Reader, type_name};
-use super::{Damping, ProblemError, SimulationSettings, SpeedModel};
+use super::{Damping, DampingModel, ProblemError, SimulationSettings, SpeedModel};
 use crate::units::Dimension;
 
 impl Reader<'_> {
@@ -42,6 +42,71 @@ impl Reader<'_> {
                 format!("expected true or false, found {}", type_name(other)),
             )),
         }
+    }
+
+    /// Two numbers of dimension `dim` (`[a, b]`) at `key`.
+    fn pair(&self, item: &Item, key: &str, dim: Dimension) -> Result<[f64; 2], ProblemError> {
+        match item.get_ref() {
+            Value::Array(a) if a.len() == 2 => Ok([
+                self.value_quantity(&a[0], item, key, dim)?,
+                self.value_quantity(&a[1], item, key, dim)?,
+            ]),
+            other => Err(self.err(
+                item,
+                key,
+                format!("expected two values [a, b], found {}", type_name(other)),
+            )),
+        }
+    }
+
+    /// `damping_model` with `rayleigh_ratios` and `rayleigh_frequencies`.
+    fn damping_model(&self, s: &RawSimulation) -> Result<Option<DampingModel>, ProblemError> {
+        let rayleigh = match &s.damping_model {
+            None => false,
+            Some(item) => match self.string(item, "simulation.damping_model")? {
+                "modal" => false,
+                "rayleigh" => true,
+                other => {
+                    return Err(self.err(
+                        item,
+                        "simulation.damping_model",
+                        format!("expected \"modal\" or \"rayleigh\", got \"{other}\""),
+                    ));
+                }
+            },
+        };
+        let keys = [
+            ("simulation.rayleigh_ratios", &s.rayleigh_ratios),
+            ("simulation.rayleigh_frequencies", &s.rayleigh_frequencies),
+        ];
+        for (key, item) in keys {
+            match (item, rayleigh) {
+                (Some(i), false) => {
+                    return Err(self.err(i, key, "needs damping_model = \"rayleigh\""));
+                }
+                (None, true) => {
+                    let place = s.damping_model.as_ref().map(|i| i.span()).unwrap_or(0..0);
+                    return Err(ProblemError::at(
+                        self.source,
+                        place,
+                        key,
+                        "missing: damping_model = \"rayleigh\" needs rayleigh_ratios and rayleigh_frequencies",
+                    ));
+                }
+                _ => {}
+            }
+        }
+        if let (true, Some(i)) = (rayleigh, &s.damping_ratio) {
+            let message = "is the modal model's: with damping_model = \"rayleigh\" the ratios are rayleigh_ratios";
+            return Err(self.err(i, "simulation.damping_ratio", message));
+        }
+        let (Some(r), Some(f)) = (&s.rayleigh_ratios, &s.rayleigh_frequencies) else {
+            return Ok(None);
+        };
+        Ok(Some(DampingModel::Rayleigh {
+            ratios: self.pair(r, "simulation.rayleigh_ratios", Dimension::DIMENSIONLESS)?,
+            frequencies: self.pair(f, "simulation.rayleigh_frequencies", Dimension::FREQUENCY)?,
+        }))
     }
 
     pub(super) fn simulation(
@@ -83,6 +148,12 @@ impl Reader<'_> {
         if let Some(i) = &s.require_settled {
             out.require_settled = self.boolean(i, "simulation.require_settled")?;
         }
+        if let Some(i) = &s.vertical {
+            out.vertical = self.boolean(i, "simulation.vertical")?;
+        }
+        if let Some(m) = self.damping_model(s)? {
+            out.damping_model = m;
+        }
         out.validate().map_err(|e| {
             let item = match e.key {
                 "modes" => &s.modes,
@@ -91,6 +162,8 @@ impl Reader<'_> {
                 "kinetic_friction" => &s.kinetic_friction,
                 "cycles" => &s.cycles,
                 "max_cycles" => &s.max_cycles,
+                "rayleigh_ratios" => &s.rayleigh_ratios,
+                "rayleigh_frequencies" => &s.rayleigh_frequencies,
                 _ => &s.settle,
             };
             let key = format!("simulation.{}", e.key);

@@ -45,6 +45,80 @@ impl std::fmt::Display for Damping {
     }
 }
 
+/// How the leg's structural damping is set.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum DampingModel {
+    /// `C_n = 2 xi sqrt(K_n M_nn)` on each modal coordinate, `xi` from `damping_ratio`.
+    Modal,
+    /// `C = alpha M + beta K` on the modal coordinates (`M` the tip-fixed modal mass),
+    /// `alpha` and `beta` set so that the damping ratio is `ratios[i]` at `frequencies[i]`.
+    Rayleigh {
+        /// The damping ratios `[xi1, xi2]`.
+        ratios: [f64; 2],
+        /// The frequencies they hold at, Hz.
+        frequencies: [f64; 2],
+    },
+}
+
+impl DampingModel {
+    /// The name in problem files and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            DampingModel::Modal => "modal",
+            DampingModel::Rayleigh { .. } => "rayleigh",
+        }
+    }
+
+    /// `(alpha, beta)` of `C = alpha M + beta K` from two ratios at two frequencies:
+    /// `xi(w) = alpha/(2 w) + beta w/2` at `w_i = 2 pi f_i` (`None` for the modal model).
+    pub fn rayleigh_coefficients(self) -> Option<(f64, f64)> {
+        let DampingModel::Rayleigh {
+            ratios: [x1, x2],
+            frequencies: [f1, f2],
+        } = self
+        else {
+            return None;
+        };
+        let (w1, w2) = (2.0 * std::f64::consts::PI * f1, 2.0 * std::f64::consts::PI * f2);
+        let beta = 2.0 * (x2 * w2 - x1 * w1) / (w2 * w2 - w1 * w1);
+        let alpha = 2.0 * x1 * w1 - beta * w1 * w1;
+        Some((alpha, beta))
+    }
+
+    fn check(self) -> Result<(), (&'static str, String, &'static str)> {
+        let DampingModel::Rayleigh {
+            ratios,
+            frequencies,
+        } = self
+        else {
+            return Ok(());
+        };
+        if !ratios.iter().all(|x| (0.0..1.0).contains(x)) {
+            let value = format!("[{}, {}]", ratios[0], ratios[1]);
+            return Err(("rayleigh_ratios", value, "two ratios in [0, 1)"));
+        }
+        let [f1, f2] = frequencies;
+        if !(f1 > 0.0 && f1 < f2 && f2.is_finite()) {
+            let value = format!("[{f1} Hz, {f2} Hz]");
+            return Err((
+                "rayleigh_frequencies",
+                value,
+                "two positive frequencies, the first below the second",
+            ));
+        }
+        // alpha or beta below zero would feed energy into some modes
+        match self.rayleigh_coefficients() {
+            Some((a, b)) if a >= 0.0 && b >= 0.0 => Ok(()),
+            _ => Err((
+                "rayleigh_ratios",
+                format!("[{}, {}]", ratios[0], ratios[1]),
+                "ratios whose mass and stiffness coefficients are both >= 0 (xi2/xi1 between f1/f2 and f2/f1)",
+            )),
+        }
+    }
+}
+
 /// The `[simulation]` settings, and the simulator's numerical ones (not file keys).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimulationSettings {
@@ -70,6 +144,13 @@ pub struct SimulationSettings {
     /// Exact steps per cycle of the fastest mode: how finely the event functions are
     /// sampled for sign changes (the solution itself is exact at any step).
     pub samples_per_cycle: f64,
+    /// Whether the tip's vertical motion is simulated: the normal force `N(t)` of the
+    /// leg's foreshortening, lift-off, flight and touchdown (docs/MODEL.md, "Vertical motion").
+    pub vertical: bool,
+    /// The damping convention.
+    pub damping_model: DampingModel,
+    /// Relative error per step of the vertical model's slip integrator.
+    pub vertical_tolerance: f64,
 }
 
 /// The most cantilever modes.
@@ -92,6 +173,9 @@ impl Default for SimulationSettings {
             require_settled: false,
             steps_per_half: 64,
             samples_per_cycle: 12.0,
+            vertical: false,
+            damping_model: DampingModel::Modal,
+            vertical_tolerance: 1e-11,
         }
     }
 }
@@ -113,6 +197,15 @@ fn friction_ok(x: f64) -> bool {
 }
 
 impl SimulationSettings {
+    /// The damping ratios simulated, one run each: `damping_ratio`'s cases under the modal
+    /// model; one run under Rayleigh damping (its ratio there is reported per run).
+    pub fn damping_cases(&self) -> Vec<f64> {
+        match self.damping_model {
+            DampingModel::Modal => self.damping_ratio.cases(),
+            DampingModel::Rayleigh { .. } => vec![f64::NAN],
+        }
+    }
+
     /// Checks every setting against its range.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let fail = |key, value: String, rule| Err(SettingsError { key, value, rule });
@@ -161,6 +254,13 @@ impl SimulationSettings {
         }
         if !(self.settle > 0.0 && self.settle < 1.0) {
             return fail("settle", self.settle.to_string(), "in (0, 1)");
+        }
+        if let Err((key, value, rule)) = self.damping_model.check() {
+            return fail(key, value, rule);
+        }
+        if !(self.vertical_tolerance >= 1e-14 && self.vertical_tolerance <= 1e-3) {
+            let value = self.vertical_tolerance.to_string();
+            return fail("vertical_tolerance", value, "in [1e-14, 1e-3]");
         }
         Ok(())
     }

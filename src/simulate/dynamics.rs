@@ -7,6 +7,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::modes::{CantileverMode, integrate};
 use crate::model::{Design, GRAVITY, LegModel};
+use crate::problem::DampingModel;
 
 /// Whether the tip sticks or slips, and the friction force while it slips.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,8 +31,9 @@ pub struct LegDynamics {
     pub modal_mass: DMatrix<f64>,
     /// `K_n`, N/m.
     pub stiffness: DVector<f64>,
-    /// `C_n = 2 xi sqrt(K_n M_nn)`, N s/m.
-    pub damping: DVector<f64>,
+    /// The damping matrix on the modal coordinates: `C_n = 2 xi sqrt(K_n M_nn)` on the
+    /// diagonal (modal), or `alpha M + beta K` (Rayleigh), N s/m.
+    pub damping: DMatrix<f64>,
     /// `phi_n(L)`.
     pub tip: DVector<f64>,
     /// The piezo forcing per unit of the normalised sawtooth: `-phi_n'(L) M_p(V0)`, N, with
@@ -46,6 +48,17 @@ pub struct LegDynamics {
 impl LegDynamics {
     /// The dynamics of `design` with `modes` modes and modal damping ratio `xi`.
     pub fn new(model: &LegModel, design: &Design<f64>, modes: usize, xi: f64) -> Self {
+        Self::with_damping(model, design, modes, DampingModel::Modal, xi)
+    }
+
+    /// The dynamics with the damping of `damping` (`xi` is the modal model's ratio).
+    pub fn with_damping(
+        model: &LegModel,
+        design: &Design<f64>,
+        modes: usize,
+        damping: DampingModel,
+        xi: f64,
+    ) -> Self {
         let perf = model.evaluate(design, 1.0);
         let length = design.leg_length;
         let m_b = design.body_mass;
@@ -69,9 +82,18 @@ impl LegDynamics {
                 .iter()
                 .map(|s| perf.bending_stiffness * s.beta.powi(4) / length.powi(3)),
         );
-        let damping = DVector::from_fn(modes, |n, _| {
-            2.0 * xi * (stiffness[n] * modal_mass[(n, n)]).sqrt()
-        });
+        let damping = match damping.rayleigh_coefficients() {
+            Some((alpha, beta)) => {
+                &modal_mass * alpha + DMatrix::from_diagonal(&stiffness) * beta
+            }
+            None => DMatrix::from_fn(modes, modes, |n, k| {
+                if n == k {
+                    2.0 * xi * (stiffness[n] * modal_mass[(n, n)]).sqrt()
+                } else {
+                    0.0
+                }
+            }),
+        };
         // M_p(V0) = |e31| V0 b (h_p/2 - z_n); Q = 2 phi_1'(L) M_p for the first mode.
         let moment = perf.piezo_force * length / (2.0 * shapes[0].tip_slope());
         let forcing = DVector::from_iterator(
@@ -106,6 +128,31 @@ impl LegDynamics {
                 &self.modal_mass - &self.coupling * self.coupling.transpose() / self.mass
             }
         }
+    }
+
+    /// The modes of a phase's modal equations (undamped), each as its frequency (Hz) and
+    /// damping ratio `v' C v / (2 w)` (`v` mass-normalised; the off-diagonal coupling that
+    /// `C` may add between these modes is left out), by increasing frequency.
+    pub fn phase_modes(&self, phase: Phase) -> Vec<(f64, f64)> {
+        let Some(chol) = self.effective_mass(phase).cholesky() else {
+            return Vec::new();
+        };
+        let Some(linv) = chol.l().try_inverse() else {
+            return Vec::new();
+        };
+        let sym = &linv * DMatrix::from_diagonal(&self.stiffness) * linv.transpose();
+        let c = &linv * &self.damping * linv.transpose();
+        let eig = sym.symmetric_eigen();
+        let mut out: Vec<(f64, f64)> = (0..self.modes)
+            .map(|j| {
+                let w = eig.eigenvalues[j].max(0.0).sqrt();
+                let v = eig.eigenvectors.column(j);
+                let cj = (v.transpose() * &c * v)[0];
+                (w / (2.0 * std::f64::consts::PI), cj / (2.0 * w))
+            })
+            .collect();
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        out
     }
 
     /// The largest angular frequency of a phase's modal equations, rad/s.
@@ -144,7 +191,9 @@ impl LegDynamics {
         let mut rhs = DMatrix::zeros(n, self.size());
         for i in 0..n {
             rhs[(i, i)] = -self.stiffness[i];
-            rhs[(i, n + i)] = -self.damping[i];
+            for k in 0..n {
+                rhs[(i, n + k)] = -self.damping[(i, k)];
+            }
             let friction = match phase {
                 Phase::Stick => 0.0,
                 Phase::Slip(f) => self.coupling[i] * f / self.mass,

@@ -70,7 +70,7 @@ impl PhaseSolution {
 
     /// The last sub-step `dt <= bound` (a sum of `h/2^k`, `k >= 1`) from `w0` at which
     /// `holds` is still true, by bisection on the exact solution, and the state there.
-    fn last_holding(
+    pub fn last_holding(
         &self,
         w0: &DVector<f64>,
         bound: f64,

@@ -2,18 +2,24 @@
 //! kinetic coefficients, stick and slip as separate phases solved exactly between events,
 //! events located by root finding on the exact solution.
 
+pub mod contact;
 pub mod dynamics;
 mod events;
+mod extrapolation;
 pub mod report;
 pub mod steady;
+pub mod vertical;
 
+use std::cell::Cell;
 use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::DVector;
 use serde::Serialize;
 
+pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
+use vertical::VerticalDynamics;
 use events::PhaseSolution;
 
 use crate::model::{Design, LegModel};
@@ -54,6 +60,12 @@ pub struct Sample {
     pub friction: f64,
     /// Whether the tip slips.
     pub slipping: bool,
+    /// Whether the tip flies (vertical model).
+    pub flying: bool,
+    /// Normal force on the tip, N (`m g` without the vertical model; 0 in flight).
+    pub normal_force: f64,
+    /// Tip height above the floor, m (0 in contact).
+    pub tip_height: f64,
 }
 
 /// Why a simulation could not run.
@@ -77,6 +89,11 @@ pub enum SimulationError {
     /// The damping setting gave no ratio to simulate.
     #[error("no damping ratio to simulate")]
     NoCases,
+    /// The slip phase's friction and normal force cannot be solved for (Painleve paradox).
+    #[error(
+        "at t = {0} s the slip phase's normal force cannot be solved for (the friction's pull on the light tip exceeds the weight: a Painleve paradox)"
+    )]
+    Painleve(f64),
     /// Events came too fast to follow (stick-slip chatter).
     #[error("more than {0} stick-slip events in one half-period: the motion chatters")]
     Chatter(usize),
@@ -91,6 +108,13 @@ pub struct PeriodRecord {
     pub slip_time: f64,
     /// Largest |friction force|, N.
     pub peak_friction: f64,
+    /// Time in flight, s (vertical model).
+    pub flight_time: f64,
+    /// Lift-offs (vertical model).
+    pub lift_offs: usize,
+    /// The least normal force at the steps and events, N (`m g` without the vertical
+    /// model; 0 while flying).
+    pub min_normal_force: f64,
 }
 
 /// A simulator of one design.
@@ -104,6 +128,14 @@ pub struct Simulator {
     cache: HashMap<(u8, i8), Arc<PhaseSolution>>,
     /// The holding-force rows of the two half-periods.
     hold_rows: [DVector<f64>; 2],
+    /// The vertical equations, when simulated.
+    vertical: Option<VerticalDynamics>,
+    /// Stick and flight of the vertical model, exact, by half-period and flying.
+    vertical_cache: HashMap<(u8, bool), Arc<PhaseSolution>>,
+    /// The next slip step to try (vertical model), s.
+    slip_try: Cell<f64>,
+    /// The scale of each component of the augmented state in the slip step's error.
+    slip_scale: DVector<f64>,
 }
 
 const MAX_EVENTS_PER_HALF: usize = 100_000;
@@ -115,6 +147,23 @@ fn key(phase: Phase, half: usize) -> (u8, i8) {
     }
 }
 
+/// The scale of each component of the augmented state `(psi, psi', p, p', 1, tau)`: the
+/// static modal amplitude, it over the fastest mode's period, one, and the period.
+fn state_scale(d: &LegDynamics, fastest: f64) -> DVector<f64> {
+    let n = d.modes;
+    let amplitude = (0..n)
+        .map(|i| (d.forcing[i] / d.stiffness[i]).abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut s = DVector::from_element(d.size(), amplitude);
+    for i in (n..2 * n).chain([2 * n + 1]) {
+        s[i] = amplitude * fastest;
+    }
+    s[2 * n + 2] = 1.0;
+    s[2 * n + 3] = d.period;
+    s
+}
+
 impl Simulator {
     /// A simulator of `design` under `settings` with the modal damping ratio `xi` (one of
     /// `settings.damping_ratio.cases()`).
@@ -124,7 +173,8 @@ impl Simulator {
         settings: &SimulationSettings,
         xi: f64,
     ) -> Result<Self, SimulationError> {
-        let dynamics = LegDynamics::new(model, design, settings.modes.max(1), xi);
+        let modes = settings.modes.max(1);
+        let dynamics = LegDynamics::with_damping(model, design, modes, settings.damping_model, xi);
         let slip_mass = dynamics.effective_mass(Phase::Slip(1.0));
         if slip_mass.clone().cholesky().is_none() {
             let zeta = model.evaluate(design, 1.0).zeta;
@@ -153,6 +203,10 @@ impl Simulator {
             dynamics.holding_row(Self::offset(0)),
             dynamics.holding_row(Self::offset(1)),
         ];
+        let vertical = settings
+            .vertical
+            .then(|| VerticalDynamics::new(model, design, &dynamics));
+        let slip_scale = state_scale(&dynamics, dynamics.highest_frequency(Phase::Slip(1.0)));
         Ok(Simulator {
             dynamics,
             settings: *settings,
@@ -160,7 +214,23 @@ impl Simulator {
             step_slip,
             cache: HashMap::new(),
             hold_rows,
+            vertical,
+            vertical_cache: HashMap::new(),
+            slip_try: Cell::new(step_slip),
+            slip_scale,
         })
+    }
+
+    /// The damping ratio a run reports: `xi` of the modal model, or the Rayleigh ratio at
+    /// the stuck leg's fundamental.
+    pub fn damping_ratio(&self, xi: f64) -> f64 {
+        match self.settings.damping_model.rayleigh_coefficients() {
+            Some((alpha, beta)) => {
+                let w = 2.0 * std::f64::consts::PI * self.dynamics.stick_fundamental();
+                alpha / (2.0 * w) + beta * w / 2.0
+            }
+            None => xi,
+        }
     }
 
     /// Exact steps per half-period in stick and in slip.
@@ -313,6 +383,9 @@ impl Simulator {
             centre_of_mass: s.p - self.dynamics.coupling.dot(&s.psi) / self.dynamics.mass,
             friction: self.friction(s),
             slipping: matches!(s.phase, Phase::Slip(_)),
+            flying: false,
+            normal_force: self.dynamics.weight,
+            tip_height: 0.0,
         }
     }
 
@@ -431,6 +504,14 @@ impl Simulator {
         mut samples: Option<&mut Vec<Sample>>,
         done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
     ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
+        if self.vertical.is_some() {
+            let start = VerticalState {
+                state: start,
+                flight: None,
+            };
+            let (end, records) = self.run_vertical(start, cycles, v0, samples, done)?;
+            return Ok((end.state, records));
+        }
         let mut state = start;
         let mut records = Vec::with_capacity(cycles.min(4096));
         let t0 = state.time;
@@ -449,11 +530,52 @@ impl Simulator {
                 step: self.body(&state) - body0,
                 slip_time,
                 peak_friction: peak,
+                flight_time: 0.0,
+                lift_offs: 0,
+                min_normal_force: self.dynamics.weight,
             });
             if done(&records) {
                 break;
             }
         }
         Ok((state, records))
+    }
+
+    /// [`Simulator::run_until`] of the vertical model, from a vertical state.
+    pub fn run_vertical(
+        &mut self,
+        start: VerticalState,
+        cycles: usize,
+        v0: f64,
+        mut samples: Option<&mut Vec<Sample>>,
+        done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
+    ) -> Result<(VerticalState, Vec<PeriodRecord>), SimulationError> {
+        let mut vs = start;
+        let mut records = Vec::with_capacity(cycles.min(4096));
+        let t0 = vs.state.time;
+        for k in 0..cycles {
+            let body0 = self.body(&vs.state);
+            let mut peak = self.vertical_friction(&vs).abs();
+            let end = t0 + (k + 1) as f64 * self.dynamics.period;
+            let mut observe = |sim: &Simulator, s: &VerticalState| {
+                peak = peak.max(sim.vertical_friction(s).abs());
+                if let Some(out) = samples.as_deref_mut() {
+                    out.push(sim.vertical_sample(s, v0));
+                }
+            };
+            let tally = self.advance_vertical(&mut vs, end, &mut observe)?;
+            records.push(PeriodRecord {
+                step: self.body(&vs.state) - body0,
+                slip_time: tally.slip_time,
+                peak_friction: peak,
+                flight_time: tally.flight_time,
+                lift_offs: tally.lift_offs,
+                min_normal_force: tally.min_normal,
+            });
+            if done(&records) {
+                break;
+            }
+        }
+        Ok((vs, records))
     }
 }

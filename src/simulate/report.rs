@@ -6,6 +6,45 @@ use super::{Sample, SimulationError, SimulationSettings, Simulator, steady};
 use crate::model::Design;
 use crate::problem::Problem;
 
+/// The figures of the tip's vertical motion over the averaged periods.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct VerticalFigures {
+    /// `Lambda = 2 omega_c^2 delta_s / g` of the design ([`super::vertical::lambda`]), a
+    /// validity figure of the horizontal model: reported with or without the vertical model.
+    pub lambda: f64,
+    /// Whether the vertical motion was simulated (the figures below are `None` if not).
+    pub simulated: bool,
+    /// The least `N/(m g)`, clipped at 0 (0 while the tip flies).
+    pub min_normal_force_ratio: Option<f64>,
+    /// Lift-offs per period.
+    pub lift_offs: Option<f64>,
+    /// Fraction of the period in flight.
+    pub flight_fraction: Option<f64>,
+}
+
+impl VerticalFigures {
+    /// The figures of the records `last` of a run with the vertical model or without.
+    fn of(records: &[super::PeriodRecord], lambda: f64, simulated: bool, weight: f64, period: f64) -> Self {
+        let count = records.len().max(1) as f64;
+        let figure = |x: f64| simulated.then_some(x);
+        VerticalFigures {
+            lambda,
+            simulated,
+            min_normal_force_ratio: figure(
+                records
+                    .iter()
+                    .map(|r| r.min_normal_force / weight)
+                    .fold(f64::INFINITY, f64::min)
+                    .max(0.0),
+            ),
+            lift_offs: figure(records.iter().map(|r| r.lift_offs as f64).sum::<f64>() / count),
+            flight_fraction: figure(
+                records.iter().map(|r| r.flight_time).sum::<f64>() / (count * period),
+            ),
+        }
+    }
+}
+
 /// The simulated figures (means over the last periods).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Simulated {
@@ -25,6 +64,8 @@ pub struct Simulated {
     pub settled: bool,
     /// 1 for a period-1 orbit, k for period-k, 0 if none found.
     pub orbit_period: usize,
+    /// The vertical motion.
+    pub vertical: VerticalFigures,
 }
 
 /// The formula's figures of the same design.
@@ -53,6 +94,8 @@ pub struct Case {
     pub orbit_period: usize,
     /// Periods run.
     pub periods: usize,
+    /// The vertical motion.
+    pub vertical: VerticalFigures,
 }
 
 /// A simulation report: `simulate --json`.
@@ -112,6 +155,10 @@ fn run_case(
     let slip_fraction =
         last.iter().map(|r| r.slip_time).sum::<f64>() / (last.len() as f64 * period);
     let speed = st.mean_step * design.frequency;
+    let lambda = super::vertical::lambda(&problem.model, design);
+    let weight = sim.dynamics.weight;
+    let vertical = VerticalFigures::of(last, lambda, settings.vertical, weight, period);
+    let xi = sim.damping_ratio(xi);
     let simulated = Simulated {
         speed,
         step_length: st.mean_step,
@@ -121,6 +168,7 @@ fn run_case(
         stick_fundamental: sim.dynamics.stick_fundamental(),
         settled: st.settled,
         orbit_period: st.orbit_period,
+        vertical,
     };
     let case = Case {
         damping_ratio: xi,
@@ -129,6 +177,7 @@ fn run_case(
         slip_fraction,
         orbit_period: st.orbit_period,
         periods: records.len(),
+        vertical,
     };
     Ok(CaseRun {
         simulated,
@@ -159,7 +208,7 @@ pub fn simulate(
     let keep = samples.is_some();
     let mut worst: Option<CaseRun> = None;
     let mut cases = Vec::new();
-    for xi in settings.damping_ratio.cases() {
+    for xi in settings.damping_cases() {
         let mut trace = Vec::new();
         let mut run = run_case(problem, design, settings, xi, keep.then_some(&mut trace))?;
         run.trace = trace;

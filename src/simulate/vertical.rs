@@ -1,0 +1,198 @@
+//! The vertical motion of the tip, to leading order (docs/MODEL.md, "Vertical motion"): an
+//! inextensible leg shortens by `delta = psi' G psi / (2L)` as it bends, so in contact the
+//! floor pushes with `N = m g - (psi_dot' H psi_dot + psi' H psi_ddot)/L` (V1) instead of
+//! `m g`, `H = m_b G + m_leg E`. The horizontal equations stay those of [`LegDynamics`].
+
+use nalgebra::{DMatrix, DVector};
+
+use super::dynamics::{LegDynamics, Phase};
+use crate::model::modes::{CantileverMode, integrate};
+use crate::model::{Design, GRAVITY, LegModel};
+
+/// `G_nk = Int_0^1 Phi_n' Phi_k' dX` and `E_nk = Int_0^1 X Phi_n' Phi_k' dX` of the first
+/// `modes` clamped-free modes (`|Phi_n(1)| = 2`).
+pub fn foreshortening_kernels(modes: usize) -> (DMatrix<f64>, DMatrix<f64>) {
+    let shapes: Vec<CantileverMode> = (1..=modes).map(CantileverMode::new).collect();
+    let g = DMatrix::from_fn(modes, modes, |n, k| {
+        integrate(|x| shapes[n].slope(x) * shapes[k].slope(x))
+    });
+    let e = DMatrix::from_fn(modes, modes, |n, k| {
+        integrate(|x| x * shapes[n].slope(x) * shapes[k].slope(x))
+    });
+    (g, e)
+}
+
+/// `Lambda = 2 omega_c^2 delta_s / g`: the swing of the normal force at the free-tip leg
+/// frequency `omega_c = sqrt(K/m_leg)`, `delta_s = G11 psi_s^2/(2L)` the static
+/// foreshortening at `V0`, `psi_s = Q/(2K)` (one mode). Of order 1, the normal force can
+/// reach zero after a sawtooth jump; well below 1, `N = m g` holds.
+pub fn lambda(model: &LegModel, design: &Design<f64>) -> f64 {
+    let perf = model.evaluate(design, 1.0);
+    let g11 = foreshortening_kernels(1).0[(0, 0)];
+    let k = perf.modal_stiffness;
+    let psi_s = perf.piezo_force / (2.0 * k);
+    let delta_s = g11 * psi_s * psi_s / (2.0 * design.leg_length);
+    2.0 * (k / perf.leg_mass) * delta_s / GRAVITY
+}
+
+/// The vertical equations of one design, per half-period where the drive enters.
+#[derive(Debug, Clone)]
+pub struct VerticalDynamics {
+    /// `H = m_b G + m_leg E`, kg.
+    pub h: DMatrix<f64>,
+    /// Leg length `L`, m.
+    pub length: f64,
+    /// Total mass `m`, kg.
+    pub mass: f64,
+    /// `m g`, N.
+    pub weight: f64,
+    /// `Lambda` of [`lambda`].
+    pub lambda: f64,
+    modes: usize,
+    /// `psi_ddot` rows on the augmented state in stick, per half-period.
+    stick_acc: [DMatrix<f64>; 2],
+    /// `A` of stick, per half-period.
+    stick: [DMatrix<f64>; 2],
+    /// `A` of the phase without friction (slip at `F = 0`, flight), per half-period.
+    free: [DMatrix<f64>; 2],
+    /// `dw'/dF`: how a friction force enters the slip equations.
+    friction_column: DVector<f64>,
+    /// `(A^-1) e_0` of `A = [[m, -D'], [-D, M]]`: `(p', psi')` per unit tip impulse.
+    tip_response: DVector<f64>,
+}
+
+impl VerticalDynamics {
+    /// The vertical equations of `design` beside its horizontal `dynamics`.
+    pub fn new(model: &LegModel, design: &Design<f64>, dynamics: &LegDynamics) -> Self {
+        let n = dynamics.modes;
+        let perf = model.evaluate(design, 1.0);
+        let (g, e) = foreshortening_kernels(n);
+        let h = g * design.body_mass + e * perf.leg_mass;
+        let rows = |phase, s0| dynamics.system(phase, s0).rows(n, n).into_owned();
+        let offsets = [0.0, -1.0];
+        let free = offsets.map(|s0| dynamics.system(Phase::Slip(0.0), s0));
+        let friction_column = (dynamics.system(Phase::Slip(1.0), 0.0) - &free[0]).column(2 * n + 2)
+            .into_owned();
+        let mut full = DMatrix::zeros(n + 1, n + 1);
+        full[(0, 0)] = dynamics.mass;
+        for i in 0..n {
+            full[(0, i + 1)] = -dynamics.coupling[i];
+            full[(i + 1, 0)] = -dynamics.coupling[i];
+            for k in 0..n {
+                full[(i + 1, k + 1)] = dynamics.modal_mass[(i, k)];
+            }
+        }
+        let mut unit = DVector::zeros(n + 1);
+        unit[0] = 1.0;
+        let tip_response = full
+            .lu()
+            .solve(&unit)
+            .unwrap_or_else(|| DVector::from_element(n + 1, f64::NAN));
+        VerticalDynamics {
+            h,
+            length: design.leg_length,
+            mass: dynamics.mass,
+            weight: dynamics.weight,
+            lambda: lambda(model, design),
+            modes: n,
+            stick_acc: offsets.map(|s0| rows(Phase::Stick, s0)),
+            stick: offsets.map(|s0| dynamics.system(Phase::Stick, s0)),
+            free,
+            friction_column,
+            tip_response,
+        }
+    }
+
+    fn psi<'a>(&self, w: &'a DVector<f64>) -> nalgebra::DVectorView<'a, f64> {
+        w.rows(0, self.modes)
+    }
+
+    fn psi_dot<'a>(&self, w: &'a DVector<f64>) -> nalgebra::DVectorView<'a, f64> {
+        w.rows(self.modes, self.modes)
+    }
+
+    /// `u' H v`.
+    fn form(&self, u: nalgebra::DVectorView<f64>, v: nalgebra::DVectorView<f64>) -> f64 {
+        (u.transpose() * &self.h * v)[0]
+    }
+
+    /// (V1): the normal force in contact at the rates and accelerations of the modes, N.
+    pub fn normal(&self, w: &DVector<f64>, psi_ddot: &DVector<f64>) -> f64 {
+        let (psi, rate) = (self.psi(w), self.psi_dot(w));
+        self.weight - (self.form(rate, rate) + self.form(psi, psi_ddot.rows(0, self.modes)))
+            / self.length
+    }
+
+    /// The normal force with the tip stuck, N.
+    pub fn stick_normal(&self, w: &DVector<f64>, half: usize) -> f64 {
+        self.normal(w, &(&self.stick_acc[half % 2] * w))
+    }
+
+    /// The rate of the stick-phase normal force along `w' = A w` (`a` the stick system).
+    pub fn stick_normal_rate(&self, w: &DVector<f64>, w_dot: &DVector<f64>, half: usize) -> f64 {
+        let acc = &self.stick_acc[half % 2] * w;
+        let jerk = &self.stick_acc[half % 2] * w_dot;
+        let (psi, rate) = (self.psi(w), self.psi_dot(w));
+        let n = self.modes;
+        -(3.0 * self.form(rate, acc.rows(0, n)) + self.form(psi, jerk.rows(0, n))) / self.length
+    }
+
+    /// The system `w' = A w` of stick.
+    pub fn stick_system(&self, half: usize) -> &DMatrix<f64> {
+        &self.stick[half % 2]
+    }
+
+    /// The system `w' = A w` of the phase without friction.
+    pub fn free_system(&self, half: usize) -> &DMatrix<f64> {
+        &self.free[half % 2]
+    }
+
+    /// The slip-phase normal force with the friction `F = fhat N` (`fhat = +-mu_k`),
+    /// solved together with the accelerations:
+    /// `N = [m g - (psi_dot' H psi_dot + psi' H a0)/L] / [1 + fhat psi' H c/L]` with
+    /// `psi_ddot = a0 + c F`. `None` where the denominator is not positive (friction and
+    /// normal force cannot be solved for: a Painleve paradox).
+    pub fn slip_normal(&self, w: &DVector<f64>, half: usize, fhat: f64) -> Option<f64> {
+        let n = self.modes;
+        let a0 = self.free[half % 2].rows(n, n) * w;
+        let c = self.friction_column.rows(n, n);
+        let psi = self.psi(w);
+        let denominator = 1.0 + fhat * self.form(psi, c) / self.length;
+        (denominator > 0.0).then(|| self.normal(w, &a0) / denominator)
+    }
+
+    /// The slip equations: `w' = A0 w + b fhat N(w)`, and `N`.
+    pub fn slip_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> (DVector<f64>, f64) {
+        let normal = self.slip_normal(w, half, fhat).unwrap_or(f64::NAN);
+        let mut rate = &self.free[half % 2] * w;
+        rate.axpy(fhat * normal, &self.friction_column, 1.0);
+        (rate, normal)
+    }
+
+    /// The rate of the slip-phase normal force, from a central difference along the
+    /// solution over `dt` (a few rounding units of the step: `N` is smooth in slip).
+    pub fn slip_normal_rate(&self, w: &DVector<f64>, half: usize, fhat: f64, dt: f64) -> f64 {
+        let (rate, _) = self.slip_rate(w, half, fhat);
+        let at = |s: f64| {
+            let x = w + &rate * s;
+            self.slip_normal(&x, half, fhat).unwrap_or(f64::NAN)
+        };
+        (at(dt) - at(-dt)) / (2.0 * dt)
+    }
+
+    /// How far the bending lowers the centre of mass below the tip's contact height:
+    /// `psi' H psi / (2 m L)`, and its rate, m and m/s.
+    pub fn lowering(&self, w: &DVector<f64>) -> (f64, f64) {
+        let (psi, rate) = (self.psi(w), self.psi_dot(w));
+        let scale = self.mass * self.length;
+        (
+            self.form(psi, psi) / (2.0 * scale),
+            self.form(psi, rate) / scale,
+        )
+    }
+
+    /// `(p', psi')` per unit horizontal impulse on the tip.
+    pub fn tip_response(&self) -> &DVector<f64> {
+        &self.tip_response
+    }
+}
