@@ -175,7 +175,7 @@ impl Default for SimulationSettings {
             samples_per_cycle: 12.0,
             vertical: false,
             damping_model: DampingModel::Modal,
-            vertical_tolerance: 1e-11,
+            vertical_tolerance: 1e-10,
         }
     }
 }

@@ -72,6 +72,11 @@ enum Mode {
     Flight(Flight),
 }
 
+/// The longest slip step, in exact steps of the horizontal slip phase (which sample its
+/// fastest mode 12 times a cycle): 6 tests of the conditions a cycle of the fastest mode,
+/// whose interior minima the end rates bracket.
+const SLIP_STEP_CAP: f64 = 2.0;
+
 /// Relative precision to which an event in slip is located.
 const SLIP_EVENT_PRECISION: f64 = 1e-13;
 
@@ -171,8 +176,7 @@ impl Simulator {
             Mode::Slip(fhat) => {
                 let (w_dot, normal) = v.slip_rate(w, half, fhat);
                 let s = -fhat.signum();
-                let dt = self.step_slip * 1e-4;
-                let rate = v.slip_normal_rate(w, half, fhat, dt);
+                let rate = v.slip_normal_rate(w, half, fhat);
                 ([s * w[2 * n + 1], normal], [s * w_dot[2 * n + 1], rate])
             }
             Mode::Flight(f) => {
@@ -325,7 +329,7 @@ impl Simulator {
             return Err(SimulationError::Painleve(self.dynamics.weight));
         }
         let tol = self.settings.vertical_tolerance;
-        let mut h = self.slip_try.get().min(h_max).min(self.step_slip);
+        let mut h = self.slip_try.get().min(h_max).min(self.step_slip * SLIP_STEP_CAP);
         let (w1, h) = loop {
             let (w1, err) = extrapolation::step(&f, &f0, w0, h);
             let e = err

@@ -26,9 +26,9 @@ pub fn step(
         let mut previous = w0.clone();
         let mut current = w0 + f0 * sub;
         for _ in 1..n {
-            let next = &previous + f(&current) * (2.0 * sub);
-            previous = current;
-            current = next;
+            // previous <- previous + 2 sub f(current), then swap: the midpoint recursion
+            previous.axpy(2.0 * sub, &f(&current), 1.0);
+            std::mem::swap(&mut previous, &mut current);
         }
         // Aitken-Neville: T_jk = T_j,k-1 + (T_j,k-1 - T_j-1,k-1)/((n_j/n_j-k)^2 - 1)
         let mut next_row = Vec::with_capacity(j + 1);

@@ -113,7 +113,13 @@ impl VerticalDynamics {
 
     /// `u' H v`.
     fn form(&self, u: nalgebra::DVectorView<f64>, v: nalgebra::DVectorView<f64>) -> f64 {
-        (u.transpose() * &self.h * v)[0]
+        let mut sum = 0.0;
+        for k in 0..self.modes {
+            let column = self.h.column(k);
+            let hv: f64 = (0..self.modes).map(|i| column[i] * u[i]).sum();
+            sum += hv * v[k];
+        }
+        sum
     }
 
     /// (V1): the normal force in contact at the rates and accelerations of the modes, N.
@@ -148,36 +154,73 @@ impl VerticalDynamics {
     }
 
     /// The slip-phase normal force with the friction `F = fhat N` (`fhat = +-mu_k`),
-    /// solved together with the accelerations:
-    /// `N = [m g - (psi_dot' H psi_dot + psi' H a0)/L] / [1 + fhat psi' H c/L]` with
-    /// `psi_ddot = a0 + c F`. `None` where the denominator is not positive (friction and
-    /// normal force cannot be solved for: a Painleve paradox).
+    /// solved together with the accelerations `psi_ddot = a0 + c F`:
+    /// `N = [m g - (psi_dot' H psi_dot + psi' H a0)/L] / [1 + fhat psi' H c/L]`.
+    /// `None` where the denominator is not positive (friction and normal force cannot be
+    /// solved for: a Painleve paradox).
     pub fn slip_normal(&self, w: &DVector<f64>, half: usize, fhat: f64) -> Option<f64> {
         let n = self.modes;
         let a0 = self.free[half % 2].rows(n, n) * w;
-        let c = self.friction_column.rows(n, n);
-        let psi = self.psi(w);
-        let denominator = 1.0 + fhat * self.form(psi, c) / self.length;
-        (denominator > 0.0).then(|| self.normal(w, &a0) / denominator)
+        let normal = self.slip_normal_from(w, a0.rows(0, n), fhat);
+        (!normal.is_nan()).then_some(normal)
     }
 
-    /// The slip equations: `w' = A0 w + b fhat N(w)`, and `N`.
+    /// [`Self::slip_normal`] from the frictionless accelerations `a0` (NaN for `None`).
+    fn slip_normal_from(&self, w: &DVector<f64>, a0: nalgebra::DVectorView<f64>, fhat: f64) -> f64 {
+        let n = self.modes;
+        let (psi, rate) = (&w.as_slice()[..n], &w.as_slice()[n..2 * n]);
+        let h = self.h.as_slice(); // column-major
+        let (mut q, mut psi_hc) = (0.0, 0.0);
+        for k in 0..n {
+            let column = &h[k * n..(k + 1) * n];
+            let (mut h_rate, mut h_psi) = (0.0, 0.0);
+            for i in 0..n {
+                h_rate += column[i] * rate[i];
+                h_psi += column[i] * psi[i];
+            }
+            q += h_rate * rate[k] + h_psi * a0[k];
+            psi_hc += h_psi * self.friction_column[n + k];
+        }
+        let denominator = 1.0 + fhat * psi_hc / self.length;
+        if denominator > 0.0 {
+            (self.weight - q / self.length) / denominator
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The slip equations: `w' = A0 w + b fhat N(w)`, and `N` (NaN where it cannot be
+    /// solved for).
     pub fn slip_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> (DVector<f64>, f64) {
-        let normal = self.slip_normal(w, half, fhat).unwrap_or(f64::NAN);
+        let n = self.modes;
         let mut rate = &self.free[half % 2] * w;
+        let normal = self.slip_normal_from(w, rate.rows(n, n), fhat);
         rate.axpy(fhat * normal, &self.friction_column, 1.0);
         (rate, normal)
     }
 
-    /// The rate of the slip-phase normal force, from a central difference along the
-    /// solution over `dt` (a few rounding units of the step: `N` is smooth in slip).
-    pub fn slip_normal_rate(&self, w: &DVector<f64>, half: usize, fhat: f64, dt: f64) -> f64 {
-        let (rate, _) = self.slip_rate(w, half, fhat);
-        let at = |s: f64| {
-            let x = w + &rate * s;
-            self.slip_normal(&x, half, fhat).unwrap_or(f64::NAN)
-        };
-        (at(dt) - at(-dt)) / (2.0 * dt)
+    /// The rate of the slip-phase normal force along the slip equations: with `a = m g -
+    /// q/L`, `q = psi_dot' H psi_dot + psi' H a0` and `d = 1 + fhat psi' H c/L`,
+    /// `N' = (a' d - a d')/d^2`, `q' = 2 psi_dot' H psi_ddot + psi_dot' H a0 + psi' H a0'`,
+    /// `a0' = A0 w'` (its modal rows), `d' = fhat psi_dot' H c/L`.
+    pub fn slip_normal_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> f64 {
+        let n = self.modes;
+        let (rate, normal) = self.slip_rate(w, half, fhat);
+        let free = &self.free[half % 2];
+        let a0 = free.rows(n, n) * w;
+        let a0_rate = free.rows(n, n) * &rate;
+        let (psi, psi_dot) = (self.psi(w), self.psi_dot(w));
+        let (psi_ddot, c) = (rate.rows(n, n), self.friction_column.rows(n, n));
+        let a0v = a0.rows(0, n);
+        let q = self.form(psi_dot, psi_dot) + self.form(psi, a0v);
+        let q_rate = 2.0 * self.form(psi_dot, psi_ddot)
+            + self.form(psi_dot, a0v)
+            + self.form(psi, a0_rate.rows(0, n));
+        let d = 1.0 + fhat * self.form(psi, c) / self.length;
+        let d_rate = fhat * self.form(psi_dot, c) / self.length;
+        let a = self.weight - q / self.length;
+        debug_assert!((a / d - normal).abs() <= 1e-9 * self.weight.max(normal.abs()));
+        (-q_rate / self.length * d - a * d_rate) / (d * d)
     }
 
     /// How far the bending lowers the centre of mass below the tip's contact height:
