@@ -172,6 +172,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         ),
         ("peak friction", si(s.peak_friction, "N"), String::new()),
     ];
+    let vertical = report::walk::vertical_line(&s.vertical);
     for (name, simulated, formula) in rows {
         let line = format!("  {name:<26} {simulated:>14} {formula:>14}");
         t.push_str(line.trim_end());
@@ -184,6 +185,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         )),
         None => t.push_str("  the formula predicts no net motion (speed 0)\n"),
     }
+    t.push_str(&format!("  vertical: {vertical}\n"));
     t
 }
 

@@ -9,6 +9,26 @@ use stickslip::report::plot;
 use super::common::*;
 use super::{EXIT_OK, Failure, Outputs, SimArgs, emit};
 
+/// The flights among the samples, each as (start, end) in ms, for a shaded band.
+fn flights(samples: &[&stickslip::simulate::Sample]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for s in samples {
+        match (s.flying, start) {
+            (true, None) => start = Some(s.time),
+            (false, Some(t0)) => {
+                out.push((t0 * 1e3, s.time * 1e3));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let (Some(t0), Some(last)) = (start, samples.last()) {
+        out.push((t0 * 1e3, last.time * 1e3));
+    }
+    out
+}
+
 pub fn simulate(
     path: &Path,
     sim: &SimArgs,
@@ -177,6 +197,8 @@ pub fn simulate(
             "body_position [m]",
             "centre_of_mass [m]",
             "friction_force [N]",
+            "normal_force [N]",
+            "tip_height [m]",
             "phase",
         ];
         for s in &samples {
@@ -187,7 +209,14 @@ pub fn simulate(
                 s.body.to_string(),
                 s.centre_of_mass.to_string(),
                 s.friction.to_string(),
-                if s.slipping { "slip" } else { "stick" }.to_string(),
+                s.normal_force.to_string(),
+                s.tip_height.to_string(),
+                match (s.flying, s.slipping) {
+                    (true, _) => "flight",
+                    (false, true) => "slip",
+                    (false, false) => "stick",
+                }
+                .to_string(),
             ]));
         }
         save_csv(out, header, rows)?;
@@ -203,11 +232,18 @@ pub fn simulate(
             title: format!("{}: body position over the last periods", problem.name),
             x_label: "time (ms)".into(),
             y_label: "body position (um)".into(),
-            series: vec![plot::Series {
-                name: "body".into(),
-                points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
-                style: plot::Style::Line,
-            }],
+            series: vec![
+                plot::Series {
+                    name: "body".into(),
+                    points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
+                    style: plot::Style::Line,
+                },
+                plot::Series {
+                    name: "tip in flight".into(),
+                    points: flights(&shown),
+                    style: plot::Style::Shade,
+                },
+            ],
             labels: vec![],
         };
         let friction = plot::Chart {
@@ -224,7 +260,26 @@ pub fn simulate(
             }],
             labels: vec![],
         };
-        plot::save(out, &[staircase, friction])?;
+        let mut charts = vec![staircase, friction];
+        if settings.vertical {
+            let perf = problem.model.evaluate(&design, problem.friction);
+            let weight = perf.total_mass * stickslip::model::GRAVITY;
+            charts.push(plot::Chart {
+                title: "normal force on the tip (0 in flight)".into(),
+                x_label: "time (ms)".into(),
+                y_label: "N / (m g)".into(),
+                series: vec![plot::Series {
+                    name: "normal force".into(),
+                    points: shown
+                        .iter()
+                        .map(|s| (s.time * 1e3, s.normal_force / weight))
+                        .collect(),
+                    style: plot::Style::Line,
+                }],
+                labels: vec![],
+            });
+        }
+        plot::save(out, &charts)?;
     }
     if as_json {
         emit(&json_text(&serde_json::to_value(&r).context("json")?));

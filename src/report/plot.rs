@@ -52,6 +52,8 @@ pub enum Style {
     LineAndMarkers,
     /// A ring around each point, no line: marks points of another series.
     Rings,
+    /// Shaded bands across the panel: each point is an interval `(x_start, x_end)`.
+    Shade,
 }
 
 /// One panel: axes, lines and labelled points.
@@ -134,6 +136,7 @@ where
         chart
             .series
             .iter()
+            .filter(|s| s.style != Style::Shade)
             .flat_map(|s| s.points.iter().copied())
             .chain(chart.labels.iter().map(|l| (l.0, l.1)))
     };
@@ -160,6 +163,19 @@ where
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
             .collect();
+        if s.style == Style::Shade {
+            if pts.is_empty() {
+                continue;
+            }
+            let fill = colour.mix(0.25).filled();
+            ctx.draw_series(pts.iter().map(|&(a, b)| {
+                Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], fill)
+            }))
+            .map_err(draw_err)?
+            .label(s.name.clone())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));
+            continue;
+        }
         if s.style == Style::Rings {
             ctx.draw_series(
                 pts.iter()

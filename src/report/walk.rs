@@ -5,11 +5,37 @@ use serde_json::{Value, json};
 
 use super::optimum::status_name;
 use super::{constraint_json, evaluation_json, evaluation_table, si};
-use crate::simulate::report::SimulationReport;
+use crate::simulate::report::{SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
 use crate::walk::{WalkOptimum, end_name};
 
-/// `"validation": {"verdict", "simulated_speed", "ratio", "settled", "slip_fraction"}`.
+/// `"vertical": {"lambda", "simulated", "min_normal_force_ratio", "lift_offs",
+/// "flight_fraction"}` (the last three `null` without the vertical model).
+pub fn vertical_json(v: &VerticalFigures) -> Value {
+    json!({
+        "lambda": v.lambda,
+        "simulated": v.simulated,
+        "min_normal_force_ratio": v.min_normal_force_ratio,
+        "lift_offs": v.lift_offs,
+        "flight_fraction": v.flight_fraction,
+    })
+}
+
+/// The vertical figures in words: `Lambda 0.94; least N 0.00 m g, 2.0 lift-offs a period,
+/// flight 0.120 of it`.
+pub fn vertical_line(v: &VerticalFigures) -> String {
+    let mut s = format!("Lambda {:.3}", v.lambda);
+    match (v.min_normal_force_ratio, v.lift_offs, v.flight_fraction) {
+        (Some(n), Some(l), Some(f)) => s.push_str(&format!(
+            "; least normal force {n:.3} m g, {l:.2} lift-offs a period, in flight {f:.3} of it"
+        )),
+        _ => s.push_str(" (vertical motion not simulated: --vertical)"),
+    }
+    s
+}
+
+/// `"validation": {"verdict", "simulated_speed", "ratio", "settled", "slip_fraction",
+/// "vertical"}`.
 pub fn validation_json(v: &Validation) -> Value {
     json!({
         "verdict": v.verdict.name(),
@@ -17,6 +43,7 @@ pub fn validation_json(v: &Validation) -> Value {
         "ratio": v.ratio,
         "settled": v.settled,
         "slip_fraction": v.slip_fraction,
+        "vertical": v.vertical.as_ref().map(vertical_json),
     })
 }
 
@@ -26,8 +53,12 @@ pub fn validation_line(v: &Validation, formula_speed: f64) -> String {
         || "formula speed 0".to_string(),
         |r| format!("{:.3} of the formula", r),
     );
+    let vertical = v
+        .vertical
+        .as_ref()
+        .map_or(String::new(), |x| format!("; {}", vertical_line(x)));
     format!(
-        "simulation verdict: {} (simulated {}, formula {}, {ratio}, slip fraction {:.3}, {})",
+        "simulation verdict: {} (simulated {}, formula {}, {ratio}, slip fraction {:.3}, {}{vertical})",
         v.verdict.name(),
         si(v.simulated_speed, "m/s"),
         si(formula_speed, "m/s"),
@@ -57,6 +88,7 @@ pub fn simulated_json(r: &SimulationReport) -> Value {
         "settled": s.settled,
         "orbit_period": s.orbit_period,
         "periods": r.periods,
+        "vertical": vertical_json(&s.vertical),
         "cases": r.cases.iter().map(|c| json!({
             "damping_ratio": c.damping_ratio,
             "speed": c.speed,
@@ -121,8 +153,11 @@ pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
         _ => "NOT settled (mean of the last periods)".to_string(),
     };
     s.push_str(&format!(
-        "{} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n",
-        r.modes, r.periods, r.simulated.slip_fraction
+        "{} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n{}\n",
+        r.modes,
+        r.periods,
+        r.simulated.slip_fraction,
+        vertical_line(&r.simulated.vertical)
     ));
     if r.cases.len() > 1 {
         for c in &r.cases {
