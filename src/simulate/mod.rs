@@ -19,7 +19,7 @@ use serde::Serialize;
 
 pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
-use vertical::VerticalDynamics;
+pub use vertical::VerticalDynamics;
 use events::PhaseSolution;
 
 use crate::model::{Design, LegModel};
@@ -231,6 +231,11 @@ impl Simulator {
             }
             None => xi,
         }
+    }
+
+    /// The vertical equations, when the vertical motion is simulated.
+    pub fn vertical_dynamics(&self) -> Option<&VerticalDynamics> {
+        self.vertical.as_ref()
     }
 
     /// Exact steps per half-period in stick and in slip.
