@@ -112,10 +112,48 @@ fn simulation_model(c: &mut Criterion) {
     group.finish();
 }
 
+/// The vertical model against the horizontal one: 3 modes, 200 periods, at each shipped
+/// problem's simulation-model optimum (the target: at most twice the cost).
+fn vertical(c: &mut Criterion) {
+    use stickslip::simulate::report::simulate;
+    let mut group = c.benchmark_group("vertical");
+    group.sample_size(10);
+    for name in [
+        "pzt5a_brass_quad",
+        "pzt4_aluminium_biped",
+        "pzt5h_steel_payload",
+        "pzt5h_titanium_hexapod",
+    ] {
+        let p = problem(name);
+        let w = stickslip::walk::WalkSettings::default();
+        let o = stickslip::walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
+        let best = o.evaluation.design.to_design();
+        let mut horizontal = p.simulation;
+        horizontal.modes = 3;
+        horizontal.cycles = Some(200);
+        let vertical = stickslip::simulate::SimulationSettings {
+            vertical: true,
+            ..horizontal
+        };
+        let r = simulate(&p, &best, &vertical, None).expect("simulate");
+        eprintln!(
+            "{name}: optimum f = {:.1} Hz, Lambda {:.3}, vertical {:?}",
+            best.frequency, r.simulated.vertical.lambda, r.simulated.vertical
+        );
+        for (label, s) in [("horizontal", horizontal), ("vertical", vertical)] {
+            group.bench_function(
+                format!("200 periods, 3 modes, {label} ({name} optimum)"),
+                |b| b.iter(|| simulate(&p, &best, &s, None)),
+            );
+        }
+    }
+    group.finish();
+}
+
 // Criterion's own charts would need system fonts (the plotters build here has none).
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = model, solver, front, simulation, simulation_model
+    targets = model, solver, front, simulation, simulation_model, vertical
 }
 criterion_main!(benches);

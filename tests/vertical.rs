@@ -96,10 +96,17 @@ fn agrees_with_the_independent_implementation() {
         let what = format!("{modes} modes, f/f0 {ratio}, xi {xi}");
         // (3 modes, f/f0 4, xi 0.01 has not settled to 1e-6 after 200 periods: its steps
         // still spread by 1.3 nm, below the table's 0.01 um)
-        assert!((s.step_length * 1e6 - step).abs() <= 0.006, "{what}: step {}", s.step_length * 1e6);
+        assert!(
+            (s.step_length * 1e6 - step).abs() <= 0.006,
+            "{what}: step {}",
+            s.step_length * 1e6
+        );
         let n = v.min_normal_force_ratio.expect("simulated");
         assert!((n - min_n).abs() <= 0.006, "{what}: least N {n}");
-        assert!((v.lift_offs.expect("simulated") - lifts).abs() < 1e-9, "{what}: lift-offs");
+        assert!(
+            (v.lift_offs.expect("simulated") - lifts).abs() < 1e-9,
+            "{what}: lift-offs"
+        );
         let f = v.flight_fraction.expect("simulated");
         assert!((f - flight).abs() <= 0.006, "{what}: flight fraction {f}");
     }
@@ -117,7 +124,10 @@ fn converges_under_tolerance_halving() {
             run(&p, &d, &s).simulated.step_length
         };
         let (a, b) = (step(1e-10), step(5e-11));
-        assert!((a - b).abs() < 1e-8 * a.abs(), "{modes} modes f/f0 {ratio}: {a} vs {b}");
+        assert!(
+            (a - b).abs() < 1e-8 * a.abs(),
+            "{modes} modes f/f0 {ratio}: {a} vs {b}"
+        );
     }
 }
 
@@ -131,9 +141,15 @@ fn small_lambda_changes_little() {
     let lambda = vertical::lambda(&p.model, &d);
     assert!(lambda < 0.05, "{lambda}");
     for modes in [1, 3] {
-        let h = run(&p, &d, &settings(modes, 0.05, false)).simulated.step_length;
+        let h = run(&p, &d, &settings(modes, 0.05, false))
+            .simulated
+            .step_length;
         let v = run(&p, &d, &settings(modes, 0.05, true)).simulated;
-        assert!((v.step_length / h - 1.0).abs() < 0.005, "{modes} modes: {} vs {h}", v.step_length);
+        assert!(
+            (v.step_length / h - 1.0).abs() < 0.005,
+            "{modes} modes: {} vs {h}",
+            v.step_length
+        );
         assert!(v.vertical.lift_offs == Some(0.0));
     }
 }
@@ -147,7 +163,11 @@ fn vertical_off_is_horizontal() {
     assert!(!off.vertical.simulated && off.vertical.min_normal_force_ratio.is_none());
     assert!((off.vertical.lambda - vertical::lambda(&p.model, &d)).abs() == 0.0);
     // VERTICAL.md's horizontal step at f/f0 = 2, xi = 0.01, one mode: 74.93 um.
-    assert!((off.step_length * 1e6 - 74.93).abs() <= 0.006, "{}", off.step_length);
+    assert!(
+        (off.step_length * 1e6 - 74.93).abs() <= 0.006,
+        "{}",
+        off.step_length
+    );
 }
 
 /// A constructed flight: no drive, the one-mode leg ringing freely, the centre of mass
@@ -189,14 +209,19 @@ fn flight_time_follows_the_ballistic_equation() {
     let omega = (dy.stiffness[0] / dy.effective_mass(Phase::Slip(1.0))[(0, 0)]).sqrt();
     let height = |t: f64| {
         let psi = psi0 * (omega * t).cos() + rate0 / omega * (omega * t).sin();
-        -low + throw * t - 0.5 * GRAVITY * t * t + v.h[(0, 0)] * psi * psi / (2.0 * v.mass * v.length)
+        -low + throw * t - 0.5 * GRAVITY * t * t
+            + v.h[(0, 0)] * psi * psi / (2.0 * v.mass * v.length)
     };
     // the ballistic time 2 v/g brackets the root from above (the ringing adds height)
     let (mut lo, mut hi) = (0.5 * throw / GRAVITY, 4.0 * throw / GRAVITY);
     assert!(height(lo) > 0.0 && height(hi) < 0.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if height(mid) > 0.0 { lo = mid } else { hi = mid }
+        if height(mid) > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let landed = landed.expect("the tip lands");
     assert!((landed - lo).abs() < 1e-9 * lo, "{landed} vs {lo}");
@@ -242,7 +267,10 @@ fn pinned_energy_leaves_the_documented_residual() {
     let gamma = perf.total_mass * GRAVITY * g11 / (perf.modal_stiffness * l);
     let ratio = residual / work;
     eprintln!("pinned residual {ratio:.3e}, gamma {gamma:.3e}");
-    assert!(ratio < gamma && ratio > 0.01 * gamma, "residual {ratio} against gamma {gamma}");
+    assert!(
+        ratio < gamma && ratio > 0.01 * gamma,
+        "residual {ratio} against gamma {gamma}"
+    );
     assert_eq!(vs.state.phase, Phase::Stick);
 }
 
@@ -261,7 +289,10 @@ fn rayleigh_damping_holds_its_two_ratios() {
     s.validate().expect("valid");
     let sim = Simulator::new(&p.model, &d, &s, f64::NAN).expect("sim");
     let modes = sim.dynamics.phase_modes(Phase::Stick);
-    assert!((modes[0].1 - 0.02).abs() < 1e-9 && (modes[1].1 - 0.05).abs() < 1e-9, "{modes:?}");
+    assert!(
+        (modes[0].1 - 0.02).abs() < 1e-9 && (modes[1].1 - 0.05).abs() < 1e-9,
+        "{modes:?}"
+    );
     let r = run(&p, &d, &s);
     assert!((r.damping_ratio - 0.02).abs() < 1e-6, "{}", r.damping_ratio);
 }
@@ -274,14 +305,50 @@ fn rayleigh_keys_are_read_and_checked() {
     assert!(ok.simulation.vertical);
     assert_eq!(
         ok.simulation.damping_model,
-        DampingModel::Rayleigh { ratios: [0.01, 0.02], frequencies: [100.0, 1000.0] }
+        DampingModel::Rayleigh {
+            ratios: [0.01, 0.02],
+            frequencies: [100.0, 1000.0]
+        }
     );
     let bad = with("damping_model = \"rayleigh\"\nrayleigh_ratios = [0.01, 0.02]\nrayleigh_frequencies = [\"1 kHz\", \"100 Hz\"]\n")
         .expect_err("frequencies out of order");
     let text = bad.to_string();
-    assert!(text.contains("simulation.rayleigh_frequencies") && text.contains("first below"), "{text}");
+    assert!(
+        text.contains("simulation.rayleigh_frequencies") && text.contains("first below"),
+        "{text}"
+    );
     let missing = with("damping_model = \"rayleigh\"\n").expect_err("no ratios");
     assert!(missing.to_string().contains("rayleigh_ratios"), "{missing}");
     let stray = with("rayleigh_ratios = [0.01, 0.02]\n").expect_err("not rayleigh");
     assert!(stray.to_string().contains("needs damping_model"), "{stray}");
+}
+
+/// The modal convention per phase: one mode, `C = 2 xi sqrt(K M)` damps the stuck leg at
+/// `xi` and the free-tip leg (slip, flight), of mass `M_s = M - D^2/m`, at
+/// `C/(2 sqrt(K M_s)) = xi sqrt(M/M_s)`, about `2 xi/sqrt(zeta)`: 0.11 for A at 0.01
+/// (VERTICAL.md).
+#[test]
+fn modal_damping_per_phase() {
+    let (p, d) = design_a(3.0);
+    let sim = Simulator::new(&p.model, &d, &settings(1, 0.01, false), 0.01).expect("sim");
+    let dy = &sim.dynamics;
+    let stick = dy.phase_modes(Phase::Stick);
+    let slip = dy.phase_modes(Phase::Slip(1.0));
+    let m = dy.modal_mass[(0, 0)];
+    let m_s = dy.effective_mass(Phase::Slip(1.0))[(0, 0)];
+    assert!((stick[0].1 - 0.01).abs() < 1e-12, "{stick:?}");
+    assert!(
+        (slip[0].1 - 0.01 * (m / m_s).sqrt()).abs() < 1e-12,
+        "{slip:?}"
+    );
+    assert!((slip[0].1 - 0.11).abs() < 0.005, "{slip:?}");
+    for modes in [1, 3] {
+        let sim = Simulator::new(&p.model, &d, &settings(modes, 0.01, false), 0.01).expect("sim");
+        let dy = &sim.dynamics;
+        eprintln!("{modes} modes: stick {:?}", dy.phase_modes(Phase::Stick));
+        eprintln!(
+            "{modes} modes: slip  {:?}",
+            dy.phase_modes(Phase::Slip(1.0))
+        );
+    }
 }

@@ -80,7 +80,10 @@ impl DampingModel {
         else {
             return None;
         };
-        let (w1, w2) = (2.0 * std::f64::consts::PI * f1, 2.0 * std::f64::consts::PI * f2);
+        let (w1, w2) = (
+            2.0 * std::f64::consts::PI * f1,
+            2.0 * std::f64::consts::PI * f2,
+        );
         let beta = 2.0 * (x2 * w2 - x1 * w1) / (w2 * w2 - w1 * w1);
         let alpha = 2.0 * x1 * w1 - beta * w1 * w1;
         Some((alpha, beta))

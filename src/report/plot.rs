@@ -168,9 +168,10 @@ where
                 continue;
             }
             let fill = colour.mix(0.25).filled();
-            ctx.draw_series(pts.iter().map(|&(a, b)| {
-                Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], fill)
-            }))
+            ctx.draw_series(
+                pts.iter()
+                    .map(|&(a, b)| Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], fill)),
+            )
             .map_err(draw_err)?
             .label(s.name.clone())
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));

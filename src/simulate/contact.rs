@@ -171,7 +171,10 @@ impl Simulator {
                 let (hold, hold_rate) = (row.dot(w), row.dot(&w_dot));
                 let normal = mu * v.stick_normal(w, half);
                 let rate = mu * v.stick_normal_rate(w, &w_dot, half);
-                ([normal - hold, normal + hold], [rate - hold_rate, rate + hold_rate])
+                (
+                    [normal - hold, normal + hold],
+                    [rate - hold_rate, rate + hold_rate],
+                )
             }
             Mode::Slip(fhat) => {
                 let (w_dot, normal) = v.slip_rate(w, half, fhat);
@@ -329,7 +332,11 @@ impl Simulator {
             return Err(SimulationError::Painleve(self.dynamics.weight));
         }
         let tol = self.settings.vertical_tolerance;
-        let mut h = self.slip_try.get().min(h_max).min(self.step_slip * SLIP_STEP_CAP);
+        let mut h = self
+            .slip_try
+            .get()
+            .min(h_max)
+            .min(self.step_slip * SLIP_STEP_CAP);
         let (w1, h) = loop {
             let (w1, err) = extrapolation::step(&f, &f0, w0, h);
             let e = err
@@ -539,7 +546,8 @@ impl Simulator {
                     }
                     let next = self.after_vertical_event(mode, which, &w, t1)?;
                     // a new flight, also one that starts at once after a touchdown
-                    tally.lift_offs += usize::from(next.flight.is_some() && next.flight != vs.flight);
+                    tally.lift_offs +=
+                        usize::from(next.flight.is_some() && next.flight != vs.flight);
                     next
                 }
             };

@@ -83,9 +83,7 @@ impl LegDynamics {
                 .map(|s| perf.bending_stiffness * s.beta.powi(4) / length.powi(3)),
         );
         let damping = match damping.rayleigh_coefficients() {
-            Some((alpha, beta)) => {
-                &modal_mass * alpha + DMatrix::from_diagonal(&stiffness) * beta
-            }
+            Some((alpha, beta)) => &modal_mass * alpha + DMatrix::from_diagonal(&stiffness) * beta,
             None => DMatrix::from_fn(modes, modes, |n, k| {
                 if n == k {
                     2.0 * xi * (stiffness[n] * modal_mass[(n, n)]).sqrt()

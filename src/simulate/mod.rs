@@ -19,8 +19,8 @@ use serde::Serialize;
 
 pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
-pub use vertical::VerticalDynamics;
 use events::PhaseSolution;
+pub use vertical::VerticalDynamics;
 
 use crate::model::{Design, LegModel};
 

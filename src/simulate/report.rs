@@ -24,7 +24,13 @@ pub struct VerticalFigures {
 
 impl VerticalFigures {
     /// The figures of the records `last` of a run with the vertical model or without.
-    fn of(records: &[super::PeriodRecord], lambda: f64, simulated: bool, weight: f64, period: f64) -> Self {
+    fn of(
+        records: &[super::PeriodRecord],
+        lambda: f64,
+        simulated: bool,
+        weight: f64,
+        period: f64,
+    ) -> Self {
         let count = records.len().max(1) as f64;
         let figure = |x: f64| simulated.then_some(x);
         VerticalFigures {

@@ -71,7 +71,8 @@ impl VerticalDynamics {
         let rows = |phase, s0| dynamics.system(phase, s0).rows(n, n).into_owned();
         let offsets = [0.0, -1.0];
         let free = offsets.map(|s0| dynamics.system(Phase::Slip(0.0), s0));
-        let friction_column = (dynamics.system(Phase::Slip(1.0), 0.0) - &free[0]).column(2 * n + 2)
+        let friction_column = (dynamics.system(Phase::Slip(1.0), 0.0) - &free[0])
+            .column(2 * n + 2)
             .into_owned();
         let mut full = DMatrix::zeros(n + 1, n + 1);
         full[(0, 0)] = dynamics.mass;
@@ -125,8 +126,8 @@ impl VerticalDynamics {
     /// (V1): the normal force in contact at the rates and accelerations of the modes, N.
     pub fn normal(&self, w: &DVector<f64>, psi_ddot: &DVector<f64>) -> f64 {
         let (psi, rate) = (self.psi(w), self.psi_dot(w));
-        self.weight - (self.form(rate, rate) + self.form(psi, psi_ddot.rows(0, self.modes)))
-            / self.length
+        self.weight
+            - (self.form(rate, rate) + self.form(psi, psi_ddot.rows(0, self.modes))) / self.length
     }
 
     /// The normal force with the tip stuck, N.
