@@ -14,22 +14,7 @@ use stickslip::simulate::{
 
 /// VERTICAL.md's design A: PZT-5A on brass, Wang rule, h_p 127 um, L 10 mm, b 2 mm, one leg,
 /// 1 g body, 100 V, mu 0.2 (f0 = 106.86 Hz).
-const DESIGN_A: &str = r#"
-[materials]
-piezo = { youngs_modulus = "61 GPa", density = "7750 kg/m^3", d31 = "-171 pm/V", max_field = "1 V/um" }
-metal = { youngs_modulus = "100 GPa", density = "8500 kg/m^3" }
-[robot]
-legs = 1
-body_mass = "1 g"
-[substrate]
-friction = 0.2
-[design]
-piezo_thickness = "127 um"
-leg_length = "10 mm"
-leg_width = "2 mm"
-voltage = "100 V"
-frequency = "1 kHz"
-"#;
+const DESIGN_A: &str = include_str!("fixtures/design_a.toml");
 
 fn design_a(ratio: f64) -> (Problem, Design<f64>) {
     let p = Problem::from_toml(DESIGN_A, "A").expect("valid");

@@ -1,6 +1,6 @@
 //! The event-driven run of the vertical model (docs/MODEL.md, "Vertical motion"): stick and
-//! flight are linear and advanced exactly ([`PhaseSolution`]); slip, whose friction
-//! `mu_k N(t)` depends on the state, by extrapolation steps ([`extrapolation`]). In every
+//! flight are linear and advanced exactly (`PhaseSolution`); slip, whose friction
+//! `mu_k N(t)` depends on the state, by extrapolation steps (`extrapolation.rs`). In every
 //! phase the conditions for it to go on are functions `g >= 0` of the augmented state with
 //! known rates: stick `mu_s N -+ F_hold`, slip `-sign(F) p'` and `N`, flight the tip height.
 //! Each step tests them at its end and at every interior minimum its end rates bracket
