@@ -75,7 +75,9 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
         s.modes = m as usize;
     }
     if let Some(x) = &a.damping_ratio {
+        // a modal ratio from the command line replaces the file's damping, of either model
         s.damping_ratio = damping(x)?;
+        s.damping_model = stickslip::problem::DampingModel::Modal;
     }
     if let Some(x) = a.static_friction {
         s.static_friction = x;
@@ -96,6 +98,7 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
         s.settle = x;
     }
     s.require_settled |= a.require_settled;
+    s.vertical |= a.vertical;
     s.validate().map_err(|e| {
         Failure::input(anyhow::anyhow!(
             "--{} must be {}, got {}",
@@ -169,6 +172,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         ),
         ("peak friction", si(s.peak_friction, "N"), String::new()),
     ];
+    let vertical = report::walk::vertical_line(&s.vertical);
     for (name, simulated, formula) in rows {
         let line = format!("  {name:<26} {simulated:>14} {formula:>14}");
         t.push_str(line.trim_end());
@@ -181,6 +185,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         )),
         None => t.push_str("  the formula predicts no net motion (speed 0)\n"),
     }
+    t.push_str(&format!("  vertical: {vertical}\n"));
     t
 }
 
