@@ -17,6 +17,7 @@
 //!   answer: [`verdict`]; the fastest leg that walks in simulation: [`walk::optimize`].
 //! - **Regression checks** of optimal designs: [`check`].
 //! - **Units** of problem files: [`units`]; **materials**: [`materials`].
+//! - **Stopping a long run** from another thread (Ctrl-C in a notebook): [`cancel`].
 //!
 //! ```
 //! use stickslip::evaluate::Evaluation;
@@ -60,6 +61,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cancel;
 pub mod check;
 pub mod constraints;
 pub mod evaluate;

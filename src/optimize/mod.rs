@@ -247,6 +247,7 @@ pub fn optimize_from(
         .into_par_iter()
         .enumerate()
         .map(|(i, x0)| {
+            crate::cancel::checkpoint();
             let r = run_start(nlp, x0, i, settings);
             progress();
             r

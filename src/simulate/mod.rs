@@ -435,6 +435,7 @@ impl Simulator {
         let mut records = Vec::with_capacity(cycles.min(4096));
         let t0 = state.time;
         for k in 0..cycles {
+            crate::cancel::checkpoint();
             let body0 = self.body(&state);
             let mut peak = self.friction(&state).abs();
             let end = t0 + (k + 1) as f64 * self.dynamics.period;

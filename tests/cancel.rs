@@ -1,0 +1,92 @@
+//! Cancellation: a raised flag stops a run at its next checkpoint, in the thread that
+//! watches it and in a rayon pool's workers; a lowered one changes nothing.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use stickslip::cancel::{self, Cancelled};
+use stickslip::optimize::{self, OptimizeSettings};
+use stickslip::problem::Problem;
+use stickslip::walk::{self, WalkSettings};
+
+fn quad() -> Problem {
+    Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml")).expect("valid")
+}
+
+/// A pool whose workers watch `flag`, as an interactive caller builds it.
+fn pool(flag: &cancel::CancelFlag) -> rayon::ThreadPool {
+    let flag = flag.clone();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .start_handler(move |_| cancel::watch(Some(flag.clone())))
+        .build()
+        .expect("a pool")
+}
+
+#[test]
+fn a_raised_flag_stops_a_simulation_at_its_first_period() {
+    let problem = quad();
+    let design = *problem.require_design().expect("a design");
+    let flag = Arc::new(AtomicBool::new(true));
+    cancel::watch(Some(flag.clone()));
+    let run = catch_unwind(|| {
+        stickslip::simulate::report::simulate(&problem, &design, &problem.simulation, None)
+    });
+    cancel::watch(None);
+    let payload = run.expect_err("the run unwinds");
+    assert_eq!(payload.downcast_ref::<Cancelled>(), Some(&Cancelled));
+    // watching nothing, the same call runs to its end
+    let r = stickslip::simulate::report::simulate(&problem, &design, &problem.simulation, None);
+    assert!(r.is_ok());
+}
+
+#[test]
+fn a_flag_lowered_throughout_leaves_the_optimum_unchanged() {
+    let problem = quad();
+    let settings = OptimizeSettings::default();
+    let plain = optimize::optimize(&problem, &settings, &|| {}).expect("bounds");
+    let flag = Arc::new(AtomicBool::new(false));
+    let watched = pool(&flag)
+        .install(|| optimize::optimize(&problem, &settings, &|| {}))
+        .expect("bounds");
+    // the same starts in the same order: the same design to the last bit
+    assert_eq!(plain.evaluation.design, watched.evaluation.design);
+}
+
+#[test]
+fn raising_the_flag_mid_run_stops_the_simulation_model_within_a_second() {
+    let problem = quad();
+    let flag = Arc::new(AtomicBool::new(false));
+    let pool = pool(&flag);
+    let raiser = {
+        let flag = flag.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(300));
+            flag.store(true, Ordering::Relaxed);
+            Instant::now()
+        })
+    };
+    // the whole optimum takes about 9 s on 2 cores (README); cancelled it must end soon
+    // after the flag: a checkpoint each simulated period, each period well under a second
+    let run = catch_unwind(AssertUnwindSafe(|| {
+        pool.install(|| {
+            walk::optimize(
+                &problem,
+                &problem.simulation,
+                &WalkSettings::default(),
+                &|| {},
+            )
+        })
+    }));
+    let ended = Instant::now();
+    let raised = raiser.join().expect("the raiser");
+    let payload = run.expect_err("the run unwinds");
+    assert!(payload.downcast_ref::<Cancelled>().is_some());
+    let lag = ended.saturating_duration_since(raised);
+    assert!(
+        lag < Duration::from_secs(1),
+        "stopped {lag:?} after the flag"
+    );
+}
