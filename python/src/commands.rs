@@ -1,0 +1,251 @@
+//! Each command's result as the JSON document the command line prints with `--json`, from
+//! the crate's own report builders (`stickslip::report`). Only the few keys the command line
+//! wraps around them are written here; `tests/test_parity.py` compares every document with
+//! the binary's on every shipped problem, so a drift fails there.
+
+use serde_json::{Value, json};
+
+use stickslip::evaluate::Evaluation;
+use stickslip::model::Design;
+use stickslip::optimize::{self, OptimizeSettings, Status};
+use stickslip::pareto::{self, ParetoError, ParetoSettings};
+use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
+use stickslip::report::study::answer_json;
+use stickslip::report::{self, walk::validation_json};
+use stickslip::study::{Answer, Optimiser};
+use stickslip::walk::{self, WalkError, WalkSettings};
+use stickslip::{rank, sweep, verdict};
+
+use crate::failure::Failure;
+
+/// The options of the commands that optimise (the command line's `--starts`, `--seed`,
+/// `--model`, `--no-validate`).
+#[derive(Debug, Clone, Copy)]
+pub struct Run {
+    /// Multistart points.
+    pub starts: usize,
+    /// Seed of the starts.
+    pub seed: u64,
+    /// The model asked for; `None`: the file's `[optimize] model`, else the command's own.
+    pub model: Option<SpeedModel>,
+    /// Whether formula answers are simulated for their verdict.
+    pub validate: bool,
+}
+
+impl Run {
+    fn model(&self, problem: &Problem, default: SpeedModel) -> SpeedModel {
+        self.model.or(problem.speed_model).unwrap_or(default)
+    }
+
+    fn formula(&self) -> OptimizeSettings {
+        OptimizeSettings::default()
+            .with_starts(self.starts)
+            .with_seed(self.seed)
+    }
+
+    fn walk(&self) -> WalkSettings {
+        WalkSettings {
+            starts: self.starts,
+            seed: self.seed,
+            ..Default::default()
+        }
+    }
+
+    fn optimiser(&self, problem: &Problem, default: SpeedModel) -> Optimiser {
+        match self.model(problem, default) {
+            SpeedModel::Formula => Optimiser::Formula(self.formula()),
+            SpeedModel::Simulation => Optimiser::Simulation(self.walk()),
+        }
+    }
+}
+
+/// `materials --json`.
+pub fn materials() -> Value {
+    json!({ "piezos": stickslip::materials::piezos(), "metals": stickslip::materials::metals() })
+}
+
+/// `evaluate --json` of `design`; with `settings`, the simulation's verdict too.
+pub fn evaluate(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: Option<&SimulationSettings>,
+) -> Result<Value, Failure> {
+    let mut out = report::evaluation_json(&Evaluation::new(problem, design));
+    if let Some(s) = settings {
+        let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
+        out["validation"] = validation_json(&v);
+    }
+    Ok(out)
+}
+
+/// `optimize --json` in the run's model (default: simulation).
+pub fn optimize(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    run: &Run,
+) -> Result<Value, Failure> {
+    if run.model(problem, SpeedModel::Simulation) == SpeedModel::Formula {
+        return formula_optimum(problem, settings, run);
+    }
+    match walk::optimize(problem, settings, &run.walk(), &|| {}) {
+        Ok(o) => Ok(report::walk::walk_json(&o)),
+        Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
+        Err(e @ WalkError::Infeasible(_)) => Ok(
+            json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()}),
+        ),
+    }
+}
+
+fn formula_optimum(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    run: &Run,
+) -> Result<Value, Failure> {
+    let o = optimize::optimize(problem, &run.formula(), &|| {})?;
+    let mut out = json!({"model": "formula"});
+    merge(&mut out, report::optimum::optimum_json(&o));
+    if run.validate && o.status != Status::Infeasible {
+        let design = o.evaluation.design.to_design();
+        let (v, _) = verdict::validate(problem, &design, settings).map_err(Failure::simulation)?;
+        out["validation"] = validation_json(&v);
+    }
+    Ok(out)
+}
+
+/// Appends `extra`'s keys to the object `out`, in order.
+fn merge(out: &mut Value, extra: Value) {
+    if let (Some(o), Value::Object(e)) = (out.as_object_mut(), extra) {
+        o.extend(e);
+    }
+}
+
+/// One point of a front: its target, its answer, the formula's KKT residual.
+fn front_json(tau: f64, answer: &Answer, kkt: Option<f64>) -> Value {
+    let mut j = answer_json(json!({ "tau": tau }), answer);
+    if let Some(k) = kkt {
+        j["kkt_residual"] = json!(k);
+    }
+    j
+}
+
+fn formula_point(p: &pareto::FrontPoint) -> Value {
+    let answer = Answer {
+        model: SpeedModel::Formula,
+        evaluation: p.evaluation.clone(),
+        status: Some(p.status),
+        active: Vec::new(),
+        simulation: p.simulation.clone(),
+    };
+    front_json(p.tau, &answer, Some(p.kkt_residual))
+}
+
+/// `pareto --json` (default model: formula); the problem's `[simulation]` is the study's.
+pub fn pareto(
+    problem: &Problem,
+    points: usize,
+    tolerance_range: Option<(f64, f64)>,
+    run: &Run,
+) -> Result<Value, Failure> {
+    let settings = ParetoSettings {
+        points,
+        tolerance_range,
+        optimize: run.formula(),
+    };
+    let model = run.model(problem, SpeedModel::Formula);
+    let mut front = pareto::pareto(problem, &settings).map_err(pareto_failure)?;
+    let (rows, dropped) = if model == SpeedModel::Simulation {
+        let w = stickslip::study::continuation(&run.walk());
+        let (points, dropped) =
+            pareto::simulated_front(problem, &front, &w, &|| {}).map_err(pareto_failure)?;
+        let rows: Vec<Value> = points
+            .iter()
+            .map(|p| front_json(p.tau, &p.answer, None))
+            .collect();
+        (rows, dropped)
+    } else {
+        if run.validate {
+            pareto::validate(problem, &mut front);
+        }
+        (front.points.iter().map(formula_point).collect(), front.dropped)
+    };
+    Ok(json!({
+        "model": model.name(),
+        "points": rows,
+        "anchors": {"fastest": formula_point(&front.fastest), "most_tolerant": formula_point(&front.most_tolerant)},
+        "dropped": dropped,
+    }))
+}
+
+fn pareto_failure(e: ParetoError) -> Failure {
+    match e {
+        ParetoError::Problem(e) => Failure::Problem(e),
+        e @ ParetoError::Infeasible(_) => Failure::Infeasible(e.to_string()),
+        e => Failure::input(Some("tolerance_range"), e),
+    }
+}
+
+/// `rank --json` (default model: simulation); the problem's `[simulation]` is the study's.
+pub fn rank(
+    problem: &Problem,
+    piezos: &[String],
+    metals: &[String],
+    run: &Run,
+) -> Result<Value, Failure> {
+    let optimiser = run.optimiser(problem, SpeedModel::Simulation);
+    let ranked = rank::rank(problem, piezos, metals, &optimiser, run.validate, &|| {})
+        .map_err(|e| match e {
+            rank::RankError::Problem(e) => Failure::Problem(e),
+            e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
+        })?;
+    let rows: Vec<Value> = ranked
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
+            answer_json(head, &r.answer)
+        })
+        .collect();
+    Ok(json!({ "model": optimiser.model().name(), "ranking": rows }))
+}
+
+/// What `sweep` moves: the parameter, its values in SI, and whether it re-optimises.
+pub struct SweepRequest {
+    /// The parameter.
+    pub param: sweep::SweepParameter,
+    /// First value, SI.
+    pub from: f64,
+    /// Last value, SI.
+    pub to: f64,
+    /// Number of values.
+    pub steps: usize,
+    /// Re-optimise at each value.
+    pub optimize: bool,
+}
+
+/// `sweep --json` (optimising default model: simulation).
+pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, Failure> {
+    let values = sweep::values(req.param, req.from, req.to, req.steps);
+    let optimiser = run.optimiser(problem, SpeedModel::Simulation);
+    let points = sweep::sweep(
+        problem,
+        req.param,
+        &values,
+        req.optimize.then_some(&optimiser),
+        run.validate,
+        &|| {},
+    )
+    .map_err(|e| match e {
+        sweep::SweepError::Problem(e) => Failure::Problem(e),
+        e => Failure::input(Some("param"), e),
+    })?;
+    let rows: Vec<Value> = points
+        .iter()
+        .map(|p| answer_json(json!({"value": p.value}), &p.answer))
+        .collect();
+    Ok(json!({
+        "parameter": req.param.name(),
+        "unit": req.param.dimension().si_unit(),
+        "optimize": req.optimize,
+        "points": rows,
+    }))
+}

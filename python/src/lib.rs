@@ -1,0 +1,229 @@
+//! `stickslip._native`: the engine of the `stickslip` crate for Python. The public API, its
+//! keyword arguments and docstrings are in `stickslip/__init__.py`, which hands each call's
+//! arguments over as one dict; this module runs the engine (off the GIL, answering Ctrl-C)
+//! and returns the command line's JSON documents as dicts, trajectories as numpy arrays.
+
+mod commands;
+mod convert;
+mod failure;
+mod options;
+mod run;
+
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use stickslip::problem::Problem;
+use stickslip::simulate::report as simulation;
+use stickslip::units::Dimension;
+
+use convert::to_python;
+use failure::Failure;
+use options::Options;
+
+/// A checked problem (the engine's `Problem`).
+#[pyclass(name = "Problem", module = "stickslip._native", frozen)]
+struct NativeProblem {
+    problem: Problem,
+}
+
+/// A document as a Python object.
+fn document<'py>(py: Python<'py>, v: PyResult<serde_json::Value>) -> PyResult<Bound<'py, PyAny>> {
+    to_python(py, &v?)
+}
+
+#[pymethods]
+impl NativeProblem {
+    /// Reads and checks a problem file.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let loaded = py.detach(|| Problem::from_file(&path));
+        loaded
+            .map(|problem| NativeProblem { problem })
+            .map_err(|e| failure::load_error(py, e))
+    }
+
+    /// Checks a problem given as TOML text.
+    #[staticmethod]
+    fn from_toml(py: Python<'_>, text: &str, name: &str) -> PyResult<Self> {
+        Problem::from_toml(text, name)
+            .map(|problem| NativeProblem { problem })
+            .map_err(|e| Failure::Problem(e).into_pyerr(py))
+    }
+
+    /// The problem's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.problem.name.clone()
+    }
+
+    fn evaluate<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let design = o.design(&self.problem)?;
+        let settings = o.run()?.validate.then(|| o.simulation(&self.problem)).transpose()?;
+        let problem = self.problem.clone();
+        document(py, run::run(py, o.threads()?, move || {
+            commands::evaluate(&problem, &design, settings.as_ref())
+        }))
+    }
+
+    fn optimize<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let (settings, r) = (o.simulation(&self.problem)?, o.run()?);
+        let problem = self.problem.clone();
+        document(py, run::run(py, o.threads()?, move || {
+            commands::optimize(&problem, &settings, &r)
+        }))
+    }
+
+    fn pareto<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let points = o.count("points", 2..=10_000)?.unwrap_or(25) as usize;
+        let range = match o.get("tolerance_range")? {
+            None => None,
+            Some(r) => match r.extract::<(f64, f64)>()? {
+                (a, b) if a.is_finite() && b.is_finite() && a > 0.0 && a <= b => Some((a, b)),
+                r => return Err(o.bad("tolerance_range", format!("needs 0 < A <= B, got {r:?}"))),
+            },
+        };
+        let (problem, r) = (self.study_problem(&o)?, o.run()?);
+        document(py, run::run(py, o.threads()?, move || {
+            commands::pareto(&problem, points, range, &r)
+        }))
+    }
+
+    fn rank<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let (piezos, metals) = (o.texts("piezos")?, o.texts("metals")?);
+        let (problem, r) = (self.study_problem(&o)?, o.run()?);
+        document(py, run::run(py, o.threads()?, move || {
+            commands::rank(&problem, &piezos, &metals, &r)
+        }))
+    }
+
+    fn sweep<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let name = o.text("param")?.ok_or_else(|| o.bad("param", "is required"))?;
+        let param = stickslip::sweep::SweepParameter::from_name(&name)
+            .map_err(|e| o.bad("param", e))?;
+        let value = |key| {
+            o.quantity(key, param.dimension())?
+                .ok_or_else(|| o.bad(key, "is required"))
+        };
+        let req = commands::SweepRequest {
+            param,
+            from: value("from")?,
+            to: value("to")?,
+            steps: o.count("steps", 1..=100_000)?.unwrap_or(21) as usize,
+            optimize: o.flag("optimize", false)?,
+        };
+        let (problem, r) = (self.study_problem(&o)?, o.run()?);
+        document(py, run::run(py, o.threads()?, move || {
+            commands::sweep(&problem, &req, &r)
+        }))
+    }
+
+    /// `simulate --json` of the design, and its trajectory as arrays (`None` without
+    /// `trajectory`).
+    fn simulate<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
+        let keep = o.flag("trajectory", true)?;
+        if keep {
+            trajectory_fits(&self.problem, &design, &settings)
+                .map_err(|f| f.into_pyerr(py))?;
+        }
+        let problem = self.problem.clone();
+        let (report, samples) = run::run(py, o.threads()?, move || {
+            let mut samples = Vec::new();
+            let r = simulation::simulate(&problem, &design, &settings, keep.then_some(&mut samples))
+                .map_err(Failure::simulation)?;
+            Ok((r, samples))
+        })?;
+        let json = serde_json::to_value(&report).map_err(|e| failure::internal(e.to_string()))?;
+        let arrays = if keep { trajectory(py, &samples)?.into_any() } else { py.None().into_bound(py) };
+        Ok((to_python(py, &json)?, arrays))
+    }
+
+    /// `simulate --frequency-scan A B N --json` of the design.
+    fn frequency_scan<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+        let (py, o) = (opts.py(), Options::new(opts));
+        let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
+        let frequency = |key| match o.quantity(key, Dimension::FREQUENCY)? {
+            Some(f) if f > 0.0 => Ok(f),
+            f => Err(o.bad(key, format!("must be a positive frequency, got {f:?}"))),
+        };
+        let (low, high) = (frequency("low")?, frequency("high")?);
+        if low > high {
+            return Err(o.bad("low", format!("{low} Hz exceeds high = {high} Hz")));
+        }
+        let count = o.count("count", 1..=10_000)?.unwrap_or(21) as usize;
+        let problem = self.problem.clone();
+        let scan = run::run(py, o.threads()?, move || {
+            simulation::frequency_scan(&problem, &design, &settings, low, high, count)
+                .map_err(Failure::simulation)
+        })?;
+        to_python(py, &serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?)
+    }
+}
+
+impl NativeProblem {
+    /// The problem of a study: its `[simulation]` overridden by the arguments.
+    fn study_problem(&self, o: &Options<'_>) -> PyResult<Problem> {
+        let mut problem = self.problem.clone();
+        problem.simulation = o.simulation(&self.problem)?;
+        Ok(problem)
+    }
+}
+
+/// Refuses a trajectory that would not fit in memory: every exact step is a sample.
+fn trajectory_fits(
+    problem: &Problem,
+    design: &stickslip::model::Design<f64>,
+    settings: &stickslip::problem::SimulationSettings,
+) -> Result<(), Failure> {
+    const MAX_SAMPLES: f64 = 5e6;
+    let xi = settings.damping_ratio.cases()[0];
+    let sim = stickslip::simulate::Simulator::new(&problem.model, design, settings, xi)
+        .map_err(Failure::simulation)?;
+    let (stick, slip) = sim.steps_per_half();
+    let cycles = settings.cycles.unwrap_or(settings.max_cycles);
+    let estimate = cycles as f64 * 2.0 * stick.max(slip);
+    if estimate > MAX_SAMPLES {
+        return Err(Failure::input(
+            Some("trajectory"),
+            format!("would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer cycles or max_cycles, or trajectory=False"),
+        ));
+    }
+    Ok(())
+}
+
+/// The samples as one numpy array per quantity (SI), and the phase as booleans.
+fn trajectory<'py>(py: Python<'py>, samples: &[stickslip::simulate::Sample]) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    let column = |f: fn(&stickslip::simulate::Sample) -> f64| {
+        samples.iter().map(f).collect::<Vec<f64>>().into_pyarray(py)
+    };
+    out.set_item("time", column(|s| s.time))?;
+    out.set_item("voltage", column(|s| s.voltage))?;
+    out.set_item("tip", column(|s| s.tip))?;
+    out.set_item("body", column(|s| s.body))?;
+    out.set_item("centre_of_mass", column(|s| s.centre_of_mass))?;
+    out.set_item("friction", column(|s| s.friction))?;
+    let slipping: Vec<bool> = samples.iter().map(|s| s.slipping).collect();
+    out.set_item("slipping", slipping.into_pyarray(py))?;
+    Ok(out)
+}
+
+/// `materials --json`.
+#[pyfunction]
+fn materials(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    to_python(py, &commands::materials())
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeProblem>()?;
+    m.add_function(wrap_pyfunction!(materials, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,221 @@
+//! Keyword arguments (handed over as one dict by `stickslip/__init__.py`) to the engine's
+//! settings, each checked as the command line checks its flag; a bad one raises
+//! `ProblemError` naming the argument.
+
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use stickslip::model::{Design, ThicknessRule, Variable};
+use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
+use stickslip::units::{Dimension, parse_quantity};
+
+use crate::commands::Run;
+use crate::failure::Failure;
+
+/// The keyword arguments of one call.
+pub struct Options<'py> {
+    py: Python<'py>,
+    dict: Bound<'py, PyDict>,
+}
+
+impl<'py> Options<'py> {
+    /// The arguments in `dict` (a missing key or `None`: not given).
+    pub fn new(dict: &Bound<'py, PyDict>) -> Self {
+        Options {
+            py: dict.py(),
+            dict: dict.clone(),
+        }
+    }
+
+    /// A bad value of `key`, as `ProblemError`.
+    pub fn bad(&self, key: &str, message: impl std::fmt::Display) -> PyErr {
+        Failure::input(Some(key), message).into_pyerr(self.py)
+    }
+
+    /// The argument `key`, unless missing or `None`.
+    pub fn get(&self, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        Ok(self.dict.get_item(key)?.filter(|v| !v.is_none()))
+    }
+
+    /// A whole number in `range`.
+    pub fn count(&self, key: &str, range: std::ops::RangeInclusive<u64>) -> PyResult<Option<u64>> {
+        let Some(v) = self.get(key)? else {
+            return Ok(None);
+        };
+        let n: i128 = v.extract()?;
+        match u64::try_from(n) {
+            Ok(n) if range.contains(&n) => Ok(Some(n)),
+            _ => Err(self.bad(
+                key,
+                format!(
+                    "must be a whole number from {} to {}, got {n}",
+                    range.start(),
+                    range.end()
+                ),
+            )),
+        }
+    }
+
+    /// A number.
+    pub fn number(&self, key: &str) -> PyResult<Option<f64>> {
+        self.get(key)?.map(|v| v.extract::<f64>()).transpose()
+    }
+
+    /// A flag with its default.
+    pub fn flag(&self, key: &str, default: bool) -> PyResult<bool> {
+        Ok(self.get(key)?.map(|v| v.is_truthy()).transpose()?.unwrap_or(default))
+    }
+
+    /// A text.
+    pub fn text(&self, key: &str) -> PyResult<Option<String>> {
+        self.get(key)?.map(|v| v.extract::<String>()).transpose()
+    }
+
+    /// A quantity: a number in SI, or a text with units (`"127 um"`).
+    pub fn quantity(&self, key: &str, dimension: Dimension) -> PyResult<Option<f64>> {
+        self.get(key)?.map(|v| quantity(&v, key, dimension)).transpose()
+    }
+
+    /// A list of texts (a single text counts as a list of one).
+    pub fn texts(&self, key: &str) -> PyResult<Vec<String>> {
+        match self.get(key)? {
+            None => Ok(Vec::new()),
+            Some(v) if v.is_instance_of::<PyString>() => Ok(vec![v.extract()?]),
+            Some(v) => v.extract(),
+        }
+    }
+
+    /// The worker threads (default: all cores).
+    pub fn threads(&self) -> PyResult<Option<usize>> {
+        Ok(self.count("threads", 1..=1024)?.map(|t| t as usize))
+    }
+
+    /// `starts`, `seed`, `model` and `validate`.
+    pub fn run(&self) -> PyResult<Run> {
+        let model = match self.text("model")? {
+            None => None,
+            Some(name) => Some(SpeedModel::from_name(&name).ok_or_else(|| {
+                self.bad(
+                    "model",
+                    format!("must be \"simulation\" or \"formula\", got {name:?}"),
+                )
+            })?),
+        };
+        Ok(Run {
+            starts: self.count("starts", 1..=100_000)?.unwrap_or(32) as usize,
+            seed: self.count("seed", 0..=u64::MAX)?.unwrap_or(0),
+            model,
+            validate: self.flag("validate", true)?,
+        })
+    }
+
+    /// The problem's `[simulation]` with the arguments' overrides, checked once by
+    /// [`SimulationSettings::validate`] (the command line's simulation flags).
+    pub fn simulation(&self, problem: &Problem) -> PyResult<SimulationSettings> {
+        let mut s = problem.simulation;
+        if let Some(m) = self.count("modes", 1..=10)? {
+            s.modes = m as usize;
+        }
+        if let Some(d) = self.get("damping_ratio")? {
+            s.damping_ratio = match d.extract::<f64>() {
+                Ok(x) => Damping::Ratio(x),
+                Err(_) => Damping::Range(d.extract::<[f64; 2]>()?),
+            };
+        }
+        let kinetic = self.number("kinetic_friction")?;
+        if let Some(x) = self.number("static_friction")? {
+            s.static_friction = x;
+            if kinetic.is_none() {
+                s.kinetic_friction = s.kinetic_friction.min(x);
+            }
+        }
+        if let Some(x) = kinetic {
+            s.kinetic_friction = x;
+        }
+        if let Some(c) = self.count("cycles", 1..=1_000_000)? {
+            s.cycles = Some(c as usize);
+        }
+        if let Some(c) = self.count("max_cycles", 1..=1_000_000)? {
+            s.max_cycles = c as usize;
+        }
+        if let Some(x) = self.number("settle")? {
+            s.settle = x;
+        }
+        s.require_settled |= self.flag("require_settled", false)?;
+        s.validate()
+            .map_err(|e| self.bad(e.key, format!("must be {}, got {}", e.rule, e.value)))?;
+        Ok(s)
+    }
+
+    /// The design to evaluate or simulate: `design`'s values (SI numbers or texts with
+    /// units), else the problem's `[design]`, else what `[robot]` or `[bounds]` fixes.
+    pub fn design(&self, problem: &Problem) -> PyResult<Design<f64>> {
+        let Some(given) = self.get("design")? else {
+            return problem
+                .require_design()
+                .copied()
+                .map_err(|e| Failure::Problem(e).into_pyerr(self.py));
+        };
+        let given = given.cast_into::<PyDict>()?;
+        for key in given.keys() {
+            let key: String = key.extract()?;
+            if Variable::from_key(&key).is_none() {
+                return Err(self.bad("design", format!("unknown design variable `{key}`")));
+            }
+        }
+        let mut values = [f64::NAN; 7];
+        for v in Variable::ALL {
+            let key = format!("design.{}", v.key());
+            values[v.index()] = match given.get_item(v.key())? {
+                Some(x) => match quantity(&x, &key, v.dimension())? {
+                    x if x > 0.0 => x,
+                    x => return Err(self.bad(&key, format!("must be positive, got {x}"))),
+                },
+                None => fallback(problem, v).ok_or_else(|| {
+                    self.bad(&key, "missing (not in the problem's [design], nor fixed)")
+                })?,
+            };
+        }
+        Ok(Design::from_array(values))
+    }
+}
+
+/// A variable's value when a given design omits it.
+fn fallback(problem: &Problem, v: Variable) -> Option<f64> {
+    let fixed = problem
+        .bounds
+        .as_ref()
+        .and_then(|b| b.get(v))
+        .filter(|r| r.is_fixed())
+        .map(|r| r.low);
+    problem
+        .design
+        .map(|d| d.get(v))
+        .or(fixed)
+        .or(if v == Variable::BodyMass {
+            problem.body_mass
+        } else {
+            None
+        })
+        // the wang rule sets h_m itself
+        .or((v == Variable::MetalThickness
+            && problem.model.thickness_rule == ThicknessRule::Wang)
+            .then_some(0.0))
+}
+
+/// A number in SI or a text with units, of `dimension`.
+fn quantity(v: &Bound<'_, PyAny>, key: &str, dimension: Dimension) -> PyResult<f64> {
+    let x = match v.extract::<f64>() {
+        Ok(x) => x,
+        Err(_) => {
+            let text: String = v.extract()?;
+            parse_quantity(&text, dimension)
+                .map_err(|e| Failure::input(Some(key), e).into_pyerr(v.py()))?
+        }
+    };
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Failure::input(Some(key), format!("must be finite, got {x}")).into_pyerr(v.py()))
+    }
+}
