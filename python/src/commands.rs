@@ -90,9 +90,9 @@ pub fn optimize(
     match walk::optimize(problem, settings, &run.walk(), &|| {}) {
         Ok(o) => Ok(report::walk::walk_json(&o)),
         Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
-        Err(e @ WalkError::Infeasible(_)) => Ok(
-            json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()}),
-        ),
+        Err(e @ WalkError::Infeasible(_)) => {
+            Ok(json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()}))
+        }
     }
 }
 
@@ -166,7 +166,10 @@ pub fn pareto(
         if run.validate {
             pareto::validate(problem, &mut front);
         }
-        (front.points.iter().map(formula_point).collect(), front.dropped)
+        (
+            front.points.iter().map(formula_point).collect(),
+            front.dropped,
+        )
     };
     Ok(json!({
         "model": model.name(),
@@ -192,11 +195,12 @@ pub fn rank(
     run: &Run,
 ) -> Result<Value, Failure> {
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
-    let ranked = rank::rank(problem, piezos, metals, &optimiser, run.validate, &|| {})
-        .map_err(|e| match e {
+    let ranked = rank::rank(problem, piezos, metals, &optimiser, run.validate, &|| {}).map_err(
+        |e| match e {
             rank::RankError::Problem(e) => Failure::Problem(e),
             e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
-        })?;
+        },
+    )?;
     let rows: Vec<Value> = ranked
         .iter()
         .enumerate()

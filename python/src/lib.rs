@@ -60,20 +60,30 @@ impl NativeProblem {
     fn evaluate<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
         let (py, o) = (opts.py(), Options::new(opts));
         let design = o.design(&self.problem)?;
-        let settings = o.run()?.validate.then(|| o.simulation(&self.problem)).transpose()?;
+        let settings = o
+            .run()?
+            .validate
+            .then(|| o.simulation(&self.problem))
+            .transpose()?;
         let problem = self.problem.clone();
-        document(py, run::run(py, o.threads()?, move || {
-            commands::evaluate(&problem, &design, settings.as_ref())
-        }))
+        document(
+            py,
+            run::run(py, o.threads()?, move || {
+                commands::evaluate(&problem, &design, settings.as_ref())
+            }),
+        )
     }
 
     fn optimize<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
         let (py, o) = (opts.py(), Options::new(opts));
         let (settings, r) = (o.simulation(&self.problem)?, o.run()?);
         let problem = self.problem.clone();
-        document(py, run::run(py, o.threads()?, move || {
-            commands::optimize(&problem, &settings, &r)
-        }))
+        document(
+            py,
+            run::run(py, o.threads()?, move || {
+                commands::optimize(&problem, &settings, &r)
+            }),
+        )
     }
 
     fn pareto<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
@@ -87,25 +97,33 @@ impl NativeProblem {
             },
         };
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(py, run::run(py, o.threads()?, move || {
-            commands::pareto(&problem, points, range, &r)
-        }))
+        document(
+            py,
+            run::run(py, o.threads()?, move || {
+                commands::pareto(&problem, points, range, &r)
+            }),
+        )
     }
 
     fn rank<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
         let (py, o) = (opts.py(), Options::new(opts));
         let (piezos, metals) = (o.texts("piezos")?, o.texts("metals")?);
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(py, run::run(py, o.threads()?, move || {
-            commands::rank(&problem, &piezos, &metals, &r)
-        }))
+        document(
+            py,
+            run::run(py, o.threads()?, move || {
+                commands::rank(&problem, &piezos, &metals, &r)
+            }),
+        )
     }
 
     fn sweep<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
         let (py, o) = (opts.py(), Options::new(opts));
-        let name = o.text("param")?.ok_or_else(|| o.bad("param", "is required"))?;
-        let param = stickslip::sweep::SweepParameter::from_name(&name)
-            .map_err(|e| o.bad("param", e))?;
+        let name = o
+            .text("param")?
+            .ok_or_else(|| o.bad("param", "is required"))?;
+        let param =
+            stickslip::sweep::SweepParameter::from_name(&name).map_err(|e| o.bad("param", e))?;
         let value = |key| {
             o.quantity(key, param.dimension())?
                 .ok_or_else(|| o.bad(key, "is required"))
@@ -118,30 +136,40 @@ impl NativeProblem {
             optimize: o.flag("optimize", false)?,
         };
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(py, run::run(py, o.threads()?, move || {
-            commands::sweep(&problem, &req, &r)
-        }))
+        document(
+            py,
+            run::run(py, o.threads()?, move || {
+                commands::sweep(&problem, &req, &r)
+            }),
+        )
     }
 
     /// `simulate --json` of the design, and its trajectory as arrays (`None` without
     /// `trajectory`).
-    fn simulate<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn simulate<'py>(
+        &self,
+        opts: &Bound<'py, PyDict>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let (py, o) = (opts.py(), Options::new(opts));
         let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
         let keep = o.flag("trajectory", true)?;
         if keep {
-            trajectory_fits(&self.problem, &design, &settings)
-                .map_err(|f| f.into_pyerr(py))?;
+            trajectory_fits(&self.problem, &design, &settings).map_err(|f| f.into_pyerr(py))?;
         }
         let problem = self.problem.clone();
         let (report, samples) = run::run(py, o.threads()?, move || {
             let mut samples = Vec::new();
-            let r = simulation::simulate(&problem, &design, &settings, keep.then_some(&mut samples))
-                .map_err(Failure::simulation)?;
+            let r =
+                simulation::simulate(&problem, &design, &settings, keep.then_some(&mut samples))
+                    .map_err(Failure::simulation)?;
             Ok((r, samples))
         })?;
         let json = serde_json::to_value(&report).map_err(|e| failure::internal(e.to_string()))?;
-        let arrays = if keep { trajectory(py, &samples)?.into_any() } else { py.None().into_bound(py) };
+        let arrays = if keep {
+            trajectory(py, &samples)?.into_any()
+        } else {
+            py.None().into_bound(py)
+        };
         Ok((to_python(py, &json)?, arrays))
     }
 
@@ -163,7 +191,10 @@ impl NativeProblem {
             simulation::frequency_scan(&problem, &design, &settings, low, high, count)
                 .map_err(Failure::simulation)
         })?;
-        to_python(py, &serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?)
+        to_python(
+            py,
+            &serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?,
+        )
     }
 }
 
@@ -192,14 +223,19 @@ fn trajectory_fits(
     if estimate > MAX_SAMPLES {
         return Err(Failure::input(
             Some("trajectory"),
-            format!("would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer cycles or max_cycles, or trajectory=False"),
+            format!(
+                "would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer cycles or max_cycles, or trajectory=False"
+            ),
         ));
     }
     Ok(())
 }
 
 /// The samples as one numpy array per quantity (SI), and the phase as booleans.
-fn trajectory<'py>(py: Python<'py>, samples: &[stickslip::simulate::Sample]) -> PyResult<Bound<'py, PyDict>> {
+fn trajectory<'py>(
+    py: Python<'py>,
+    samples: &[stickslip::simulate::Sample],
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     let column = |f: fn(&stickslip::simulate::Sample) -> f64| {
         samples.iter().map(f).collect::<Vec<f64>>().into_pyarray(py)

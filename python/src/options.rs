@@ -63,7 +63,11 @@ impl<'py> Options<'py> {
 
     /// A flag with its default.
     pub fn flag(&self, key: &str, default: bool) -> PyResult<bool> {
-        Ok(self.get(key)?.map(|v| v.is_truthy()).transpose()?.unwrap_or(default))
+        Ok(self
+            .get(key)?
+            .map(|v| v.is_truthy())
+            .transpose()?
+            .unwrap_or(default))
     }
 
     /// A text.
@@ -73,7 +77,9 @@ impl<'py> Options<'py> {
 
     /// A quantity: a number in SI, or a text with units (`"127 um"`).
     pub fn quantity(&self, key: &str, dimension: Dimension) -> PyResult<Option<f64>> {
-        self.get(key)?.map(|v| quantity(&v, key, dimension)).transpose()
+        self.get(key)?
+            .map(|v| quantity(&v, key, dimension))
+            .transpose()
     }
 
     /// A list of texts (a single text counts as a list of one).
@@ -198,9 +204,10 @@ fn fallback(problem: &Problem, v: Variable) -> Option<f64> {
             None
         })
         // the wang rule sets h_m itself
-        .or((v == Variable::MetalThickness
-            && problem.model.thickness_rule == ThicknessRule::Wang)
-            .then_some(0.0))
+        .or(
+            (v == Variable::MetalThickness && problem.model.thickness_rule == ThicknessRule::Wang)
+                .then_some(0.0),
+        )
 }
 
 /// A number in SI or a text with units, of `dimension`.

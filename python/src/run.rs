@@ -67,8 +67,8 @@ where
     T: Send,
     F: FnOnce() -> Result<T, Failure> + Send,
 {
-    let mut builder = rayon::ThreadPoolBuilder::new()
-        .start_handler(move |_| cancel::watch(Some(flag.clone())));
+    let mut builder =
+        rayon::ThreadPoolBuilder::new().start_handler(move |_| cancel::watch(Some(flag.clone())));
     if let Some(t) = threads {
         builder = builder.num_threads(t);
     }
