@@ -201,15 +201,7 @@ pub fn rank(
             e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
         },
     )?;
-    let rows: Vec<Value> = ranked
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
-            let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
-            answer_json(head, &r.answer)
-        })
-        .collect();
-    Ok(json!({ "model": optimiser.model().name(), "ranking": rows }))
+    Ok(report::study::ranking_json(optimiser.model(), &ranked))
 }
 
 /// What `sweep` moves: the parameter, its values in SI, and whether it re-optimises.

@@ -339,17 +339,10 @@ pub fn rank(
         )?;
     }
     if as_json {
-        let rows: Vec<serde_json::Value> = ranked
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
-                answer_json(head, &r.answer)
-            })
-            .collect();
-        emit(&json_text(
-            &json!({ "model": optimiser.model().name(), "ranking": rows }),
-        ));
+        emit(&json_text(&report::study::ranking_json(
+            optimiser.model(),
+            &ranked,
+        )));
     } else {
         emit(&rank_table(&problem.name, path, optimiser.model(), &ranked));
     }

@@ -32,6 +32,19 @@ pub fn answer_json(mut head: Value, a: &Answer) -> Value {
     head
 }
 
+/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer}]}`.
+pub fn ranking_json(model: crate::problem::SpeedModel, ranked: &[crate::rank::Ranked]) -> Value {
+    let rows: Vec<Value> = ranked
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
+            answer_json(head, &r.answer)
+        })
+        .collect();
+    json!({ "model": model.name(), "ranking": rows })
+}
+
 /// The CSV columns [`answer_cells`] fills.
 pub const ANSWER_COLUMNS: [&str; 4] = [
     "formula_speed [m/s]",
