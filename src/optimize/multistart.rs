@@ -63,7 +63,10 @@ pub fn run_all(
         let length = ROUNDS[round.min(ROUNDS.len() - 1)];
         runs.par_iter_mut()
             .filter(|r| r.live())
-            .for_each(|r| r.advance(nlp, length, settings));
+            .for_each(|r| {
+                crate::cancel::checkpoint();
+                r.advance(nlp, length, settings)
+            });
         merge(&mut runs);
         if !runs.iter().any(Run::live) {
             break;
