@@ -10,6 +10,7 @@ use crate::optimize::{self, OptimizeSettings, Optimum, Status};
 use crate::problem::{Problem, ProblemError, SpeedModel};
 use crate::simulate::report::{SimulationReport, simulate};
 use crate::verdict::Validation;
+use crate::walk::objective::Objective;
 use crate::walk::{self, WalkError, WalkOptimum, WalkSettings};
 
 /// How a study optimises each of its problems.
@@ -32,11 +33,14 @@ impl Optimiser {
 }
 
 /// The simulation model's settings for a point of a study that continues from its
-/// neighbour: a quarter of the spread starts (at least 4) and two local searches.
+/// neighbour: a quarter of the spread starts (at least 4), screened as ever, and one local
+/// search from the best of them, the ladder and the neighbour's optimum, with a first step
+/// a quarter of the full search's (the neighbour's optimum is close).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),
-        local_searches: 2,
+        local_searches: 1,
+        initial_step: w.initial_step / 4.0,
         ..*w
     }
 }
@@ -144,9 +148,10 @@ pub fn solve(
 }
 
 /// The second pass of a continuation in the simulation model: from the last point back to
-/// the first, each point whose right neighbour is faster is searched again from that
-/// neighbour's design (a compass search, no spread starts), and the better answer kept. A
-/// forward pass can lose a basin that a later point finds; this carries it back.
+/// the first, each point where its right neighbour's design, simulated under this point's
+/// problem, is faster than its own answer is searched again from that design (a compass
+/// search, no spread starts), and the better answer kept. A forward pass can lose a basin
+/// that a later point finds; this carries it back.
 pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &Optimiser) {
     let Optimiser::Simulation(w) = optimiser else {
         return;
@@ -162,6 +167,9 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
             continue;
         }
         let near = [next.evaluation.design.to_design()];
+        if here.solved() && carried_speed(&problems[i], &near[0]) <= here.speed() {
+            continue;
+        }
         if let Ok(a) = solve(&problems[i], &again, &near)
             && a.solved()
             && (!here.solved() || a.speed() > here.speed())
@@ -169,6 +177,18 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
             answers[i] = a;
         }
     }
+}
+
+/// The simulated speed (worst damping case) of `design` under `problem`'s own settings, moved
+/// into its box and onto its constraints; minus infinity where it cannot be.
+fn carried_speed(problem: &Problem, design: &Design<f64>) -> f64 {
+    let Ok(bounds) = problem.require_bounds() else {
+        return f64::NEG_INFINITY;
+    };
+    let exact = Objective::new(problem, bounds, problem.simulation);
+    exact
+        .restore(&exact.nlp.point(design))
+        .map_or(f64::NEG_INFINITY, |x| exact.value(&x))
 }
 
 /// Simulates, in parallel, each solved answer that has no run yet, under its own problem's

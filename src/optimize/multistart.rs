@@ -61,12 +61,10 @@ pub fn run_all(
         .collect();
     for round in 0.. {
         let length = ROUNDS[round.min(ROUNDS.len() - 1)];
-        runs.par_iter_mut()
-            .filter(|r| r.live())
-            .for_each(|r| {
-                crate::cancel::checkpoint();
-                r.advance(nlp, length, settings)
-            });
+        runs.par_iter_mut().filter(|r| r.live()).for_each(|r| {
+            crate::cancel::checkpoint();
+            r.advance(nlp, length, settings)
+        });
         merge(&mut runs);
         if !runs.iter().any(Run::live) {
             break;
