@@ -7,6 +7,9 @@ use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError};
 use crate::study::{self, Answer, Optimiser, StudyError};
 
+/// Pairs that the simulation model searches in full after screening all of them.
+pub const FULL_SEARCHES: usize = 3;
+
 /// One pair's result.
 #[derive(Debug, Clone)]
 pub struct Ranked {
@@ -38,8 +41,10 @@ pub enum RankError {
 /// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
 /// held to its own piezo's field limit from the library, unless the problem file sets
 /// `max_field` itself. With `validate`, each pair's optimum is also simulated (the formula
-/// model's verdict; the simulation model's answers are simulated already). `progress` is
-/// called as each pair ends.
+/// model's verdict; the simulation model's answers are simulated already). The simulation
+/// model screens every pair with [`study::continuation`]'s lighter search, then searches the
+/// [`FULL_SEARCHES`] fastest again in full (each then equals its own `optimize`), and sorts
+/// again. `progress` is called as each pair's screening ends.
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
@@ -79,16 +84,26 @@ pub fn rank(
         .iter()
         .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))
         .collect();
+    let pair_problem = |piezo: &Piezo, metal: &Metal| {
+        let mut p = problem.clone();
+        if !p.constraints.max_field_given {
+            p.constraints.max_field = piezo.max_field;
+        }
+        p.model.piezo = piezo.clone();
+        p.model.metal = metal.clone();
+        p
+    };
+    // The simulation model screens every pair with a continuation's search, then searches
+    // the leading pairs in full: their rows are what `optimize` gives for them.
+    let screening = match optimiser {
+        Optimiser::Simulation(w) => Optimiser::Simulation(study::continuation(w)),
+        formula => *formula,
+    };
     let mut out: Vec<Ranked> = pairs
         .into_par_iter()
         .map(|(piezo, metal)| {
-            let mut p = problem.clone();
-            if !p.constraints.max_field_given {
-                p.constraints.max_field = piezo.max_field;
-            }
-            p.model.piezo = piezo.clone();
-            p.model.metal = metal.clone();
-            let mut answer = study::solve(&p, optimiser, &[])?;
+            let p = pair_problem(&piezo, &metal);
+            let mut answer = study::solve(&p, &screening, &[])?;
             if validate {
                 study::validate_all(&mut [(&p, &mut answer)]);
             }
@@ -101,6 +116,24 @@ pub fn rank(
         })
         .collect::<Result<_, StudyError>>()
         .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+    sort(&mut out);
+    if let Optimiser::Simulation(_) = optimiser {
+        let lead = out.len().min(FULL_SEARCHES);
+        out[..lead]
+            .par_iter_mut()
+            .try_for_each(|r| -> Result<(), StudyError> {
+                let p = pair_problem(&r.piezo, &r.metal);
+                r.answer = study::solve(&p, optimiser, &[])?;
+                Ok(())
+            })
+            .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+        sort(&mut out);
+    }
+    Ok(out)
+}
+
+/// Fastest first, infeasible pairs last; a stable sort, so equal speeds keep library order.
+fn sort(out: &mut [Ranked]) {
     let key = |r: &Ranked| {
         if r.answer.status == Some(Status::Infeasible) {
             f64::NEG_INFINITY
@@ -108,7 +141,5 @@ pub fn rank(
             r.answer.speed()
         }
     };
-    // stable sort: equal speeds keep library order
     out.sort_by(|a, b| key(b).total_cmp(&key(a)));
-    Ok(out)
 }

@@ -100,6 +100,8 @@ pub struct StartResult {
     pub converged: bool,
     /// The earlier start whose basin it entered, where it was stopped for that.
     pub merged_into: Option<usize>,
+    /// How its SQP run ended (a merged run: where it stood when stopped).
+    pub ending: sqp::Ending,
 }
 
 /// What the solver did, for the report.
@@ -121,6 +123,9 @@ pub struct SolverReport {
     pub best_iterations: u64,
     /// QPs of the best start.
     pub best_qps: usize,
+    /// How the best start's SQP run ended: `converged`, `max_iterations`, `no_progress`
+    /// (the polish and the certificate then decide), `non_finite_model`, `qp_failure: ...`.
+    pub best_ending: String,
     /// KKT residual at the reported design, recomputed from the model.
     pub kkt_residual: f64,
     /// Wall time, seconds.
@@ -177,12 +182,18 @@ pub fn optimize_from(
     progress: &(dyn Fn() + Sync),
 ) -> Optimum {
     let clock = Instant::now();
+    // No starts: the centre of the box (in log variables) is the one start.
+    let starts = if starts.is_empty() {
+        vec![(&nlp.lower + &nlp.upper) * 0.5]
+    } else {
+        starts
+    };
     let results = multistart::run_all(nlp, starts, settings, progress);
     summarise(nlp, results, settings, clock.elapsed().as_secs_f64())
 }
 
 /// Picks the best result and reports it.
-pub fn summarise(
+fn summarise(
     nlp: &Nlp,
     results: Vec<StartResult>,
     settings: &OptimizeSettings,
@@ -212,7 +223,7 @@ pub fn summarise(
             let least = results
                 .iter()
                 .min_by(|a, b| a.violation.total_cmp(&b.violation))
-                .unwrap_or(&results[0]);
+                .expect("optimize_from runs at least one start");
             let name = least
                 .worst
                 .map_or_else(|| "variable bounds".to_string(), |k| k.name().to_string());
@@ -231,6 +242,7 @@ pub fn summarise(
         qps: results.iter().map(|r| r.qps).sum(),
         best_iterations: chosen.iterations,
         best_qps: chosen.qps,
+        best_ending: chosen.ending.name(),
         kkt_residual: certificate.kkt_residual,
         wall_time,
     };

@@ -9,7 +9,7 @@ use nalgebra::DVector;
 use super::kkt::{self, Certificate};
 use super::nlp::Nlp;
 use super::polish::{self, ActiveSet};
-use super::sqp::{Sqp, SqpSettings};
+use super::sqp::{Ending, Sqp, SqpSettings};
 use super::{OptimizeSettings, StartResult};
 
 /// A start's run in progress.
@@ -21,7 +21,8 @@ pub struct Run {
     pub point: DVector<f64>,
     solver: Sqp,
     iterations: u64,
-    ended: bool,
+    /// How the run ended, once it has.
+    ending: Option<Ending>,
     /// The earlier start whose basin this one entered, if it was stopped for that.
     pub merged_into: Option<usize>,
 }
@@ -34,14 +35,14 @@ impl Run {
             point: x0,
             solver: Sqp::new(SqpSettings::default(), nlp.dim(), nlp.kinds.len()),
             iterations: 0,
-            ended: false,
+            ending: None,
             merged_into: None,
         }
     }
 
     /// Whether the run goes on in the next round.
     pub fn live(&self) -> bool {
-        !self.ended && self.merged_into.is_none()
+        self.ending.is_none() && self.merged_into.is_none()
     }
 
     /// The active set of its last QP.
@@ -49,9 +50,9 @@ impl Run {
         self.solver.working()
     }
 
-    /// Whether it ended at a point the SQP accepts as converged.
+    /// Whether it ended at a point the SQP's own test accepts as converged.
     pub fn converged(&self) -> bool {
-        self.ended && self.solver.converged
+        self.ending == Some(Ending::Converged)
     }
 
     /// Runs up to `iterations` more SQP iterations (never past the settings' limit).
@@ -68,11 +69,14 @@ impl Run {
                 if let Some(x) = r.state().get_param() {
                     self.point = x.clone();
                 }
+                self.ending = Ending::of(r.state().get_termination_status());
                 self.solver = r.solver;
-                self.ended = self.solver.finished() || self.iterations >= settings.max_iterations;
+                if self.ending.is_none() && self.iterations >= settings.max_iterations {
+                    self.ending = Some(Ending::MaxIterations);
+                }
             }
             // An error of the executor itself ends the run where it stood.
-            Err(_) => self.ended = true,
+            Err(e) => self.ending = Some(Ending::QpFailure(e.to_string())),
         }
     }
 
@@ -104,7 +108,8 @@ impl Run {
             worst,
             kkt_residual: cert.kkt_residual,
             iterations: self.iterations,
-            qps: self.solver.qps,
+            qps: self.solver.qps(),
+            ending: self.ending.unwrap_or(Ending::MaxIterations),
             converged: self.merged_into.is_none()
                 && cert.violation <= settings.feasibility_tolerance
                 && cert.kkt_residual <= settings.kkt_tolerance,
@@ -118,7 +123,7 @@ impl Run {
     fn active_set(&self, nlp: &Nlp) -> ActiveSet {
         let x = &self.point;
         let values = nlp.values(x);
-        let (lambda, (low, high)) = (&self.solver.multipliers, &self.solver.bound_multipliers);
+        let (lambda, (low, high)) = self.solver.multipliers();
         let big = 1e-7 * (1.0 + lambda.amax().max(low.amax()).max(high.amax()));
         ActiveSet {
             constraints: (0..nlp.kinds.len())

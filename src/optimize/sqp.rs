@@ -12,10 +12,11 @@ use argmin::core::{
     TerminationStatus,
 };
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use serde::Serialize;
 
 use super::nlp::{Nlp, SecondOrder};
 use super::polish::ActiveSet;
-use super::qp::{QpError, QpStep};
+use super::qp::{QpError, QpSolution, QpStep};
 
 /// The argmin state of the SQP: parameters and gradients are vectors in log variables.
 pub type SqpState = IterState<DVector<f64>, DVector<f64>, (), DMatrix<f64>, (), f64>;
@@ -52,24 +53,16 @@ impl Default for SqpSettings {
 pub struct Sqp {
     settings: SqpSettings,
     /// Multipliers of the constraints `g >= 0` for the scaled objective.
-    pub multipliers: DVector<f64>,
+    multipliers: DVector<f64>,
     /// Multipliers of the lower and upper variable bounds.
-    pub bound_multipliers: (DVector<f64>, DVector<f64>),
+    bound_multipliers: (DVector<f64>, DVector<f64>),
     penalty: f64,
     /// The objective's scale, fixed at the first start of the run (a resumed run keeps it).
     speed_scale: Option<f64>,
     /// QPs solved.
-    pub qps: usize,
-    /// Steps that needed the elastic QP.
-    pub elastic_steps: usize,
-    /// Whether the last iteration met the convergence test.
-    pub converged: bool,
-    /// A sub-step that failed, ending the run.
-    pub failure: Option<QpError>,
+    qps: usize,
     /// The last QP's active set: the next QP is first solved on it.
     working: Option<ActiveSet>,
-    /// Whether the line search found no step that lowers the merit function.
-    stalled: bool,
 }
 
 impl Sqp {
@@ -82,11 +75,7 @@ impl Sqp {
             penalty: 1.0,
             speed_scale: None,
             qps: 0,
-            elastic_steps: 0,
-            converged: false,
-            failure: None,
             working: None,
-            stalled: false,
         }
     }
 
@@ -95,9 +84,14 @@ impl Sqp {
         self.speed_scale.unwrap_or(1.0)
     }
 
-    /// Whether the run has ended (converged, stalled or failed) rather than paused.
-    pub fn finished(&self) -> bool {
-        self.converged || self.stalled || self.failure.is_some()
+    /// QPs solved so far.
+    pub fn qps(&self) -> usize {
+        self.qps
+    }
+
+    /// The multipliers of the constraints and of the lower and upper bounds.
+    pub fn multipliers(&self) -> (&DVector<f64>, &(DVector<f64>, DVector<f64>)) {
+        (&self.multipliers, &self.bound_multipliers)
     }
 
     /// The active set of the last QP (none before the first, or after an elastic step).
@@ -243,27 +237,142 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let x = state
             .take_param()
             .ok_or_else(|| Error::msg("SQP lost its point"))?;
-        let so = nlp.second_order(&x);
-        let finite = so.first.values.speed.is_finite()
-            && so.first.values.slacks.iter().all(|v| v.is_finite())
-            && so.first.speed_gradient.iter().all(|v| v.is_finite())
-            && so.first.jacobian.iter().all(|v| v.is_finite())
-            && so.speed_hessian.iter().all(|v| v.is_finite())
-            && so
-                .slack_hessians
-                .iter()
-                .all(|h| h.iter().all(|v| v.is_finite()));
-        if !finite || x.is_empty() {
-            self.failure = Some(QpError::NonFinite);
-            self.converged = x.is_empty();
-            return Ok((state.param(x), None));
+        if x.is_empty() {
+            return Ok((
+                state.param(x).terminate_with(Ending::Converged.reason()),
+                None,
+            ));
         }
-        let b = self.model_hessian(nlp, &x, &so);
+        let Some(so) = derivatives(nlp, &x) else {
+            return Ok((
+                state.param(x).terminate_with(Ending::NonFinite.reason()),
+                None,
+            ));
+        };
         let gradient = -&so.first.speed_gradient / self.scale();
+        let qp = match self.subproblem(nlp, &x, &so, &gradient) {
+            Ok(qp) => qp,
+            Err(e) => {
+                let end = Ending::QpFailure(e.to_string());
+                return Ok((state.param(x).terminate_with(end.reason()), None));
+            }
+        };
+        if self.kkt_met(nlp, &x, &so, &gradient, &qp) {
+            self.multipliers = qp.multipliers;
+            self.bound_multipliers = qp.bound_multipliers;
+            return Ok((
+                state.param(x).terminate_with(Ending::Converged.reason()),
+                None,
+            ));
+        }
+        let Some((next, alpha)) = self.line_search(nlp, &x, &so, &gradient, &qp) else {
+            return Ok((
+                state.param(x).terminate_with(Ending::NoProgress.reason()),
+                None,
+            ));
+        };
+        self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
+        self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
+        self.bound_multipliers.1 += (&qp.bound_multipliers.1 - &self.bound_multipliers.1) * alpha;
+        let cost = -nlp.values(&next).speed;
+        Ok((state.param(next).cost(cost), None))
+    }
+}
+
+/// Why a run ended before its iteration limit, as the state carries it
+/// ([`TerminationReason::SolverConverged`] or a [`TerminationReason::SolverExit`] naming it).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ending {
+    /// The KKT test of the SQP held.
+    Converged,
+    /// The iteration limit came first.
+    MaxIterations,
+    /// A QP sub-step failed even with the identity Hessian.
+    QpFailure(String),
+    /// The model gave a non-finite value or derivative.
+    NonFinite,
+    /// No step lowered the merit function (or the bounds cancelled it).
+    NoProgress,
+}
+
+impl Ending {
+    /// The argmin reason that ends a run this way.
+    fn reason(&self) -> TerminationReason {
+        match self {
+            Ending::Converged => TerminationReason::SolverConverged,
+            other => TerminationReason::SolverExit(other.name()),
+        }
+    }
+
+    /// The name in reports: `max_iterations`, `qp_failure: ...`.
+    pub fn name(&self) -> String {
+        match self {
+            Ending::Converged => "converged".into(),
+            Ending::MaxIterations => "max_iterations".into(),
+            Ending::QpFailure(why) => format!("qp_failure: {why}"),
+            Ending::NonFinite => "non_finite_model".into(),
+            Ending::NoProgress => "no_progress".into(),
+        }
+    }
+
+    /// How a run whose state says `status` ended (`None` while it is only paused).
+    pub fn of(status: &TerminationStatus) -> Option<Ending> {
+        match status {
+            TerminationStatus::NotTerminated
+            | TerminationStatus::Terminated(TerminationReason::MaxItersReached) => None,
+            TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
+                Some(Ending::Converged)
+            }
+            TerminationStatus::Terminated(TerminationReason::SolverExit(name)) => {
+                Some(match name.as_str() {
+                    "non_finite_model" => Ending::NonFinite,
+                    "no_progress" => Ending::NoProgress,
+                    other => Ending::QpFailure(
+                        other
+                            .strip_prefix("qp_failure: ")
+                            .unwrap_or(other)
+                            .to_string(),
+                    ),
+                })
+            }
+            TerminationStatus::Terminated(other) => Some(Ending::QpFailure(format!("{other:?}"))),
+        }
+    }
+}
+
+/// The model's derivatives at `x`, if every one is finite.
+fn derivatives(nlp: &Nlp, x: &DVector<f64>) -> Option<SecondOrder> {
+    let so = nlp.second_order(x);
+    let finite = so.first.values.speed.is_finite()
+        && so.first.values.slacks.iter().all(|v| v.is_finite())
+        && so.first.speed_gradient.iter().all(|v| v.is_finite())
+        && so.first.jacobian.iter().all(|v| v.is_finite())
+        && so.speed_hessian.iter().all(|v| v.is_finite())
+        && so
+            .slack_hessians
+            .iter()
+            .all(|h| h.iter().all(|v| v.is_finite()));
+    finite.then_some(so)
+}
+
+impl Sqp {
+    /// The QP sub-step at `x`: first on the last QP's active set (or the empty one), then by
+    /// Clarabel; a QP that Clarabel cannot finish (an ill-conditioned model Hessian) is
+    /// retried with a scaled identity in its place, a projected-gradient step that always
+    /// solves.
+    fn subproblem(
+        &mut self,
+        nlp: &Nlp,
+        x: &DVector<f64>,
+        so: &SecondOrder,
+        gradient: &DVector<f64>,
+    ) -> Result<QpSolution, QpError> {
+        let b = self.model_hessian(nlp, x, so);
         let limit = self.settings.step_limit;
         let step = QpStep {
             hessian: &b,
-            gradient: &gradient,
+            gradient,
             slacks: &so.first.values.slacks,
             jacobian: &so.first.jacobian,
             step_lower: DVector::from_fn(x.len(), |j, _| {
@@ -274,42 +383,38 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         // Large enough to make the elastic QP exact when the linearisation is consistent,
         // capped so that the QP stays well scaled.
         let elastic_penalty = (100.0 * (1.0 + self.multipliers.amax())).min(1e6);
-        // A QP that Clarabel cannot finish (an ill-conditioned model Hessian) is retried with
-        // a scaled identity in its place: a projected-gradient step that always solves.
-        let mut extra_qps = 0;
-        // The first QP is tried on the empty active set: the corrections often find its own.
         let predicted = step.solve_near(self.working.as_ref().unwrap_or(&ActiveSet::EMPTY));
         let qp = match predicted.map_or_else(|| step.solve(elastic_penalty), Ok) {
             Ok(qp) => qp,
             Err(_) => {
-                extra_qps = 2;
+                self.qps += 2;
                 let identity =
                     DMatrix::identity(x.len(), x.len()) * (b.trace() / x.len() as f64).max(1.0);
                 let simple = QpStep {
                     hessian: &identity,
                     ..step.clone()
                 };
-                match simple.solve(elastic_penalty) {
-                    Ok(qp) => qp,
-                    Err(e) => {
-                        self.failure = Some(e);
-                        return Ok((state.param(x), None));
-                    }
-                }
+                simple.solve(elastic_penalty)?
             }
         };
-        self.qps += extra_qps;
         self.qps += qp.qps;
         self.working = (!qp.elastic).then(|| ActiveSet::of_solution(&qp));
-        if qp.elastic {
-            self.elastic_steps += 1;
-        }
-        let violation = Nlp::worst_violation(&so.first.values);
-        let d = &qp.step;
-        // First-order test with the QP's multipliers at x (the step itself may stay
-        // large along directions of almost no curvature while the point is already KKT).
+        Ok(qp)
+    }
+
+    /// The convergence test: a step or a first-order residual (with the QP's multipliers at
+    /// `x`: the step may stay large along directions of almost no curvature while the point
+    /// is already KKT) below tolerance, at a feasible point.
+    fn kkt_met(
+        &self,
+        nlp: &Nlp,
+        x: &DVector<f64>,
+        so: &SecondOrder,
+        gradient: &DVector<f64>,
+        qp: &QpSolution,
+    ) -> bool {
         let (ml, mu) = &qp.bound_multipliers;
-        let residual = &gradient - so.first.jacobian.transpose() * &qp.multipliers - ml + mu;
+        let residual = gradient - so.first.jacobian.transpose() * &qp.multipliers - ml + mu;
         let complementarity = (0..qp.multipliers.len())
             .map(|i| (qp.multipliers[i] * so.first.values.slacks[i]).abs())
             .chain((0..x.len()).map(|j| {
@@ -320,15 +425,26 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .fold(0.0f64, f64::max);
         let tol = self.settings.step_tolerance;
         let kkt_small = residual.amax() < tol * (1.0 + gradient.amax()) && complementarity < tol;
-        if (d.amax() < tol || kkt_small) && violation < tol {
-            self.converged = true;
-            self.multipliers = qp.multipliers;
-            self.bound_multipliers = qp.bound_multipliers;
-            return Ok((state.param(x), None));
-        }
-        // l1 merit line search (Nocedal & Wright, alg. 18.3).
+        let violation = Nlp::worst_violation(&so.first.values);
+        (qp.step.amax() < tol || kkt_small) && violation < tol
+    }
+
+    /// The l1 merit line search (Nocedal & Wright, alg. 18.3) with a second-order correction
+    /// first (eq. 18.24: when the full step fails only because the active constraints curve,
+    /// the Maratos effect, it is pulled back onto them). Returns the next point, inside the
+    /// box, and the step length; `None` where no step lowers the merit function or the box
+    /// cancels the step (the next iteration would solve the same QP again).
+    fn line_search(
+        &mut self,
+        nlp: &Nlp,
+        x: &DVector<f64>,
+        so: &SecondOrder,
+        gradient: &DVector<f64>,
+        qp: &QpSolution,
+    ) -> Option<(DVector<f64>, f64)> {
+        let d = &qp.step;
         self.penalty = self.penalty.max(2.0 * qp.multipliers.amax());
-        let phi0 = self.merit(nlp, &x);
+        let phi0 = self.merit(nlp, x);
         let l1 = so
             .first
             .values
@@ -337,61 +453,27 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .map(|s| (-s).max(0.0))
             .sum::<f64>();
         let slope = gradient.dot(d) - self.penalty * l1;
-        let mut alpha = 1.0;
-        let mut next = &x + d;
         let accept = |phi: f64, alpha: f64| slope >= 0.0 || phi <= phi0 + 1e-4 * alpha * slope;
-        // Second-order correction (Nocedal & Wright, eq. 18.24): when the full step fails
-        // only because the active constraints curve (the Maratos effect), pull it back onto
-        // them with the least-norm step that zeroes their values at the trial point.
-        let corrected = if accept(self.merit(nlp, &next), 1.0) {
-            None
+        let full = x + d;
+        let mut found = if accept(self.merit(nlp, &full), 1.0) {
+            Some((full, 1.0))
         } else {
-            self.second_order_correction(nlp, &x, &next, &qp.multipliers, &so.first.jacobian)
+            self.second_order_correction(nlp, x, &full, &qp.multipliers, &so.first.jacobian)
                 .filter(|c| accept(self.merit(nlp, c), 1.0))
+                .map(|c| (c, 1.0))
         };
-        match corrected {
-            Some(c) => next = c,
-            None => {
-                let mut accepted = false;
-                while alpha > 1e-10 && !accepted {
-                    next = &x + d * alpha;
-                    accepted = accept(self.merit(nlp, &next), alpha);
-                    if !accepted {
-                        alpha *= 0.5;
-                    }
-                }
-                // No step lowers the merit function: the point is as good as rounding
-                // allows, and the next iteration would solve the same QP again.
-                if !accepted {
-                    self.stalled = true;
-                    return Ok((state.param(x), None));
-                }
+        let mut alpha = 0.5;
+        while found.is_none() && alpha > 1e-10 {
+            let trial = x + d * alpha;
+            if accept(self.merit(nlp, &trial), alpha) {
+                found = Some((trial, alpha));
             }
+            alpha *= 0.5;
         }
+        let (mut next, alpha) = found?;
         for j in 0..next.len() {
             next[j] = next[j].clamp(nlp.lower[j], nlp.upper[j]);
         }
-        // A step that the bounds cancel leaves the point where it is, and so the next QP.
-        if next == x {
-            self.stalled = true;
-            return Ok((state.param(x), None));
-        }
-        self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
-        self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
-        self.bound_multipliers.1 += (&qp.bound_multipliers.1 - &self.bound_multipliers.1) * alpha;
-        let cost = -nlp.values(&next).speed;
-        Ok((state.param(next).cost(cost), None))
-    }
-
-    fn terminate(&mut self, _state: &SqpState) -> TerminationStatus {
-        if self.converged {
-            TerminationStatus::Terminated(TerminationReason::SolverConverged)
-        } else if self.stalled {
-            TerminationStatus::Terminated(TerminationReason::SolverExit("no progress".into()))
-        } else if let Some(e) = &self.failure {
-            TerminationStatus::Terminated(TerminationReason::SolverExit(e.to_string()))
-        } else {
-            TerminationStatus::NotTerminated
-        }
+        (next != *x).then_some((next, alpha))
     }
 }

@@ -56,7 +56,9 @@ pub fn optimum_json(o: &Optimum) -> Value {
     out["solver"] = json!({
         "starts": o.solver.starts,
         "converged_starts": o.solver.converged_starts,
+        "merged_starts": o.solver.merged_starts,
         "best_start": o.solver.best_start,
+        "best_ending": o.solver.best_ending,
         "iterations": o.solver.iterations,
         "qps": o.solver.qps,
         "best_iterations": o.solver.best_iterations,
@@ -125,11 +127,13 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
     }
     let r = &o.solver;
     s.push_str(&format!(
-        "\nsolver: {} starts, {} converged, best start {}, {} SQP iterations and {} QPs in all ({} and {} for the best)\n\
+        "\nsolver: {} starts ({} stopped on joining an earlier start's basin), {} converged, best start {} ({}), {} SQP iterations and {} QPs in all ({} and {} for the best)\n\
          KKT residual {:.2e} (stationarity {:.2e}, violation {:.2e}, complementarity {:.2e}), wall time {:.1} ms\n",
         r.starts,
+        r.merged_starts,
         r.converged_starts,
         r.best_start.map_or("-".to_string(), |b| b.to_string()),
+        r.best_ending,
         r.iterations,
         r.qps,
         r.best_iterations,
