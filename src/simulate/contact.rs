@@ -11,8 +11,14 @@ use std::sync::Arc;
 
 use nalgebra::DVector;
 
+use super::collocation::{Collocation, DEGREE, Dense, Trial};
 use super::events::PhaseSolution;
-use super::{Phase, Sample, SimulationError, Simulator, State, extrapolation};
+use super::{Phase, Sample, SimulationError, Simulator, State};
+
+/// A step's end: the time reached, the state, the condition that failed (if one did), and
+/// the least normal force seen inside the step (infinite where only the ends were looked
+/// at), N.
+type StepOutcome = (f64, DVector<f64>, Option<usize>, f64);
 use crate::model::GRAVITY;
 
 /// The centre of mass in flight, ballistic from the lift-off.
@@ -73,9 +79,11 @@ enum Mode {
 }
 
 /// The longest slip step, in exact steps of the horizontal slip phase (which sample its
-/// fastest mode 12 times a cycle): 6 tests of the conditions a cycle of the fastest mode,
-/// whose interior minima the end rates bracket.
-const SLIP_STEP_CAP: f64 = 2.0;
+/// fastest mode 12 times a cycle); the conditions are tested at each of its nodes.
+const SLIP_STEP_CAP: f64 = 4.0;
+
+/// The most halvings of the longest slip step.
+const MAX_SLIP_HALVINGS: u32 = 40;
 
 /// Relative precision to which an event in slip is located.
 const SLIP_EVENT_PRECISION: f64 = 1e-13;
@@ -247,17 +255,17 @@ impl Simulator {
         if g[1] < g[0] { 1 } else { 0 }
     }
 
-    /// The last time in `[0, bound]` at which every condition holds along `at`, by the
+    /// The last time in `[from, bound]` at which every condition holds along `at`, by the
     /// Illinois variant of regula falsi, its state, and the state just after.
     fn last_holding_along(
         &self,
         mode: Mode,
         half: usize,
-        bound: f64,
+        (from, bound): (f64, f64),
         at: &dyn Fn(f64) -> DVector<f64>,
     ) -> (f64, DVector<f64>, DVector<f64>) {
-        let (mut lo, mut hi) = (0.0, bound);
-        let (mut w_lo, mut w_hi) = (at(0.0), at(bound));
+        let (mut lo, mut hi) = (from, bound);
+        let (mut w_lo, mut w_hi) = (at(from), at(bound));
         let (mut g_lo, mut g_hi) = (
             self.margin(mode, &w_lo, half).max(0.0),
             self.margin(mode, &w_hi, half),
@@ -300,7 +308,7 @@ impl Simulator {
         half: usize,
         w0: &DVector<f64>,
         h: f64,
-    ) -> Result<(f64, DVector<f64>, Option<usize>), SimulationError> {
+    ) -> Result<StepOutcome, SimulationError> {
         if let Mode::Slip(fhat) = mode {
             return self.slip_step(fhat, half, w0, h);
         }
@@ -309,55 +317,141 @@ impl Simulator {
         let w1 = solution.propagate(w0, step);
         let at = |s: f64| solution.propagate(w0, s);
         let Some(bound) = self.violation(mode, half, (w0, &w1, step), &at) else {
-            return Ok((step, w1, None));
+            return Ok((step, w1, None, f64::INFINITY));
         };
         let (dt, w) = solution.last_holding(w0, bound, |w| self.margin(mode, w, half) >= 0.0);
         let tiny = solution.step / 2f64.powi(52);
         let after = solution.propagate(&w, tiny);
-        Ok((dt, w, Some(self.failing(mode, &after, half))))
+        Ok((dt, w, Some(self.failing(mode, &after, half)), f64::INFINITY))
     }
 
-    /// One extrapolation step in slip, its length set by the error estimate.
-    fn slip_step(
+    /// The slip integrator's step of `halvings` halvings of the longest (built once).
+    fn collocation(&mut self, half: usize, halvings: u32) -> Arc<Collocation> {
+        let key = ((half % 2) as u8, halvings);
+        if let Some(c) = self.collocation_cache.get(&key) {
+            return c.clone();
+        }
+        let v = self.vertical.as_ref().expect("vertical model");
+        let h = self.step_slip * SLIP_STEP_CAP / 2f64.powi(halvings as i32);
+        let reduced = 2 * self.dynamics.modes;
+        let c = Arc::new(Collocation::new(
+            v.free_system(half),
+            v.friction_column(),
+            h,
+            reduced,
+        ));
+        self.collocation_cache.insert(key, c.clone());
+        c
+    }
+
+    /// One converged collocation step in slip from `w0`, its length set by the error
+    /// estimate against the tolerance.
+    fn slip_trial(
+        &mut self,
+        fhat: f64,
+        half: usize,
+        w0: &DVector<f64>,
+    ) -> Result<(Arc<Collocation>, Trial), SimulationError> {
+        let tol = self.settings.vertical_tolerance;
+        let u_scale = (fhat.abs() * self.dynamics.weight).max(f64::MIN_POSITIVE);
+        // each component's scale, or its size at the start if larger (a motion far from
+        // the drive's, as without drive)
+        let scale = self.slip_scale.zip_map(w0, |s, w| s.max(w.abs()));
+        let mut level = self.slip_level.get();
+        loop {
+            let c = self.collocation(half, level);
+            let v = self.vertical.as_ref().expect("vertical model");
+            let normal = |x: &[f64], tau: f64| v.slip_normal_reduced(x, tau, half, fhat);
+            let rate = |w: &DVector<f64>, u: f64| v.slip_rate_with(w, half, u);
+            // the fixed point settles far below the step's own error
+            let trial = c.step(w0, fhat, &normal, &rate, (&scale, u_scale, 0.1 * tol));
+            match trial {
+                Some(t) if t.error <= tol || level >= MAX_SLIP_HALVINGS => {
+                    // the error goes as h^(m+2): a doubled step would still be within
+                    let grow = t.error * 2f64.powi(DEGREE as i32 + 2) <= 0.5 * tol;
+                    self.slip_level
+                        .set(if grow { level.saturating_sub(1) } else { level });
+                    return Ok((c, t));
+                }
+                None if level >= MAX_SLIP_HALVINGS => {
+                    return Err(SimulationError::Painleve(
+                        self.half_start(half) + w0[w0.len() - 1],
+                    ));
+                }
+                _ => level += 1,
+            }
+        }
+    }
+
+    /// The conditions of slip at node `i` of a trial, and their rates.
+    fn node_conditions(
         &self,
+        fhat: f64,
+        c: &Collocation,
+        t: &Trial,
+        i: usize,
+    ) -> ([f64; 2], [f64; 2]) {
+        let k = 2 * self.dynamics.modes + 1;
+        let s = -fhat.signum();
+        (
+            [s * t.states[i][k], t.normals[i]],
+            [s * t.rates[i][k], c.rate_at_node(&t.normals, i)],
+        )
+    }
+
+    /// One step in slip of at most `h_max`: the time reached, the state, the condition
+    /// that failed, and the least normal force at the nodes passed.
+    fn slip_step(
+        &mut self,
         fhat: f64,
         half: usize,
         w0: &DVector<f64>,
         h_max: f64,
-    ) -> Result<(f64, DVector<f64>, Option<usize>), SimulationError> {
-        let v = self.vertical.as_ref().expect("vertical model");
-        let f = |w: &DVector<f64>| v.slip_rate(w, half, fhat).0;
-        let f0 = f(w0);
-        if f0.iter().any(|x| x.is_nan()) {
-            return Err(SimulationError::Painleve(self.dynamics.weight));
-        }
-        let tol = self.settings.vertical_tolerance;
-        let mut h = self
-            .slip_try
-            .get()
-            .min(h_max)
-            .min(self.step_slip * SLIP_STEP_CAP);
-        let (w1, h) = loop {
-            let (w1, err) = extrapolation::step(&f, &f0, w0, h);
-            let e = err
-                .iter()
-                .zip(self.slip_scale.iter())
-                .map(|(e, s)| (e / s).abs())
-                .fold(0.0, f64::max);
-            let factor = 0.9 * (tol / e).powf(1.0 / 7.0);
-            if e <= tol || h <= self.step_slip * 1e-9 {
-                self.slip_try.set(h * factor.clamp(0.2, 2.0));
-                break (w1, h);
-            }
-            h *= factor.clamp(0.1, 0.9);
-        };
-        let at = |s: f64| extrapolation::step(&f, &f0, w0, s).0;
+    ) -> Result<StepOutcome, SimulationError> {
+        let (c, trial) = self.slip_trial(fhat, half, w0)?;
         let mode = Mode::Slip(fhat);
-        let Some(bound) = self.violation(mode, half, (w0, &w1, h), &at) else {
-            return Ok((h, w1, None));
+        let end = c.h.min(h_max);
+        let times = c.times();
+        let dense = std::cell::OnceCell::new();
+        let at = |s: f64| dense.get_or_init(|| Dense::new(&times, &trial)).at(s);
+        let mut least = f64::INFINITY;
+        for i in 1..times.len() {
+            let (t0, t1) = (times[i - 1], times[i].min(end));
+            if t1 <= t0 {
+                break;
+            }
+            let (g0, r0) = self.node_conditions(fhat, &c, &trial, i - 1);
+            least = least.min(g0[1]);
+            let (g1, r1) = if times[i] <= end {
+                self.node_conditions(fhat, &c, &trial, i)
+            } else {
+                self.conditions(mode, &at(end), half)
+            };
+            let mut bound = (g1[0] < 0.0 || g1[1] < 0.0).then_some(t1);
+            for j in 0..2 {
+                let Some(s) = Self::interior_minimum(r0[j], r1[j], g0[j], g1[j], t1 - t0) else {
+                    continue;
+                };
+                let s = t0 + s;
+                if bound.is_none_or(|b| s < b) && self.conditions(mode, &at(s), half).0[j] < 0.0 {
+                    bound = Some(s);
+                }
+            }
+            if let Some(bound) = bound {
+                let (dt, w, after) = self.last_holding_along(mode, half, (t0, bound), &at);
+                let which = self.failing(mode, &after, half);
+                return Ok((dt, w, Some(which), least));
+            }
+            if times[i] <= end {
+                least = least.min(g1[1]);
+            }
+        }
+        let w = if end == c.h {
+            trial.states[times.len() - 1].clone()
+        } else {
+            at(end)
         };
-        let (dt, w, after) = self.last_holding_along(mode, half, bound, &at);
-        Ok((dt, w, Some(self.failing(mode, &after, half))))
+        Ok((end, w, None, least))
     }
 }
 
@@ -522,7 +616,9 @@ impl Simulator {
             let seg_end = half_end.min(until);
             let mode = self.mode(vs);
             let w0 = self.pack(&vs.state, vs.state.time - half as f64 * half_len);
-            let (dt, w, event) = self.vertical_step(mode, half, &w0, seg_end - vs.state.time)?;
+            let (dt, w, event, least) =
+                self.vertical_step(mode, half, &w0, seg_end - vs.state.time)?;
+            tally.min_normal = tally.min_normal.min(least.max(0.0));
             match mode {
                 Mode::Slip(_) => tally.slip_time += dt,
                 Mode::Flight(_) => tally.flight_time += dt,

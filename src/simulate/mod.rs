@@ -2,10 +2,10 @@
 //! kinetic coefficients, stick and slip as separate phases solved exactly between events,
 //! events located by root finding on the exact solution.
 
+mod collocation;
 pub mod contact;
 pub mod dynamics;
 mod events;
-mod extrapolation;
 pub mod report;
 pub mod steady;
 pub mod vertical;
@@ -132,8 +132,10 @@ pub struct Simulator {
     vertical: Option<VerticalDynamics>,
     /// Stick and flight of the vertical model, exact, by half-period and flying.
     vertical_cache: HashMap<(u8, bool), Arc<PhaseSolution>>,
-    /// The next slip step to try (vertical model), s.
-    slip_try: Cell<f64>,
+    /// The slip integrator's steps, by half-period and halving of the longest step.
+    collocation_cache: HashMap<(u8, u32), Arc<collocation::Collocation>>,
+    /// The halvings of the longest slip step to try next (vertical model).
+    slip_level: Cell<u32>,
     /// The scale of each component of the augmented state in the slip step's error.
     slip_scale: DVector<f64>,
 }
@@ -216,7 +218,8 @@ impl Simulator {
             hold_rows,
             vertical,
             vertical_cache: HashMap::new(),
-            slip_try: Cell::new(step_slip),
+            collocation_cache: HashMap::new(),
+            slip_level: Cell::new(0),
             slip_scale,
         })
     }

@@ -55,6 +55,8 @@ pub struct VerticalDynamics {
     stick: [DMatrix<f64>; 2],
     /// `A` of the phase without friction (slip at `F = 0`, flight), per half-period.
     free: [DMatrix<f64>; 2],
+    /// Its `psi_ddot` rows on `(psi, psi_dot, 1, tau)`, row-major, per half-period.
+    free_rows: [Vec<f64>; 2],
     /// `dw'/dF`: how a friction force enters the slip equations.
     friction_column: DVector<f64>,
     /// `(A^-1) e_0` of `A = [[m, -D'], [-D, M]]`: `(p', psi')` per unit tip impulse.
@@ -98,6 +100,12 @@ impl VerticalDynamics {
             modes: n,
             stick_acc: offsets.map(|s0| rows(Phase::Stick, s0)),
             stick: offsets.map(|s0| dynamics.system(Phase::Stick, s0)),
+            free_rows: free.each_ref().map(|a| {
+                let columns: Vec<usize> = (0..2 * n).chain([2 * n + 2, 2 * n + 3]).collect();
+                (n..2 * n)
+                    .flat_map(|r| columns.iter().map(move |&c| a[(r, c)]))
+                    .collect()
+            }),
             free,
             friction_column,
             tip_response,
@@ -170,6 +178,29 @@ impl VerticalDynamics {
     fn slip_normal_from(&self, w: &DVector<f64>, a0: nalgebra::DVectorView<f64>, fhat: f64) -> f64 {
         let n = self.modes;
         let (psi, rate) = (&w.as_slice()[..n], &w.as_slice()[n..2 * n]);
+        self.normal_parts(psi, rate, |k| a0[k], fhat)
+    }
+
+    /// [`Self::slip_normal`] from the modal coordinates and rates `x = (psi, psi_dot)` and
+    /// the drive's time `tau` in the half-period (NaN for `None`), without allocating.
+    pub fn slip_normal_reduced(&self, x: &[f64], tau: f64, half: usize, fhat: f64) -> f64 {
+        let n = self.modes;
+        let rows = &self.free_rows[half % 2];
+        let width = 2 * n + 2;
+        let a0 = |k: usize| {
+            let row = &rows[k * width..(k + 1) * width];
+            let mut sum = row[2 * n] + row[2 * n + 1] * tau;
+            for (r, xi) in row[..2 * n].iter().zip(x) {
+                sum += r * xi;
+            }
+            sum
+        };
+        self.normal_parts(&x[..n], &x[n..2 * n], a0, fhat)
+    }
+
+    /// `N = [m g - (psi_dot' H psi_dot + psi' H a0)/L] / [1 + fhat psi' H c/L]`.
+    fn normal_parts(&self, psi: &[f64], rate: &[f64], a0: impl Fn(usize) -> f64, fhat: f64) -> f64 {
+        let n = self.modes;
         let h = self.h.as_slice(); // column-major
         let (mut q, mut psi_hc) = (0.0, 0.0);
         for k in 0..n {
@@ -179,7 +210,7 @@ impl VerticalDynamics {
                 h_rate += column[i] * rate[i];
                 h_psi += column[i] * psi[i];
             }
-            q += h_rate * rate[k] + h_psi * a0[k];
+            q += h_rate * rate[k] + h_psi * a0(k);
             psi_hc += h_psi * self.friction_column[n + k];
         }
         let denominator = 1.0 + fhat * psi_hc / self.length;
@@ -198,6 +229,18 @@ impl VerticalDynamics {
         let normal = self.slip_normal_from(w, rate.rows(n, n), fhat);
         rate.axpy(fhat * normal, &self.friction_column, 1.0);
         (rate, normal)
+    }
+
+    /// `dw'/dF`: how a friction force enters the slip equations.
+    pub fn friction_column(&self) -> &DVector<f64> {
+        &self.friction_column
+    }
+
+    /// The slip equations with the friction force `u`: `w' = A0 w + b u`.
+    pub fn slip_rate_with(&self, w: &DVector<f64>, half: usize, u: f64) -> DVector<f64> {
+        let mut rate = &self.free[half % 2] * w;
+        rate.axpy(u, &self.friction_column, 1.0);
+        rate
     }
 
     /// The rate of the slip-phase normal force along the slip equations: with `a = m g -

@@ -1,0 +1,333 @@
+//! The integrator of the vertical model's slip phase, the one phase whose equations are not
+//! linear: `w' = A w + b u(w)` with `A` the frictionless (linear, exactly propagated) system
+//! and `u = fhat N(w)` the scalar friction force. Exponential collocation: over a step `h`
+//! the friction is the polynomial of degree `m` through its values `u_j` at the
+//! Chebyshev-Lobatto nodes `s_j h`, and the state is the exact variation-of-constants
+//! solution for that forcing, `w(s_i h) = e^{A s_i h} w0 + sum_j W_ij u_j` with
+//! `W_ij = Int_0^{s_i h} e^{A(s_i h - t)} b l_j(t/h) dt` (`l_j` the Lagrange basis), all
+//! computed once per step length from the exponential of `A` augmented by the generator of
+//! the monomials. The `u_j` solve `u_j = fhat N(w(s_j h))` by fixed-point iteration (the
+//! friction's pull on the modes is a few per cent of the elastic forces, so it contracts
+//! fast). The fast leg modes are in `e^{A t}` exactly; only the friction's time history is
+//! approximated. The error estimate is the defect `fhat N - u` at an extra node `s*`
+//! times the endpoint's response to the interpolation error `omega(s)/omega(s*)`,
+//! `omega = prod (s - s_j)`. Between the nodes the state is the Hermite interpolant of the
+//! node values and rates (degree `2m + 1`), which locates events and ends a step early.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Degree `m` of the friction's polynomial on a step (`m + 1` nodes).
+pub const DEGREE: usize = 8;
+const NODES: usize = DEGREE + 1;
+
+/// The extra node at which the error is estimated, in units of the step.
+const CHECK: f64 = 0.5 * (1.0 - 0.951_056_516_295_153_6); // between the first two nodes
+
+/// Fixed-point iterations at most.
+const MAX_ITERATIONS: usize = 60;
+
+/// The Chebyshev-Lobatto nodes on `[0, 1]`.
+fn nodes() -> [f64; NODES] {
+    std::array::from_fn(|j| 0.5 * (1.0 - (std::f64::consts::PI * j as f64 / DEGREE as f64).cos()))
+}
+
+/// The Lagrange basis polynomials' values at `s` (barycentric form would do the same).
+fn lagrange(nodes: &[f64; NODES], s: f64) -> [f64; NODES] {
+    std::array::from_fn(|j| {
+        (0..NODES)
+            .filter(|&k| k != j)
+            .map(|k| (s - nodes[k]) / (nodes[j] - nodes[k]))
+            .product()
+    })
+}
+
+/// The precomputed maps of one step length.
+#[derive(Debug, Clone)]
+pub(super) struct Collocation {
+    /// The step, s.
+    pub h: f64,
+    s: [f64; NODES],
+    /// `e^{A s_i h}` for the nodes `1..=m`, then the check node.
+    e: Vec<DMatrix<f64>>,
+    /// `W_ij` for the nodes `1..=m` and the check node (rows), `j = 0..=m`.
+    w: Vec<Vec<DVector<f64>>>,
+    /// The same restricted to the first `reduced` components of the state, flat by node,
+    /// basis polynomial and component.
+    w_reduced: Vec<f64>,
+    reduced: usize,
+    /// `l_j(s*)`.
+    check_basis: [f64; NODES],
+    /// The endpoint's response to the forcing `omega(s)/omega(s*)`.
+    z: DVector<f64>,
+    /// `l_j'(s_i)`, per unit of `s`.
+    derivative: [[f64; NODES]; NODES],
+}
+
+/// A converged step: the node states and rates, and the friction there.
+#[derive(Debug, Clone)]
+pub(super) struct Trial {
+    /// The states at the nodes `0..=m` (times `s_j h`).
+    pub states: Vec<DVector<f64>>,
+    /// Their rates `A w + b u`.
+    pub rates: Vec<DVector<f64>>,
+    /// The normal force at the nodes, N.
+    pub normals: [f64; NODES],
+    /// The error estimate, in units of `scale`, at the step's end.
+    pub error: f64,
+}
+
+impl Collocation {
+    /// The maps of `w' = a w + b u(t)` for steps `h`; the friction depends on the first
+    /// `reduced` components of the state and on the last (the time).
+    pub fn new(a: &DMatrix<f64>, b: &DVector<f64>, h: f64, reduced: usize) -> Self {
+        let n = a.nrows();
+        let s = nodes();
+        // monomials (t/h)^k, k = 0..=m+1: g_k' = (k+1)/h g_{k+1}, g_0 drives b
+        let k = NODES + 1;
+        let mut m = DMatrix::zeros(n + k, n + k);
+        m.view_mut((0, 0), (n, n)).copy_from(a);
+        m.view_mut((0, n), (n, 1)).copy_from(b);
+        for j in 0..k - 1 {
+            m[(n + j, n + j + 1)] = (j + 1) as f64 / h;
+        }
+        // Lagrange basis coefficients on the monomials: the inverse Vandermonde
+        let vandermonde = DMatrix::from_fn(NODES, NODES, |j, p| s[j].powi(p as i32));
+        let coefficients = vandermonde
+            .try_inverse()
+            .unwrap_or_else(|| DMatrix::from_element(NODES, NODES, f64::NAN));
+        let mut times: Vec<f64> = s[1..].to_vec();
+        times.push(CHECK);
+        let (mut e, mut w) = (Vec::new(), Vec::new());
+        let mut z = DVector::zeros(n);
+        for (i, &t) in times.iter().enumerate() {
+            let x = (&m * (t * h)).exp();
+            e.push(x.view((0, 0), (n, n)).into_owned());
+            let p = x.view((0, n), (n, k)).into_owned();
+            w.push(
+                (0..NODES)
+                    .map(|j| p.columns(0, NODES) * coefficients.column(j))
+                    .collect(),
+            );
+            if i == DEGREE - 1 {
+                // the last node is the step's end: omega's monomial coefficients
+                let mut omega = vec![1.0];
+                for &r in &s {
+                    let mut next = vec![0.0; omega.len() + 1];
+                    for (q, &c) in omega.iter().enumerate() {
+                        next[q + 1] += c;
+                        next[q] -= r * c;
+                    }
+                    omega = next;
+                }
+                let at_check: f64 = s.iter().map(|r| CHECK - r).product();
+                for (q, &c) in omega.iter().enumerate() {
+                    z.axpy(c / at_check, &p.column(q), 1.0);
+                }
+            }
+        }
+        let derivative = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                // l_j'(s_i) from the monomial coefficients
+                (1..NODES)
+                    .map(|p| p as f64 * coefficients[(p, j)] * s[i].powi(p as i32 - 1))
+                    .sum()
+            })
+        });
+        let w_reduced: Vec<f64> = w
+            .iter()
+            .flat_map(|row: &Vec<DVector<f64>>| row.iter())
+            .flat_map(|v| v.as_slice()[..reduced].to_vec())
+            .collect();
+        Collocation {
+            h,
+            s,
+            e,
+            w,
+            w_reduced,
+            reduced,
+            check_basis: lagrange(&s, CHECK),
+            z,
+            derivative,
+        }
+    }
+
+    /// The node times, s.
+    pub fn times(&self) -> [f64; NODES] {
+        self.s.map(|s| s * self.h)
+    }
+
+    /// The rate at node `i` of the polynomial through the node values `u`, per second.
+    pub fn rate_at_node(&self, u: &[f64; NODES], i: usize) -> f64 {
+        (0..NODES)
+            .map(|j| self.derivative[i][j] * u[j])
+            .sum::<f64>()
+            / self.h
+    }
+
+    fn node_state(&self, base: &DVector<f64>, i: usize, u: &[f64; NODES]) -> DVector<f64> {
+        let mut w = base.clone();
+        for (j, wij) in self.w[i].iter().enumerate() {
+            w.axpy(u[j], wij, 1.0);
+        }
+        w
+    }
+
+    /// The first `reduced` components of node `i`'s state (`1..=m`, then the check node)
+    /// for the friction values `u`, into `out`.
+    fn reduced_state(&self, base: &DVector<f64>, i: usize, u: &[f64; NODES], out: &mut [f64]) {
+        let r = self.reduced;
+        out.copy_from_slice(&base.as_slice()[..r]);
+        let block = &self.w_reduced[i * NODES * r..(i + 1) * NODES * r];
+        for (uj, wij) in u.iter().zip(block.chunks_exact(r)) {
+            for (o, x) in out.iter_mut().zip(wij) {
+                *o += uj * x;
+            }
+        }
+    }
+
+    /// One step from `w0` with the friction `u = fhat N`: `normal(x, t)` is `N` at the
+    /// reduced state `x` and the last component `t` of the state (NaN where it cannot be
+    /// solved for), `rate(w, u)` is `A w + b u`; `scale` the state's scale and `tol` the
+    /// fixed point's tolerance relative to `u_scale`. `None` if the normal force is not
+    /// defined on the way or the iteration does not settle.
+    pub fn step(
+        &self,
+        w0: &DVector<f64>,
+        fhat: f64,
+        normal: &dyn Fn(&[f64], f64) -> f64,
+        rate: &dyn Fn(&DVector<f64>, f64) -> DVector<f64>,
+        (scale, u_scale, tol): (&DVector<f64>, f64, f64),
+    ) -> Option<Trial> {
+        let last = w0.len() - 1;
+        let base: Vec<DVector<f64>> = self.e.iter().map(|e| e * w0).collect();
+        let mut x = vec![0.0; self.reduced];
+        let n0 = normal(&w0.as_slice()[..self.reduced], w0[last]);
+        let mut normals = [n0; NODES];
+        let mut u = [fhat * n0; NODES];
+        for iteration in 1.. {
+            let mut change = 0.0f64;
+            // Gauss-Seidel: each node sees the friction already updated at the earlier ones
+            for i in 1..NODES {
+                self.reduced_state(&base[i - 1], i - 1, &u, &mut x);
+                normals[i] = normal(&x, base[i - 1][last]);
+                change = change.max((fhat * normals[i] - u[i]).abs());
+                u[i] = fhat * normals[i];
+            }
+            if normals.iter().any(|x| x.is_nan()) {
+                return None;
+            }
+            if change <= tol * u_scale {
+                break;
+            }
+            if iteration >= MAX_ITERATIONS {
+                return None;
+            }
+        }
+        let mut states = vec![w0.clone()];
+        states.extend((1..NODES).map(|i| self.node_state(&base[i - 1], i - 1, &u)));
+        self.reduced_state(&base[DEGREE], DEGREE, &u, &mut x);
+        let interpolated: f64 = (0..NODES).map(|j| self.check_basis[j] * u[j]).sum();
+        let defect = fhat * normal(&x, base[DEGREE][last]) - interpolated;
+        let error = self
+            .z
+            .iter()
+            .zip(scale.iter())
+            .map(|(z, s)| (defect * z / s).abs())
+            .fold(0.0, f64::max);
+        let rates = states.iter().zip(&u).map(|(w, &u)| rate(w, u)).collect();
+        Some(Trial {
+            states,
+            rates,
+            normals,
+            error,
+        })
+    }
+}
+
+/// The Hermite interpolant of a step's node states and rates (Newton form on the doubled
+/// nodes), degree `2m + 1`.
+#[derive(Debug, Clone)]
+pub(super) struct Dense {
+    z: Vec<f64>,
+    coefficients: Vec<DVector<f64>>,
+}
+
+impl Dense {
+    /// The interpolant of `trial` on the nodes `times`.
+    pub fn new(times: &[f64; NODES], trial: &Trial) -> Self {
+        let z: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
+        let q = z.len();
+        // divided differences, column by column
+        let mut table: Vec<DVector<f64>> = (0..q).map(|i| trial.states[i / 2].clone()).collect();
+        let mut coefficients = vec![table[0].clone()];
+        for order in 1..q {
+            let mut next = Vec::with_capacity(q - order);
+            for i in 0..q - order {
+                let dz = z[i + order] - z[i];
+                if order == 1 && i % 2 == 0 {
+                    next.push(trial.rates[i / 2].clone());
+                } else {
+                    next.push((&table[i + 1] - &table[i]) / dz);
+                }
+            }
+            coefficients.push(next[0].clone());
+            table = next;
+        }
+        Dense { z, coefficients }
+    }
+
+    /// The state at time `t` into the step.
+    pub fn at(&self, t: f64) -> DVector<f64> {
+        let q = self.coefficients.len();
+        let mut w = self.coefficients[q - 1].clone();
+        for k in (0..q - 1).rev() {
+            w *= t - self.z[k];
+            w += &self.coefficients[k];
+        }
+        w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A damped oscillator whose friction is linear in the state, `u = c' w`: the exact
+    /// solution is `exp((A + b c') t) w0`. At `h omega = 1.5` the step's end agrees with it
+    /// to 1e-12 and the interpolant inside to 1e-10 (the interior nodes carry the
+    /// interpolation error of `u`, order `m + 1`, which the end point partly cancels), and
+    /// the error estimate falls like `h^(m+2)`.
+    #[test]
+    fn matches_the_exact_linear_flow() {
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, -9.0, -0.1, 0.5, 0.0, 0.0, 0.0]);
+        let b = DVector::from_vec(vec![0.0, 1.0, 0.0]);
+        let c = DVector::from_vec(vec![0.7, 0.2, 0.0]);
+        let w0 = DVector::from_vec(vec![1.0, 0.0, 1.0]);
+        let full = &a + &b * c.transpose();
+        let scale = DVector::from_element(3, 1.0);
+        let run = |h: f64| {
+            let col = Collocation::new(&a, &b, h, 2);
+            let f = |x: &[f64], _: f64| c[0] * x[0] + c[1] * x[1];
+            let r = |w: &DVector<f64>, u: f64| &a * w + &b * u;
+            let trial = col
+                .step(&w0, 1.0, &f, &r, (&scale, 1.0, 1e-15))
+                .expect("step");
+            let exact = (&full * h).exp() * &w0;
+            let dense = Dense::new(&col.times(), &trial);
+            let mid = (&full * (0.3 * h)).exp() * &w0;
+            (
+                (&trial.states[DEGREE] - exact).amax(),
+                (dense.at(0.3 * h) - mid).amax(),
+                trial.error,
+            )
+        };
+        let (e1, d1, est1) = run(0.5);
+        assert!(e1 < 1e-12 && d1 < 1e-10, "{e1} {d1}");
+        assert!(est1 < 1e-11, "{est1}");
+        // at h omega = 3, above rounding, the estimate is within a factor 3 of the error
+        // (measured 1.84e-9 against 1.88e-9; at h omega = 6 it falls 40 times short, so
+        // the simulator's longest step keeps h omega near 2)
+        let (e2, _, est2) = run(1.0);
+        assert!(e2 < 3.0 * est2 && e2 > est2 / 3.0, "{e2} vs {est2}");
+    }
+}
