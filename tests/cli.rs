@@ -2,25 +2,13 @@
 //! is wrong, never a panic; shipped problems evaluate and optimise; results do not depend
 //! on the thread count; a closed pipe is not a panic.
 
+mod support;
+
 use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Output, Stdio};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_stickslip"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run stickslip")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
+use support::{bin, run, temp_dir, text, write};
 
 /// A valid problem that bad cases edit.
 const GOOD: &str = r#"name = "good"
@@ -256,17 +244,6 @@ fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
     ]
 }
 
-fn temp_dir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("temp dir")
-}
-
-fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .and_then(|mut f| f.write_all(text))
-        .expect("write");
-    p
-}
 
 #[test]
 fn every_bad_problem_file_gets_exit_2_and_names_the_key() {

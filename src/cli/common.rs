@@ -277,3 +277,52 @@ pub fn verdict_exit<'a>(
         None => super::EXIT_OK,
     }
 }
+
+/// `json` after the problem it answers (`{"name", "file"}`) and the tool's version.
+pub fn stamped(problem: &Problem, path: &Path, json: serde_json::Value) -> serde_json::Value {
+    let mut out = serde_json::json!({
+        "problem": {"name": problem.name, "file": path.display().to_string()},
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    match json {
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                out[k] = v;
+            }
+        }
+        other => out["result"] = other,
+    }
+    out
+}
+
+/// The design a command evaluates: that of `--design FILE.json` (an `optimize` JSON), else
+/// the problem file's `[design]`.
+pub fn chosen_design(
+    problem: &Problem,
+    path: &Path,
+    design: Option<&Path>,
+) -> Result<stickslip::model::Design<f64>, Failure> {
+    let Some(json_path) = design else {
+        return problem.require_design().copied().map_err(|e| {
+            in_file(path)(format!(
+                "{e} (or take an optimum with --design FILE.json, from `optimize --json`)"
+            ))
+        });
+    };
+    let text = std::fs::read_to_string(json_path)
+        .with_context(|| format!("cannot read {}", json_path.display()))?;
+    let d = problem
+        .design_from_json(&text)
+        .map_err(in_file(json_path))?;
+    let named = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v["problem"]["name"].as_str().map(String::from));
+    if let Some(name) = named.filter(|n| *n != problem.name) {
+        eprintln!(
+            "warning: {} is an optimum of `{name}`, not of `{}`",
+            json_path.display(),
+            problem.name
+        );
+    }
+    Ok(d)
+}

@@ -17,7 +17,9 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
     let piezos = materials::piezos();
     let metals = materials::metals();
     if as_json {
-        emit(&json_text(&json!({ "piezos": piezos, "metals": metals })));
+        emit(&json_text(&json!({
+            "version": env!("CARGO_PKG_VERSION"), "piezos": piezos, "metals": metals
+        })));
         return Ok(EXIT_OK);
     }
     let mut s = String::from("piezo ceramics\n");
@@ -56,14 +58,15 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
 
 pub fn evaluate(
     path: &Path,
+    design_json: Option<&Path>,
     as_json: bool,
     strict: bool,
     validate: Option<&SimArgs>,
 ) -> Result<u8, Failure> {
     let problem = load(path)?;
-    let design = problem.require_design().map_err(in_file(path))?;
+    let design = &chosen_design(&problem, path, design_json)?;
     let e = Evaluation::new(&problem, design);
-    let mut json = report::evaluation_json(&e);
+    let mut json = stamped(&problem, path, report::evaluation_json(&e));
     let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
     let mut walks = true;
     if let Some(sim) = validate {

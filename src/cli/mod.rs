@@ -55,6 +55,10 @@ enum Command {
         /// Do not simulate the design for the simulation's verdict.
         #[arg(long)]
         no_validate: bool,
+        /// Evaluate the design of this JSON (`optimize --json` or `--out x.json`) instead of
+        /// the file's [design].
+        #[arg(long, value_name = "FILE.json")]
+        design: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
     },
@@ -67,7 +71,9 @@ enum Command {
         /// Print one JSON object instead of tables.
         #[arg(long)]
         json: bool,
-        /// Also write the JSON to this file (atomically).
+        /// Also write the answer to this file (atomically): FILE.toml is the input problem
+        /// with [design] set to the optimum (for `evaluate` and `simulate`); any other name
+        /// gets the JSON.
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -125,6 +131,10 @@ enum Command {
     Simulate {
         /// The problem file (TOML).
         problem: PathBuf,
+        /// Simulate the design of this JSON (`optimize --json` or `--out x.json`) instead of
+        /// the file's [design].
+        #[arg(long, value_name = "FILE.json")]
+        design: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
         /// Scan N drive frequencies from A to B ("200 Hz") instead of one run.
@@ -341,8 +351,15 @@ pub fn main() -> ExitCode {
             json,
             strict,
             no_validate,
+            design,
             sim,
-        } => evaluate::evaluate(&problem, json, strict, (!no_validate).then_some(&sim)),
+        } => evaluate::evaluate(
+            &problem,
+            design.as_deref(),
+            json,
+            strict,
+            (!no_validate).then_some(&sim),
+        ),
         Command::Optimize {
             problem,
             run,
@@ -384,11 +401,19 @@ pub fn main() -> ExitCode {
         ),
         Command::Simulate {
             problem,
+            design,
             sim,
             frequency_scan,
             threads,
             out,
-        } => simulate::simulate(&problem, &sim, frequency_scan.as_deref(), threads, &out),
+        } => simulate::simulate(
+            &problem,
+            design.as_deref(),
+            &sim,
+            frequency_scan.as_deref(),
+            threads,
+            &out,
+        ),
         Command::Sweep {
             problem,
             param,

@@ -6,6 +6,7 @@ use anyhow::Context;
 use serde_json::json;
 
 use stickslip::check::{self, Expected, ExpectedFile};
+use stickslip::evaluate::DesignReport;
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
@@ -16,6 +17,15 @@ use super::{
     EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, ModelArgs, RunArgs,
     SimArgs, emit,
 };
+
+/// An optimisation's report: the table, the JSON, the exit code, and the optimum (with its
+/// formula and simulated speeds) when there is one to hand on.
+struct Answered {
+    text: String,
+    json: serde_json::Value,
+    code: u8,
+    optimum: Option<(DesignReport, f64, Option<f64>)>,
+}
 
 pub fn optimize(
     path: &Path,
@@ -28,15 +38,62 @@ pub fn optimize(
     let problem = load(path)?;
     let settings = simulation_settings(&problem, sim)?;
     let title = format!("{} ({})", problem.name, path.display());
-    let (text, json, code) = match speed_model(&problem, model, SpeedModel::Simulation) {
+    let chosen = speed_model(&problem, model, SpeedModel::Simulation);
+    let mut a = match chosen {
         SpeedModel::Simulation => simulated(path, &problem, &settings, run, &title)?,
         SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
     };
+    a.json = stamped(&problem, path, a.json);
     if let Some(out) = out {
-        save(out, json_text(&json).as_bytes())?;
+        if is_toml(out) {
+            hand_off(path, &problem, chosen, &a, out)?;
+        } else {
+            save(out, json_text(&a.json).as_bytes())?;
+        }
     }
-    emit(&if as_json { json_text(&json) } else { text });
-    Ok(code)
+    emit(&if as_json { json_text(&a.json) } else { a.text });
+    Ok(a.code)
+}
+
+fn is_toml(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("toml"))
+}
+
+/// `--out FILE.toml`: the input problem with `[design]` set to the optimum, under a header
+/// naming the model, both speeds and the date.
+fn hand_off(
+    path: &Path,
+    problem: &Problem,
+    model: SpeedModel,
+    a: &Answered,
+    out: &Path,
+) -> Result<(), Failure> {
+    let Some((design, formula_speed, simulated_speed)) = a.optimum else {
+        return Err(Failure::input(anyhow::anyhow!(
+            "no optimum to write into {}: the problem has no feasible design",
+            out.display()
+        )));
+    };
+    let simulated = simulated_speed.map_or_else(
+        || "not simulated (--no-validate)".to_string(),
+        |v| report::si(v, "m/s"),
+    );
+    let header = format!(
+        "Written by stickslip {} `optimize` on {} from {}: the {} model's optimum.\n\
+         Formula speed {}, simulated speed {}.",
+        env!("CARGO_PKG_VERSION"),
+        report::handoff::today(),
+        path.display(),
+        model.name(),
+        report::si(formula_speed, "m/s"),
+        simulated
+    );
+    let source = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let text = report::handoff::problem_with_design(&source, problem, &design, &header)
+        .map_err(in_file(path))?;
+    save(out, text.as_bytes())
 }
 
 /// The simulation model's optimum: its table, JSON and exit code.
@@ -46,7 +103,7 @@ fn simulated(
     settings: &SimulationSettings,
     run: &RunArgs,
     title: &str,
-) -> Result<(String, serde_json::Value, u8), Failure> {
+) -> Result<Answered, Failure> {
     let w = walk_settings(run);
     let bar = progress_bar(
         (w.starts + walk::starts::LADDER.len() + 1) as u64,
@@ -62,17 +119,27 @@ fn simulated(
         Err(e @ walk::WalkError::Infeasible(_)) => {
             eprintln!("stickslip: {}: {e}", path.display());
             let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()});
-            return Ok((format!("status: infeasible\n{e}\n"), json, EXIT_INFEASIBLE));
+            return Ok(Answered {
+                text: format!("status: infeasible\n{e}\n"),
+                json,
+                code: EXIT_INFEASIBLE,
+                optimum: None,
+            });
         }
     };
     if let Some(w) = report::walk::validation_warning(&o.validation, "the simulated optimum") {
         eprintln!("{w}");
     }
-    Ok((
-        report::walk::walk_table(&o, title),
-        report::walk::walk_json(&o),
-        exit_code(o.status),
-    ))
+    Ok(Answered {
+        text: report::walk::walk_table(&o, title),
+        json: report::walk::walk_json(&o),
+        code: exit_code(o.status),
+        optimum: Some((
+            o.evaluation.design,
+            o.simulation.analytic.speed,
+            Some(o.simulation.simulated.speed),
+        )),
+    })
 }
 
 /// The formula model's optimum with the simulation's verdict on it.
@@ -83,7 +150,7 @@ fn formula(
     run: &RunArgs,
     model: &ModelArgs,
     title: &str,
-) -> Result<(String, serde_json::Value, u8), Failure> {
+) -> Result<Answered, Failure> {
     let bar = progress_bar(run.starts, run.quiet, 64);
     let tick = || bar.inc(1);
     let optimum = with_threads(run.threads, || {
@@ -104,11 +171,13 @@ fn formula(
         report::optimum::optimum_table(&optimum, title)
     );
     let mut code = exit_code(optimum.status);
+    let mut simulated_speed = None;
     if !model.no_validate && optimum.status != Status::Infeasible {
         let design = optimum.evaluation.design.to_design();
         let (v, _) = verdict::validate(problem, &design, settings)
             .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
         json["validation"] = report::walk::validation_json(&v);
+        simulated_speed = Some(v.simulated_speed);
         text.push_str(&format!(
             "\n{}\n",
             report::walk::validation_line(&v, optimum.evaluation.performance.speed)
@@ -120,7 +189,17 @@ fn formula(
             }
         }
     }
-    Ok((text, json, code))
+    let optimum = (optimum.status != Status::Infeasible).then_some((
+        optimum.evaluation.design,
+        optimum.evaluation.performance.speed,
+        simulated_speed,
+    ));
+    Ok(Answered {
+        text,
+        json,
+        code,
+        optimum,
+    })
 }
 
 fn exit_code(s: Status) -> u8 {
@@ -317,7 +396,8 @@ pub fn check(
     }
     if as_json {
         emit(&json_text(
-            &json!({"passed": !failed, "rtol": rtol, "problems": rows}),
+            &json!({"version": env!("CARGO_PKG_VERSION"), "folder": dir.display().to_string(),
+                    "passed": !failed, "rtol": rtol, "problems": rows}),
         ));
     } else {
         emit(&text);

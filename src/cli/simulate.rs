@@ -31,6 +31,7 @@ fn flights(samples: &[&stickslip::simulate::Sample]) -> Vec<(f64, f64)> {
 
 pub fn simulate(
     path: &Path,
+    design_json: Option<&Path>,
     sim: &SimArgs,
     scan: Option<&[String]>,
     threads: Option<u64>,
@@ -40,7 +41,7 @@ pub fn simulate(
     use stickslip::simulate::report;
     use stickslip::units::{Dimension, parse_quantity};
     let problem = load(path)?;
-    let design = *problem.require_design().map_err(in_file(path))?;
+    let design = chosen_design(&problem, path, design_json)?;
     let settings = simulation_settings(&problem, sim)?;
     let sim_err = in_file::<stickslip::simulate::SimulationError>(path);
     if let Some(scan) = scan {
@@ -123,7 +124,8 @@ pub fn simulate(
             plot::save(out, &[chart])?;
         }
         if as_json {
-            emit(&json_text(&serde_json::to_value(&result).context("json")?));
+            let json = serde_json::to_value(&result).context("json")?;
+            emit(&json_text(&stamped(&problem, path, json)));
         } else {
             let mut t = format!(
                 "{} ({}): frequency scan, {} modes\n  {:>12} {:>14} {:>14} {:>9} {:>8}\n",
@@ -282,7 +284,8 @@ pub fn simulate(
         plot::save(out, &charts)?;
     }
     if as_json {
-        emit(&json_text(&serde_json::to_value(&r).context("json")?));
+        let json = serde_json::to_value(&r).context("json")?;
+        emit(&json_text(&stamped(&problem, path, json)));
     } else {
         emit(&format!(
             "{} ({}): time-domain simulation\n{}",

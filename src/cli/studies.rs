@@ -115,7 +115,7 @@ pub fn pareto(
             "anchors": {"fastest": front_json(&anchors[0]), "most_tolerant": front_json(&anchors[1])},
             "dropped": dropped,
         });
-        emit(&json_text(&v));
+        emit(&json_text(&stamped(&problem, path, v)));
     } else {
         emit(&front_table(
             &problem.name,
@@ -339,10 +339,8 @@ pub fn rank(
         )?;
     }
     if as_json {
-        emit(&json_text(&report::study::ranking_json(
-            optimiser.model(),
-            &ranked,
-        )));
+        let v = report::study::ranking_json(optimiser.model(), &ranked);
+        emit(&json_text(&stamped(&problem, path, v)));
     } else {
         emit(&rank_table(&problem.name, path, optimiser.model(), &ranked));
     }
@@ -513,9 +511,8 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
             .iter()
             .map(|p| answer_json(json!({"value": p.value}), &p.answer))
             .collect();
-        emit(&json_text(
-            &json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows}),
-        ));
+        let v = json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows});
+        emit(&json_text(&stamped(&problem, path, v)));
     } else {
         let title = format!(
             "{} ({}): sweep of {}, {label}",

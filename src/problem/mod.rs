@@ -1,6 +1,7 @@
 //! Problem files: TOML read into raw structs that keep every span, then checked into a
 //! [`Problem`] whose every number is finite, positive where it must be, and in SI units.
 
+mod design_json;
 pub mod error;
 mod raw;
 mod read;

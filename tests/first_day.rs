@@ -1,0 +1,96 @@
+//! A newcomer's first day (issue 11): one command's answer taken into the next, a template
+//! to start from, the command line accepting what files accept, errors that say what to do.
+
+mod support;
+
+use support::{arg, json_of, run, temp_dir, text, write};
+
+/// Relative difference.
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs())
+}
+
+fn number(v: &serde_json::Value, pointer: &str) -> f64 {
+    v.pointer(pointer)
+        .and_then(serde_json::Value::as_f64)
+        .unwrap_or_else(|| panic!("{pointer} in {v}"))
+}
+
+/// `optimize --out o.toml` then `evaluate o.toml` and `simulate o.toml` give the optimum's
+/// formula and simulated speeds: the design is written at full precision, so to rounding
+/// (1e-12) they are the same numbers. The JSON hand-off (`--design o.json`) likewise.
+#[test]
+fn the_formula_optimum_is_handed_to_evaluate_and_simulate() {
+    let dir = temp_dir();
+    let (toml, json) = (dir.path().join("o.toml"), dir.path().join("o.json"));
+    let problem = "problems/pzt5a_brass_quad.toml";
+    let opt = |out: &std::path::Path| {
+        let o = run(&["optimize", "--model", "formula", problem, "--json"]
+            .into_iter()
+            .chain(["--quiet", "--out", arg(out)])
+            .collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        json_of(&o)
+    };
+    let v = opt(&toml);
+    opt(&json);
+    assert_eq!(v["problem"]["file"], problem);
+    assert_eq!(v["version"], env!("CARGO_PKG_VERSION"));
+    let head = std::fs::read_to_string(&toml).expect("o.toml");
+    assert!(head.starts_with("# Written by stickslip"), "{head}");
+    assert!(head.contains("formula model") && head.contains("simulated speed"));
+    let speed = number(&v, "/performance/speed");
+    let simulated = number(&v, "/validation/simulated_speed");
+    for e in [
+        run(&["evaluate", arg(&toml), "--json"]),
+        run(&["evaluate", problem, "--design", arg(&json), "--json"]),
+    ] {
+        assert_eq!(e.status.code(), Some(0), "{}", text(&e));
+        let e = json_of(&e);
+        assert!(rel(number(&e, "/performance/speed"), speed) <= 1e-12);
+        assert!(rel(number(&e, "/validation/simulated_speed"), simulated) <= 1e-12);
+    }
+    for s in [
+        run(&["simulate", arg(&toml), "--json"]),
+        run(&["simulate", problem, "--design", arg(&json), "--json"]),
+    ] {
+        assert_eq!(s.status.code(), Some(0), "{}", text(&s));
+        let s = json_of(&s);
+        assert!(rel(number(&s, "/simulated/speed"), simulated) <= 1e-12);
+        assert!(rel(number(&s, "/analytic/speed"), speed) <= 1e-12);
+    }
+}
+
+/// The simulation model's optimum: `simulate o.toml` repeats the run from rest its JSON
+/// reports (`simulated` is documented as identical to `simulate` of the design).
+#[test]
+fn the_simulated_optimum_is_handed_to_simulate() {
+    let dir = temp_dir();
+    let toml = dir.path().join("o.toml");
+    let problem = "problems/pzt4_aluminium_biped.toml";
+    let o = run(&[
+        "optimize", problem, "--starts", "4", "--quiet", "--json", "--out", arg(&toml),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let v = json_of(&o);
+    let s = run(&["simulate", arg(&toml), "--json"]);
+    assert_eq!(s.status.code(), Some(0), "{}", text(&s));
+    let s = json_of(&s);
+    assert!(rel(number(&s, "/simulated/speed"), number(&v, "/simulated/speed")) <= 1e-12);
+    assert!(rel(number(&s, "/analytic/speed"), number(&v, "/performance/speed")) <= 1e-12);
+}
+
+/// A JSON design that does not fit the problem is refused with the key named.
+#[test]
+fn a_design_json_missing_a_variable_is_refused() {
+    let dir = temp_dir();
+    let bad = write(dir.path(), "d.json", br#"{"design": {"piezo_thickness": 1e-4}}"#);
+    let o = run(&[
+        "evaluate",
+        "problems/pzt5a_brass_quad.toml",
+        "--design",
+        arg(&bad),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("design.leg_length"), "{}", text(&o));
+}
