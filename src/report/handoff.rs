@@ -134,7 +134,8 @@ mod tests {
         assert!(text.starts_with("# written\n# by a test\n"), "{text}");
         assert!(text.contains("friction = 0.3 # floor"), "{text}");
         assert!(!text.contains("# old"), "{text}");
-        assert!(!text.contains("body_mass = "), "fixed in [robot]: {text}");
+        let table = text.split("[design]").nth(1).expect("a [design] table");
+        assert!(!table.contains("body_mass"), "fixed in [robot]: {text}");
         let back = Problem::from_toml(&text, "x").expect("reads back");
         assert_eq!(back.simulation.modes, 2);
         assert_eq!(back.design.unwrap().leg_length.to_bits(), (0.1f64 + 0.2).to_bits());
