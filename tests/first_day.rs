@@ -94,3 +94,27 @@ fn a_design_json_missing_a_variable_is_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("design.leg_length"), "{}", text(&o));
 }
+
+/// `init` writes a template that evaluates and optimises, and refuses to overwrite a file
+/// unless told to.
+#[test]
+fn init_writes_a_template_that_evaluates_and_optimises() {
+    let dir = temp_dir();
+    let file = dir.path().join("mine.toml");
+    let o = run(&["init", arg(&file)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let e = run(&["evaluate", arg(&file), "--json"]);
+    assert_eq!(e.status.code(), Some(0), "{}", text(&e));
+    assert!(number(&json_of(&e), "/performance/speed") > 0.0);
+    let opt = run(&["optimize", "--model", "formula", arg(&file), "--json", "--quiet"]);
+    assert_eq!(opt.status.code(), Some(0), "{}", text(&opt));
+    assert_eq!(json_of(&opt)["status"], "optimal");
+    std::fs::write(&file, "mine").expect("edit");
+    let again = run(&["init", arg(&file)]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(text(&again).contains("--force"), "{}", text(&again));
+    assert_eq!(std::fs::read_to_string(&file).expect("kept"), "mine");
+    let forced = run(&["init", arg(&file), "--force"]);
+    assert_eq!(forced.status.code(), Some(0));
+    assert!(std::fs::read_to_string(&file).expect("new").contains("[bounds]"));
+}

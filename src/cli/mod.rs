@@ -2,6 +2,7 @@
 
 mod common;
 mod evaluate;
+mod init;
 mod optimize;
 mod simulate;
 mod studies;
@@ -36,6 +37,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write a commented template problem file to start from.
+    Init {
+        /// The file to write (TOML).
+        file: PathBuf,
+        /// Overwrite the file if it exists.
+        #[arg(long)]
+        force: bool,
+    },
     /// List the built-in piezo ceramics and leg metals.
     Materials {
         /// Print JSON instead of a table.
@@ -345,6 +354,7 @@ pub fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Init { file, force } => init::init(&file, force),
         Command::Materials { json } => evaluate::materials(json),
         Command::Evaluate {
             problem,
