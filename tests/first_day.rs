@@ -105,7 +105,10 @@ fn init_writes_a_template_that_evaluates_and_optimises() {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let e = run(&["evaluate", arg(&file), "--json"]);
     assert_eq!(e.status.code(), Some(0), "{}", text(&e));
-    assert!(number(&json_of(&e), "/performance/speed") > 0.0);
+    let e = json_of(&e);
+    assert!(number(&e, "/performance/speed") > 0.0);
+    // a newcomer's first design walks in simulation as the formula says
+    assert_eq!(e["validation"]["verdict"], "walks");
     let opt = run(&["optimize", "--model", "formula", arg(&file), "--json", "--quiet"]);
     assert_eq!(opt.status.code(), Some(0), "{}", text(&opt));
     assert_eq!(json_of(&opt)["status"], "optimal");
