@@ -144,6 +144,31 @@ pub struct ConstraintValue {
     pub slack: f64,
     /// Whether it is met.
     pub satisfied: bool,
+    /// How far the limit moves per unit of the file's key (SI): `mu` for
+    /// `friction_margin` (limit `margin*mu`), `L` for `max_tip_deflection` (limit
+    /// `fraction*L`), 1 where the key is the limit.
+    pub limit_per_key: f64,
+}
+
+impl ConstraintKind {
+    /// The unit the file's key is best read in, and its size in SI units: `V/um` for
+    /// `max_field`, otherwise the key's own (a pure number).
+    pub fn key_unit(self) -> (&'static str, f64) {
+        match self {
+            ConstraintKind::MaxField => ("V/um", 1e6),
+            _ => ("unit", 1.0),
+        }
+    }
+
+    /// `d limit / d key` at a design of leg length `leg_length` (see
+    /// [`ConstraintValue::limit_per_key`]).
+    fn limit_per_key(self, problem: &Problem, leg_length: f64) -> f64 {
+        match self {
+            ConstraintKind::FrictionMargin => problem.friction,
+            ConstraintKind::MaxTipDeflection => leg_length,
+            _ => 1.0,
+        }
+    }
 }
 
 /// Every constraint of the problem at one design.
@@ -163,6 +188,7 @@ pub fn evaluate(
                 limit,
                 slack: s,
                 satisfied: s >= -SATISFIED_TOLERANCE,
+                limit_per_key: kind.limit_per_key(problem, design.leg_length),
             }
         })
         .collect()

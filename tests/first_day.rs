@@ -121,3 +121,44 @@ fn init_writes_a_template_that_evaluates_and_optimises() {
     assert_eq!(forced.status.code(), Some(0));
     assert!(std::fs::read_to_string(&file).expect("new").contains("[bounds]"));
 }
+
+/// An infeasible problem's table shows the violation in enough digits to see it, and no
+/// shadow prices (issue 11): a voltage of at least 50.0001 V on a fixed 100 um piezo
+/// exceeds 0.5 V/um by 2e-6 of the limit.
+#[test]
+fn an_infeasible_table_shows_the_violation_and_no_prices() {
+    let dir = temp_dir();
+    let p = write(
+        dir.path(),
+        "tight.toml",
+        br#"[materials]
+piezo = "PZT-5A"
+metal = "brass"
+[robot]
+body_mass = "2 g"
+[substrate]
+friction = 0.3
+[bounds]
+piezo_thickness = "100 um"
+leg_length = "10 mm"
+leg_width = ["1 mm", "3 mm"]
+voltage = ["50.0001 V", "100 V"]
+frequency = ["10 Hz", "2 kHz"]
+[constraints]
+max_field = "0.5 V/um"
+"#,
+    );
+    let o = run(&["optimize", "--model", "formula", arg(&p), "--starts", "4"]);
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    let out = text(&o);
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("max_field"))
+        .expect("max_field row");
+    assert!(line.contains("500.00100 kV/m") && line.contains("500.00000 kV/m"), "{line}");
+    assert!(line.contains("VIOLATED by 2.00e-6"), "{line}");
+    assert!(out.contains("no shadow prices") && !out.contains("per V/um"), "{out}");
+    let j = run(&["optimize", "--model", "formula", arg(&p), "--starts", "4", "--json"]);
+    let j = json_of(&j);
+    assert!(j["constraints"][0]["shadow_price"].is_null(), "{j}");
+}

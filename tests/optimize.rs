@@ -324,3 +324,41 @@ fn shadow_prices_predict_the_change_of_speed() {
         }
     }
 }
+
+/// The table's and JSON's price per unit of the key as written (issue 11): lowering
+/// `friction_margin` of `pzt5a_brass_quad` from 3.5 gains `shadow_price_per_key_unit` per
+/// unit of margin, i.e. `mu` times the price per unit of `mu_max`. Checked by re-optimising
+/// at 3.499 (a step small enough for the first-order prediction: 1%) and at the issue's
+/// 3.4 (curvature over a 0.1 step: 5%).
+#[test]
+fn the_friction_margin_price_is_per_unit_of_the_margin() {
+    let path = "problems/pzt5a_brass_quad.toml";
+    let source = std::fs::read_to_string(path).expect("problem");
+    let at = |margin: &str| {
+        let text = source.replacen("friction_margin = 3.5", &format!("friction_margin = {margin}"), 1);
+        solve(&Problem::from_toml(&text, "quad").expect("problem"))
+    };
+    let base = at("3.5");
+    assert_eq!(base.status, Status::Optimal);
+    let (c, cert) = base
+        .evaluation
+        .constraints
+        .iter()
+        .zip(&base.certificate.constraints)
+        .find(|(c, _)| c.kind == ConstraintKind::FrictionMargin)
+        .expect("friction_margin");
+    assert!(cert.active);
+    let per_margin = cert.shadow_price * c.limit_per_key;
+    let friction = 0.3; // the file's mu
+    assert!((per_margin - cert.shadow_price * friction).abs() <= 1e-15 * per_margin);
+    for (margin, step, tolerance) in [("3.499", 1e-3, 0.01), ("3.4", 0.1, 0.05)] {
+        let relaxed = at(margin);
+        assert_eq!(relaxed.status, Status::Optimal);
+        let gain = relaxed.evaluation.performance.speed - base.evaluation.performance.speed;
+        let predicted = per_margin * step;
+        assert!(
+            (gain - predicted).abs() <= tolerance * predicted,
+            "margin {margin}: gained {gain}, predicted {predicted}"
+        );
+    }
+}

@@ -114,6 +114,24 @@ impl Drop for Staged {
 
 /// A number with an SI prefix: `si(1.27e-4, "m")` is `"127 um"`.
 pub fn si(value: f64, unit: &str) -> String {
+    si_digits(value, unit, 4)
+}
+
+/// Decimals that show `x` to `significant` digits (one fewer where rounding reaches the
+/// next power of ten: 99.996 to four digits is `100.0`).
+fn decimals(x: f64, significant: usize) -> usize {
+    let magnitude = x.abs().log10().floor() as i64;
+    let d = (significant as i64 - 1 - magnitude).max(0) as usize;
+    let rounded: f64 = format!("{:.d$}", x.abs()).parse().unwrap_or(x.abs());
+    if d > 0 && rounded >= 10f64.powi(magnitude as i32 + 1) {
+        d - 1
+    } else {
+        d
+    }
+}
+
+/// [`si`] to `significant` digits.
+pub fn si_digits(value: f64, unit: &str, significant: usize) -> String {
     if !value.is_finite() {
         return format!("{value} {unit}");
     }
@@ -144,21 +162,22 @@ pub fn si(value: f64, unit: &str) -> String {
         .find(|(s, _)| mag >= *s * 0.9995)
         .unwrap_or((1e-15, "f"));
     let x = value / scale;
-    let digits = if x.abs() >= 99.95 {
-        1
-    } else if x.abs() >= 9.995 {
-        2
-    } else {
-        3
-    };
+    let digits = decimals(x, significant);
     format!("{x:.digits$} {p}{unit}")
 }
 
-/// A value in the unit of its constraint, readable.
+/// A value in the unit of its constraint, readable; a violated constraint's to as many
+/// digits as show the violation (up to 15).
 fn constraint_number(c: &ConstraintValue, x: f64) -> String {
+    let significant = if c.satisfied {
+        4
+    } else {
+        (2.0 - c.slack.abs().log10().floor()).clamp(4.0, 15.0) as usize
+    };
     match c.kind.unit() {
-        "1" => format!("{x:.4}"),
-        u => si(x, u),
+        "1" if c.satisfied => format!("{x:.4}"),
+        "1" => format!("{x:.*}", decimals(x, significant).max(4)),
+        u => si_digits(x, u, significant),
     }
 }
 
@@ -219,7 +238,11 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         } else {
             "<="
         };
-        let status = if c.satisfied { "ok" } else { "VIOLATED" };
+        let status = if c.satisfied {
+            "ok".to_string()
+        } else {
+            format!("VIOLATED by {:.2e} of the limit", c.slack.abs())
+        };
         s.push_str(&format!(
             "  {:<22} {:>14} {:>3} {:>14}  {}\n",
             c.kind.name(),

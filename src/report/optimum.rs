@@ -27,7 +27,10 @@ pub fn optimum_json(o: &Optimum) -> Value {
             let mut j = constraint_json(c);
             j["active"] = json!(cert.active);
             j["multiplier"] = json!(cert.multiplier);
-            j["shadow_price"] = json!(cert.shadow_price);
+            // no prices at an infeasible point: they would price a point that is not one
+            let price = |x: f64| json!((o.status != Status::Infeasible).then_some(x));
+            j["shadow_price"] = price(cert.shadow_price);
+            j["shadow_price_per_key_unit"] = price(cert.shadow_price * c.limit_per_key);
             j
         })
         .collect();
@@ -84,18 +87,29 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
     }
     s.push('\n');
     s.push_str(&evaluation_table(&o.evaluation, title));
-    s.push_str("\nactive constraints and bounds, with shadow prices (speed gained per unit the limit is relaxed)\n");
+    if o.status == Status::Infeasible {
+        s.push_str("\nno shadow prices: the point is infeasible (see the violated constraint above)\n");
+    } else {
+        s.push_str(&shadow_prices(o));
+    }
+    s.push_str(&solver_lines(o));
+    s
+}
+
+/// The active constraints and bounds with their shadow prices.
+fn shadow_prices(o: &Optimum) -> String {
+    let mut s = String::from(
+        "\nactive constraints and bounds, with shadow prices (speed gained per unit the file's key is relaxed)\n",
+    );
     let mut any = false;
-    for c in o.certificate.constraints.iter().filter(|c| c.active) {
+    let constraints = o.evaluation.constraints.iter().zip(&o.certificate.constraints);
+    for (c, cert) in constraints.filter(|(_, cert)| cert.active) {
         any = true;
-        let unit = match c.kind.unit() {
-            "1" => "unit".to_string(),
-            u => u.to_string(),
-        };
+        let (unit, size) = c.kind.key_unit();
         s.push_str(&format!(
             "  {:<22} {} per {unit}\n",
             c.kind.name(),
-            si(c.shadow_price, "m/s")
+            si(cert.shadow_price * c.limit_per_key * size, "m/s")
         ));
     }
     for b in o.certificate.bounds.iter().filter(|b| b.active.is_some()) {
@@ -123,8 +137,13 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
     if !any {
         s.push_str("  none\n");
     }
+    s
+}
+
+/// The solver's evidence.
+fn solver_lines(o: &Optimum) -> String {
     let r = &o.solver;
-    s.push_str(&format!(
+    format!(
         "\nsolver: {} starts, {} converged, best start {}, {} SQP iterations and {} QPs in all ({} and {} for the best)\n\
          KKT residual {:.2e} (stationarity {:.2e}, violation {:.2e}, complementarity {:.2e}), wall time {:.1} ms\n",
         r.starts,
@@ -139,6 +158,5 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
         o.certificate.violation,
         o.certificate.complementarity,
         r.wall_time * 1e3
-    ));
-    s
+    )
 }
