@@ -280,6 +280,15 @@ pub fn parse_quantity(text: &str, expected: Dimension) -> Result<f64, UnitError>
     Ok(si)
 }
 
+/// A value from the command line: a quantity with its unit (`"3 mm"`), or a plain number in
+/// SI units (`"0.003"`), as a plain number in a problem file is.
+pub fn parse_value(text: &str, expected: Dimension) -> Result<f64, UnitError> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => parse_quantity(text, expected),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -314,6 +323,16 @@ mod tests {
             let got = parse_quantity(text, dim).unwrap_or_else(|e| panic!("{text}: {e}"));
             assert!(close(got, si), "{text}: {got} != {si}");
         }
+    }
+
+    #[test]
+    fn a_plain_number_on_the_command_line_is_si() {
+        assert!(close(parse_value("3", Dimension::LENGTH).expect("3"), 3.0));
+        assert!(close(parse_value(" 1e-3 ", Dimension::LENGTH).expect("1e-3"), 1e-3));
+        assert!(close(parse_value("3 mm", Dimension::LENGTH).expect("3 mm"), 3e-3));
+        assert!(parse_value("3 g", Dimension::LENGTH).is_err());
+        assert!(parse_value("inf", Dimension::LENGTH).is_err());
+        assert!(parse_value("NaN", Dimension::LENGTH).is_err());
     }
 
     #[test]

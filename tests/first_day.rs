@@ -162,3 +162,64 @@ max_field = "0.5 V/um"
     let j = json_of(&j);
     assert!(j["constraints"][0]["shadow_price"].is_null(), "{j}");
 }
+
+/// The command line accepts what files accept (issue 11): plain SI numbers, parameters and
+/// models in any case, a table's prefix on a parameter; and a thickness rule in any case.
+#[test]
+fn the_command_line_takes_plain_si_numbers() {
+    let p = "problems/pzt5a_brass_quad.toml";
+    let values = |from: &str, to: &str, param: &str| {
+        let o = run(&[
+            "sweep", p, "--param", param, "--from", from, "--to", to, "--steps", "3", "--json",
+            "--no-validate",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        let v = json_of(&o);
+        v["points"]
+            .as_array()
+            .expect("points")
+            .iter()
+            .map(|p| number(p, "/value"))
+            .collect::<Vec<_>>()
+    };
+    let si = values("0.008", "0.012", "leg_length");
+    assert_eq!(si, values("8 mm", "12 mm", "design.Leg_Length"));
+    assert!(rel(si[1], 0.010) <= 1e-15, "{si:?}");
+    let scan = run(&["simulate", p, "--frequency-scan", "100", "200", "2", "--json"]);
+    assert_eq!(scan.status.code(), Some(0), "{}", text(&scan));
+    let scan = json_of(&scan);
+    assert_eq!(number(&scan, "/points/1/frequency"), 200.0);
+    let upper = run(&["optimize", p, "--model", "FORMULA", "--no-validate", "--quiet"]);
+    assert_eq!(upper.status.code(), Some(0), "{}", text(&upper));
+    let dir = temp_dir();
+    let source = std::fs::read_to_string(p).expect("problem");
+    let wang = write(
+        dir.path(),
+        "wang.toml",
+        source.replace("thickness_rule = \"wang\"", "thickness_rule = \"Wang\"").as_bytes(),
+    );
+    let e = run(&["evaluate", arg(&wang), "--no-validate"]);
+    assert_eq!(e.status.code(), Some(0), "{}", text(&e));
+}
+
+/// A sweep's errors blame what caused them: a friction of 0 blames `--from`, not the file;
+/// a sweep of a file without `[design]` suggests `--optimize`.
+#[test]
+fn sweep_errors_name_the_flag_and_the_way_out() {
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&[
+        "sweep", p, "--param", "friction", "--from", "0", "--to", "0.5", "--steps", "3",
+        "--no-validate",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).starts_with("stickslip: --from: friction = 0"), "{}", text(&o));
+    let dir = temp_dir();
+    let source = std::fs::read_to_string(p).expect("problem");
+    let cut = source.find("\n[design]").expect("[design]");
+    let no_design = write(dir.path(), "nd.toml", source[..cut].as_bytes());
+    let o = run(&[
+        "sweep", arg(&no_design), "--param", "friction", "--from", "0.1", "--to", "0.5",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--optimize"), "{}", text(&o));
+}

@@ -7,7 +7,7 @@ use anyhow::Context;
 use stickslip::optimize::OptimizeSettings;
 use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
-use stickslip::units::{Dimension, parse_quantity};
+use stickslip::units::{Dimension, parse_value};
 
 use super::{Failure, ModelArgs, RunArgs, SimArgs};
 
@@ -58,7 +58,7 @@ pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
 /// A damping ratio or a range `LOW,HIGH` from the command line.
 fn damping(text: &str) -> Result<Damping, Failure> {
     let number = |t: &str| {
-        parse_quantity(t.trim(), Dimension::DIMENSIONLESS)
+        parse_value(t, Dimension::DIMENSIONLESS)
             .map_err(|e| Failure::input(anyhow::anyhow!("--damping-ratio: {e}")))
     };
     match text.split_once(',') {

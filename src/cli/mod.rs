@@ -146,7 +146,8 @@ enum Command {
         design: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
-        /// Scan N drive frequencies from A to B ("200 Hz") instead of one run.
+        /// Scan N drive frequencies from A to B ("200 Hz", or plain numbers in Hz) instead
+        /// of one run.
         #[arg(long, num_args = 3, value_names = ["A", "B", "N"])]
         frequency_scan: Option<Vec<String>>,
         /// Worker threads for a scan (default: all cores).
@@ -165,7 +166,7 @@ enum Command {
         /// The parameter to move.
         #[arg(long)]
         param: String,
-        /// First value, with units as in problem files ("1 g").
+        /// First value: with units as in problem files ("1 g"), or a plain SI number.
         #[arg(long, allow_hyphen_values = true)]
         from: String,
         /// Last value.
@@ -204,7 +205,7 @@ enum Command {
         #[command(flatten)]
         run: RunArgs,
         /// Check only this model's optimum (default: both).
-        #[arg(long, value_parser = ["simulation", "formula"])]
+        #[arg(long, value_parser = ["simulation", "formula"], ignore_case = true)]
         model: Option<String>,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -246,7 +247,7 @@ pub struct RunArgs {
 pub struct ModelArgs {
     /// The speed maximised: the time-domain simulation's, or the closed-form formula's
     /// (default: the file's `[optimize] model`, else simulation; pareto: formula).
-    #[arg(long, value_parser = ["simulation", "formula"])]
+    #[arg(long, value_parser = ["simulation", "formula"], ignore_case = true)]
     pub model: Option<String>,
     /// Do not simulate formula answers for their verdict (faster).
     #[arg(long)]

@@ -39,14 +39,14 @@ pub fn simulate(
 ) -> Result<u8, Failure> {
     let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::simulate::report;
-    use stickslip::units::{Dimension, parse_quantity};
+    use stickslip::units::{Dimension, parse_value};
     let problem = load(path)?;
     let design = chosen_design(&problem, path, design_json)?;
     let settings = simulation_settings(&problem, sim)?;
     let sim_err = in_file::<stickslip::simulate::SimulationError>(path);
     if let Some(scan) = scan {
         let freq = |s: &str| -> Result<f64, Failure> {
-            let f = parse_quantity(s, Dimension::FREQUENCY)
+            let f = parse_value(s, Dimension::FREQUENCY)
                 .map_err(|e| Failure::input(anyhow::anyhow!("--frequency-scan: {e}")))?;
             if f > 0.0 {
                 Ok(f)

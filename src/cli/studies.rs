@@ -443,6 +443,62 @@ fn rank_table(
     s
 }
 
+/// A note for stderr when a whole-number parameter's steps are not the evenly spaced values
+/// asked for (rounded, and repeats run once).
+fn whole_number_note(name: &str, (from, to, steps): (f64, f64, usize), ran: &[f64]) -> Option<String> {
+    let whole = ran.iter().all(|v| v.fract() == 0.0);
+    let spacing = if steps > 1 {
+        (to - from) / (steps - 1) as f64
+    } else {
+        0.0
+    };
+    let even = ran.len() == steps && from.fract() == 0.0 && spacing.fract() == 0.0;
+    (whole && !even).then(|| {
+        let list: Vec<String> = ran.iter().map(|v| v.to_string()).collect();
+        format!(
+            "note: {name} takes whole numbers: {steps} steps from {from} to {to} ran at {} (rounded; repeats run once)",
+            list.join(", ")
+        )
+    })
+}
+
+/// A sweep's error, blaming what caused it: a value out of range blames `--from` or `--to`;
+/// a missing `[design]` suggests `--optimize`.
+fn sweep_error(
+    path: &Path,
+    optimizing: bool,
+    (from, to): (f64, f64),
+    e: stickslip::sweep::SweepError,
+) -> Failure {
+    use stickslip::sweep::SweepError;
+    match e {
+        SweepError::Value { value, .. } => {
+            let flag = if value == from {
+                "--from"
+            } else if value == to {
+                "--to"
+            } else {
+                "--from/--to"
+            };
+            Failure::input(anyhow::anyhow!("{flag}: {e}"))
+        }
+        SweepError::Problem(p) if p.key == "design" && !optimizing => in_file(path)(format!(
+            "{p}: a sweep of the fixed design needs one; add --optimize to re-optimise at each value instead"
+        )),
+        e => in_file(path)(e),
+    }
+}
+
+/// A parameter named as the file names it: any case, `-` for `_`, and a table's prefix
+/// (`substrate.friction`, `design.voltage`) dropped.
+fn param_key(name: &str) -> String {
+    let key = name.trim().to_ascii_lowercase().replace('-', "_");
+    match key.rsplit_once('.') {
+        Some((_, k)) => k.to_string(),
+        None => key,
+    }
+}
+
 /// What `sweep` was asked for.
 pub struct SweepRequest {
     pub param: String,
@@ -455,13 +511,16 @@ pub struct SweepRequest {
 pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> Result<u8, Failure> {
     use stickslip::sweep::{self, SweepParameter};
     let problem = load_with(path, &study.sim)?;
-    let param = SweepParameter::from_name(&req.param).map_err(Failure::input)?;
+    let param = SweepParameter::from_name(&param_key(&req.param)).map_err(Failure::input)?;
     let parse = |flag: &str, s: &str| {
-        stickslip::units::parse_quantity(s, param.dimension())
+        stickslip::units::parse_value(s, param.dimension())
             .map_err(|e| Failure::input(anyhow::anyhow!("{flag}: {e}")))
     };
     let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
     let values = sweep::values(param, from, to, req.steps);
+    if let Some(note) = whole_number_note(param.name(), (from, to, req.steps), &values) {
+        eprintln!("{note}");
+    }
     let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
     let simulated = optimiser.model() == SpeedModel::Simulation && req.optimize;
     let bar = progress_bar(
@@ -480,7 +539,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
             &tick,
         )
     })?
-    .map_err(in_file(path))?;
+    .map_err(|e| sweep_error(path, req.optimize, (from, to), e))?;
     bar.finish_and_clear();
     let unit = param.dimension().si_unit();
     if let Some(out) = out.csv.as_deref() {
@@ -649,7 +708,9 @@ fn sweep_table(
     for p in points {
         let a = &p.answer;
         let q = &a.evaluation.performance;
-        let v = if unit == "1" {
+        let v = if unit == "1" && p.value.fract() == 0.0 {
+            format!("{}", p.value)
+        } else if unit == "1" {
             format!("{:.5}", p.value)
         } else {
             report::si(p.value, unit)

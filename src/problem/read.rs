@@ -190,7 +190,11 @@ impl Reader<'_> {
         };
         let thickness_rule = match &r.thickness_rule {
             None => ThicknessRule::Wang,
-            Some(item) => match self.string(item, "robot.thickness_rule")? {
+            Some(item) => match self
+                .string(item, "robot.thickness_rule")?
+                .to_ascii_lowercase()
+                .as_str()
+            {
                 "wang" => ThicknessRule::Wang,
                 "free" => ThicknessRule::Free,
                 other => {
