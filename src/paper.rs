@@ -49,6 +49,7 @@ pub fn figure3_chart(points: usize) -> Chart {
             style: Style::Line,
         }],
         labels: vec![],
+        ..Default::default()
     }
 }
 
@@ -72,5 +73,6 @@ pub fn figure4_chart(points: usize) -> Chart {
             v,
             format!("common point: alpha_F mu = {am:.4}, v/theta = {v:.4}"),
         )],
+        ..Default::default()
     }
 }

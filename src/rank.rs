@@ -101,14 +101,16 @@ pub fn rank(
         })
         .collect::<Result<_, StudyError>>()
         .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
-    let key = |r: &Ranked| {
-        if r.answer.status == Some(Status::Infeasible) {
-            f64::NEG_INFINITY
-        } else {
-            r.answer.speed()
-        }
-    };
     // stable sort: equal speeds keep library order
-    out.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    out.sort_by(|a, b| order_key(b).total_cmp(&order_key(a)));
     Ok(out)
+}
+
+/// What a ranking sorts by, fastest first: the speed, infeasible pairs last.
+pub fn order_key(r: &Ranked) -> f64 {
+    if r.answer.status == Some(Status::Infeasible) {
+        f64::NEG_INFINITY
+    } else {
+        r.answer.speed()
+    }
 }

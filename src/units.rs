@@ -328,8 +328,14 @@ mod tests {
     #[test]
     fn a_plain_number_on_the_command_line_is_si() {
         assert!(close(parse_value("3", Dimension::LENGTH).expect("3"), 3.0));
-        assert!(close(parse_value(" 1e-3 ", Dimension::LENGTH).expect("1e-3"), 1e-3));
-        assert!(close(parse_value("3 mm", Dimension::LENGTH).expect("3 mm"), 3e-3));
+        assert!(close(
+            parse_value(" 1e-3 ", Dimension::LENGTH).expect("1e-3"),
+            1e-3
+        ));
+        assert!(close(
+            parse_value("3 mm", Dimension::LENGTH).expect("3 mm"),
+            3e-3
+        ));
         assert!(parse_value("3 g", Dimension::LENGTH).is_err());
         assert!(parse_value("inf", Dimension::LENGTH).is_err());
         assert!(parse_value("NaN", Dimension::LENGTH).is_err());

@@ -243,7 +243,6 @@ fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
     ]
 }
 
-
 #[test]
 fn every_bad_problem_file_gets_exit_2_and_names_the_key() {
     let dir = temp_dir();

@@ -69,22 +69,43 @@ fn the_simulated_optimum_is_handed_to_simulate() {
     let toml = dir.path().join("o.toml");
     let problem = "problems/pzt4_aluminium_biped.toml";
     let o = run(&[
-        "optimize", problem, "--starts", "4", "--quiet", "--json", "--out", arg(&toml),
+        "optimize",
+        problem,
+        "--starts",
+        "4",
+        "--quiet",
+        "--json",
+        "--out",
+        arg(&toml),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let v = json_of(&o);
     let s = run(&["simulate", arg(&toml), "--json"]);
     assert_eq!(s.status.code(), Some(0), "{}", text(&s));
     let s = json_of(&s);
-    assert!(rel(number(&s, "/simulated/speed"), number(&v, "/simulated/speed")) <= 1e-12);
-    assert!(rel(number(&s, "/analytic/speed"), number(&v, "/performance/speed")) <= 1e-12);
+    assert!(
+        rel(
+            number(&s, "/simulated/speed"),
+            number(&v, "/simulated/speed")
+        ) <= 1e-12
+    );
+    assert!(
+        rel(
+            number(&s, "/analytic/speed"),
+            number(&v, "/performance/speed")
+        ) <= 1e-12
+    );
 }
 
 /// A JSON design that does not fit the problem is refused with the key named.
 #[test]
 fn a_design_json_missing_a_variable_is_refused() {
     let dir = temp_dir();
-    let bad = write(dir.path(), "d.json", br#"{"design": {"piezo_thickness": 1e-4}}"#);
+    let bad = write(
+        dir.path(),
+        "d.json",
+        br#"{"design": {"piezo_thickness": 1e-4}}"#,
+    );
     let o = run(&[
         "evaluate",
         "problems/pzt5a_brass_quad.toml",
@@ -109,7 +130,14 @@ fn init_writes_a_template_that_evaluates_and_optimises() {
     assert!(number(&e, "/performance/speed") > 0.0);
     // a newcomer's first design walks in simulation as the formula says
     assert_eq!(e["validation"]["verdict"], "walks");
-    let opt = run(&["optimize", "--model", "formula", arg(&file), "--json", "--quiet"]);
+    let opt = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        arg(&file),
+        "--json",
+        "--quiet",
+    ]);
     assert_eq!(opt.status.code(), Some(0), "{}", text(&opt));
     assert_eq!(json_of(&opt)["status"], "optimal");
     std::fs::write(&file, "mine").expect("edit");
@@ -119,7 +147,11 @@ fn init_writes_a_template_that_evaluates_and_optimises() {
     assert_eq!(std::fs::read_to_string(&file).expect("kept"), "mine");
     let forced = run(&["init", arg(&file), "--force"]);
     assert_eq!(forced.status.code(), Some(0));
-    assert!(std::fs::read_to_string(&file).expect("new").contains("[bounds]"));
+    assert!(
+        std::fs::read_to_string(&file)
+            .expect("new")
+            .contains("[bounds]")
+    );
 }
 
 /// An infeasible problem's table shows the violation in enough digits to see it, and no
@@ -155,10 +187,24 @@ max_field = "0.5 V/um"
         .lines()
         .find(|l| l.trim_start().starts_with("max_field"))
         .expect("max_field row");
-    assert!(line.contains("500.00100 kV/m") && line.contains("500.00000 kV/m"), "{line}");
+    assert!(
+        line.contains("500.00100 kV/m") && line.contains("500.00000 kV/m"),
+        "{line}"
+    );
     assert!(line.contains("VIOLATED by 2.00e-6"), "{line}");
-    assert!(out.contains("no shadow prices") && !out.contains("per V/um"), "{out}");
-    let j = run(&["optimize", "--model", "formula", arg(&p), "--starts", "4", "--json"]);
+    assert!(
+        out.contains("no shadow prices") && !out.contains("per V/um"),
+        "{out}"
+    );
+    let j = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        arg(&p),
+        "--starts",
+        "4",
+        "--json",
+    ]);
     let j = json_of(&j);
     assert!(j["constraints"][0]["shadow_price"].is_null(), "{j}");
 }
@@ -170,7 +216,17 @@ fn the_command_line_takes_plain_si_numbers() {
     let p = "problems/pzt5a_brass_quad.toml";
     let values = |from: &str, to: &str, param: &str| {
         let o = run(&[
-            "sweep", p, "--param", param, "--from", from, "--to", to, "--steps", "3", "--json",
+            "sweep",
+            p,
+            "--param",
+            param,
+            "--from",
+            from,
+            "--to",
+            to,
+            "--steps",
+            "3",
+            "--json",
             "--no-validate",
         ]);
         assert_eq!(o.status.code(), Some(0), "{}", text(&o));
@@ -185,18 +241,35 @@ fn the_command_line_takes_plain_si_numbers() {
     let si = values("0.008", "0.012", "leg_length");
     assert_eq!(si, values("8 mm", "12 mm", "design.Leg_Length"));
     assert!(rel(si[1], 0.010) <= 1e-15, "{si:?}");
-    let scan = run(&["simulate", p, "--frequency-scan", "100", "200", "2", "--json"]);
+    let scan = run(&[
+        "simulate",
+        p,
+        "--frequency-scan",
+        "100",
+        "200",
+        "2",
+        "--json",
+    ]);
     assert_eq!(scan.status.code(), Some(0), "{}", text(&scan));
     let scan = json_of(&scan);
     assert_eq!(number(&scan, "/points/1/frequency"), 200.0);
-    let upper = run(&["optimize", p, "--model", "FORMULA", "--no-validate", "--quiet"]);
+    let upper = run(&[
+        "optimize",
+        p,
+        "--model",
+        "FORMULA",
+        "--no-validate",
+        "--quiet",
+    ]);
     assert_eq!(upper.status.code(), Some(0), "{}", text(&upper));
     let dir = temp_dir();
     let source = std::fs::read_to_string(p).expect("problem");
     let wang = write(
         dir.path(),
         "wang.toml",
-        source.replace("thickness_rule = \"wang\"", "thickness_rule = \"Wang\"").as_bytes(),
+        source
+            .replace("thickness_rule = \"wang\"", "thickness_rule = \"Wang\"")
+            .as_bytes(),
     );
     let e = run(&["evaluate", arg(&wang), "--no-validate"]);
     assert_eq!(e.status.code(), Some(0), "{}", text(&e));
@@ -208,18 +281,80 @@ fn the_command_line_takes_plain_si_numbers() {
 fn sweep_errors_name_the_flag_and_the_way_out() {
     let p = "problems/pzt5a_brass_quad.toml";
     let o = run(&[
-        "sweep", p, "--param", "friction", "--from", "0", "--to", "0.5", "--steps", "3",
+        "sweep",
+        p,
+        "--param",
+        "friction",
+        "--from",
+        "0",
+        "--to",
+        "0.5",
+        "--steps",
+        "3",
         "--no-validate",
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).starts_with("stickslip: --from: friction = 0"), "{}", text(&o));
+    assert!(
+        text(&o).starts_with("stickslip: --from: friction = 0"),
+        "{}",
+        text(&o)
+    );
     let dir = temp_dir();
     let source = std::fs::read_to_string(p).expect("problem");
     let cut = source.find("\n[design]").expect("[design]");
     let no_design = write(dir.path(), "nd.toml", source[..cut].as_bytes());
     let o = run(&[
-        "sweep", arg(&no_design), "--param", "friction", "--from", "0.1", "--to", "0.5",
+        "sweep",
+        arg(&no_design),
+        "--param",
+        "friction",
+        "--from",
+        "0.1",
+        "--to",
+        "0.5",
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--optimize"), "{}", text(&o));
+}
+
+/// `rank` ranks the file's own pair with the library's, marked (issue 11): an inline
+/// PMN-PT-like piezo on an Invar-like metal is not in the library, and its row must be the
+/// file's own optimum (the same as `optimize`'s, to 1e-12: the same solver on the same
+/// problem); a shipped problem's own pair equals its library pair and is listed twice.
+#[test]
+fn rank_includes_the_files_own_pair() {
+    let dir = temp_dir();
+    let source = std::fs::read_to_string("problems/pzt5a_brass_quad.toml").expect("problem");
+    let inline = source
+        .replace(
+            "piezo = \"PZT-5A\"",
+            "piezo = { name = \"PMN-PT\", youngs_modulus = \"20 GPa\", density = \"8100 kg/m^3\", d31 = \"-900 pm/V\", max_field = \"0.5 V/um\" }",
+        )
+        .replace(
+            "metal = \"brass\"",
+            "metal = { name = \"Invar\", youngs_modulus = \"141 GPa\", density = \"8050 kg/m^3\" }",
+        );
+    let p = write(dir.path(), "inline.toml", inline.as_bytes());
+    let flags = ["--model", "formula", "--no-validate", "--json", "--quiet"];
+    let ranked = |file: &str| {
+        let o = run(&[
+            ["rank", file, "--piezo", "PZT-5A", "--metal", "brass"].as_slice(),
+            &flags,
+        ]
+        .concat());
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+        json_of(&o)["ranking"].as_array().expect("ranking").clone()
+    };
+    let rows = ranked(arg(&p));
+    assert_eq!(rows.len(), 2);
+    let own = rows.iter().find(|r| r["own"] == true).expect("own row");
+    assert_eq!(own["piezo"], "PMN-PT");
+    assert_eq!(own["metal"], "Invar");
+    let o = run(&[["optimize", arg(&p)].as_slice(), &flags].concat());
+    let direct = number(&json_of(&o), "/performance/speed");
+    assert!(rel(number(own, "/speed"), direct) <= 1e-12);
+    let shipped = ranked("problems/pzt5a_brass_quad.toml");
+    assert_eq!(shipped.len(), 2);
+    assert_eq!(shipped.iter().filter(|r| r["own"] == true).count(), 1);
+    assert!(rel(number(&shipped[0], "/speed"), number(&shipped[1], "/speed")) <= 1e-12);
 }

@@ -335,7 +335,11 @@ fn the_friction_margin_price_is_per_unit_of_the_margin() {
     let path = "problems/pzt5a_brass_quad.toml";
     let source = std::fs::read_to_string(path).expect("problem");
     let at = |margin: &str| {
-        let text = source.replacen("friction_margin = 3.5", &format!("friction_margin = {margin}"), 1);
+        let text = source.replacen(
+            "friction_margin = 3.5",
+            &format!("friction_margin = {margin}"),
+            1,
+        );
         solve(&Problem::from_toml(&text, "quad").expect("problem"))
     };
     let base = at("3.5");

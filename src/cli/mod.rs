@@ -4,6 +4,7 @@ mod common;
 mod evaluate;
 mod init;
 mod optimize;
+mod rank;
 mod simulate;
 mod studies;
 
@@ -125,12 +126,8 @@ enum Command {
         sim: SimArgs,
         #[command(flatten)]
         run: RunArgs,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Write the ranking as CSV.
-        #[arg(long)]
-        csv: Option<PathBuf>,
+        #[command(flatten)]
+        out: Outputs,
     },
     /// Simulate the [design] in the time domain beside the formula; or scan frequencies.
     ///
@@ -401,14 +398,12 @@ pub fn main() -> ExitCode {
             model,
             sim,
             run,
-            json,
-            csv,
-        } => studies::rank(
+            out,
+        } => rank::rank(
             &problem,
             (&piezo, &metal),
             &studies::Study { run, model, sim },
-            json,
-            csv.as_deref(),
+            &out,
         ),
         Command::Simulate {
             problem,

@@ -89,8 +89,8 @@ fn hand_off(
         report::si(formula_speed, "m/s"),
         simulated
     );
-    let source = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
+    let source =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let text = report::handoff::problem_with_design(&source, problem, &design, &header)
         .map_err(in_file(path))?;
     save(out, text.as_bytes())

@@ -120,6 +120,7 @@ pub fn simulate(
                     },
                 ],
                 labels: vec![],
+                ..Default::default()
             };
             plot::save(out, &[chart])?;
         }
@@ -247,6 +248,7 @@ pub fn simulate(
                 },
             ],
             labels: vec![],
+            ..Default::default()
         };
         let friction = plot::Chart {
             title: "friction force on the tip".into(),
@@ -261,6 +263,7 @@ pub fn simulate(
                 style: plot::Style::Line,
             }],
             labels: vec![],
+            ..Default::default()
         };
         let mut charts = vec![staircase, friction];
         if settings.vertical {
@@ -279,6 +282,7 @@ pub fn simulate(
                     style: plot::Style::Line,
                 }],
                 labels: vec![],
+                ..Default::default()
             });
         }
         plot::save(out, &charts)?;

@@ -255,6 +255,7 @@ fn front_chart(
         y_label: "average speed (mm/s)".into(),
         series,
         labels,
+        y_names: vec![],
     }
 }
 
@@ -305,147 +306,13 @@ fn front_table(
     s
 }
 
-pub fn rank(
-    path: &Path,
-    (piezos, metals): (&[String], &[String]),
-    study: &Study,
-    as_json: bool,
-    csv_out: Option<&Path>,
-) -> Result<u8, Failure> {
-    use stickslip::rank;
-    let problem = load_with(path, &study.sim)?;
-    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
-    let validate = !study.model.no_validate;
-    let count = |given: usize, library: usize| if given == 0 { library } else { given };
-    let pairs = count(piezos.len(), stickslip::materials::piezos().len())
-        * count(metals.len(), stickslip::materials::metals().len());
-    let shown = if optimiser.model() == SpeedModel::Simulation {
-        1
-    } else {
-        u64::MAX
-    };
-    let bar = progress_bar(pairs as u64, study.run.quiet, shown);
-    let tick = || bar.inc(1);
-    let ranked = with_threads(study.run.threads, || {
-        rank::rank(&problem, piezos, metals, &optimiser, validate, &tick)
-    })?
-    .map_err(in_file(path))?;
-    bar.finish_and_clear();
-    if let Some(out) = csv_out {
-        save_csv(
-            out,
-            rank_header(),
-            ranked.iter().enumerate().map(rank_row).collect(),
-        )?;
-    }
-    if as_json {
-        let v = report::study::ranking_json(optimiser.model(), &ranked);
-        emit(&json_text(&stamped(&problem, path, v)));
-    } else {
-        emit(&rank_table(&problem.name, path, optimiser.model(), &ranked));
-    }
-    Ok(verdict_exit(
-        ranked.iter().map(|r| &r.answer),
-        "ranked optima",
-        study.model.strict,
-    ))
-}
-
-fn rank_header() -> Vec<String> {
-    let mut h: Vec<String> = [
-        "rank",
-        "piezo",
-        "metal",
-        "status",
-        "speed [m/s]",
-        "mu_max [1]",
-        "piezo_thickness [m]",
-        "metal_thickness [m]",
-        "leg_length [m]",
-        "leg_width [m]",
-        "voltage [V]",
-        "frequency [Hz]",
-        "active",
-    ]
-    .map(String::from)
-    .to_vec();
-    h.extend(ANSWER_COLUMNS.map(String::from));
-    h
-}
-
-fn rank_row((i, r): (usize, &stickslip::rank::Ranked)) -> Vec<String> {
-    let a = &r.answer;
-    let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
-    let mut row = vec![
-        (i + 1).to_string(),
-        r.piezo.name.clone(),
-        r.metal.name.clone(),
-        a.status
-            .map_or("evaluated", report::optimum::status_name)
-            .to_string(),
-    ];
-    row.extend(
-        [
-            a.speed(),
-            q.mu_max,
-            d.piezo_thickness,
-            d.metal_thickness,
-            d.leg_length,
-            d.leg_width,
-            d.voltage,
-            d.frequency,
-        ]
-        .map(|x| x.to_string()),
-    );
-    row.push(a.active.join(" "));
-    row.extend(answer_cells(a));
-    row
-}
-
-fn rank_table(
-    name: &str,
-    path: &Path,
-    model: SpeedModel,
-    ranked: &[stickslip::rank::Ranked],
-) -> String {
-    let mut s = format!(
-        "{name} ({}): material pairs by optimal speed ({} model)\n",
-        path.display(),
-        model.name()
-    );
-    s.push_str(&format!(
-        "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9} {:>10} {:>10} {:>10}  {:<20} {}\n",
-        "#", "piezo", "metal", "speed", "formula", "mu_max", "h_p", "L", "f", "verdict", "active"
-    ));
-    for (i, r) in ranked.iter().enumerate() {
-        let a = &r.answer;
-        let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
-        let speed = if a.solved() {
-            report::si(a.speed(), "m/s")
-        } else {
-            "infeasible".to_string()
-        };
-        s.push_str(&format!(
-            "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {:<20} {}\n",
-            i + 1,
-            r.piezo.name,
-            r.metal.name,
-            speed,
-            report::si(q.speed, "m/s"),
-            q.mu_max,
-            report::si(d.piezo_thickness, "m"),
-            report::si(d.leg_length, "m"),
-            report::si(d.frequency, "Hz"),
-            verdict_cell(a),
-            a.active.join(" ")
-        ));
-    }
-    s
-}
-
 /// A note for stderr when a whole-number parameter's steps are not the evenly spaced values
 /// asked for (rounded, and repeats run once).
-fn whole_number_note(name: &str, (from, to, steps): (f64, f64, usize), ran: &[f64]) -> Option<String> {
+fn whole_number_note(
+    name: &str,
+    (from, to, steps): (f64, f64, usize),
+    ran: &[f64],
+) -> Option<String> {
     let whole = ran.iter().all(|v| v.fract() == 0.0);
     let spacing = if steps > 1 {
         (to - from) / (steps - 1) as f64
@@ -683,6 +550,7 @@ fn sweep_chart(
         y_label: "average speed (mm/s)".into(),
         series,
         labels: vec![],
+        ..Default::default()
     }
 }
 

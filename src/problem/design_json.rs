@@ -28,12 +28,15 @@ impl Problem {
                 ),
             )
         })?;
-        let table = root.get("design").and_then(Value::as_object).ok_or_else(|| {
-            ProblemError::nowhere(
-                "design",
-                "no \"design\" object: give a JSON that `stickslip optimize --json` printed",
-            )
-        })?;
+        let table = root
+            .get("design")
+            .and_then(Value::as_object)
+            .ok_or_else(|| {
+                ProblemError::nowhere(
+                    "design",
+                    "no \"design\" object: give a JSON that `stickslip optimize --json` printed",
+                )
+            })?;
         let mut values = [0.0; 7];
         for v in Variable::ALL {
             let key = format!("design.{}", v.key());

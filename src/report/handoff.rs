@@ -47,10 +47,7 @@ fn without_design(source: &str) -> String {
     for line in source.split_inclusive('\n') {
         if is_table_header(line) {
             let name = line.trim_start().trim_start_matches('[');
-            in_design = name
-                .split(']')
-                .next()
-                .is_some_and(|n| n.trim() == "design");
+            in_design = name.split(']').next().is_some_and(|n| n.trim() == "design");
         }
         if !in_design {
             out.push_str(line);
@@ -138,7 +135,10 @@ mod tests {
         assert!(!table.contains("body_mass"), "fixed in [robot]: {text}");
         let back = Problem::from_toml(&text, "x").expect("reads back");
         assert_eq!(back.simulation.modes, 2);
-        assert_eq!(back.design.unwrap().leg_length.to_bits(), (0.1f64 + 0.2).to_bits());
+        assert_eq!(
+            back.design.unwrap().leg_length.to_bits(),
+            (0.1f64 + 0.2).to_bits()
+        );
     }
 
     #[test]

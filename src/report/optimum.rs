@@ -88,7 +88,9 @@ pub fn optimum_table(o: &Optimum, title: &str) -> String {
     s.push('\n');
     s.push_str(&evaluation_table(&o.evaluation, title));
     if o.status == Status::Infeasible {
-        s.push_str("\nno shadow prices: the point is infeasible (see the violated constraint above)\n");
+        s.push_str(
+            "\nno shadow prices: the point is infeasible (see the violated constraint above)\n",
+        );
     } else {
         s.push_str(&shadow_prices(o));
     }
@@ -102,7 +104,11 @@ fn shadow_prices(o: &Optimum) -> String {
         "\nactive constraints and bounds, with shadow prices (speed gained per unit the file's key is relaxed)\n",
     );
     let mut any = false;
-    let constraints = o.evaluation.constraints.iter().zip(&o.certificate.constraints);
+    let constraints = o
+        .evaluation
+        .constraints
+        .iter()
+        .zip(&o.certificate.constraints);
     for (c, cert) in constraints.filter(|(_, cert)| cert.active) {
         any = true;
         let (unit, size) = c.kind.key_unit();

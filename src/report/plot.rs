@@ -54,6 +54,9 @@ pub enum Style {
     Rings,
     /// Shaded bands across the panel: each point is an interval `(x_start, x_end)`.
     Shade,
+    /// A horizontal bar from `x = 0` to each point's `x`, at its `y` (a row of
+    /// [`Chart::y_names`]).
+    Bars,
 }
 
 /// One panel: axes, lines and labelled points.
@@ -69,6 +72,9 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Points with a text beside them.
     pub labels: Vec<(f64, f64, String)>,
+    /// Names of the rows `y = 0, 1, ...` shown as the y axis's ticks (bar charts); empty
+    /// for a numeric axis.
+    pub y_names: Vec<String>,
 }
 
 /// Why a plot could not be written.
@@ -140,21 +146,42 @@ where
             .flat_map(|s| s.points.iter().copied())
             .chain(chart.labels.iter().map(|l| (l.0, l.1)))
     };
-    let (x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
-    let (y0, y1) = range(all().map(|p| p.1)).ok_or(PlotError::Empty)?;
+    let bars = chart.series.iter().any(|s| s.style == Style::Bars);
+    let (mut x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
+    let (y0, y1) = if chart.y_names.is_empty() {
+        range(all().map(|p| p.1)).ok_or(PlotError::Empty)?
+    } else {
+        (-0.6, chart.y_names.len() as f64 - 0.4)
+    };
+    if bars {
+        x0 = x0.min(0.0);
+    }
+    let name_width = chart.y_names.iter().map(|n| n.chars().count()).max();
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, (FONT, 20))
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(70)
+        .y_label_area_size(name_width.map_or(70, |w| 12 + 7 * w as u32))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(draw_err)?;
-    ctx.configure_mesh()
-        .x_desc(&chart.x_label)
+    let names = |y: &f64| {
+        let i = y.round();
+        let named = (y - i).abs() < 1e-6 && i >= 0.0;
+        named
+            .then(|| chart.y_names.get(i as usize).cloned())
+            .flatten()
+            .unwrap_or_default()
+    };
+    let mut mesh = ctx.configure_mesh();
+    mesh.x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
-        .label_style((FONT, 13))
-        .draw()
-        .map_err(draw_err)?;
+        .label_style((FONT, 13));
+    if !chart.y_names.is_empty() {
+        mesh.y_labels(chart.y_names.len())
+            .y_label_formatter(&names)
+            .disable_y_mesh();
+    }
+    mesh.draw().map_err(draw_err)?;
     for (i, s) in chart.series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let pts: Vec<_> = s
@@ -175,6 +202,15 @@ where
             .map_err(draw_err)?
             .label(s.name.clone())
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));
+            continue;
+        }
+        if s.style == Style::Bars {
+            ctx.draw_series(
+                pts.iter().map(|&(x, y)| {
+                    Rectangle::new([(0.0, y - 0.35), (x, y + 0.35)], colour.filled())
+                }),
+            )
+            .map_err(draw_err)?;
             continue;
         }
         if s.style == Style::Rings {
