@@ -358,3 +358,59 @@ fn rank_includes_the_files_own_pair() {
     assert_eq!(shipped.iter().filter(|r| r["own"] == true).count(), 1);
     assert!(rel(number(&shipped[0], "/speed"), number(&shipped[1], "/speed")) <= 1e-12);
 }
+
+/// `--csv` on `optimize` and `evaluate` writes one row whose every quantity's header names
+/// its unit, and whose speed is the JSON's; `paper` takes its format from `--out`'s
+/// extension.
+#[test]
+fn optimize_and_evaluate_write_csv_and_paper_takes_the_extension() {
+    let dir = temp_dir();
+    let csv = dir.path().join("o.csv");
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&[
+        "optimize",
+        "--model",
+        "formula",
+        p,
+        "--no-validate",
+        "--json",
+        "--csv",
+        arg(&csv),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let speed = number(&json_of(&o), "/performance/speed");
+    let body = std::fs::read_to_string(&csv).expect("csv");
+    let (header, row) = body.split_once('\n').expect("two lines");
+    let header: Vec<&str> = header.split(',').collect();
+    let row: Vec<&str> = row.trim_end().split(',').collect();
+    assert_eq!(header.len(), row.len());
+    let at = header
+        .iter()
+        .position(|h| *h == "speed [m/s]")
+        .expect("speed column");
+    assert_eq!(row[at].parse::<f64>().expect("number"), speed);
+    for (h, cell) in header.iter().zip(&row) {
+        let numeric = cell.parse::<f64>().is_ok();
+        assert!(!numeric || h.ends_with(']'), "{h} has no unit");
+    }
+    let e = run(&[
+        "evaluate",
+        p,
+        "--csv",
+        arg(&dir.path().join("e.csv")),
+        "--no-validate",
+    ]);
+    assert_eq!(e.status.code(), Some(0), "{}", text(&e));
+    let paper = run(&[
+        "paper",
+        "--out",
+        arg(&dir.path().join("figs/p.png")),
+        "--points",
+        "5",
+    ]);
+    assert_eq!(paper.status.code(), Some(0), "{}", text(&paper));
+    let png = std::fs::read(dir.path().join("figs/p-fig4.png")).expect("png");
+    assert_eq!(&png[1..4], b"PNG");
+    let fig3 = std::fs::read_to_string(dir.path().join("figs/p-fig3.csv")).expect("csv");
+    assert!(fig3.starts_with("zeta [1],alpha_f_mu_max [1]\n"), "{fig3}");
+}

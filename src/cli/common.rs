@@ -326,3 +326,18 @@ pub fn chosen_design(
     }
     Ok(d)
 }
+
+/// The CSV columns of a simulation's verdict on a design ([`validation_cells`]).
+pub const VALIDATION_COLUMNS: [&str; 3] = ["simulated_speed [m/s]", "verdict", "settled"];
+
+/// A verdict's cells under [`VALIDATION_COLUMNS`] (empty where not simulated).
+pub fn validation_cells(v: Option<&stickslip::verdict::Validation>) -> Vec<String> {
+    match v {
+        Some(v) => vec![
+            v.simulated_speed.to_string(),
+            v.verdict.name().to_string(),
+            v.settled.to_string(),
+        ],
+        None => vec![String::new(); 3],
+    }
+}

@@ -58,7 +58,7 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
 
 pub fn evaluate(
     path: &Path,
-    design_json: Option<&Path>,
+    (design_json, csv): (Option<&Path>, Option<&Path>),
     as_json: bool,
     strict: bool,
     validate: Option<&SimArgs>,
@@ -69,6 +69,7 @@ pub fn evaluate(
     let mut json = stamped(&problem, path, report::evaluation_json(&e));
     let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
     let mut walks = true;
+    let mut validation = None;
     if let Some(sim) = validate {
         let settings = simulation_settings(&problem, sim)?;
         let (v, _) =
@@ -82,6 +83,13 @@ pub fn evaluate(
             eprintln!("{w}");
             walks = false;
         }
+        validation = Some(v);
+    }
+    if let Some(csv) = csv {
+        let (mut header, mut cells) = report::evaluation_csv(&e);
+        header.extend(VALIDATION_COLUMNS.map(String::from));
+        cells.extend(validation_cells(validation.as_ref()));
+        save_csv(csv, header, vec![cells])?;
     }
     emit(&if as_json { json_text(&json) } else { text });
     Ok(if strict && (!e.feasible() || !walks) {
@@ -91,37 +99,69 @@ pub fn evaluate(
     })
 }
 
+/// Where `paper` writes: a folder and the format, or a plot file's folder, its stem as a
+/// prefix and its extension as the format.
+fn paper_files(out: &Path, format: &str) -> (std::path::PathBuf, String, String) {
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .filter(|e| e == "svg" || e == "png");
+    match ext {
+        Some(ext) => {
+            let dir = out
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let stem = out
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            (dir.to_path_buf(), format!("{stem}-"), ext)
+        }
+        None => (
+            out.to_path_buf(),
+            String::new(),
+            format.to_ascii_lowercase(),
+        ),
+    }
+}
+
 pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let (dir, prefix, format) = paper_files(out, format);
+    let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let fig3 = paper::figure3(points)
         .into_iter()
         .map(|(z, y)| record([z, y]))
         .collect();
-    save_csv(&out.join("fig3.csv"), ["zeta", "alpha_f_mu_max"], fig3)?;
+    save_csv(
+        &file("fig3", "csv"),
+        ["zeta [1]", "alpha_f_mu_max [1]"],
+        fig3,
+    )?;
     let fig4 = paper::figure4(points);
-    let mut header = vec!["zeta".to_string()];
+    let mut header = vec!["zeta [1]".to_string()];
     header.extend(
         fig4.iter()
-            .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4}")),
+            .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4} [1]")),
     );
     let rows = (0..points)
         .map(|i| {
             record(std::iter::once(fig4[0].1[i].0).chain(fig4.iter().map(|(_, pts)| pts[i].1)))
         })
         .collect();
-    save_csv(&out.join("fig4.csv"), header, rows)?;
-    plot::save(
-        &out.join(format!("fig3.{format}")),
-        &[paper::figure3_chart(points)],
-    )?;
-    plot::save(
-        &out.join(format!("fig4.{format}")),
-        &[paper::figure4_chart(points)],
-    )?;
-    emit(&format!(
-        "wrote {0}/fig3.csv, {0}/fig4.csv, {0}/fig3.{1}, {0}/fig4.{1}\n",
-        out.display(),
-        format
-    ));
+    save_csv(&file("fig4", "csv"), header, rows)?;
+    plot::save(&file("fig3", &format), &[paper::figure3_chart(points)])?;
+    plot::save(&file("fig4", &format), &[paper::figure4_chart(points)])?;
+    let written: Vec<String> = [
+        ("fig3", "csv"),
+        ("fig4", "csv"),
+        ("fig3", &format),
+        ("fig4", &format),
+    ]
+    .iter()
+    .map(|(n, e)| file(n, e).display().to_string())
+    .collect();
+    emit(&format!("wrote {}\n", written.join(", ")));
     Ok(EXIT_OK)
 }

@@ -69,6 +69,10 @@ enum Command {
         /// the file's [design].
         #[arg(long, value_name = "FILE.json")]
         design: Option<PathBuf>,
+        /// Write the design, its figures and constraints as one CSV row (SI, units in the
+        /// header).
+        #[arg(long)]
+        csv: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
     },
@@ -86,6 +90,10 @@ enum Command {
         /// gets the JSON.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the optimum, its figures and constraints as one CSV row (SI, units in the
+        /// header).
+        #[arg(long)]
+        csv: Option<PathBuf>,
         #[command(flatten)]
         model: ModelArgs,
         #[command(flatten)]
@@ -210,11 +218,12 @@ enum Command {
     },
     /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
     Paper {
-        /// Output folder (created if missing).
+        /// Output folder (created if missing), or a plot file `DIR/NAME.svg|png` whose
+        /// extension sets the format: `DIR/NAME-fig3.png`, `DIR/NAME-fig3.csv`, ...
         #[arg(long, default_value = "paper")]
         out: PathBuf,
-        /// Plot format: svg or png.
-        #[arg(long, default_value = "svg", value_parser = ["svg", "png"])]
+        /// Plot format when --out is a folder: svg or png.
+        #[arg(long, default_value = "svg", value_parser = ["svg", "png"], ignore_case = true)]
         format: String,
         /// Points along zeta.
         #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
@@ -360,10 +369,11 @@ pub fn main() -> ExitCode {
             strict,
             no_validate,
             design,
+            csv,
             sim,
         } => evaluate::evaluate(
             &problem,
-            design.as_deref(),
+            (design.as_deref(), csv.as_deref()),
             json,
             strict,
             (!no_validate).then_some(&sim),
@@ -373,9 +383,17 @@ pub fn main() -> ExitCode {
             run,
             json,
             out,
+            csv,
             model,
             sim,
-        } => optimize::optimize(&problem, &run, json, out.as_deref(), &model, &sim),
+        } => optimize::optimize(
+            &problem,
+            &run,
+            json,
+            (out.as_deref(), csv.as_deref()),
+            &model,
+            &sim,
+        ),
         Command::Pareto {
             problem,
             points,

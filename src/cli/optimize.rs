@@ -6,10 +6,11 @@ use anyhow::Context;
 use serde_json::json;
 
 use stickslip::check::{self, Expected, ExpectedFile};
-use stickslip::evaluate::DesignReport;
+use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
+use stickslip::verdict::Validation;
 use stickslip::{verdict, walk};
 
 use super::common::*;
@@ -18,20 +19,23 @@ use super::{
     SimArgs, emit,
 };
 
-/// An optimisation's report: the table, the JSON, the exit code, and the optimum (with its
-/// formula and simulated speeds) when there is one to hand on.
+/// An optimisation's report: the table, the JSON, the exit code, the status, and the
+/// design (the least violating one of an infeasible formula problem) with the simulation's
+/// verdict on it.
 struct Answered {
     text: String,
     json: serde_json::Value,
     code: u8,
-    optimum: Option<(DesignReport, f64, Option<f64>)>,
+    status: &'static str,
+    design: Option<Evaluation>,
+    validation: Option<Validation>,
 }
 
 pub fn optimize(
     path: &Path,
     run: &RunArgs,
     as_json: bool,
-    out: Option<&Path>,
+    (out, csv): (Option<&Path>, Option<&Path>),
     model: &ModelArgs,
     sim: &SimArgs,
 ) -> Result<u8, Failure> {
@@ -51,8 +55,30 @@ pub fn optimize(
             save(out, json_text(&a.json).as_bytes())?;
         }
     }
+    if let Some(csv) = csv {
+        save_optimum_csv(csv, chosen, &a)?;
+    }
     emit(&if as_json { json_text(&a.json) } else { a.text });
     Ok(a.code)
+}
+
+/// `optimize --csv`: the model, the status, the design with its figures and constraints,
+/// and the simulation's verdict, as one row.
+fn save_optimum_csv(csv: &Path, model: SpeedModel, a: &Answered) -> Result<(), Failure> {
+    let Some(e) = &a.design else {
+        return Err(Failure::input(anyhow::anyhow!(
+            "no design to write into {}: the problem has no feasible design",
+            csv.display()
+        )));
+    };
+    let (columns, figures) = report::evaluation_csv(e);
+    let mut header = vec!["model".to_string(), "status".to_string()];
+    header.extend(columns);
+    header.extend(VALIDATION_COLUMNS.map(String::from));
+    let mut cells = vec![model.name().to_string(), a.status.to_string()];
+    cells.extend(figures);
+    cells.extend(validation_cells(a.validation.as_ref()));
+    save_csv(csv, header, vec![cells])
 }
 
 fn is_toml(path: &Path) -> bool {
@@ -69,15 +95,15 @@ fn hand_off(
     a: &Answered,
     out: &Path,
 ) -> Result<(), Failure> {
-    let Some((design, formula_speed, simulated_speed)) = a.optimum else {
+    let Some(e) = a.design.as_ref().filter(|_| a.code != EXIT_INFEASIBLE) else {
         return Err(Failure::input(anyhow::anyhow!(
             "no optimum to write into {}: the problem has no feasible design",
             out.display()
         )));
     };
-    let simulated = simulated_speed.map_or_else(
+    let simulated = a.validation.as_ref().map_or_else(
         || "not simulated (--no-validate)".to_string(),
-        |v| report::si(v, "m/s"),
+        |v| report::si(v.simulated_speed, "m/s"),
     );
     let header = format!(
         "Written by stickslip {} `optimize` on {} from {}: the {} model's optimum.\n\
@@ -86,12 +112,12 @@ fn hand_off(
         report::handoff::today(),
         path.display(),
         model.name(),
-        report::si(formula_speed, "m/s"),
+        report::si(e.performance.speed, "m/s"),
         simulated
     );
     let source =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let text = report::handoff::problem_with_design(&source, problem, &design, &header)
+    let text = report::handoff::problem_with_design(&source, problem, &e.design, &header)
         .map_err(in_file(path))?;
     save(out, text.as_bytes())
 }
@@ -123,7 +149,9 @@ fn simulated(
                 text: format!("status: infeasible\n{e}\n"),
                 json,
                 code: EXIT_INFEASIBLE,
-                optimum: None,
+                status: "infeasible",
+                design: None,
+                validation: None,
             });
         }
     };
@@ -134,11 +162,9 @@ fn simulated(
         text: report::walk::walk_table(&o, title),
         json: report::walk::walk_json(&o),
         code: exit_code(o.status),
-        optimum: Some((
-            o.evaluation.design,
-            o.simulation.analytic.speed,
-            Some(o.simulation.simulated.speed),
-        )),
+        status: report::optimum::status_name(o.status),
+        design: Some(o.evaluation),
+        validation: Some(o.validation),
     })
 }
 
@@ -171,13 +197,12 @@ fn formula(
         report::optimum::optimum_table(&optimum, title)
     );
     let mut code = exit_code(optimum.status);
-    let mut simulated_speed = None;
+    let mut validation = None;
     if !model.no_validate && optimum.status != Status::Infeasible {
         let design = optimum.evaluation.design.to_design();
         let (v, _) = verdict::validate(problem, &design, settings)
             .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
         json["validation"] = report::walk::validation_json(&v);
-        simulated_speed = Some(v.simulated_speed);
         text.push_str(&format!(
             "\n{}\n",
             report::walk::validation_line(&v, optimum.evaluation.performance.speed)
@@ -188,17 +213,15 @@ fn formula(
                 code = EXIT_CHECK_FAILED;
             }
         }
+        validation = Some(v);
     }
-    let optimum = (optimum.status != Status::Infeasible).then_some((
-        optimum.evaluation.design,
-        optimum.evaluation.performance.speed,
-        simulated_speed,
-    ));
     Ok(Answered {
         text,
         json,
         code,
-        optimum,
+        status: report::optimum::status_name(optimum.status),
+        design: Some(optimum.evaluation),
+        validation,
     })
 }
 

@@ -275,3 +275,54 @@ pub fn evaluation_json(e: &Evaluation) -> Value {
         "constraints": e.constraints.iter().map(constraint_json).collect::<Vec<_>>(),
     })
 }
+
+/// One design's CSV columns (`name [unit]`, SI) and cells: the design, the formula's
+/// figures, and each constraint's value, limit and whether it is met.
+pub fn evaluation_csv(e: &Evaluation) -> (Vec<String>, Vec<String>) {
+    let (d, p) = (&e.design, &e.performance);
+    let columns: [(&str, &str, f64); 20] = [
+        ("piezo_thickness", "m", d.piezo_thickness),
+        ("metal_thickness", "m", d.metal_thickness),
+        ("leg_length", "m", d.leg_length),
+        ("leg_width", "m", d.leg_width),
+        ("body_mass", "kg", d.body_mass),
+        ("voltage", "V", d.voltage),
+        ("frequency", "Hz", d.frequency),
+        ("speed", "m/s", p.speed),
+        ("step_length", "m", p.step_length),
+        ("mu_max", "1", p.mu_max),
+        ("natural_frequency", "Hz", p.natural_frequency),
+        ("frequency_ratio", "1", p.frequency_ratio),
+        ("zeta", "1", p.zeta),
+        ("alpha_f", "1", p.alpha_f),
+        ("theta", "m/s", p.theta),
+        ("tip_deflection", "m", p.tip_deflection),
+        (
+            "tip_deflection_half_period",
+            "m",
+            p.tip_deflection_half_period,
+        ),
+        ("total_mass", "kg", p.total_mass),
+        ("leg_mass", "kg", p.leg_mass),
+        ("electric_field", "V/m", p.electric_field),
+    ];
+    let mut header: Vec<String> = columns
+        .iter()
+        .map(|(n, u, _)| format!("{n} [{u}]"))
+        .collect();
+    let mut cells: Vec<String> = columns.iter().map(|c| c.2.to_string()).collect();
+    for c in &e.constraints {
+        let (name, unit) = (c.kind.name(), c.kind.unit());
+        header.extend([
+            format!("{name} [{unit}]"),
+            format!("{name}_limit [{unit}]"),
+            format!("{name}_satisfied"),
+        ]);
+        cells.extend([
+            c.value.to_string(),
+            c.limit.to_string(),
+            c.satisfied.to_string(),
+        ]);
+    }
+    (header, cells)
+}
