@@ -414,3 +414,24 @@ fn optimize_and_evaluate_write_csv_and_paper_takes_the_extension() {
     let fig3 = std::fs::read_to_string(dir.path().join("figs/p-fig3.csv")).expect("csv");
     assert!(fig3.starts_with("zeta [1],alpha_f_mu_max [1]\n"), "{fig3}");
 }
+
+/// A file that is not TOML says so, with line and column (issue 11): a JSON file (with a
+/// hint where its design goes) and the README.
+#[test]
+fn a_file_that_is_not_toml_says_so() {
+    let dir = temp_dir();
+    let json = write(dir.path(), "o.json", b"{\n  \"design\": {}\n}\n");
+    let o = run(&["evaluate", arg(&json)]);
+    assert_eq!(o.status.code(), Some(2));
+    let t = text(&o);
+    assert!(t.contains("line 1, column 1: not valid TOML"), "{t}");
+    assert!(t.contains("--design"), "{t}");
+    let o = run(&["evaluate", "README.md"]);
+    assert_eq!(o.status.code(), Some(2));
+    let t = text(&o);
+    assert!(
+        t.contains("README.md: line ") && t.contains("not valid TOML"),
+        "{t}"
+    );
+    assert!(!t.contains("(file)"), "{t}");
+}

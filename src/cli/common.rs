@@ -19,7 +19,17 @@ pub fn json_text(v: &serde_json::Value) -> String {
 }
 
 pub fn load(path: &Path) -> Result<Problem, Failure> {
-    Problem::from_file(path).map_err(Failure::input)
+    Problem::from_file(path).map_err(|e| {
+        let json = path
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("json"));
+        if json {
+            let hint = "a JSON `optimize` wrote goes with --design FILE.json, after a problem file";
+            Failure::input(anyhow::anyhow!("{e}\n({hint})"))
+        } else {
+            Failure::input(e)
+        }
+    })
 }
 
 /// A rayon pool of the requested size, so results can be compared across thread counts.

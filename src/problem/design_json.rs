@@ -20,7 +20,7 @@ impl Problem {
     pub fn design_from_json(&self, text: &str) -> Result<Design<f64>, ProblemError> {
         let root: Value = serde_json::from_str(text).map_err(|e| {
             ProblemError::nowhere(
-                "(file)",
+                super::error::WHOLE_FILE,
                 format!(
                     "not valid JSON (line {}, column {}): {e}",
                     e.line(),

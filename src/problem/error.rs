@@ -30,9 +30,16 @@ impl fmt::Display for Location {
     }
 }
 
+/// The key of an error that belongs to no key (the file is not TOML at all, say).
+pub const WHOLE_FILE: &str = "(file)";
+
 /// Something wrong with a problem file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}key `{key}`: {message}", location.map(|l| format!("{l}: ")).unwrap_or_default())]
+#[error(
+    "{}{}{message}",
+    location.map(|l| format!("{l}: ")).unwrap_or_default(),
+    if key == WHOLE_FILE { String::new() } else { format!("key `{key}`: ") }
+)]
 pub struct ProblemError {
     /// The dotted key (`bounds.leg_length`), or the table for a missing key.
     pub key: String,

@@ -158,6 +158,17 @@ impl Problem {
 
     /// Checks a problem given as TOML text; `default_name` names it when `name` is absent.
     pub fn from_toml(source: &str, default_name: &str) -> Result<Problem, ProblemError> {
+        // syntax first, so that a file that is not TOML at all (JSON, Markdown) says so
+        source.parse::<toml::Table>().map_err(|e| {
+            let span = e.span().unwrap_or(0..0);
+            let key = read::key_at(source, span.start);
+            ProblemError::at(
+                source,
+                span,
+                key,
+                format!("not valid TOML: {}", e.message().trim()),
+            )
+        })?;
         let raw: RawProblem = toml::from_str(source).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
             let key = read::key_at(source, span.start);

@@ -29,7 +29,7 @@ pub(super) fn key_at(source: &str, offset: usize) -> String {
         .filter(|k| !k.starts_with('['))
         .unwrap_or_default();
     match (table.is_empty(), key.is_empty()) {
-        (true, true) => "(file)".to_string(),
+        (true, true) => super::error::WHOLE_FILE.to_string(),
         (true, false) => key,
         (false, true) => table,
         (false, false) => format!("{table}.{key}"),
