@@ -106,15 +106,34 @@ impl ExpectedFile {
     }
 }
 
+/// A value of an expected record: a number (SI), or text (a status, an active set).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Reading {
+    /// A number, SI.
+    Number(f64),
+    /// A status, an active set, or `missing`.
+    Text(String),
+}
+
+impl std::fmt::Display for Reading {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Reading::Number(x) => write!(f, "{x:.10e}"),
+            Reading::Text(t) => f.write_str(t),
+        }
+    }
+}
+
 /// One thing that moved.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Change {
     /// What moved: `speed`, `mu_max`, a design variable, `active set` or `status`.
     pub quantity: String,
-    /// The expected value, as text.
-    pub old: String,
-    /// The value now, as text.
-    pub new: String,
+    /// The expected value.
+    pub old: Reading,
+    /// The value now.
+    pub new: Reading,
     /// Relative change, for numbers.
     pub relative_change: Option<f64>,
 }
@@ -133,8 +152,8 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
     if old.status != new.status {
         changes.push(Change {
             quantity: "status".into(),
-            old: old.status.clone(),
-            new: new.status.clone(),
+            old: Reading::Text(old.status.clone()),
+            new: Reading::Text(new.status.clone()),
             relative_change: None,
         });
     }
@@ -143,8 +162,8 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
         if r > rtol || !r.is_finite() {
             changes.push(Change {
                 quantity: q.to_string(),
-                old: format!("{a:.10e}"),
-                new: format!("{b:.10e}"),
+                old: Reading::Number(a),
+                new: Reading::Number(b),
                 relative_change: Some(r),
             });
         }
@@ -160,8 +179,8 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
     if old.active != new.active {
         changes.push(Change {
             quantity: "active set".into(),
-            old: old.active.join(" "),
-            new: new.active.join(" "),
+            old: Reading::Text(old.active.join(" ")),
+            new: Reading::Text(new.active.join(" ")),
             relative_change: None,
         });
     }

@@ -435,3 +435,61 @@ fn a_file_that_is_not_toml_says_so() {
     );
     assert!(!t.contains("(file)"), "{t}");
 }
+
+/// `check --bless` rewrites only what changed and says so, `--bless NAME` only that problem;
+/// a missing expected file suggests the exact command; `check --json` gives old and new
+/// values as numbers (issue 11).
+#[test]
+fn check_bless_rewrites_only_what_changed() {
+    let dir = temp_dir();
+    let folder = dir.path().join("mine");
+    std::fs::create_dir_all(&folder).expect("mkdir");
+    for name in ["pzt5a_brass_quad", "pzt4_aluminium_biped"] {
+        std::fs::copy(
+            format!("problems/{name}.toml"),
+            folder.join(format!("{name}.toml")),
+        )
+        .expect("copy");
+    }
+    let check = |extra: &[&str]| {
+        run(&[
+            ["check", arg(&folder), "--model", "formula"].as_slice(),
+            extra,
+        ]
+        .concat())
+    };
+    let o = check(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    let suggestion = format!(
+        "stickslip check {} --bless pzt4_aluminium_biped",
+        arg(&folder)
+    );
+    assert!(text(&o).contains(&suggestion), "{}", text(&o));
+    let one = check(&["--bless", "pzt5a_brass_quad"]);
+    assert_eq!(one.status.code(), Some(0), "{}", text(&one));
+    let expected = folder.join("expected");
+    assert!(expected.join("pzt5a_brass_quad.json").exists());
+    assert!(!expected.join("pzt4_aluminium_biped.json").exists());
+    let all = check(&["--bless"]);
+    assert_eq!(all.status.code(), Some(0));
+    let t = text(&all);
+    assert!(t.contains("pzt5a_brass_quad: unchanged"), "{t}");
+    assert!(
+        t.contains("blessed") && t.contains("pzt4_aluminium_biped.json"),
+        "{t}"
+    );
+    // an expected speed edited by hand: the JSON gives both as numbers
+    let file = expected.join("pzt5a_brass_quad.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).expect("read")).expect("json");
+    let speed = number(&v, "/formula/speed");
+    v["formula"]["speed"] = serde_json::json!(speed * 1.01);
+    std::fs::write(&file, v.to_string()).expect("write");
+    let moved = check(&["--json"]);
+    assert_eq!(moved.status.code(), Some(1));
+    let j = json_of(&moved);
+    let change = &j["problems"][1]["changes"][0];
+    assert_eq!(change["quantity"], "formula: speed");
+    assert_eq!(number(change, "/old"), speed * 1.01);
+    assert_eq!(number(change, "/new"), speed);
+}

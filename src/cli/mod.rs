@@ -201,9 +201,10 @@ enum Command {
         /// The folder of problem files.
         #[arg(default_value = "problems")]
         dir: PathBuf,
-        /// Rewrite the expected files (only for problems that solved).
-        #[arg(long)]
-        bless: bool,
+        /// Rewrite the expected files that changed (only for problems that solved); with
+        /// NAME (a file stem), only that problem's.
+        #[arg(long, num_args = 0..=1, value_name = "NAME")]
+        bless: Option<Option<String>>,
         /// Relative tolerance for speed, mu_max and each design variable.
         #[arg(long, default_value_t = 1e-6)]
         rtol: f64,
@@ -468,7 +469,7 @@ pub fn main() -> ExitCode {
             run,
             model,
             json,
-        } => optimize::check(&dir, bless, rtol, &run, model.as_deref(), json),
+        } => optimize::check(&dir, bless.as_ref(), rtol, &run, model.as_deref(), json),
         Command::Paper {
             out,
             format,

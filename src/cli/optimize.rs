@@ -288,8 +288,8 @@ fn model_changes(
         (_, None) => Vec::new(),
         (None, Some(_)) => vec![check::Change {
             quantity: format!("{model}: expected record"),
-            old: "missing".into(),
-            new: "present".into(),
+            old: check::Reading::Text("missing".into()),
+            new: check::Reading::Text("present".into()),
             relative_change: None,
         }],
         (Some(o), Some(n)) => check::compare(o, n, rtol)
@@ -302,9 +302,141 @@ fn model_changes(
     }
 }
 
+/// Everything that moved between an expected file and the optimum now (a model not
+/// checked now does not count).
+fn file_changes(old: &ExpectedFile, now: &ExpectedFile, rtol: f64) -> Vec<check::Change> {
+    let mut changes = model_changes("formula", old.formula.as_ref(), now.formula.as_ref(), rtol);
+    changes.extend(model_changes(
+        "simulation",
+        old.simulation.as_ref(),
+        now.simulation.as_ref(),
+        rtol,
+    ));
+    changes
+}
+
+/// What one problem's check says: a line of the table and a JSON row, and whether it failed.
+struct Outcome {
+    text: String,
+    row: serde_json::Value,
+    failed: bool,
+}
+
+/// `--bless`: writes the expected file when something moved (a model not checked keeps
+/// its old record), and says what changed.
+fn bless_one(
+    path: &Path,
+    stem: &str,
+    old: Option<ExpectedFile>,
+    now: ExpectedFile,
+    rtol: f64,
+) -> Result<Outcome, Failure> {
+    if !now.solved() {
+        return Ok(Outcome {
+            text: format!("NOT blessed {stem}: not every model solved\n"),
+            row: json!({"problem": stem, "result": "not_blessed"}),
+            failed: true,
+        });
+    }
+    let empty = ExpectedFile {
+        formula: None,
+        simulation: None,
+    };
+    let changes = file_changes(old.as_ref().unwrap_or(&empty), &now, rtol);
+    if old.is_some() && changes.is_empty() {
+        return Ok(Outcome {
+            text: format!("{stem}: unchanged (within rtol {rtol:e}), not rewritten\n"),
+            row: json!({"problem": stem, "result": "unchanged"}),
+            failed: false,
+        });
+    }
+    let keep = old.unwrap_or(empty);
+    let merged = ExpectedFile {
+        formula: now.formula.or(keep.formula),
+        simulation: now.simulation.or(keep.simulation),
+    };
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let body = serde_json::to_string_pretty(&merged).context("json")? + "\n";
+    save(path, body.as_bytes())?;
+    let what: Vec<&str> = changes.iter().map(|c| c.quantity.as_str()).collect();
+    Ok(Outcome {
+        text: format!(
+            "blessed {} (changed: {})\n",
+            path.display(),
+            what.join(", ")
+        ),
+        row: json!({"problem": stem, "result": "blessed", "changes": changes}),
+        failed: false,
+    })
+}
+
+/// The check of one problem against its expected file.
+fn check_one(
+    dir: &Path,
+    (path, stem): (&Path, &str),
+    old: Option<ExpectedFile>,
+    now: &ExpectedFile,
+    rtol: f64,
+) -> Outcome {
+    let Some(old) = old else {
+        return Outcome {
+            text: format!(
+                "{stem}: no expected result ({}); run `stickslip check {} --bless {stem}` on purpose\n",
+                path.display(),
+                dir.display()
+            ),
+            row: json!({"problem": stem, "result": "missing_expected"}),
+            failed: true,
+        };
+    };
+    let changes = file_changes(&old, now, rtol);
+    if changes.is_empty() {
+        let speeds: Vec<String> = [("formula", &now.formula), ("simulation", &now.simulation)]
+            .into_iter()
+            .filter_map(|(m, e)| {
+                e.as_ref()
+                    .map(|e| format!("{m} {}", report::si(e.speed, "m/s")))
+            })
+            .collect();
+        return Outcome {
+            text: format!("{stem}: ok ({}, within rtol {rtol:e})\n", speeds.join(", ")),
+            row: json!({"problem": stem, "result": "ok"}),
+            failed: false,
+        };
+    }
+    let mut text = format!(
+        "{stem}: MOVED\n  {:<30} {:>20} {:>20} {:>12}\n",
+        "quantity", "old", "new", "rel. change"
+    );
+    for c in &changes {
+        let r = c
+            .relative_change
+            .map_or("-".to_string(), |r| format!("{r:.3e}"));
+        text.push_str(&format!(
+            "  {:<30} {:>20} {:>20} {:>12}\n",
+            c.quantity,
+            c.old.to_string(),
+            c.new.to_string(),
+            r
+        ));
+    }
+    Outcome {
+        text,
+        row: json!({"problem": stem, "result": "moved", "changes": changes}),
+        failed: true,
+    }
+}
+
+fn stem_of(file: &Path) -> String {
+    file.file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
+}
+
 pub fn check(
     dir: &Path,
-    bless: bool,
+    bless: Option<&Option<String>>,
     rtol: f64,
     run: &RunArgs,
     model: Option<&str>,
@@ -320,7 +452,16 @@ pub fn check(
         Some(m) => vec![m],
         None => vec![SpeedModel::Formula, SpeedModel::Simulation],
     };
-    let files = problem_files(dir)?;
+    let mut files = problem_files(dir)?;
+    if let Some(Some(name)) = bless {
+        files.retain(|f| stem_of(f) == *name);
+        if files.is_empty() {
+            return Err(Failure::input(anyhow::anyhow!(
+                "--bless {name}: no {name}.toml in {}",
+                dir.display()
+            )));
+        }
+    }
     let problems = files
         .iter()
         .map(|f| load(f))
@@ -332,90 +473,22 @@ pub fn check(
             .collect::<Vec<_>>()
     })?;
     let expected_dir = dir.join("expected");
-    let mut failed = false;
-    let mut rows = Vec::new();
-    let mut text = String::new();
+    let (mut failed, mut rows, mut text) = (false, Vec::new(), String::new());
     for (file, now) in files.iter().zip(optima) {
         let now = now.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
-        let stem = file
-            .file_stem()
-            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let stem = stem_of(file);
         let path = expected_dir.join(format!("{stem}.json"));
         let old: Option<ExpectedFile> = std::fs::read_to_string(&path)
             .ok()
             .and_then(|s| serde_json::from_str(&s).ok());
-        if bless {
-            if now.solved() {
-                // a model not checked keeps its old record
-                let keep = old.unwrap_or(ExpectedFile {
-                    formula: None,
-                    simulation: None,
-                });
-                let merged = ExpectedFile {
-                    formula: now.formula.or(keep.formula),
-                    simulation: now.simulation.or(keep.simulation),
-                };
-                std::fs::create_dir_all(&expected_dir)
-                    .with_context(|| format!("cannot create {}", expected_dir.display()))?;
-                let body = serde_json::to_string_pretty(&merged).context("json")? + "\n";
-                save(&path, body.as_bytes())?;
-                text.push_str(&format!("blessed {}\n", path.display()));
-                rows.push(json!({"problem": stem, "result": "blessed"}));
-            } else {
-                failed = true;
-                text.push_str(&format!("NOT blessed {stem}: not every model solved\n"));
-                rows.push(json!({"problem": stem, "result": "not_blessed"}));
-            }
-            continue;
-        }
-        let Some(old) = old else {
-            failed = true;
-            text.push_str(&format!(
-                "{stem}: no expected result ({}); run `stickslip check {} --bless` on purpose\n",
-                path.display(),
-                dir.display()
-            ));
-            rows.push(json!({"problem": stem, "result": "missing_expected"}));
-            continue;
-        };
-        let mut changes =
-            model_changes("formula", old.formula.as_ref(), now.formula.as_ref(), rtol);
-        changes.extend(model_changes(
-            "simulation",
-            old.simulation.as_ref(),
-            now.simulation.as_ref(),
-            rtol,
-        ));
-        if changes.is_empty() {
-            let speeds: Vec<String> = [("formula", &now.formula), ("simulation", &now.simulation)]
-                .into_iter()
-                .filter_map(|(m, e)| {
-                    e.as_ref()
-                        .map(|e| format!("{m} {}", report::si(e.speed, "m/s")))
-                })
-                .collect();
-            text.push_str(&format!(
-                "{stem}: ok ({}, within rtol {rtol:e})\n",
-                speeds.join(", ")
-            ));
-            rows.push(json!({"problem": stem, "result": "ok"}));
+        let outcome = if bless.is_some() {
+            bless_one(&path, &stem, old, now, rtol)?
         } else {
-            failed = true;
-            text.push_str(&format!(
-                "{stem}: MOVED\n  {:<30} {:>20} {:>20} {:>12}\n",
-                "quantity", "old", "new", "rel. change"
-            ));
-            for c in &changes {
-                let r = c
-                    .relative_change
-                    .map_or("-".to_string(), |r| format!("{r:.3e}"));
-                text.push_str(&format!(
-                    "  {:<30} {:>20} {:>20} {:>12}\n",
-                    c.quantity, c.old, c.new, r
-                ));
-            }
-            rows.push(json!({"problem": stem, "result": "moved", "changes": changes}));
-        }
+            check_one(dir, (&path, &stem), old, &now, rtol)
+        };
+        failed |= outcome.failed;
+        text.push_str(&outcome.text);
+        rows.push(outcome.row);
     }
     if as_json {
         emit(&json_text(
