@@ -493,3 +493,44 @@ fn check_bless_rewrites_only_what_changed() {
     assert_eq!(number(change, "/old"), speed * 1.01);
     assert_eq!(number(change, "/new"), speed);
 }
+
+/// What a command changes it says on stderr (issue 11): a tolerance range below the
+/// fastest design's `mu_max` (1.05 for `pzt5a_brass_quad`, its friction margin 3.5 times
+/// mu 0.3), and whole-number steps of a legs sweep (1 to 8 in 5 steps: 1, 2.75, 4.5, 6.25,
+/// 8 round to 1, 3, 5, 6, 8, half away from zero).
+#[test]
+fn changed_requests_are_named_on_stderr() {
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&[
+        "pareto",
+        p,
+        "--tolerance-range",
+        "0.5",
+        "3",
+        "--points",
+        "3",
+        "--no-validate",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--tolerance-range 0.5 3 ran from 1.05000 to 3.00000"),
+        "{err}"
+    );
+    let o = run(&[
+        "sweep",
+        p,
+        "--param",
+        "legs",
+        "--from",
+        "1",
+        "--to",
+        "8",
+        "--steps",
+        "5",
+        "--no-validate",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("ran at 1, 3, 5, 6, 8"), "{err}");
+}

@@ -96,6 +96,9 @@ pub fn pareto(
         }
         Err(e) => return Err(in_file(path)(e)),
     };
+    if let Some(note) = tolerance_note(tolerance_range, &front) {
+        eprintln!("{note}");
+    }
     if let Some(out) = out.csv.as_deref() {
         let mut header: Vec<String> = FRONT_COLUMNS.map(String::from).to_vec();
         header.extend(ANSWER_COLUMNS.map(String::from));
@@ -131,6 +134,31 @@ pub fn pareto(
         "front points",
         study.model.strict,
     ))
+}
+
+/// A note for stderr when `--tolerance-range` reaches past what the designs span, and so
+/// was narrowed to it.
+fn tolerance_note(range: Option<(f64, f64)>, front: &stickslip::pareto::Front) -> Option<String> {
+    let (a, b) = range?;
+    let low = front.fastest.evaluation.performance.mu_max;
+    let high = front.most_tolerant.evaluation.performance.mu_max;
+    let mut why = Vec::new();
+    if a < low {
+        why.push(format!(
+            "the fastest design already has mu_max {low:.5}, so a lower target changes nothing"
+        ));
+    }
+    if b > high * (1.0 + 1e-6) {
+        why.push(format!("no design reaches mu_max above {high:.5}"));
+    }
+    (!why.is_empty()).then(|| {
+        format!(
+            "note: --tolerance-range {a} {b} ran from {:.5} to {:.5}: {}",
+            a.max(low),
+            b.min(high),
+            why.join("; ")
+        )
+    })
 }
 
 const FRONT_COLUMNS: [&str; 20] = [
