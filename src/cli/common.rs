@@ -59,6 +59,21 @@ pub fn progress_bar(total: u64, quiet: bool, shown_from: u64) -> indicatif::Prog
     bar
 }
 
+/// A spinner with the elapsed time on stderr, for runs that report no steps of their own;
+/// hidden as [`progress_bar`] is.
+pub fn spinner(quiet: bool, message: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner().with_message(message.to_string());
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
+
 pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
     OptimizeSettings::default()
         .with_starts(run.starts as usize)

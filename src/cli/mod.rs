@@ -34,6 +34,9 @@ pub const EXIT_NOT_CONVERGED: u8 = 4;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bar (shown only on a terminal, for runs that can last over a second).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -244,8 +247,8 @@ pub struct RunArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     pub threads: Option<u64>,
-    /// No progress bar.
-    #[arg(long)]
+    /// `--quiet`, the global flag: no progress bar.
+    #[arg(skip)]
     pub quiet: bool,
 }
 
@@ -349,7 +352,7 @@ pub fn emit(text: &str) {
 
 /// Runs the command line and returns its exit code.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let mut cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() {
@@ -361,6 +364,15 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    let quiet = cli.quiet;
+    match &mut cli.command {
+        Command::Optimize { run, .. }
+        | Command::Pareto { run, .. }
+        | Command::Rank { run, .. }
+        | Command::Sweep { run, .. }
+        | Command::Check { run, .. } => run.quiet = quiet,
+        _ => {}
+    }
     let result = match cli.command {
         Command::Init { file, force } => init::init(&file, force),
         Command::Materials { json } => evaluate::materials(json),
@@ -436,7 +448,7 @@ pub fn main() -> ExitCode {
             design.as_deref(),
             &sim,
             frequency_scan.as_deref(),
-            threads,
+            (threads, quiet),
             &out,
         ),
         Command::Sweep {

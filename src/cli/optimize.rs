@@ -177,7 +177,7 @@ fn formula(
     model: &ModelArgs,
     title: &str,
 ) -> Result<Answered, Failure> {
-    let bar = progress_bar(run.starts, run.quiet, 64);
+    let bar = progress_bar(run.starts, run.quiet, 1);
     let tick = || bar.inc(1);
     let optimum = with_threads(run.threads, || {
         optimize::optimize(problem, &settings_of(run), &tick)
@@ -466,12 +466,18 @@ pub fn check(
         .iter()
         .map(|f| load(f))
         .collect::<Result<Vec<_>, _>>()?;
+    let bar = progress_bar(problems.len() as u64, run.quiet, 1);
     let optima = with_threads(run.threads, || {
         problems
             .par_iter()
-            .map(|p| optimum_now(p, &models, run))
+            .map(|p| {
+                let o = optimum_now(p, &models, run);
+                bar.inc(1);
+                o
+            })
             .collect::<Vec<_>>()
     })?;
+    bar.finish_and_clear();
     let expected_dir = dir.join("expected");
     let (mut failed, mut rows, mut text) = (false, Vec::new(), String::new());
     for (file, now) in files.iter().zip(optima) {

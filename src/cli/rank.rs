@@ -50,12 +50,7 @@ pub fn rank(
     let count = |given: usize, library: usize| if given == 0 { library } else { given };
     let pairs = count(piezos.len(), stickslip::materials::piezos().len())
         * count(metals.len(), stickslip::materials::metals().len());
-    let shown = if optimiser.model() == SpeedModel::Simulation {
-        1
-    } else {
-        u64::MAX
-    };
-    let bar = progress_bar(pairs as u64 + 1, study.run.quiet, shown);
+    let bar = progress_bar(pairs as u64 + 1, study.run.quiet, 1);
     let tick = || bar.inc(1);
     let (library, own) = with_threads(study.run.threads, || {
         rayon::join(

@@ -34,7 +34,7 @@ pub fn simulate(
     design_json: Option<&Path>,
     sim: &SimArgs,
     scan: Option<&[String]>,
-    threads: Option<u64>,
+    (threads, quiet): (Option<u64>, bool),
     out: &Outputs,
 ) -> Result<u8, Failure> {
     let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
@@ -72,10 +72,13 @@ pub fn simulate(
                 "--frequency-scan: A = {low} Hz exceeds B = {high} Hz"
             )));
         }
+        let bar = progress_bar(count as u64, quiet, 1);
+        let tick = || bar.inc(1);
         let result = with_threads(threads, || {
-            report::frequency_scan(&problem, &design, &settings, low, high, count)
+            report::frequency_scan_with(&problem, &design, &settings, (low, high, count), &tick)
         })?
         .map_err(&sim_err)?;
+        bar.finish_and_clear();
         if let Some(out) = csv_out {
             let mut rows: Vec<Vec<String>> = Vec::new();
             let header = [
@@ -184,6 +187,7 @@ pub fn simulate(
             )));
         }
     }
+    let spin = spinner(quiet, "simulating");
     let r = report::simulate(
         &problem,
         &design,
@@ -191,6 +195,7 @@ pub fn simulate(
         want_samples.then_some(&mut samples),
     )
     .map_err(&sim_err)?;
+    spin.finish_and_clear();
     if let Some(out) = csv_out {
         let mut rows: Vec<Vec<String>> = Vec::new();
         let header = [

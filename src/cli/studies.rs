@@ -65,7 +65,9 @@ pub fn pareto(
     };
     let model = speed_model(&problem, &study.model, SpeedModel::Formula);
     let computed = with_threads(study.run.threads, || -> Result<_, ParetoError> {
+        let spin = spinner(study.run.quiet, "formula front");
         let mut front = pareto::pareto(&problem, &settings)?;
+        spin.finish_and_clear();
         if model == SpeedModel::Simulation {
             let w = stickslip::study::continuation(&walk_settings(&study.run));
             let bar = progress_bar(front.points.len() as u64, study.run.quiet, 1);
@@ -83,7 +85,9 @@ pub fn pareto(
             return Ok((rows, dropped, front));
         }
         if !study.model.no_validate {
+            let spin = spinner(study.run.quiet, "simulating the front's points");
             pareto::validate(&problem, &mut front);
+            spin.finish_and_clear();
         }
         let rows: Vec<FrontRow> = front.points.iter().map(formula_row).collect();
         Ok((rows, front.dropped, front))
@@ -417,12 +421,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
         eprintln!("{note}");
     }
     let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
-    let simulated = optimiser.model() == SpeedModel::Simulation && req.optimize;
-    let bar = progress_bar(
-        values.len() as u64,
-        study.run.quiet,
-        if simulated { 1 } else { u64::MAX },
-    );
+    let bar = progress_bar(values.len() as u64, study.run.quiet, 1);
     let tick = || bar.inc(1);
     let points = with_threads(study.run.threads, || {
         sweep::sweep(

@@ -294,6 +294,17 @@ pub fn frequency_scan(
     high: f64,
     count: usize,
 ) -> Result<FrequencyScan, SimulationError> {
+    frequency_scan_with(problem, design, settings, (low, high, count), &|| {})
+}
+
+/// [`frequency_scan`], calling `progress` as each frequency's run ends.
+pub fn frequency_scan_with(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    (low, high, count): (f64, f64, usize),
+    progress: &(dyn Fn() + Sync),
+) -> Result<FrequencyScan, SimulationError> {
     use rayon::prelude::*;
     let n = count.max(1);
     let freqs: Vec<f64> = (0..n)
@@ -311,6 +322,7 @@ pub fn frequency_scan(
             let mut d = *design;
             d.frequency = f;
             let r = simulate(problem, &d, settings, None)?;
+            progress();
             Ok(ScanPoint {
                 frequency: f,
                 simulated_speed: r.simulated.speed,
