@@ -131,6 +131,16 @@ pub fn piezo(name: &str) -> Option<Piezo> {
     PIEZOS.iter().find(|r| same(r.0, name)).map(piezo_from_row)
 }
 
+/// The aliases a metal's name is also accepted under (names match ignoring case, spaces
+/// and dashes besides).
+pub fn metal_aliases(name: &str) -> Vec<&'static str> {
+    METAL_ALIASES
+        .iter()
+        .filter(|(_, canonical)| same(canonical, name))
+        .map(|(alias, _)| *alias)
+        .collect()
+}
+
 /// A built-in metal by name or alias (`aluminum`, `steel`, `BeCu`).
 pub fn metal(name: &str) -> Option<Metal> {
     let canonical = METAL_ALIASES

@@ -17,6 +17,14 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
     let piezos = materials::piezos();
     let metals = materials::metals();
     if as_json {
+        let metals: Vec<serde_json::Value> = metals
+            .iter()
+            .map(|m| {
+                let mut j = json!(m);
+                j["aliases"] = json!(materials::metal_aliases(&m.name));
+                j
+            })
+            .collect();
         emit(&json_text(&json!({
             "version": env!("CARGO_PKG_VERSION"), "piezos": piezos, "metals": metals
         })));
@@ -40,18 +48,22 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
     }
     s.push_str("\nleg metals\n");
     s.push_str(&format!(
-        "  {:<18} {:>8} {:>8}  {}\n",
-        "name", "E GPa", "kg/m^3", "source"
+        "  {:<18} {:>8} {:>8}  {:<28} {}\n",
+        "name", "E GPa", "kg/m^3", "also accepted as", "source"
     ));
     for m in &metals {
         s.push_str(&format!(
-            "  {:<18} {:>8.1} {:>8.0}  {}\n",
+            "  {:<18} {:>8.1} {:>8.0}  {:<28} {}\n",
             m.name,
             m.youngs_modulus / 1e9,
             m.density,
+            materials::metal_aliases(&m.name).join(", "),
             m.source
         ));
     }
+    s.push_str(
+        "\nnames match ignoring case, spaces and dashes (\"pzt5a\" is PZT-5A, \"Stainless Steel\" is stainless-steel)\n",
+    );
     emit(&s);
     Ok(EXIT_OK)
 }
