@@ -534,3 +534,39 @@ fn changed_requests_are_named_on_stderr() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("ran at 1, 3, 5, 6, 8"), "{err}");
 }
+
+/// Magnitudes no microrobot has are warned about (a bare `leg_length = 10` is 10 m), and
+/// `evaluate` reports the design against `[bounds]`: the shipped PZT-5A design's 60 V lies
+/// above its 40 V bound (issue 11).
+#[test]
+fn implausible_magnitudes_and_out_of_bounds_designs_are_named() {
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&["evaluate", p, "--json", "--no-validate"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(o.stderr.is_empty(), "{}", text(&o));
+    let v = json_of(&o);
+    let bounds = v["bounds"].as_array().expect("bounds");
+    let voltage = bounds
+        .iter()
+        .find(|b| b["variable"] == "voltage")
+        .expect("voltage");
+    assert_eq!(voltage["within"], false);
+    assert_eq!(number(voltage, "/high"), 40.0);
+    assert!(
+        bounds.iter().filter(|b| b["within"] == false).count() == 1,
+        "{bounds:?}"
+    );
+    let dir = temp_dir();
+    let source = std::fs::read_to_string(p).expect("problem");
+    let metres = write(
+        dir.path(),
+        "m.toml",
+        source
+            .replace("leg_length = \"10 mm\"", "leg_length = 10")
+            .as_bytes(),
+    );
+    let o = run(&["evaluate", arg(&metres), "--no-validate"]);
+    assert_eq!(o.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("warning: design.leg_length = 10 m"), "{err}");
+}

@@ -18,7 +18,16 @@ pub fn json_text(v: &serde_json::Value) -> String {
     s
 }
 
+/// A problem file, its implausible magnitudes warned about on stderr.
 pub fn load(path: &Path) -> Result<Problem, Failure> {
+    let problem = read(path)?;
+    for w in problem.magnitude_warnings() {
+        eprintln!("{}: {w}", path.display());
+    }
+    Ok(problem)
+}
+
+fn read(path: &Path) -> Result<Problem, Failure> {
     Problem::from_file(path).map_err(|e| {
         let json = path
             .extension()

@@ -80,6 +80,10 @@ pub fn evaluate(
     let e = Evaluation::new(&problem, design);
     let mut json = stamped(&problem, path, report::evaluation_json(&e));
     let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
+    if let Some(b) = &problem.bounds {
+        json["bounds"] = report::bounds::bounds_json(b, &e.design);
+        text.push_str(&report::bounds::bounds_table(b, &e.design));
+    }
     let mut walks = true;
     let mut validation = None;
     if let Some(sim) = validate {

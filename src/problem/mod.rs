@@ -3,6 +3,7 @@
 
 mod design_json;
 pub mod error;
+pub mod magnitudes;
 mod raw;
 mod read;
 mod read_simulation;

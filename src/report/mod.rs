@@ -1,5 +1,6 @@
 //! Reports: readable tables, JSON, CSV and plots, and files written atomically.
 
+pub mod bounds;
 pub mod handoff;
 pub mod optimum;
 pub mod plot;
