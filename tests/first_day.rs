@@ -570,3 +570,85 @@ fn implausible_magnitudes_and_out_of_bounds_designs_are_named() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("warning: design.leg_length = 10 m"), "{err}");
 }
+
+/// A fixed-design sweep flags the constraints each step violates (issue 11): on the
+/// shipped 127 um piezo, 80 V is 630 kV/m against the 500 kV/m `max_field`, 40 V is 315;
+/// an optimising sweep of `max_voltage` marks where the active set changes.
+#[test]
+fn sweeps_flag_violations_and_active_set_changes() {
+    let dir = temp_dir();
+    let csv = dir.path().join("s.csv");
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&[
+        "sweep",
+        p,
+        "--param",
+        "voltage",
+        "--from",
+        "40",
+        "--to",
+        "80",
+        "--steps",
+        "2",
+        "--no-validate",
+        "--csv",
+        arg(&csv),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let body = std::fs::read_to_string(&csv).expect("csv");
+    let mut lines = body.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let at = header
+        .iter()
+        .position(|h| *h == "violated")
+        .expect("violated column");
+    let cells: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(cells[0][at], "");
+    assert_eq!(cells[1][at], "max_field");
+    let o = run(&[
+        "sweep",
+        p,
+        "--param",
+        "max_voltage",
+        "--from",
+        "20",
+        "--to",
+        "60",
+        "--steps",
+        "3",
+        "--optimize",
+        "--model",
+        "formula",
+        "--no-validate",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let t = run(&[
+        "sweep",
+        p,
+        "--param",
+        "max_voltage",
+        "--from",
+        "20",
+        "--to",
+        "60",
+        "--steps",
+        "3",
+        "--optimize",
+        "--model",
+        "formula",
+        "--no-validate",
+    ]);
+    let marked = text(&t).lines().filter(|l| l.contains("* optimal")).count();
+    // each step's active set from the JSON: a change at every step but the first here
+    let v = json_of(&o);
+    let active: Vec<&serde_json::Value> = v["points"]
+        .as_array()
+        .expect("points")
+        .iter()
+        .map(|p| &p["active"])
+        .collect();
+    let changes = active.windows(2).filter(|w| w[0] != w[1]).count();
+    assert_eq!(marked, changes);
+    assert!(changes >= 1);
+}

@@ -440,7 +440,9 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
         let mut header = vec![format!("{} [{unit}]", param.name())];
         header.extend(SWEEP_COLUMNS.map(String::from));
         header.extend(ANSWER_COLUMNS.map(String::from));
-        save_csv(out, header, points.iter().map(sweep_row).collect())?;
+        let changed = active_set_changes(&points);
+        let rows = points.iter().zip(changed).map(sweep_row).collect();
+        save_csv(out, header, rows)?;
     }
     let label = if req.optimize {
         format!("optimum ({} model)", optimiser.model().name())
@@ -488,7 +490,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     ))
 }
 
-const SWEEP_COLUMNS: [&str; 16] = [
+const SWEEP_COLUMNS: [&str; 18] = [
     "status",
     "speed [m/s]",
     "mu_max [1]",
@@ -504,10 +506,33 @@ const SWEEP_COLUMNS: [&str; 16] = [
     "tip_deflection [m]",
     "electric_field [V/m]",
     "active",
+    "active_set_changed",
+    "violated",
     "model",
 ];
 
-fn sweep_row(p: &stickslip::sweep::SweepPoint) -> Vec<String> {
+/// The constraints a step's design violates, by name.
+fn violated(a: &Answer) -> Vec<&'static str> {
+    a.evaluation
+        .constraints
+        .iter()
+        .filter(|c| !c.satisfied)
+        .map(|c| c.kind.name())
+        .collect()
+}
+
+/// For each step, whether its active set differs from the step before (never the first;
+/// always false for a fixed design, which has none).
+fn active_set_changes(points: &[stickslip::sweep::SweepPoint]) -> Vec<bool> {
+    let mut out = vec![false; points.len()];
+    for (i, pair) in points.windows(2).enumerate() {
+        out[i + 1] =
+            pair[0].answer.status.is_some() && pair[0].answer.active != pair[1].answer.active;
+    }
+    out
+}
+
+fn sweep_row((p, changed): (&stickslip::sweep::SweepPoint, bool)) -> Vec<String> {
     let a = &p.answer;
     let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
     let mut row = vec![
@@ -535,6 +560,8 @@ fn sweep_row(p: &stickslip::sweep::SweepPoint) -> Vec<String> {
         .map(|x| x.to_string()),
     );
     row.push(a.active.join(" "));
+    row.push(changed.to_string());
+    row.push(violated(a).join(" "));
     row.push(a.model.name().to_string());
     row.extend(answer_cells(a));
     row
@@ -598,9 +625,13 @@ fn sweep_table(
         "f0",
         "f/f0",
         "verdict",
-        if optimizing { "status, active" } else { "" }
+        if optimizing {
+            "status: active (* the active set changes)"
+        } else {
+            "violated constraints"
+        }
     ));
-    for p in points {
+    for (p, changed) in points.iter().zip(active_set_changes(points)) {
         let a = &p.answer;
         let q = &a.evaluation.performance;
         let v = if unit == "1" && p.value.fract() == 0.0 {
@@ -612,11 +643,12 @@ fn sweep_table(
         };
         let extra = match a.status {
             Some(st) => format!(
-                "{}: {}",
+                "{}{}: {}",
+                if changed { "* " } else { "" },
                 report::optimum::status_name(st),
                 a.active.join(" ")
             ),
-            None => String::new(),
+            None => violated(a).join(" "),
         };
         let line = format!(
             "  {:>14} {:>14} {:>14} {:>10.5} {:>12} {:>9.3}  {:<20} {extra}",
