@@ -652,3 +652,36 @@ fn sweeps_flag_violations_and_active_set_changes() {
     assert_eq!(marked, changes);
     assert!(changes >= 1);
 }
+
+/// `simulate --csv --last N` keeps the last N periods only (the shipped design drives at
+/// 1 kHz: two periods span 2 ms), every number reading back as a float.
+#[test]
+fn simulate_csv_keeps_the_last_periods() {
+    let dir = temp_dir();
+    let csv = dir.path().join("s.csv");
+    let p = "problems/pzt5a_brass_quad.toml";
+    let o = run(&[
+        "simulate",
+        p,
+        "--cycles",
+        "50",
+        "--csv",
+        arg(&csv),
+        "--last",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let body = std::fs::read_to_string(&csv).expect("csv");
+    let times: Vec<f64> = body
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().expect("time").parse().expect("number"))
+        .collect();
+    assert!(times.len() > 10);
+    let span = times[times.len() - 1] - times[0];
+    assert!(span <= 2e-3 * (1.0 + 1e-9) && span > 1.9e-3, "{span}");
+    assert!(
+        (times[times.len() - 1] - 0.05).abs() < 1e-9,
+        "ends at 50 periods"
+    );
+}

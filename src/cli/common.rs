@@ -185,6 +185,12 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         }
     }
     let si = report::si;
+    // a spread below the rounding of the step itself is none
+    let spread = if s.step_spread <= 1e-12 * s.step_length.abs() {
+        0.0
+    } else {
+        s.step_spread
+    };
     let rows = [
         ("", "simulated".to_string(), "formula".to_string()),
         ("average speed", si(s.speed, "m/s"), si(a.speed, "m/s")),
@@ -193,12 +199,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
             si(s.step_length, "m"),
             si(a.step_length, "m"),
         ),
-        (
-            "lowest frequency",
-            format!("{} (stuck)", si(s.stick_fundamental, "Hz")),
-            format!("{} (f0)", si(a.natural_frequency, "Hz")),
-        ),
-        ("step spread", si(s.step_spread, "m"), String::new()),
+        ("step spread", si(spread, "m"), String::new()),
         (
             "slip fraction",
             format!("{:.4}", s.slip_fraction),
@@ -212,6 +213,11 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         t.push_str(line.trim_end());
         t.push('\n');
     }
+    t.push_str(&format!(
+        "  natural frequency f0 (free tip, eq. 30) {}; with the tip stuck the leg's lowest is {}\n",
+        si(a.natural_frequency, "Hz"),
+        si(s.stick_fundamental, "Hz")
+    ));
     match r.relative_difference {
         Some(d) => t.push_str(&format!(
             "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",

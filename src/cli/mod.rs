@@ -158,6 +158,9 @@ enum Command {
         /// of one run.
         #[arg(long, num_args = 3, value_names = ["A", "B", "N"])]
         frequency_scan: Option<Vec<String>>,
+        /// --csv and --plot: only the last N periods of the run.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        last: Option<u64>,
         /// Worker threads for a scan (default: all cores).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
@@ -441,6 +444,7 @@ pub fn main() -> ExitCode {
             design,
             sim,
             frequency_scan,
+            last,
             threads,
             out,
         } => simulate::simulate(
@@ -449,7 +453,7 @@ pub fn main() -> ExitCode {
             &sim,
             frequency_scan.as_deref(),
             (threads, quiet),
-            &out,
+            (&out, last),
         ),
         Command::Sweep {
             problem,

@@ -35,7 +35,7 @@ pub fn simulate(
     sim: &SimArgs,
     scan: Option<&[String]>,
     (threads, quiet): (Option<u64>, bool),
-    out: &Outputs,
+    (out, last): (&Outputs, Option<u64>),
 ) -> Result<u8, Failure> {
     let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::simulate::report;
@@ -196,6 +196,12 @@ pub fn simulate(
     )
     .map_err(&sim_err)?;
     spin.finish_and_clear();
+    if let Some(n) = last {
+        // the last n periods of the run
+        let t_end = samples.last().map_or(0.0, |s| s.time);
+        let start = t_end - n as f64 / design.frequency;
+        samples.retain(|s| s.time >= start);
+    }
     if let Some(out) = csv_out {
         let mut rows: Vec<Vec<String>> = Vec::new();
         let header = [
@@ -210,22 +216,27 @@ pub fn simulate(
             "phase",
         ];
         for s in &samples {
-            rows.push(record([
-                s.time.to_string(),
-                s.voltage.to_string(),
-                s.tip.to_string(),
-                s.body.to_string(),
-                s.centre_of_mass.to_string(),
-                s.friction.to_string(),
-                s.normal_force.to_string(),
-                s.tip_height.to_string(),
-                match (s.flying, s.slipping) {
-                    (true, _) => "flight",
-                    (false, true) => "slip",
-                    (false, false) => "stick",
-                }
-                .to_string(),
-            ]));
+            // shortest round-trip form, with an exponent for small numbers
+            let mut row: Vec<String> = [
+                s.time,
+                s.voltage,
+                s.tip,
+                s.body,
+                s.centre_of_mass,
+                s.friction,
+                s.normal_force,
+                s.tip_height,
+            ]
+            .iter()
+            .map(|x| format!("{x:?}"))
+            .collect();
+            let phase = match (s.flying, s.slipping) {
+                (true, _) => "flight",
+                (false, true) => "slip",
+                (false, false) => "stick",
+            };
+            row.push(phase.to_string());
+            rows.push(row);
         }
         save_csv(out, header, rows)?;
     }
