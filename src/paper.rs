@@ -53,26 +53,51 @@ pub fn figure3_chart(points: usize) -> Chart {
     }
 }
 
-/// Fig. 4 as a chart.
+/// Where Fig. 4's lines all cross: `v/theta` is linear in `zeta` with a slope linear in
+/// `alpha_F*mu`, so every line passes through the point where the `alpha_F*mu` term
+/// vanishes, `zeta* = g(0)/(g(0) - g(1))` with `g(zeta)` the difference of the lines at
+/// `alpha_F*mu` 0 and 1; there `v/theta` is eq. 46's value (outside `zeta <= 1`, where no
+/// robot is, so the paper's figure shows only the flat line through it).
+pub fn figure4_crossing() -> (f64, f64) {
+    let g = |z: f64| normalised_speed(z, 0.0) - normalised_speed(z, 1.0);
+    let zeta = g(0.0) / (g(0.0) - g(1.0));
+    (zeta, normalised_speed(zeta, 0.0))
+}
+
+/// Fig. 4 as a chart: the lines over `zeta` from 0 to 1 (what a robot can have), drawn on
+/// to their common crossing.
 pub fn figure4_chart(points: usize) -> Chart {
-    let (am, v) = zeta_independent_point();
+    let (am, _) = zeta_independent_point();
+    let (zeta, v) = figure4_crossing();
+    let reach = zeta.max(1.0) * 1.05;
+    let n = points.max(2);
     Chart {
-        title: "Fig. 4: normalised speed against leg-mass share".into(),
+        title: "Fig. 4: normalised speed against leg-mass share (lines drawn on past zeta = 1 to their crossing)".into(),
         x_label: "zeta = m_leg / m".into(),
         y_label: "v / theta".into(),
-        series: figure4(points)
+        series: figure4_levels()
             .into_iter()
-            .map(|(level, pts)| Series {
+            .map(|level| Series {
                 name: format!("alpha_F mu = {level:.4}"),
-                points: pts,
+                points: (0..n)
+                    .map(|i| {
+                        let z = reach * i as f64 / (n - 1) as f64;
+                        (z, normalised_speed(z, level))
+                    })
+                    .collect(),
                 style: Style::Line,
             })
+            .chain(std::iter::once(Series {
+                // named in the legend, clear of the curves
+                name: format!(
+                    "common point: zeta {zeta:.3}, v/theta {v:.4} (flat at alpha_F mu {am:.4})"
+                ),
+                points: vec![(zeta, v)],
+                style: Style::Rings,
+            }))
             .collect(),
-        labels: vec![(
-            0.5,
-            v,
-            format!("common point: alpha_F mu = {am:.4}, v/theta = {v:.4}"),
-        )],
+        bands: vec![(1.0, reach)],
+        legend: crate::report::plot::Legend::UpperRight,
         ..Default::default()
     }
 }

@@ -685,3 +685,35 @@ fn simulate_csv_keeps_the_last_periods() {
         "ends at 50 periods"
     );
 }
+
+/// `--size WxH` sets a PNG's pixels (the IHDR chunk's width and height, bytes 16-23).
+#[test]
+fn plot_size_sets_the_png_pixels() {
+    let dir = temp_dir();
+    let png = dir.path().join("f.png");
+    let o = run(&[
+        "simulate",
+        "problems/pzt5a_brass_quad.toml",
+        "--frequency-scan",
+        "100",
+        "300",
+        "3",
+        "--plot",
+        arg(&png),
+        "--size",
+        "640x400",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let bytes = std::fs::read(&png).expect("png");
+    let be = |i: usize| u32::from_be_bytes([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
+    assert_eq!((be(16), be(20)), (640, 400));
+    let bad = run(&[
+        "simulate",
+        "problems/pzt5a_brass_quad.toml",
+        "--plot",
+        "x.png",
+        "--size",
+        "9x9",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+}

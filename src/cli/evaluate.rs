@@ -142,7 +142,12 @@ fn paper_files(out: &Path, format: &str) -> (std::path::PathBuf, String, String)
     }
 }
 
-pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
+pub fn paper(
+    out: &Path,
+    format: &str,
+    points: usize,
+    size: Option<(u32, u32)>,
+) -> Result<u8, Failure> {
     let (dir, prefix, format) = paper_files(out, format);
     let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -167,8 +172,16 @@ pub fn paper(out: &Path, format: &str, points: usize) -> Result<u8, Failure> {
         })
         .collect();
     save_csv(&file("fig4", "csv"), header, rows)?;
-    plot::save(&file("fig3", &format), &[paper::figure3_chart(points)])?;
-    plot::save(&file("fig4", &format), &[paper::figure4_chart(points)])?;
+    plot::save_sized(
+        &file("fig3", &format),
+        &[paper::figure3_chart(points)],
+        size,
+    )?;
+    plot::save_sized(
+        &file("fig4", &format),
+        &[paper::figure4_chart(points)],
+        size,
+    )?;
     let written: Vec<String> = [
         ("fig3", "csv"),
         ("fig4", "csv"),

@@ -6,6 +6,7 @@ mod init;
 mod optimize;
 mod rank;
 mod simulate;
+mod simulate_plots;
 mod studies;
 
 use std::io::Write;
@@ -235,6 +236,9 @@ enum Command {
         /// Points along zeta.
         #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         points: u32,
+        /// Each plot's size in pixels, WIDTHxHEIGHT (default 900x560).
+        #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+        size: Option<(u32, u32)>,
     },
 }
 
@@ -316,6 +320,9 @@ pub struct Outputs {
     /// Plot the results (.svg or .png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The plot's size in pixels, WIDTHxHEIGHT (default 900x560 a panel).
+    #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+    pub size: Option<(u32, u32)>,
 }
 
 /// What went wrong, with its exit code.
@@ -490,7 +497,8 @@ pub fn main() -> ExitCode {
             out,
             format,
             points,
-        } => evaluate::paper(&out, &format, points as usize),
+            size,
+        } => evaluate::paper(&out, &format, points as usize, size),
     };
     match result {
         Ok(code) => ExitCode::from(code),

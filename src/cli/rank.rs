@@ -79,10 +79,8 @@ pub fn rank(
         )?;
     }
     if let Some(plot_out) = out.plot.as_deref() {
-        plot::save(
-            plot_out,
-            &[rank_chart(&problem.name, optimiser.model(), &rows)],
-        )?;
+        let chart = rank_chart(&problem.name, optimiser.model(), &rows);
+        plot::save_sized(plot_out, &[chart], out.size)?;
     }
     if out.json {
         let ranked: Vec<rank::Ranked> = rows.iter().map(|r| r.ranked.clone()).collect();

@@ -9,26 +9,6 @@ use stickslip::report::plot;
 use super::common::*;
 use super::{EXIT_OK, Failure, Outputs, SimArgs, emit};
 
-/// The flights among the samples, each as (start, end) in ms, for a shaded band.
-fn flights(samples: &[&stickslip::simulate::Sample]) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let mut start = None;
-    for s in samples {
-        match (s.flying, start) {
-            (true, None) => start = Some(s.time),
-            (false, Some(t0)) => {
-                out.push((t0 * 1e3, s.time * 1e3));
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(t0), Some(last)) = (start, samples.last()) {
-        out.push((t0 * 1e3, last.time * 1e3));
-    }
-    out
-}
-
 pub fn simulate(
     path: &Path,
     design_json: Option<&Path>,
@@ -97,35 +77,9 @@ pub fn simulate(
             }
             save_csv(out, header, rows)?;
         }
-        if let Some(out) = plot_out {
-            let chart = plot::Chart {
-                title: format!("{}: speed against drive frequency", problem.name),
-                x_label: "drive frequency (Hz)".into(),
-                y_label: "average speed (mm/s)".into(),
-                series: vec![
-                    plot::Series {
-                        name: format!("simulated, {} modes", settings.modes),
-                        points: result
-                            .points
-                            .iter()
-                            .map(|p| (p.frequency, p.simulated_speed * 1e3))
-                            .collect(),
-                        style: plot::Style::LineAndMarkers,
-                    },
-                    plot::Series {
-                        name: "formula (eqs. 39-42)".into(),
-                        points: result
-                            .points
-                            .iter()
-                            .map(|p| (p.frequency, p.analytic_speed * 1e3))
-                            .collect(),
-                        style: plot::Style::Line,
-                    },
-                ],
-                labels: vec![],
-                ..Default::default()
-            };
-            plot::save(out, &[chart])?;
+        if let Some(plot_out) = plot_out {
+            let chart = super::simulate_plots::scan_chart(&problem, &design, &settings, &result);
+            plot::save_sized(plot_out, &[chart], out.size)?;
         }
         if as_json {
             let json = serde_json::to_value(&result).context("json")?;
@@ -240,68 +194,12 @@ pub fn simulate(
         }
         save_csv(out, header, rows)?;
     }
-    if let Some(out) = plot_out {
-        let period = 1.0 / design.frequency;
-        let t_end = samples.last().map_or(0.0, |s| s.time);
-        let shown: Vec<_> = samples
-            .iter()
-            .filter(|s| s.time >= t_end - 5.0 * period)
-            .collect();
-        let staircase = plot::Chart {
-            title: format!("{}: body position over the last periods", problem.name),
-            x_label: "time (ms)".into(),
-            y_label: "body position (um)".into(),
-            series: vec![
-                plot::Series {
-                    name: "body".into(),
-                    points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
-                    style: plot::Style::Line,
-                },
-                plot::Series {
-                    name: "tip in flight".into(),
-                    points: flights(&shown),
-                    style: plot::Style::Shade,
-                },
-            ],
-            labels: vec![],
-            ..Default::default()
-        };
-        let friction = plot::Chart {
-            title: "friction force on the tip".into(),
-            x_label: "time (ms)".into(),
-            y_label: "friction (mN)".into(),
-            series: vec![plot::Series {
-                name: "friction".into(),
-                points: shown
-                    .iter()
-                    .map(|s| (s.time * 1e3, s.friction * 1e3))
-                    .collect(),
-                style: plot::Style::Line,
-            }],
-            labels: vec![],
-            ..Default::default()
-        };
-        let mut charts = vec![staircase, friction];
-        if settings.vertical {
-            let perf = problem.model.evaluate(&design, problem.friction);
-            let weight = perf.total_mass * stickslip::model::GRAVITY;
-            charts.push(plot::Chart {
-                title: "normal force on the tip (0 in flight)".into(),
-                x_label: "time (ms)".into(),
-                y_label: "N / (m g)".into(),
-                series: vec![plot::Series {
-                    name: "normal force".into(),
-                    points: shown
-                        .iter()
-                        .map(|s| (s.time * 1e3, s.normal_force / weight))
-                        .collect(),
-                    style: plot::Style::Line,
-                }],
-                labels: vec![],
-                ..Default::default()
-            });
-        }
-        plot::save(out, &charts)?;
+    if let Some(plot_out) = plot_out {
+        let periods = last.map_or(5.0, |n| n as f64);
+        let charts = super::simulate_plots::trajectory_charts(
+            &problem, &design, &settings, &samples, periods,
+        );
+        plot::save_sized(plot_out, &charts, out.size)?;
     }
     if as_json {
         let json = serde_json::to_value(&r).context("json")?;

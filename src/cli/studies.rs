@@ -108,8 +108,12 @@ pub fn pareto(
         header.extend(ANSWER_COLUMNS.map(String::from));
         save_csv(out, header, rows.iter().map(front_csv_row).collect())?;
     }
-    if let Some(out) = out.plot.as_deref() {
-        plot::save(out, &[front_chart(&problem, model, &rows, &front)])?;
+    if let Some(plot_out) = out.plot.as_deref() {
+        plot::save_sized(
+            plot_out,
+            &[front_chart(&problem, model, &rows, &front)],
+            out.size,
+        )?;
     }
     let anchors = [
         formula_row(&front.fastest),
@@ -281,13 +285,27 @@ fn front_chart(
     } else {
         vec![]
     };
+    // the floor's own mu: below it no design moves
+    let top = rows
+        .iter()
+        .map(|r| r.answer.speed() * 1e3)
+        .fold(front.fastest.evaluation.performance.speed * 1e3, f64::max);
+    series.push(plot::Series {
+        name: format!(
+            "the floor's mu = {} (no motion at mu_max below it)",
+            problem.friction
+        ),
+        points: vec![(problem.friction, 0.0), (problem.friction, top)],
+        style: plot::Style::Line,
+    });
     plot::Chart {
         title: format!("{}: speed against roughness tolerance", problem.name),
         x_label: "mu_max (roughness tolerance)".into(),
         y_label: "average speed (mm/s)".into(),
         series,
         labels,
-        y_names: vec![],
+        legend: plot::Legend::UpperRight,
+        ..Default::default()
     }
 }
 
@@ -449,17 +467,9 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     } else {
         "fixed design, formula speed".to_string()
     };
-    if let Some(out) = out.plot.as_deref() {
-        plot::save(
-            out,
-            &[sweep_chart(
-                &problem.name,
-                param.name(),
-                unit,
-                &label,
-                &points,
-            )],
-        )?;
+    if let Some(plot_out) = out.plot.as_deref() {
+        let chart = sweep_chart(&problem.name, param.name(), &label, &points);
+        plot::save_sized(plot_out, &[chart], out.size)?;
     }
     if out.json {
         let rows: Vec<serde_json::Value> = points
@@ -567,18 +577,41 @@ fn sweep_row((p, changed): (&stickslip::sweep::SweepPoint, bool)) -> Vec<String>
     row
 }
 
+/// A sweep parameter in words, the unit its axis is drawn in, and that unit's size in SI.
+fn param_words(param: &str) -> (&'static str, &'static str, f64) {
+    match param {
+        "friction" => ("floor friction coefficient mu", "", 1.0),
+        "body_mass" => ("body mass", "g", 1e-3),
+        "legs" => ("number of legs", "", 1.0),
+        "modes" => ("cantilever modes simulated", "", 1.0),
+        "damping_ratio" => ("modal damping ratio", "", 1.0),
+        "max_voltage" => ("maximum voltage", "V", 1.0),
+        "max_frequency" => ("maximum drive frequency", "Hz", 1.0),
+        "max_leg_length" => ("maximum leg length", "mm", 1e-3),
+        "piezo_thickness" => ("piezo thickness", "um", 1e-6),
+        "metal_thickness" => ("metal thickness", "um", 1e-6),
+        "leg_length" => ("leg length", "mm", 1e-3),
+        "leg_width" => ("leg width", "mm", 1e-3),
+        "voltage" => ("voltage amplitude", "V", 1.0),
+        "frequency" => ("drive frequency", "Hz", 1.0),
+        _ => ("", "", 1.0),
+    }
+}
+
 fn sweep_chart(
     name: &str,
     param: &str,
-    unit: &str,
     label: &str,
     points: &[stickslip::sweep::SweepPoint],
 ) -> plot::Chart {
+    let (words, unit, size) = param_words(param);
+    let words = if words.is_empty() { param } else { words };
+    let x = |p: &stickslip::sweep::SweepPoint| p.value / size;
     let mut series = vec![plot::Series {
         name: label.to_string(),
         points: points
             .iter()
-            .map(|p| (p.value, p.answer.speed() * 1e3))
+            .map(|p| (x(p), p.answer.speed() * 1e3))
             .collect(),
         style: plot::Style::LineAndMarkers,
     }];
@@ -588,7 +621,7 @@ fn sweep_chart(
         .filter_map(|p| {
             p.answer
                 .validation()
-                .map(|v| (p.value, v.simulated_speed * 1e3))
+                .map(|v| (x(p), v.simulated_speed * 1e3))
         })
         .collect();
     if !simulated.is_empty() {
@@ -598,12 +631,42 @@ fn sweep_chart(
             style: plot::Style::LineAndMarkers,
         });
     }
+    let changes: Vec<(f64, f64)> = points
+        .iter()
+        .zip(active_set_changes(points))
+        .filter(|(_, c)| *c)
+        .map(|(p, _)| (x(p), p.answer.speed() * 1e3))
+        .collect();
+    if !changes.is_empty() {
+        series.push(plot::Series {
+            name: "the active set changes here".into(),
+            points: changes,
+            style: plot::Style::Rings,
+        });
+    }
+    let violating: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| !violated(&p.answer).is_empty())
+        .map(|p| (x(p), p.answer.speed() * 1e3))
+        .collect();
+    if !violating.is_empty() {
+        series.push(plot::Series {
+            name: "violates a constraint".into(),
+            points: violating,
+            style: plot::Style::Rings,
+        });
+    }
+    let x_label = if unit.is_empty() {
+        words.to_string()
+    } else {
+        format!("{words} ({unit})")
+    };
     plot::Chart {
-        title: format!("{name}: speed against {param}"),
-        x_label: format!("{param} ({unit})"),
+        title: format!("{name}: speed against {words}"),
+        x_label,
         y_label: "average speed (mm/s)".into(),
         series,
-        labels: vec![],
+        x_whole: matches!(param, "legs" | "modes"),
         ..Default::default()
     }
 }

@@ -8,6 +8,7 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
 /// The family every text of a plot uses. The embedded font is registered under this name, so
@@ -75,6 +76,53 @@ pub struct Chart {
     /// Names of the rows `y = 0, 1, ...` shown as the y axis's ticks (bar charts); empty
     /// for a numeric axis.
     pub y_names: Vec<String>,
+    /// The y axis's range, when the data should not set it (values beyond are clamped).
+    pub y_range: Option<(f64, f64)>,
+    /// Spans of x shaded grey (a simulation's slip phases).
+    pub bands: Vec<(f64, f64)>,
+    /// Whole-number ticks on the x axis (legs, modes).
+    pub x_whole: bool,
+    /// Where the legend goes.
+    pub legend: Legend,
+}
+
+/// The corner of the panel the legend sits in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Right, half-way up.
+    #[default]
+    MiddleRight,
+    /// Top right.
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+}
+
+impl Legend {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+        }
+    }
+}
+
+/// A PNG's default size, per panel.
+pub const PANEL_SIZE: (u32, u32) = (900, 560);
+
+/// A `--size WxH` value: pixels, each from 200 to 10000.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let parsed = text.split_once(['x', 'X']).and_then(|(w, h)| {
+        let (w, h) = (w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?);
+        ((200..=10_000).contains(&w) && (200..=10_000).contains(&h)).then_some((w, h))
+    });
+    parsed.ok_or_else(|| {
+        format!("--size must be WIDTHxHEIGHT in pixels, each 200 to 10000, got `{text}`")
+    })
 }
 
 /// Why a plot could not be written.
@@ -148,10 +196,10 @@ where
     };
     let bars = chart.series.iter().any(|s| s.style == Style::Bars);
     let (mut x0, x1) = range(all().map(|p| p.0)).ok_or(PlotError::Empty)?;
-    let (y0, y1) = if chart.y_names.is_empty() {
-        range(all().map(|p| p.1)).ok_or(PlotError::Empty)?
-    } else {
-        (-0.6, chart.y_names.len() as f64 - 0.4)
+    let (y0, y1) = match (chart.y_range, chart.y_names.is_empty()) {
+        (Some(r), _) => r,
+        (None, true) => range(all().map(|p| p.1)).ok_or(PlotError::Empty)?,
+        (None, false) => (-0.6, chart.y_names.len() as f64 - 0.4),
     };
     if bars {
         x0 = x0.min(0.0);
@@ -181,7 +229,27 @@ where
             .y_label_formatter(&names)
             .disable_y_mesh();
     }
+    let whole = |x: &f64| {
+        if (x - x.round()).abs() < 1e-9 {
+            format!("{x:.0}")
+        } else {
+            String::new()
+        }
+    };
+    if chart.x_whole {
+        let ticks = (x1.floor() - x0.ceil()) as usize + 1;
+        mesh.x_labels(ticks.clamp(2, 20) * 2)
+            .x_label_formatter(&whole);
+    }
     mesh.draw().map_err(draw_err)?;
+    let clamp = |p: (f64, f64)| (p.0, p.1.clamp(y0, y1));
+    ctx.draw_series(chart.bands.iter().map(|&(a, b)| {
+        Rectangle::new(
+            [(a, y0), (b, y1)],
+            RGBColor(200, 200, 200).mix(0.45).filled(),
+        )
+    }))
+    .map_err(draw_err)?;
     for (i, s) in chart.series.iter().enumerate() {
         let colour = COLOURS[i % COLOURS.len()];
         let pts: Vec<_> = s
@@ -189,6 +257,7 @@ where
             .iter()
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .map(clamp)
             .collect();
         if s.style == Style::Shade {
             if pts.is_empty() {
@@ -214,38 +283,50 @@ where
             continue;
         }
         if s.style == Style::Rings {
-            ctx.draw_series(
-                pts.iter()
-                    .map(|&p| Circle::new(p, 7, colour.stroke_width(2))),
-            )
-            .map_err(draw_err)?
-            .label(s.name.clone())
-            .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.stroke_width(2)));
+            let rings = ctx
+                .draw_series(
+                    pts.iter()
+                        .map(|&p| Circle::new(p, 7, colour.stroke_width(2))),
+                )
+                .map_err(draw_err)?;
+            if !s.name.is_empty() {
+                rings
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.stroke_width(2)));
+            }
             continue;
         }
-        ctx.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-            .map_err(draw_err)?
-            .label(s.name.clone())
-            .legend(move |(x, y)| {
+        let line = ctx
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .map_err(draw_err)?;
+        // an unnamed series has no legend entry
+        if !s.name.is_empty() {
+            line.label(s.name.clone()).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
             });
+        }
         if s.style == Style::LineAndMarkers {
             ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
                 .map_err(draw_err)?;
         }
     }
     for (x, y, text) in &chart.labels {
-        ctx.draw_series(std::iter::once(Circle::new((*x, *y), 5, BLACK.filled())))
-            .map_err(draw_err)?;
-        ctx.draw_series(std::iter::once(Text::new(
-            text.clone(),
-            (*x, *y),
-            (FONT, 13),
-        )))
-        .map_err(draw_err)?;
+        // above the marker, towards the middle of the panel, so no label leaves it
+        let right_half = *x > 0.5 * (x0 + x1);
+        let (dx, h) = if right_half {
+            (-8, HPos::Right)
+        } else {
+            (8, HPos::Left)
+        };
+        let style = TextStyle::from((FONT, 13).into_font()).pos(Pos::new(h, VPos::Bottom));
+        let marker = EmptyElement::at((*x, *y))
+            + Circle::new((0, 0), 5, BLACK.filled())
+            + Text::new(text.clone(), (dx, -6), style);
+        ctx.draw_series(std::iter::once(marker)).map_err(draw_err)?;
     }
     if chart.series.iter().any(|s| !s.name.is_empty()) {
         ctx.configure_series_labels()
+            .position(chart.legend.position())
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT, 13))
@@ -270,14 +351,24 @@ where
     root.present().map_err(draw_err)
 }
 
-/// Draws the charts stacked vertically into `path` (`.svg` or `.png`), atomically.
+/// Draws the charts stacked vertically into `path` (`.svg` or `.png`), atomically, each
+/// panel [`PANEL_SIZE`].
 pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
+    save_sized(path, charts, None)
+}
+
+/// [`save`] at `size` pixels in all (default: [`PANEL_SIZE`] a panel).
+pub fn save_sized(
+    path: &Path,
+    charts: &[Chart],
+    size: Option<(u32, u32)>,
+) -> Result<(), PlotError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     embedded_font()?;
-    let size = (900u32, 560 * charts.len().max(1) as u32);
+    let size = size.unwrap_or((PANEL_SIZE.0, PANEL_SIZE.1 * charts.len().max(1) as u32));
     let io = |e: std::io::Error| PlotError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
