@@ -302,7 +302,7 @@ fn sweep_errors_name_the_flag_and_the_way_out() {
     let dir = temp_dir();
     let source = std::fs::read_to_string(p).expect("problem");
     let cut = source.find("\n[design]").expect("[design]");
-    let no_design = write(dir.path(), "nd.toml", source[..cut].as_bytes());
+    let no_design = write(dir.path(), "nd.toml", &source.as_bytes()[..cut]);
     let o = run(&[
         "sweep",
         arg(&no_design),

@@ -13,8 +13,10 @@ pub fn design_keys(problem: &Problem) -> Vec<Variable> {
     Variable::ALL
         .into_iter()
         .filter(|&v| {
-            !(v == Variable::MetalThickness && problem.model.thickness_rule == ThicknessRule::Wang)
-                && !(v == Variable::BodyMass && problem.body_mass.is_some())
+            let set_by_rule = v == Variable::MetalThickness
+                && problem.model.thickness_rule == ThicknessRule::Wang;
+            let fixed_in_robot = v == Variable::BodyMass && problem.body_mass.is_some();
+            !(set_by_rule || fixed_in_robot)
         })
         .collect()
 }
