@@ -605,7 +605,7 @@ fn sweeps_flag_violations_and_active_set_changes() {
     let cells: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(cells[0][at], "");
     assert_eq!(cells[1][at], "max_field");
-    let o = run(&[
+    let optimising = [
         "sweep",
         p,
         "--param",
@@ -620,25 +620,10 @@ fn sweeps_flag_violations_and_active_set_changes() {
         "--model",
         "formula",
         "--no-validate",
-        "--json",
-    ]);
+    ];
+    let o = run(&[optimising.as_slice(), &["--json"]].concat());
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
-    let t = run(&[
-        "sweep",
-        p,
-        "--param",
-        "max_voltage",
-        "--from",
-        "20",
-        "--to",
-        "60",
-        "--steps",
-        "3",
-        "--optimize",
-        "--model",
-        "formula",
-        "--no-validate",
-    ]);
+    let t = run(&optimising);
     let marked = text(&t).lines().filter(|l| l.contains("* optimal")).count();
     // each step's active set from the JSON: a change at every step but the first here
     let v = json_of(&o);
