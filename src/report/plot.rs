@@ -257,8 +257,9 @@ where
             .iter()
             .copied()
             .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(clamp)
-            .collect();
+            // a shaded band's points are spans of x, not values of y
+            .map(|p| if s.style == Style::Shade { p } else { clamp(p) })
+            .collect::<Vec<_>>();
         if s.style == Style::Shade {
             if pts.is_empty() {
                 continue;
