@@ -134,12 +134,14 @@ pub fn rank(
 
 /// Fastest first, infeasible pairs last; a stable sort, so equal speeds keep library order.
 fn sort(out: &mut [Ranked]) {
-    let key = |r: &Ranked| {
-        if r.answer.status == Some(Status::Infeasible) {
-            f64::NEG_INFINITY
-        } else {
-            r.answer.speed()
-        }
-    };
-    out.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    out.sort_by(|a, b| order_key(b).total_cmp(&order_key(a)));
+}
+
+/// What a ranking sorts by, fastest first: the speed, infeasible pairs last.
+pub fn order_key(r: &Ranked) -> f64 {
+    if r.answer.status == Some(Status::Infeasible) {
+        f64::NEG_INFINITY
+    } else {
+        r.answer.speed()
+    }
 }

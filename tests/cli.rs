@@ -2,25 +2,12 @@
 //! is wrong, never a panic; shipped problems evaluate and optimise; results do not depend
 //! on the thread count; a closed pipe is not a panic.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+mod support;
+
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_stickslip"))
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().expect("run stickslip")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
+use support::{bin, run, temp_dir, text, write};
 
 /// A valid problem that bad cases edit.
 const GOOD: &str = r#"name = "good"
@@ -254,18 +241,6 @@ fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
             "constraints.max_tip_deflection",
         ),
     ]
-}
-
-fn temp_dir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("temp dir")
-}
-
-fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .and_then(|mut f| f.write_all(text))
-        .expect("write");
-    p
 }
 
 #[test]

@@ -7,7 +7,7 @@ use anyhow::Context;
 use stickslip::optimize::OptimizeSettings;
 use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
-use stickslip::units::{Dimension, parse_quantity};
+use stickslip::units::{Dimension, parse_value};
 
 use super::{Failure, ModelArgs, RunArgs, SimArgs};
 
@@ -18,8 +18,27 @@ pub fn json_text(v: &serde_json::Value) -> String {
     s
 }
 
+/// A problem file, its implausible magnitudes warned about on stderr.
 pub fn load(path: &Path) -> Result<Problem, Failure> {
-    Problem::from_file(path).map_err(Failure::input)
+    let problem = read(path)?;
+    for w in problem.magnitude_warnings() {
+        eprintln!("{}: {w}", path.display());
+    }
+    Ok(problem)
+}
+
+fn read(path: &Path) -> Result<Problem, Failure> {
+    Problem::from_file(path).map_err(|e| {
+        let json = path
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("json"));
+        if json {
+            let hint = "a JSON `optimize` wrote goes with --design FILE.json, after a problem file";
+            Failure::input(anyhow::anyhow!("{e}\n({hint})"))
+        } else {
+            Failure::input(e)
+        }
+    })
 }
 
 /// A rayon pool of the requested size, so results can be compared across thread counts.
@@ -49,6 +68,21 @@ pub fn progress_bar(total: u64, quiet: bool, shown_from: u64) -> indicatif::Prog
     bar
 }
 
+/// A spinner with the elapsed time on stderr, for runs that report no steps of their own;
+/// hidden as [`progress_bar`] is.
+pub fn spinner(quiet: bool, message: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner().with_message(message.to_string());
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg} {elapsed}") {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
+
 pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
     OptimizeSettings::default()
         .with_starts(run.starts as usize)
@@ -58,7 +92,7 @@ pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
 /// A damping ratio or a range `LOW,HIGH` from the command line.
 fn damping(text: &str) -> Result<Damping, Failure> {
     let number = |t: &str| {
-        parse_quantity(t.trim(), Dimension::DIMENSIONLESS)
+        parse_value(t, Dimension::DIMENSIONLESS)
             .map_err(|e| Failure::input(anyhow::anyhow!("--damping-ratio: {e}")))
     };
     match text.split_once(',') {
@@ -151,6 +185,12 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         }
     }
     let si = report::si;
+    // a spread below the rounding of the step itself is none
+    let spread = if s.step_spread <= 1e-12 * s.step_length.abs() {
+        0.0
+    } else {
+        s.step_spread
+    };
     let rows = [
         ("", "simulated".to_string(), "formula".to_string()),
         ("average speed", si(s.speed, "m/s"), si(a.speed, "m/s")),
@@ -159,12 +199,7 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
             si(s.step_length, "m"),
             si(a.step_length, "m"),
         ),
-        (
-            "lowest frequency",
-            format!("{} (stuck)", si(s.stick_fundamental, "Hz")),
-            format!("{} (f0)", si(a.natural_frequency, "Hz")),
-        ),
-        ("step spread", si(s.step_spread, "m"), String::new()),
+        ("step spread", si(spread, "m"), String::new()),
         (
             "slip fraction",
             format!("{:.4}", s.slip_fraction),
@@ -178,6 +213,11 @@ pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> St
         t.push_str(line.trim_end());
         t.push('\n');
     }
+    t.push_str(&format!(
+        "  natural frequency f0 (free tip, eq. 30) {}; with the tip stuck the leg's lowest is {}\n",
+        si(a.natural_frequency, "Hz"),
+        si(s.stick_fundamental, "Hz")
+    ));
     match r.relative_difference {
         Some(d) => t.push_str(&format!(
             "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
@@ -275,5 +315,69 @@ pub fn verdict_exit<'a>(
             }
         }
         None => super::EXIT_OK,
+    }
+}
+
+/// `json` after the problem it answers (`{"name", "file"}`) and the tool's version.
+pub fn stamped(problem: &Problem, path: &Path, json: serde_json::Value) -> serde_json::Value {
+    let mut out = serde_json::json!({
+        "problem": {"name": problem.name, "file": path.display().to_string()},
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    match json {
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                out[k] = v;
+            }
+        }
+        other => out["result"] = other,
+    }
+    out
+}
+
+/// The design a command evaluates: that of `--design FILE.json` (an `optimize` JSON), else
+/// the problem file's `[design]`.
+pub fn chosen_design(
+    problem: &Problem,
+    path: &Path,
+    design: Option<&Path>,
+) -> Result<stickslip::model::Design<f64>, Failure> {
+    let Some(json_path) = design else {
+        return problem.require_design().copied().map_err(|e| {
+            in_file(path)(format!(
+                "{e} (or take an optimum with --design FILE.json, from `optimize --json`)"
+            ))
+        });
+    };
+    let text = std::fs::read_to_string(json_path)
+        .with_context(|| format!("cannot read {}", json_path.display()))?;
+    let d = problem
+        .design_from_json(&text)
+        .map_err(in_file(json_path))?;
+    let named = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v["problem"]["name"].as_str().map(String::from));
+    if let Some(name) = named.filter(|n| *n != problem.name) {
+        eprintln!(
+            "warning: {} is an optimum of `{name}`, not of `{}`",
+            json_path.display(),
+            problem.name
+        );
+    }
+    Ok(d)
+}
+
+/// The CSV columns of a simulation's verdict on a design ([`validation_cells`]).
+pub const VALIDATION_COLUMNS: [&str; 3] = ["simulated_speed [m/s]", "verdict", "settled"];
+
+/// A verdict's cells under [`VALIDATION_COLUMNS`] (empty where not simulated).
+pub fn validation_cells(v: Option<&stickslip::verdict::Validation>) -> Vec<String> {
+    match v {
+        Some(v) => vec![
+            v.simulated_speed.to_string(),
+            v.verdict.name().to_string(),
+            v.settled.to_string(),
+        ],
+        None => vec![String::new(); 3],
     }
 }

@@ -2,8 +2,11 @@
 
 mod common;
 mod evaluate;
+mod init;
 mod optimize;
+mod rank;
 mod simulate;
+mod simulate_plots;
 mod studies;
 
 use std::io::Write;
@@ -32,10 +35,21 @@ pub const EXIT_NOT_CONVERGED: u8 = 4;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bar (shown only on a terminal, for runs that can last over a second).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
 enum Command {
+    /// Write a commented template problem file to start from.
+    Init {
+        /// The file to write (TOML).
+        file: PathBuf,
+        /// Overwrite the file if it exists.
+        #[arg(long)]
+        force: bool,
+    },
     /// List the built-in piezo ceramics and leg metals.
     Materials {
         /// Print JSON instead of a table.
@@ -55,6 +69,14 @@ enum Command {
         /// Do not simulate the design for the simulation's verdict.
         #[arg(long)]
         no_validate: bool,
+        /// Evaluate the design of this JSON (`optimize --json` or `--out x.json`) instead of
+        /// the file's [design].
+        #[arg(long, value_name = "FILE.json")]
+        design: Option<PathBuf>,
+        /// Write the design, its figures and constraints as one CSV row (SI, units in the
+        /// header).
+        #[arg(long)]
+        csv: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
     },
@@ -67,9 +89,15 @@ enum Command {
         /// Print one JSON object instead of tables.
         #[arg(long)]
         json: bool,
-        /// Also write the JSON to this file (atomically).
+        /// Also write the answer to this file (atomically): FILE.toml is the input problem
+        /// with [design] set to the optimum (for `evaluate` and `simulate`); any other name
+        /// gets the JSON.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write the optimum, its figures and constraints as one CSV row (SI, units in the
+        /// header).
+        #[arg(long)]
+        csv: Option<PathBuf>,
         #[command(flatten)]
         model: ModelArgs,
         #[command(flatten)]
@@ -110,12 +138,8 @@ enum Command {
         sim: SimArgs,
         #[command(flatten)]
         run: RunArgs,
-        /// Print JSON instead of a table.
-        #[arg(long)]
-        json: bool,
-        /// Write the ranking as CSV.
-        #[arg(long)]
-        csv: Option<PathBuf>,
+        #[command(flatten)]
+        out: Outputs,
     },
     /// Simulate the [design] in the time domain beside the formula; or scan frequencies.
     ///
@@ -125,11 +149,19 @@ enum Command {
     Simulate {
         /// The problem file (TOML).
         problem: PathBuf,
+        /// Simulate the design of this JSON (`optimize --json` or `--out x.json`) instead of
+        /// the file's [design].
+        #[arg(long, value_name = "FILE.json")]
+        design: Option<PathBuf>,
         #[command(flatten)]
         sim: SimArgs,
-        /// Scan N drive frequencies from A to B ("200 Hz") instead of one run.
+        /// Scan N drive frequencies from A to B ("200 Hz", or plain numbers in Hz) instead
+        /// of one run.
         #[arg(long, num_args = 3, value_names = ["A", "B", "N"])]
         frequency_scan: Option<Vec<String>>,
+        /// --csv and --plot: only the last N periods of the run.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        last: Option<u64>,
         /// Worker threads for a scan (default: all cores).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
         threads: Option<u64>,
@@ -146,7 +178,7 @@ enum Command {
         /// The parameter to move.
         #[arg(long)]
         param: String,
-        /// First value, with units as in problem files ("1 g").
+        /// First value: with units as in problem files ("1 g"), or a plain SI number.
         #[arg(long, allow_hyphen_values = true)]
         from: String,
         /// Last value.
@@ -176,16 +208,17 @@ enum Command {
         /// The folder of problem files.
         #[arg(default_value = "problems")]
         dir: PathBuf,
-        /// Rewrite the expected files (only for problems that solved).
-        #[arg(long)]
-        bless: bool,
+        /// Rewrite the expected files that changed (only for problems that solved); with
+        /// NAME (a file stem), only that problem's.
+        #[arg(long, num_args = 0..=1, value_name = "NAME")]
+        bless: Option<Option<String>>,
         /// Relative tolerance for speed, mu_max and each design variable.
         #[arg(long, default_value_t = 1e-6)]
         rtol: f64,
         #[command(flatten)]
         run: RunArgs,
         /// Check only this model's optimum (default: both).
-        #[arg(long, value_parser = ["simulation", "formula"])]
+        #[arg(long, value_parser = ["simulation", "formula"], ignore_case = true)]
         model: Option<String>,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -193,15 +226,19 @@ enum Command {
     },
     /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
     Paper {
-        /// Output folder (created if missing).
+        /// Output folder (created if missing), or a plot file `DIR/NAME.svg|png` whose
+        /// extension sets the format: `DIR/NAME-fig3.png`, `DIR/NAME-fig3.csv`, ...
         #[arg(long, default_value = "paper")]
         out: PathBuf,
-        /// Plot format: svg or png.
-        #[arg(long, default_value = "svg", value_parser = ["svg", "png"])]
+        /// Plot format when --out is a folder: svg or png.
+        #[arg(long, default_value = "svg", value_parser = ["svg", "png"], ignore_case = true)]
         format: String,
         /// Points along zeta.
         #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
         points: u32,
+        /// Each plot's size in pixels, WIDTHxHEIGHT (default 900x560).
+        #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+        size: Option<(u32, u32)>,
     },
 }
 
@@ -217,8 +254,8 @@ pub struct RunArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     pub threads: Option<u64>,
-    /// No progress bar.
-    #[arg(long)]
+    /// `--quiet`, the global flag: no progress bar.
+    #[arg(skip)]
     pub quiet: bool,
 }
 
@@ -227,7 +264,7 @@ pub struct RunArgs {
 pub struct ModelArgs {
     /// The speed maximised: the time-domain simulation's, or the closed-form formula's
     /// (default: the file's `[optimize] model`, else simulation; pareto: formula).
-    #[arg(long, value_parser = ["simulation", "formula"])]
+    #[arg(long, value_parser = ["simulation", "formula"], ignore_case = true)]
     pub model: Option<String>,
     /// Do not simulate formula answers for their verdict (faster).
     #[arg(long)]
@@ -283,6 +320,9 @@ pub struct Outputs {
     /// Plot the results (.svg or .png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// The plot's size in pixels, WIDTHxHEIGHT (default 900x560 a panel).
+    #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+    pub size: Option<(u32, u32)>,
 }
 
 /// What went wrong, with its exit code.
@@ -322,7 +362,7 @@ pub fn emit(text: &str) {
 
 /// Runs the command line and returns its exit code.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let mut cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() {
@@ -334,23 +374,49 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    let quiet = cli.quiet;
+    match &mut cli.command {
+        Command::Optimize { run, .. }
+        | Command::Pareto { run, .. }
+        | Command::Rank { run, .. }
+        | Command::Sweep { run, .. }
+        | Command::Check { run, .. } => run.quiet = quiet,
+        _ => {}
+    }
     let result = match cli.command {
+        Command::Init { file, force } => init::init(&file, force),
         Command::Materials { json } => evaluate::materials(json),
         Command::Evaluate {
             problem,
             json,
             strict,
             no_validate,
+            design,
+            csv,
             sim,
-        } => evaluate::evaluate(&problem, json, strict, (!no_validate).then_some(&sim)),
+        } => evaluate::evaluate(
+            &problem,
+            (design.as_deref(), csv.as_deref()),
+            json,
+            strict,
+            (!no_validate).then_some(&sim),
+        ),
         Command::Optimize {
             problem,
             run,
             json,
             out,
+            csv,
             model,
             sim,
-        } => optimize::optimize(&problem, &run, json, out.as_deref(), &model, &sim),
+        } => optimize::optimize(
+            &problem,
+            &run,
+            json,
+            (out.as_deref(), csv.as_deref()),
+            &model,
+            &sim,
+        ),
         Command::Pareto {
             problem,
             points,
@@ -373,22 +439,29 @@ pub fn main() -> ExitCode {
             model,
             sim,
             run,
-            json,
-            csv,
-        } => studies::rank(
+            out,
+        } => rank::rank(
             &problem,
             (&piezo, &metal),
             &studies::Study { run, model, sim },
-            json,
-            csv.as_deref(),
+            &out,
         ),
         Command::Simulate {
             problem,
+            design,
             sim,
             frequency_scan,
+            last,
             threads,
             out,
-        } => simulate::simulate(&problem, &sim, frequency_scan.as_deref(), threads, &out),
+        } => simulate::simulate(
+            &problem,
+            design.as_deref(),
+            &sim,
+            frequency_scan.as_deref(),
+            (threads, quiet),
+            (&out, last),
+        ),
         Command::Sweep {
             problem,
             param,
@@ -419,12 +492,13 @@ pub fn main() -> ExitCode {
             run,
             model,
             json,
-        } => optimize::check(&dir, bless, rtol, &run, model.as_deref(), json),
+        } => optimize::check(&dir, bless.as_ref(), rtol, &run, model.as_deref(), json),
         Command::Paper {
             out,
             format,
             points,
-        } => evaluate::paper(&out, &format, points as usize),
+            size,
+        } => evaluate::paper(&out, &format, points as usize, size),
     };
     match result {
         Ok(code) => ExitCode::from(code),

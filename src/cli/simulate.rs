@@ -9,43 +9,24 @@ use stickslip::report::plot;
 use super::common::*;
 use super::{EXIT_OK, Failure, Outputs, SimArgs, emit};
 
-/// The flights among the samples, each as (start, end) in ms, for a shaded band.
-fn flights(samples: &[&stickslip::simulate::Sample]) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let mut start = None;
-    for s in samples {
-        match (s.flying, start) {
-            (true, None) => start = Some(s.time),
-            (false, Some(t0)) => {
-                out.push((t0 * 1e3, s.time * 1e3));
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(t0), Some(last)) = (start, samples.last()) {
-        out.push((t0 * 1e3, last.time * 1e3));
-    }
-    out
-}
-
 pub fn simulate(
     path: &Path,
+    design_json: Option<&Path>,
     sim: &SimArgs,
     scan: Option<&[String]>,
-    threads: Option<u64>,
-    out: &Outputs,
+    (threads, quiet): (Option<u64>, bool),
+    (out, last): (&Outputs, Option<u64>),
 ) -> Result<u8, Failure> {
     let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
     use stickslip::simulate::report;
-    use stickslip::units::{Dimension, parse_quantity};
+    use stickslip::units::{Dimension, parse_value};
     let problem = load(path)?;
-    let design = *problem.require_design().map_err(in_file(path))?;
+    let design = chosen_design(&problem, path, design_json)?;
     let settings = simulation_settings(&problem, sim)?;
     let sim_err = in_file::<stickslip::simulate::SimulationError>(path);
     if let Some(scan) = scan {
         let freq = |s: &str| -> Result<f64, Failure> {
-            let f = parse_quantity(s, Dimension::FREQUENCY)
+            let f = parse_value(s, Dimension::FREQUENCY)
                 .map_err(|e| Failure::input(anyhow::anyhow!("--frequency-scan: {e}")))?;
             if f > 0.0 {
                 Ok(f)
@@ -71,10 +52,13 @@ pub fn simulate(
                 "--frequency-scan: A = {low} Hz exceeds B = {high} Hz"
             )));
         }
+        let bar = progress_bar(count as u64, quiet, 1);
+        let tick = || bar.inc(1);
         let result = with_threads(threads, || {
-            report::frequency_scan(&problem, &design, &settings, low, high, count)
+            report::frequency_scan_with(&problem, &design, &settings, (low, high, count), &tick)
         })?
         .map_err(&sim_err)?;
+        bar.finish_and_clear();
         if let Some(out) = csv_out {
             let mut rows: Vec<Vec<String>> = Vec::new();
             let header = [
@@ -93,37 +77,13 @@ pub fn simulate(
             }
             save_csv(out, header, rows)?;
         }
-        if let Some(out) = plot_out {
-            let chart = plot::Chart {
-                title: format!("{}: speed against drive frequency", problem.name),
-                x_label: "drive frequency (Hz)".into(),
-                y_label: "average speed (mm/s)".into(),
-                series: vec![
-                    plot::Series {
-                        name: format!("simulated, {} modes", settings.modes),
-                        points: result
-                            .points
-                            .iter()
-                            .map(|p| (p.frequency, p.simulated_speed * 1e3))
-                            .collect(),
-                        style: plot::Style::LineAndMarkers,
-                    },
-                    plot::Series {
-                        name: "formula (eqs. 39-42)".into(),
-                        points: result
-                            .points
-                            .iter()
-                            .map(|p| (p.frequency, p.analytic_speed * 1e3))
-                            .collect(),
-                        style: plot::Style::Line,
-                    },
-                ],
-                labels: vec![],
-            };
-            plot::save(out, &[chart])?;
+        if let Some(plot_out) = plot_out {
+            let chart = super::simulate_plots::scan_chart(&problem, &design, &settings, &result);
+            plot::save_sized(plot_out, &[chart], out.size)?;
         }
         if as_json {
-            emit(&json_text(&serde_json::to_value(&result).context("json")?));
+            let json = serde_json::to_value(&result).context("json")?;
+            emit(&json_text(&stamped(&problem, path, json)));
         } else {
             let mut t = format!(
                 "{} ({}): frequency scan, {} modes\n  {:>12} {:>14} {:>14} {:>9} {:>8}\n",
@@ -181,6 +141,7 @@ pub fn simulate(
             )));
         }
     }
+    let spin = spinner(quiet, "simulating");
     let r = report::simulate(
         &problem,
         &design,
@@ -188,6 +149,13 @@ pub fn simulate(
         want_samples.then_some(&mut samples),
     )
     .map_err(&sim_err)?;
+    spin.finish_and_clear();
+    if let Some(n) = last {
+        // the last n periods of the run
+        let t_end = samples.last().map_or(0.0, |s| s.time);
+        let start = t_end - n as f64 / design.frequency;
+        samples.retain(|s| s.time >= start);
+    }
     if let Some(out) = csv_out {
         let mut rows: Vec<Vec<String>> = Vec::new();
         let header = [
@@ -202,87 +170,40 @@ pub fn simulate(
             "phase",
         ];
         for s in &samples {
-            rows.push(record([
-                s.time.to_string(),
-                s.voltage.to_string(),
-                s.tip.to_string(),
-                s.body.to_string(),
-                s.centre_of_mass.to_string(),
-                s.friction.to_string(),
-                s.normal_force.to_string(),
-                s.tip_height.to_string(),
-                match (s.flying, s.slipping) {
-                    (true, _) => "flight",
-                    (false, true) => "slip",
-                    (false, false) => "stick",
-                }
-                .to_string(),
-            ]));
+            // shortest round-trip form, with an exponent for small numbers
+            let mut row: Vec<String> = [
+                s.time,
+                s.voltage,
+                s.tip,
+                s.body,
+                s.centre_of_mass,
+                s.friction,
+                s.normal_force,
+                s.tip_height,
+            ]
+            .iter()
+            .map(|x| format!("{x:?}"))
+            .collect();
+            let phase = match (s.flying, s.slipping) {
+                (true, _) => "flight",
+                (false, true) => "slip",
+                (false, false) => "stick",
+            };
+            row.push(phase.to_string());
+            rows.push(row);
         }
         save_csv(out, header, rows)?;
     }
-    if let Some(out) = plot_out {
-        let period = 1.0 / design.frequency;
-        let t_end = samples.last().map_or(0.0, |s| s.time);
-        let shown: Vec<_> = samples
-            .iter()
-            .filter(|s| s.time >= t_end - 5.0 * period)
-            .collect();
-        let staircase = plot::Chart {
-            title: format!("{}: body position over the last periods", problem.name),
-            x_label: "time (ms)".into(),
-            y_label: "body position (um)".into(),
-            series: vec![
-                plot::Series {
-                    name: "body".into(),
-                    points: shown.iter().map(|s| (s.time * 1e3, s.body * 1e6)).collect(),
-                    style: plot::Style::Line,
-                },
-                plot::Series {
-                    name: "tip in flight".into(),
-                    points: flights(&shown),
-                    style: plot::Style::Shade,
-                },
-            ],
-            labels: vec![],
-        };
-        let friction = plot::Chart {
-            title: "friction force on the tip".into(),
-            x_label: "time (ms)".into(),
-            y_label: "friction (mN)".into(),
-            series: vec![plot::Series {
-                name: "friction".into(),
-                points: shown
-                    .iter()
-                    .map(|s| (s.time * 1e3, s.friction * 1e3))
-                    .collect(),
-                style: plot::Style::Line,
-            }],
-            labels: vec![],
-        };
-        let mut charts = vec![staircase, friction];
-        if settings.vertical {
-            let perf = problem.model.evaluate(&design, problem.friction);
-            let weight = perf.total_mass * stickslip::model::GRAVITY;
-            charts.push(plot::Chart {
-                title: "normal force on the tip (0 in flight)".into(),
-                x_label: "time (ms)".into(),
-                y_label: "N / (m g)".into(),
-                series: vec![plot::Series {
-                    name: "normal force".into(),
-                    points: shown
-                        .iter()
-                        .map(|s| (s.time * 1e3, s.normal_force / weight))
-                        .collect(),
-                    style: plot::Style::Line,
-                }],
-                labels: vec![],
-            });
-        }
-        plot::save(out, &charts)?;
+    if let Some(plot_out) = plot_out {
+        let periods = last.map_or(5.0, |n| n as f64);
+        let charts = super::simulate_plots::trajectory_charts(
+            &problem, &design, &settings, &samples, periods,
+        );
+        plot::save_sized(plot_out, &charts, out.size)?;
     }
     if as_json {
-        emit(&json_text(&serde_json::to_value(&r).context("json")?));
+        let json = serde_json::to_value(&r).context("json")?;
+        emit(&json_text(&stamped(&problem, path, json)));
     } else {
         emit(&format!(
             "{} ({}): time-domain simulation\n{}",

@@ -65,7 +65,9 @@ pub fn pareto(
     };
     let model = speed_model(&problem, &study.model, SpeedModel::Formula);
     let computed = with_threads(study.run.threads, || -> Result<_, ParetoError> {
+        let spin = spinner(study.run.quiet, "formula front");
         let mut front = pareto::pareto(&problem, &settings)?;
+        spin.finish_and_clear();
         if model == SpeedModel::Simulation {
             let w = stickslip::study::continuation(&walk_settings(&study.run));
             let bar = progress_bar(front.points.len() as u64, study.run.quiet, 1);
@@ -83,7 +85,9 @@ pub fn pareto(
             return Ok((rows, dropped, front));
         }
         if !study.model.no_validate {
+            let spin = spinner(study.run.quiet, "simulating the front's points");
             pareto::validate(&problem, &mut front);
+            spin.finish_and_clear();
         }
         let rows: Vec<FrontRow> = front.points.iter().map(formula_row).collect();
         Ok((rows, front.dropped, front))
@@ -96,13 +100,20 @@ pub fn pareto(
         }
         Err(e) => return Err(in_file(path)(e)),
     };
+    if let Some(note) = tolerance_note(tolerance_range, &front) {
+        eprintln!("{note}");
+    }
     if let Some(out) = out.csv.as_deref() {
         let mut header: Vec<String> = FRONT_COLUMNS.map(String::from).to_vec();
         header.extend(ANSWER_COLUMNS.map(String::from));
         save_csv(out, header, rows.iter().map(front_csv_row).collect())?;
     }
-    if let Some(out) = out.plot.as_deref() {
-        plot::save(out, &[front_chart(&problem, model, &rows, &front)])?;
+    if let Some(plot_out) = out.plot.as_deref() {
+        plot::save_sized(
+            plot_out,
+            &[front_chart(&problem, model, &rows, &front)],
+            out.size,
+        )?;
     }
     let anchors = [
         formula_row(&front.fastest),
@@ -115,7 +126,7 @@ pub fn pareto(
             "anchors": {"fastest": front_json(&anchors[0]), "most_tolerant": front_json(&anchors[1])},
             "dropped": dropped,
         });
-        emit(&json_text(&v));
+        emit(&json_text(&stamped(&problem, path, v)));
     } else {
         emit(&front_table(
             &problem.name,
@@ -131,6 +142,31 @@ pub fn pareto(
         "front points",
         study.model.strict,
     ))
+}
+
+/// A note for stderr when `--tolerance-range` reaches past what the designs span, and so
+/// was narrowed to it.
+fn tolerance_note(range: Option<(f64, f64)>, front: &stickslip::pareto::Front) -> Option<String> {
+    let (a, b) = range?;
+    let low = front.fastest.evaluation.performance.mu_max;
+    let high = front.most_tolerant.evaluation.performance.mu_max;
+    let mut why = Vec::new();
+    if a < low {
+        why.push(format!(
+            "the fastest design already has mu_max {low:.5}, so a lower target changes nothing"
+        ));
+    }
+    if b > high * (1.0 + 1e-6) {
+        why.push(format!("no design reaches mu_max above {high:.5}"));
+    }
+    (!why.is_empty()).then(|| {
+        format!(
+            "note: --tolerance-range {a} {b} ran from {:.5} to {:.5}: {}",
+            a.max(low),
+            b.min(high),
+            why.join("; ")
+        )
+    })
 }
 
 const FRONT_COLUMNS: [&str; 20] = [
@@ -249,12 +285,27 @@ fn front_chart(
     } else {
         vec![]
     };
+    // the floor's own mu: below it no design moves
+    let top = rows
+        .iter()
+        .map(|r| r.answer.speed() * 1e3)
+        .fold(front.fastest.evaluation.performance.speed * 1e3, f64::max);
+    series.push(plot::Series {
+        name: format!(
+            "the floor's mu = {} (no motion at mu_max below it)",
+            problem.friction
+        ),
+        points: vec![(problem.friction, 0.0), (problem.friction, top)],
+        style: plot::Style::Line,
+    });
     plot::Chart {
         title: format!("{}: speed against roughness tolerance", problem.name),
         x_label: "mu_max (roughness tolerance)".into(),
         y_label: "average speed (mm/s)".into(),
         series,
         labels,
+        legend: plot::Legend::UpperRight,
+        ..Default::default()
     }
 }
 
@@ -305,144 +356,64 @@ fn front_table(
     s
 }
 
-pub fn rank(
-    path: &Path,
-    (piezos, metals): (&[String], &[String]),
-    study: &Study,
-    as_json: bool,
-    csv_out: Option<&Path>,
-) -> Result<u8, Failure> {
-    use stickslip::rank;
-    let problem = load_with(path, &study.sim)?;
-    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
-    let validate = !study.model.no_validate;
-    let count = |given: usize, library: usize| if given == 0 { library } else { given };
-    let pairs = count(piezos.len(), stickslip::materials::piezos().len())
-        * count(metals.len(), stickslip::materials::metals().len());
-    let shown = if optimiser.model() == SpeedModel::Simulation {
-        1
-    } else {
-        u64::MAX
-    };
-    let bar = progress_bar(pairs as u64, study.run.quiet, shown);
-    let tick = || bar.inc(1);
-    let ranked = with_threads(study.run.threads, || {
-        rank::rank(&problem, piezos, metals, &optimiser, validate, &tick)
-    })?
-    .map_err(in_file(path))?;
-    bar.finish_and_clear();
-    if let Some(out) = csv_out {
-        save_csv(
-            out,
-            rank_header(),
-            ranked.iter().enumerate().map(rank_row).collect(),
-        )?;
-    }
-    if as_json {
-        emit(&json_text(&report::study::ranking_json(
-            optimiser.model(),
-            &ranked,
-        )));
-    } else {
-        emit(&rank_table(&problem.name, path, optimiser.model(), &ranked));
-    }
-    Ok(verdict_exit(
-        ranked.iter().map(|r| &r.answer),
-        "ranked optima",
-        study.model.strict,
-    ))
-}
-
-fn rank_header() -> Vec<String> {
-    let mut h: Vec<String> = [
-        "rank",
-        "piezo",
-        "metal",
-        "status",
-        "speed [m/s]",
-        "mu_max [1]",
-        "piezo_thickness [m]",
-        "metal_thickness [m]",
-        "leg_length [m]",
-        "leg_width [m]",
-        "voltage [V]",
-        "frequency [Hz]",
-        "active",
-    ]
-    .map(String::from)
-    .to_vec();
-    h.extend(ANSWER_COLUMNS.map(String::from));
-    h
-}
-
-fn rank_row((i, r): (usize, &stickslip::rank::Ranked)) -> Vec<String> {
-    let a = &r.answer;
-    let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
-    let mut row = vec![
-        (i + 1).to_string(),
-        r.piezo.name.clone(),
-        r.metal.name.clone(),
-        a.status
-            .map_or("evaluated", report::optimum::status_name)
-            .to_string(),
-    ];
-    row.extend(
-        [
-            a.speed(),
-            q.mu_max,
-            d.piezo_thickness,
-            d.metal_thickness,
-            d.leg_length,
-            d.leg_width,
-            d.voltage,
-            d.frequency,
-        ]
-        .map(|x| x.to_string()),
-    );
-    row.push(a.active.join(" "));
-    row.extend(answer_cells(a));
-    row
-}
-
-fn rank_table(
+/// A note for stderr when a whole-number parameter's steps are not the evenly spaced values
+/// asked for (rounded, and repeats run once).
+fn whole_number_note(
     name: &str,
+    (from, to, steps): (f64, f64, usize),
+    ran: &[f64],
+) -> Option<String> {
+    let whole = ran.iter().all(|v| v.fract() == 0.0);
+    let spacing = if steps > 1 {
+        (to - from) / (steps - 1) as f64
+    } else {
+        0.0
+    };
+    let even = ran.len() == steps && from.fract() == 0.0 && spacing.fract() == 0.0;
+    (whole && !even).then(|| {
+        let list: Vec<String> = ran.iter().map(|v| v.to_string()).collect();
+        format!(
+            "note: {name} takes whole numbers: {steps} steps from {from} to {to} ran at {} (rounded; repeats run once)",
+            list.join(", ")
+        )
+    })
+}
+
+/// A sweep's error, blaming what caused it: a value out of range blames `--from` or `--to`;
+/// a missing `[design]` suggests `--optimize`.
+fn sweep_error(
     path: &Path,
-    model: SpeedModel,
-    ranked: &[stickslip::rank::Ranked],
-) -> String {
-    let mut s = format!(
-        "{name} ({}): material pairs by optimal speed ({} model)\n",
-        path.display(),
-        model.name()
-    );
-    s.push_str(&format!(
-        "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9} {:>10} {:>10} {:>10}  {:<20} {}\n",
-        "#", "piezo", "metal", "speed", "formula", "mu_max", "h_p", "L", "f", "verdict", "active"
-    ));
-    for (i, r) in ranked.iter().enumerate() {
-        let a = &r.answer;
-        let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
-        let speed = if a.solved() {
-            report::si(a.speed(), "m/s")
-        } else {
-            "infeasible".to_string()
-        };
-        s.push_str(&format!(
-            "  {:>3} {:<8} {:<18} {:>13} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {:<20} {}\n",
-            i + 1,
-            r.piezo.name,
-            r.metal.name,
-            speed,
-            report::si(q.speed, "m/s"),
-            q.mu_max,
-            report::si(d.piezo_thickness, "m"),
-            report::si(d.leg_length, "m"),
-            report::si(d.frequency, "Hz"),
-            verdict_cell(a),
-            a.active.join(" ")
-        ));
+    optimizing: bool,
+    (from, to): (f64, f64),
+    e: stickslip::sweep::SweepError,
+) -> Failure {
+    use stickslip::sweep::SweepError;
+    match e {
+        SweepError::Value { value, .. } => {
+            let flag = if value == from {
+                "--from"
+            } else if value == to {
+                "--to"
+            } else {
+                "--from/--to"
+            };
+            Failure::input(anyhow::anyhow!("{flag}: {e}"))
+        }
+        SweepError::Problem(p) if p.key == "design" && !optimizing => in_file(path)(format!(
+            "{p}: a sweep of the fixed design needs one; add --optimize to re-optimise at each value instead"
+        )),
+        e => in_file(path)(e),
     }
-    s
+}
+
+/// A parameter named as the file names it: any case, `-` for `_`, and a table's prefix
+/// (`substrate.friction`, `design.voltage`) dropped.
+fn param_key(name: &str) -> String {
+    let key = name.trim().to_ascii_lowercase().replace('-', "_");
+    match key.rsplit_once('.') {
+        Some((_, k)) => k.to_string(),
+        None => key,
+    }
 }
 
 /// What `sweep` was asked for.
@@ -457,20 +428,18 @@ pub struct SweepRequest {
 pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> Result<u8, Failure> {
     use stickslip::sweep::{self, SweepParameter};
     let problem = load_with(path, &study.sim)?;
-    let param = SweepParameter::from_name(&req.param).map_err(Failure::input)?;
+    let param = SweepParameter::from_name(&param_key(&req.param)).map_err(Failure::input)?;
     let parse = |flag: &str, s: &str| {
-        stickslip::units::parse_quantity(s, param.dimension())
+        stickslip::units::parse_value(s, param.dimension())
             .map_err(|e| Failure::input(anyhow::anyhow!("{flag}: {e}")))
     };
     let (from, to) = (parse("--from", &req.from)?, parse("--to", &req.to)?);
     let values = sweep::values(param, from, to, req.steps);
+    if let Some(note) = whole_number_note(param.name(), (from, to, req.steps), &values) {
+        eprintln!("{note}");
+    }
     let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
-    let simulated = optimiser.model() == SpeedModel::Simulation && req.optimize;
-    let bar = progress_bar(
-        values.len() as u64,
-        study.run.quiet,
-        if simulated { 1 } else { u64::MAX },
-    );
+    let bar = progress_bar(values.len() as u64, study.run.quiet, 1);
     let tick = || bar.inc(1);
     let points = with_threads(study.run.threads, || {
         sweep::sweep(
@@ -482,40 +451,33 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
             &tick,
         )
     })?
-    .map_err(in_file(path))?;
+    .map_err(|e| sweep_error(path, req.optimize, (from, to), e))?;
     bar.finish_and_clear();
     let unit = param.dimension().si_unit();
     if let Some(out) = out.csv.as_deref() {
         let mut header = vec![format!("{} [{unit}]", param.name())];
         header.extend(SWEEP_COLUMNS.map(String::from));
         header.extend(ANSWER_COLUMNS.map(String::from));
-        save_csv(out, header, points.iter().map(sweep_row).collect())?;
+        let changed = active_set_changes(&points);
+        let rows = points.iter().zip(changed).map(sweep_row).collect();
+        save_csv(out, header, rows)?;
     }
     let label = if req.optimize {
         format!("optimum ({} model)", optimiser.model().name())
     } else {
         "fixed design, formula speed".to_string()
     };
-    if let Some(out) = out.plot.as_deref() {
-        plot::save(
-            out,
-            &[sweep_chart(
-                &problem.name,
-                param.name(),
-                unit,
-                &label,
-                &points,
-            )],
-        )?;
+    if let Some(plot_out) = out.plot.as_deref() {
+        let chart = sweep_chart(&problem.name, param.name(), &label, &points);
+        plot::save_sized(plot_out, &[chart], out.size)?;
     }
     if out.json {
         let rows: Vec<serde_json::Value> = points
             .iter()
             .map(|p| answer_json(json!({"value": p.value}), &p.answer))
             .collect();
-        emit(&json_text(
-            &json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows}),
-        ));
+        let v = json!({"parameter": param.name(), "unit": unit, "optimize": req.optimize, "points": rows});
+        emit(&json_text(&stamped(&problem, path, v)));
     } else {
         let title = format!(
             "{} ({}): sweep of {}, {label}",
@@ -538,7 +500,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     ))
 }
 
-const SWEEP_COLUMNS: [&str; 16] = [
+const SWEEP_COLUMNS: [&str; 18] = [
     "status",
     "speed [m/s]",
     "mu_max [1]",
@@ -554,10 +516,33 @@ const SWEEP_COLUMNS: [&str; 16] = [
     "tip_deflection [m]",
     "electric_field [V/m]",
     "active",
+    "active_set_changed",
+    "violated",
     "model",
 ];
 
-fn sweep_row(p: &stickslip::sweep::SweepPoint) -> Vec<String> {
+/// The constraints a step's design violates, by name.
+fn violated(a: &Answer) -> Vec<&'static str> {
+    a.evaluation
+        .constraints
+        .iter()
+        .filter(|c| !c.satisfied)
+        .map(|c| c.kind.name())
+        .collect()
+}
+
+/// For each step, whether its active set differs from the step before (never the first;
+/// always false for a fixed design, which has none).
+fn active_set_changes(points: &[stickslip::sweep::SweepPoint]) -> Vec<bool> {
+    let mut out = vec![false; points.len()];
+    for (i, pair) in points.windows(2).enumerate() {
+        out[i + 1] =
+            pair[0].answer.status.is_some() && pair[0].answer.active != pair[1].answer.active;
+    }
+    out
+}
+
+fn sweep_row((p, changed): (&stickslip::sweep::SweepPoint, bool)) -> Vec<String> {
     let a = &p.answer;
     let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
     let mut row = vec![
@@ -585,23 +570,48 @@ fn sweep_row(p: &stickslip::sweep::SweepPoint) -> Vec<String> {
         .map(|x| x.to_string()),
     );
     row.push(a.active.join(" "));
+    row.push(changed.to_string());
+    row.push(violated(a).join(" "));
     row.push(a.model.name().to_string());
     row.extend(answer_cells(a));
     row
 }
 
+/// A sweep parameter in words, the unit its axis is drawn in, and that unit's size in SI.
+fn param_words(param: &str) -> (&'static str, &'static str, f64) {
+    match param {
+        "friction" => ("floor friction coefficient mu", "", 1.0),
+        "body_mass" => ("body mass", "g", 1e-3),
+        "legs" => ("number of legs", "", 1.0),
+        "modes" => ("cantilever modes simulated", "", 1.0),
+        "damping_ratio" => ("modal damping ratio", "", 1.0),
+        "max_voltage" => ("maximum voltage", "V", 1.0),
+        "max_frequency" => ("maximum drive frequency", "Hz", 1.0),
+        "max_leg_length" => ("maximum leg length", "mm", 1e-3),
+        "piezo_thickness" => ("piezo thickness", "um", 1e-6),
+        "metal_thickness" => ("metal thickness", "um", 1e-6),
+        "leg_length" => ("leg length", "mm", 1e-3),
+        "leg_width" => ("leg width", "mm", 1e-3),
+        "voltage" => ("voltage amplitude", "V", 1.0),
+        "frequency" => ("drive frequency", "Hz", 1.0),
+        _ => ("", "", 1.0),
+    }
+}
+
 fn sweep_chart(
     name: &str,
     param: &str,
-    unit: &str,
     label: &str,
     points: &[stickslip::sweep::SweepPoint],
 ) -> plot::Chart {
+    let (words, unit, size) = param_words(param);
+    let words = if words.is_empty() { param } else { words };
+    let x = |p: &stickslip::sweep::SweepPoint| p.value / size;
     let mut series = vec![plot::Series {
         name: label.to_string(),
         points: points
             .iter()
-            .map(|p| (p.value, p.answer.speed() * 1e3))
+            .map(|p| (x(p), p.answer.speed() * 1e3))
             .collect(),
         style: plot::Style::LineAndMarkers,
     }];
@@ -611,7 +621,7 @@ fn sweep_chart(
         .filter_map(|p| {
             p.answer
                 .validation()
-                .map(|v| (p.value, v.simulated_speed * 1e3))
+                .map(|v| (x(p), v.simulated_speed * 1e3))
         })
         .collect();
     if !simulated.is_empty() {
@@ -621,12 +631,43 @@ fn sweep_chart(
             style: plot::Style::LineAndMarkers,
         });
     }
+    let changes: Vec<(f64, f64)> = points
+        .iter()
+        .zip(active_set_changes(points))
+        .filter(|(_, c)| *c)
+        .map(|(p, _)| (x(p), p.answer.speed() * 1e3))
+        .collect();
+    if !changes.is_empty() {
+        series.push(plot::Series {
+            name: "the active set changes here".into(),
+            points: changes,
+            style: plot::Style::Rings,
+        });
+    }
+    let violating: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| !violated(&p.answer).is_empty())
+        .map(|p| (x(p), p.answer.speed() * 1e3))
+        .collect();
+    if !violating.is_empty() {
+        series.push(plot::Series {
+            name: "violates a constraint".into(),
+            points: violating,
+            style: plot::Style::Rings,
+        });
+    }
+    let x_label = if unit.is_empty() {
+        words.to_string()
+    } else {
+        format!("{words} ({unit})")
+    };
     plot::Chart {
-        title: format!("{name}: speed against {param}"),
-        x_label: format!("{param} ({unit})"),
+        title: format!("{name}: speed against {words}"),
+        x_label,
         y_label: "average speed (mm/s)".into(),
         series,
-        labels: vec![],
+        x_whole: matches!(param, "legs" | "modes"),
+        ..Default::default()
     }
 }
 
@@ -647,23 +688,30 @@ fn sweep_table(
         "f0",
         "f/f0",
         "verdict",
-        if optimizing { "status, active" } else { "" }
+        if optimizing {
+            "status: active (* the active set changes)"
+        } else {
+            "violated constraints"
+        }
     ));
-    for p in points {
+    for (p, changed) in points.iter().zip(active_set_changes(points)) {
         let a = &p.answer;
         let q = &a.evaluation.performance;
-        let v = if unit == "1" {
+        let v = if unit == "1" && p.value.fract() == 0.0 {
+            format!("{}", p.value)
+        } else if unit == "1" {
             format!("{:.5}", p.value)
         } else {
             report::si(p.value, unit)
         };
         let extra = match a.status {
             Some(st) => format!(
-                "{}: {}",
+                "{}{}: {}",
+                if changed { "* " } else { "" },
                 report::optimum::status_name(st),
                 a.active.join(" ")
             ),
-            None => String::new(),
+            None => violated(a).join(" "),
         };
         let line = format!(
             "  {:>14} {:>14} {:>14} {:>10.5} {:>12} {:>9.3}  {:<20} {extra}",
