@@ -72,6 +72,27 @@ fn front(c: &mut Criterion) {
     group.finish();
 }
 
+/// The formula model's studies besides the front: a 21-step optimising sweep and the
+/// 28-pair ranking, without simulations (the CLI's `--no-validate`).
+fn studies(c: &mut Criterion) {
+    use stickslip::study::Optimiser;
+    use stickslip::sweep::{SweepParameter, sweep, values};
+    let p = problem("pzt5a_brass_quad");
+    let optimiser = Optimiser::Formula(OptimizeSettings::default());
+    let param = SweepParameter::from_name("friction").expect("parameter");
+    let steps = values(param, 0.1, 0.5, 21);
+    let mut group = c.benchmark_group("studies");
+    group.sample_size(10);
+    group.bench_function(
+        "sweep --optimize, 21 friction steps (pzt5a_brass_quad)",
+        |b| b.iter(|| sweep(&p, param, &steps, Some(&optimiser), false, &|| {})),
+    );
+    group.bench_function("rank, 28 pairs (pzt5a_brass_quad)", |b| {
+        b.iter(|| stickslip::rank::rank(&p, &[], &[], &optimiser, false, &|| {}))
+    });
+    group.finish();
+}
+
 fn simulation(c: &mut Criterion) {
     use stickslip::simulate::report::simulate;
     let p = problem("pzt5a_brass_quad");
@@ -154,6 +175,6 @@ fn vertical(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = model, solver, front, simulation, simulation_model, vertical
+    targets = model, solver, front, studies, simulation, simulation_model, vertical
 }
 criterion_main!(benches);
