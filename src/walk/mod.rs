@@ -54,6 +54,9 @@ pub struct WalkSettings {
     pub max_iterations: u64,
     /// Most confirmation rounds with the problem's own settings.
     pub max_confirmations: usize,
+    /// Designs tried around the best candidate before the final refinement (basin hopping,
+    /// within [`HOP_RADIUS`] in every log variable); 0 for none.
+    pub hops: usize,
     /// The formula optimiser's settings for the ladder.
     pub formula: OptimizeSettings,
 }
@@ -69,10 +72,16 @@ impl Default for WalkSettings {
             gain_tolerance: 1e-3,
             max_iterations: 60,
             max_confirmations: 8,
+            hops: 128,
             formula: OptimizeSettings::default().with_starts(8),
         }
     }
 }
+
+/// How far the basin-hopping designs lie from the best candidate, in every log variable
+/// (0.15: about 16%). The simulated speed is rugged on that scale: resonances of the free
+/// vibration make neighbouring basins that a compass search from one side does not cross.
+pub const HOP_RADIUS: f64 = 0.15;
 
 /// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 64
 /// periods, unless the problem fixes the count.
@@ -235,6 +244,38 @@ fn local_search(
     }
 }
 
+/// Basin hopping from the best candidate `x`: [`WalkSettings::hops`] designs around it,
+/// screened with the search settings; from the best of them, if it beats `x` there, a
+/// compass search; its end replaces `x` if it is faster with the problem's own settings.
+fn hop(
+    search: &Objective,
+    exact: &Objective,
+    x: DVector<f64>,
+    origin: String,
+    w: &WalkSettings,
+) -> (DVector<f64>, String) {
+    let around = starts::around(search, &x, w.hops, HOP_RADIUS, w.seed);
+    let values: Vec<f64> = around.par_iter().map(|s| search.value(&s.point)).collect();
+    let here = search.value(&x);
+    let Some(i) = (0..around.len())
+        .filter(|&i| values[i] > here)
+        .max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
+    else {
+        return (x, origin);
+    };
+    let y = local_search(
+        search,
+        &around[i].point,
+        w,
+        (w.initial_step / 4.0, w.poll_step),
+    );
+    if exact.value(&y) > exact.value(&x) {
+        (y, format!("{origin}, then {}", around[i].origin))
+    } else {
+        (x, origin)
+    }
+}
+
 /// Optimises the simulated speed of `problem` under `settings` (the report's simulation).
 pub fn optimize(
     problem: &Problem,
@@ -304,6 +345,7 @@ pub fn optimize_near(
             WalkError::Infeasible("no candidate design could be simulated (or settled)".into())
         })?;
     let (x, origin) = candidates.swap_remove(best);
+    let (x, origin) = hop(&search, &exact, x, origin, w);
     // refine with the problem's own settings, to half the poll step
     let mut x = local_search(&exact, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
     let mut fx = exact.value(&x);

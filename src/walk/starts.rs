@@ -108,3 +108,36 @@ pub fn spread(objective: &Objective, count: usize, seed: u64) -> Vec<Start> {
     }
     out
 }
+
+/// Up to `count` feasible points around `centre`: each log variable moved uniformly within
+/// `radius` (a Latin hypercube on that cube, seeded), kept in the box and restored onto the
+/// feasible set where it misses it.
+pub fn around(
+    objective: &Objective,
+    centre: &DVector<f64>,
+    count: usize,
+    radius: f64,
+    seed: u64,
+) -> Vec<Start> {
+    let nlp = &objective.nlp;
+    let mut local = nlp.clone();
+    for j in 0..centre.len() {
+        local.lower[j] = (centre[j] - radius).max(nlp.lower[j]);
+        local.upper[j] = (centre[j] + radius).min(nlp.upper[j]);
+    }
+    multistart::latin_hypercube(&local, count, seed)
+        .into_iter()
+        .filter_map(|x| {
+            if objective.feasible(&x) {
+                Some(x)
+            } else {
+                objective.restore(&x)
+            }
+        })
+        .enumerate()
+        .map(|(k, point)| Start {
+            point,
+            origin: format!("hop {k}"),
+        })
+        .collect()
+}
