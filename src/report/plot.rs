@@ -11,6 +11,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
+/// Points above which a line series is drawn 1 pixel wide.
+const DENSE_SERIES: usize = 1000;
+
 /// The family every text of a plot uses. The embedded font is registered under this name, so
 /// PNG text is drawn with it and SVG text is measured with it; an SVG names the family and
 /// its viewer draws the text with its own sans-serif face.
@@ -297,8 +300,11 @@ where
             }
             continue;
         }
+        // plotters' bitmap backend draws a thick polyline with steep jumps out of its panel
+        // (plotters-rs/plotters#549): dense traces get a 1-pixel line
+        let width = if pts.len() > DENSE_SERIES { 1 } else { 2 };
         let line = ctx
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(width)))
             .map_err(draw_err)?;
         // an unnamed series has no legend entry
         if !s.name.is_empty() {
