@@ -959,3 +959,40 @@ fn simulation_model_json_is_identical_across_thread_counts() {
     assert!(va["simulated"]["speed"].as_f64().expect("speed") > 0.0);
     assert_eq!(va, vb);
 }
+
+/// Continuation (sweeps) and the ranking's parallel pairs decide nothing by timing: the same
+/// JSON for one thread and two.
+#[test]
+fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
+    let (a, b) = at_one_and_two_threads(&[
+        "sweep",
+        "problems/pzt5a_brass_quad.toml",
+        "--param",
+        "friction",
+        "--from",
+        "0.1",
+        "--to",
+        "0.5",
+        "--steps",
+        "7",
+        "--optimize",
+        "--model",
+        "formula",
+        "--no-validate",
+        "--json",
+    ]);
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    assert_eq!(a.stdout, b.stdout);
+    let (a, b) = at_one_and_two_threads(&[
+        "rank",
+        "problems/pzt5a_brass_quad.toml",
+        "--piezo",
+        "PZT-5A",
+        "--model",
+        "formula",
+        "--no-validate",
+        "--json",
+    ]);
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    assert_eq!(a.stdout, b.stdout);
+}
