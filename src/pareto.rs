@@ -9,9 +9,10 @@ use crate::continuation;
 use crate::evaluate::Evaluation;
 use crate::optimize::nlp::{Nlp, Objective};
 use crate::optimize::{self, OptimizeSettings, Optimum, Status};
-use crate::problem::{Problem, ProblemError};
+use crate::problem::limits;
+use crate::problem::{Problem, ProblemError, SettingsError};
 use crate::simulate::report::{SimulationReport, simulate};
-use crate::study::{self, Answer, Optimiser};
+use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::walk::WalkSettings;
 
 /// Settings of a front.
@@ -23,6 +24,28 @@ pub struct ParetoSettings {
     pub tolerance_range: Option<(f64, f64)>,
     /// The optimiser's settings for every point.
     pub optimize: OptimizeSettings,
+}
+
+/// The most tolerance targets of a front.
+pub const MAX_POINTS: usize = 10_000;
+
+impl ParetoSettings {
+    /// Checks every setting: 2 to [`MAX_POINTS`] targets, a tolerance range `0 < low <=
+    /// high` (finite), and the optimiser's settings.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        limits::whole("points", self.points, 2, MAX_POINTS)?;
+        if let Some((low, high)) = self.tolerance_range
+            && !(low.is_finite() && high.is_finite() && low > 0.0 && low <= high)
+        {
+            let rule = "two numbers A B with 0 < A <= B";
+            return Err(SettingsError::new(
+                "tolerance_range",
+                format!("[{low}, {high}]"),
+                rule,
+            ));
+        }
+        self.optimize.validate()
+    }
 }
 
 /// One point of the front.
@@ -76,6 +99,18 @@ pub enum ParetoError {
         /// the largest mu_max
         tau_hi: f64,
     },
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+}
+
+impl From<StudyError> for ParetoError {
+    fn from(e: StudyError) -> Self {
+        match e {
+            StudyError::Problem(e) => ParetoError::Problem(e),
+            StudyError::Settings(e) => ParetoError::Settings(e),
+        }
+    }
 }
 
 fn point(tau: f64, o: &Optimum) -> FrontPoint {
@@ -186,6 +221,7 @@ fn non_dominated(candidates: &[FrontPoint]) -> Vec<FrontPoint> {
 
 /// The front of a problem.
 pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, ParetoError> {
+    settings.validate()?;
     let opt = &settings.optimize;
     let a = anchors(problem, opt)?;
     let tau_hi = if usable(&a.tolerant) {
@@ -194,7 +230,7 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
         a.tau_lo
     };
     let (low, high) = target_range(settings, &a, tau_hi)?;
-    let n = settings.points.max(2);
+    let n = settings.points;
     let taus: Vec<f64> = (0..n)
         .map(|k| low + (high - low) * k as f64 / (n - 1) as f64)
         .collect();
@@ -262,8 +298,7 @@ pub fn simulated_front(
         if let Some(prev) = candidates.last() {
             near.push(prev.answer.evaluation.design.to_design());
         }
-        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)
-            .map_err(|study::StudyError::Problem(e)| ParetoError::Problem(e))?;
+        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)?;
         progress();
         if answer.solved() {
             candidates.push(SimulatedPoint {

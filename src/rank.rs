@@ -4,7 +4,7 @@ use rayon::prelude::*;
 
 use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
-use crate::problem::{Problem, ProblemError};
+use crate::problem::{Problem, ProblemError, SettingsError};
 use crate::study::{self, Answer, Optimiser, StudyError};
 
 /// Pairs that the simulation model searches in full after screening all of them.
@@ -35,6 +35,18 @@ pub enum RankError {
         /// the name
         name: String,
     },
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+}
+
+impl From<StudyError> for RankError {
+    fn from(e: StudyError) -> Self {
+        match e {
+            StudyError::Problem(e) => RankError::Problem(e),
+            StudyError::Settings(e) => RankError::Settings(e),
+        }
+    }
 }
 
 /// Optimises `problem` for each pair of the listed materials (all of the library when the
@@ -114,8 +126,7 @@ pub fn rank(
                 answer,
             })
         })
-        .collect::<Result<_, StudyError>>()
-        .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+        .collect::<Result<_, StudyError>>()?;
     sort(&mut out);
     if let Optimiser::Simulation(_) = optimiser {
         let lead = out.len().min(FULL_SEARCHES);
@@ -125,8 +136,7 @@ pub fn rank(
                 let p = pair_problem(&r.piezo, &r.metal);
                 r.answer = study::solve(&p, optimiser, &[])?;
                 Ok(())
-            })
-            .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+            })?;
         sort(&mut out);
     }
     Ok(out)

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::evaluate::Evaluation;
 use crate::model::Design;
 use crate::optimize::{self, OptimizeSettings, Optimum, Status};
-use crate::problem::{Problem, ProblemError, SpeedModel};
+use crate::problem::{Problem, ProblemError, SettingsError, SpeedModel};
 use crate::simulate::report::{SimulationReport, simulate};
 use crate::verdict::Validation;
 use crate::walk::objective::Objective;
@@ -121,6 +121,9 @@ pub enum StudyError {
     /// The problem file lacks what the study needs.
     #[error(transparent)]
     Problem(#[from] ProblemError),
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 /// Optimises `problem` with `optimiser`; the simulation model also starts from `near`. A
@@ -137,6 +140,7 @@ pub fn solve(
             match walk::optimize_near(problem, &problem.simulation, w, near, &|| {}) {
                 Ok(o) => Ok(Answer::of_walk(o)),
                 Err(WalkError::Problem(e)) => Err(e.into()),
+                Err(WalkError::Settings(e)) => Err(e.into()),
                 Err(WalkError::Infeasible(_)) => {
                     let o = optimize::optimize(problem, &w.formula, &|| {})?;
                     let mut a = Answer::of_optimum(o);

@@ -4,6 +4,7 @@ use rayon::prelude::*;
 
 use crate::continuation;
 use crate::model::Variable;
+use crate::problem::limits::{self, MAX_MODES, SettingsError};
 use crate::problem::{Damping, Problem, ProblemError, Range};
 use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::units::Dimension;
@@ -54,6 +55,23 @@ pub enum SweepError {
     /// The problem lacks a table the sweep needs.
     #[error(transparent)]
     Problem(#[from] ProblemError),
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+}
+
+impl From<StudyError> for SweepError {
+    fn from(e: StudyError) -> Self {
+        match e {
+            StudyError::Problem(e) => SweepError::Problem(e),
+            StudyError::Settings(e) => SweepError::Settings(e),
+        }
+    }
+}
+
+/// A settings rule as a sweep value's reason: `must be RULE`.
+fn rule(e: &SettingsError) -> String {
+    format!("must be {}", e.rule)
 }
 
 impl SweepParameter {
@@ -143,9 +161,7 @@ impl SweepParameter {
         };
         match self {
             SweepParameter::Friction => {
-                if value >= 10.0 {
-                    return Err(bad("friction must be in (0, 10)".into()));
-                }
+                limits::friction("friction", value).map_err(|e| bad(rule(&e)))?;
                 // the simulation's coefficients follow the floor's where they are its own
                 let sim = &mut p.simulation;
                 if (sim.static_friction, sim.kinetic_friction)
@@ -156,22 +172,18 @@ impl SweepParameter {
                 p.friction = value;
             }
             SweepParameter::Legs => {
-                if value.fract() != 0.0 || value > 1000.0 {
-                    return Err(bad("legs must be a whole number from 1 to 1000".into()));
-                }
-                p.model.legs = value as u32;
+                p.model.legs = limits::legs(value).map_err(|e| bad(rule(&e)))?;
             }
             SweepParameter::DampingRatio => {
                 p.simulation.damping_ratio = Damping::Ratio(value);
-                p.simulation
-                    .validate()
-                    .map_err(|e| bad(format!("must be {}", e.rule)))?;
+                p.simulation.validate().map_err(|e| bad(rule(&e)))?;
             }
             SweepParameter::Modes => {
-                p.simulation.modes = value as usize;
-                if value.fract() != 0.0 || p.simulation.validate().is_err() {
-                    return Err(bad("modes must be a whole number from 1 to 10".into()));
+                if value.fract() != 0.0 {
+                    return Err(bad(format!("must be {}", limits::whole_rule(1, MAX_MODES))));
                 }
+                p.simulation.modes = value as usize;
+                p.simulation.validate().map_err(|e| bad(rule(&e)))?;
             }
             SweepParameter::MaxVoltage
             | SweepParameter::MaxFrequency
@@ -293,10 +305,7 @@ pub fn sweep(
                     .map(|a| a.evaluation.design.to_design())
                     .into_iter()
                     .collect();
-                out.push(
-                    study::solve(p, o, &near)
-                        .map_err(|StudyError::Problem(e)| SweepError::Problem(e))?,
-                );
+                out.push(study::solve(p, o, &near)?);
                 progress();
             }
             study::backward_pass(&problems, &mut out, o);

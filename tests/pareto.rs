@@ -17,7 +17,9 @@ fn front_is_monotone_feasible_and_matches_single_runs() {
     let settings = ParetoSettings {
         points: 9,
         tolerance_range: None,
-        optimize: OptimizeSettings::default().with_starts(16),
+        optimize: OptimizeSettings::default()
+            .with_starts(16)
+            .expect("in range"),
     };
     let front = pareto(&p, &settings).expect("front");
     assert!(front.points.len() >= 5);
@@ -76,7 +78,9 @@ fn tolerance_range_limits_the_sweep() {
     let settings = ParetoSettings {
         points: 4,
         tolerance_range: Some((2.0, 3.0)),
-        optimize: OptimizeSettings::default().with_starts(8),
+        optimize: OptimizeSettings::default()
+            .with_starts(8)
+            .expect("in range"),
     };
     let front = pareto(&p, &settings).expect("front");
     for pt in &front.points {
@@ -88,7 +92,9 @@ fn tolerance_range_limits_the_sweep() {
 fn rank_orders_pairs_by_speed_and_matches_optimize() {
     use stickslip::rank::rank;
     let p = quad();
-    let settings = OptimizeSettings::default().with_starts(8);
+    let settings = OptimizeSettings::default()
+        .with_starts(8)
+        .expect("in range");
     let formula = Optimiser::Formula(settings);
     let ranked = rank(
         &p,
@@ -144,7 +150,11 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     }
     // Optimising: raising the voltage ceiling never lowers the optimal speed.
     let param = SweepParameter::from_name("max_voltage").expect("param");
-    let s = Optimiser::Formula(OptimizeSettings::default().with_starts(8));
+    let s = Optimiser::Formula(
+        OptimizeSettings::default()
+            .with_starts(8)
+            .expect("in range"),
+    );
     let pts = sweep(
         &p,
         param,
@@ -190,7 +200,9 @@ frequency = "1 kHz"
     let settings = ParetoSettings {
         points: 5,
         tolerance_range: None,
-        optimize: OptimizeSettings::default().with_starts(16),
+        optimize: OptimizeSettings::default()
+            .with_starts(16)
+            .expect("in range"),
     };
     let front = pareto(&p, &settings).expect("front");
     for pt in &front.points {

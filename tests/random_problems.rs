@@ -19,7 +19,7 @@ proptest! {
     ) {
         let text = problem_text(piezo, metal, legs, body_g, mu, free, (hp_lo, hp_lo * hp_span), (l_lo, l_lo * l_span), v_max, f_max, margin, ratio, tip);
         let p = Problem::from_toml(&text, "random").expect("valid");
-        let o = optimize::optimize(&p, &OptimizeSettings::default().with_starts(12), &|| {}).expect("bounds");
+        let o = optimize::optimize(&p, &OptimizeSettings::default().with_starts(12).expect("in range"), &|| {}).expect("bounds");
         match o.status {
             Status::Optimal => {
                 for c in &o.evaluation.constraints {

@@ -5,7 +5,7 @@ use std::path::Path;
 use anyhow::Context;
 
 use stickslip::optimize::OptimizeSettings;
-use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
+use stickslip::problem::{Damping, Problem, SettingsError, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
 use stickslip::units::{Dimension, parse_value};
 
@@ -83,10 +83,16 @@ pub fn spinner(quiet: bool, message: &str) -> indicatif::ProgressBar {
     bar
 }
 
-pub fn settings_of(run: &RunArgs) -> OptimizeSettings {
-    OptimizeSettings::default()
-        .with_starts(run.starts as usize)
-        .with_seed(run.seed)
+/// A setting out of its range, named by its command-line flag.
+pub fn flag_error(e: SettingsError) -> Failure {
+    let flag = e.key.replace('_', "-");
+    Failure::input(anyhow::anyhow!("--{flag} {}", e.message()))
+}
+
+/// The formula optimiser's settings from the run options.
+pub fn settings_of(run: &RunArgs) -> Result<OptimizeSettings, Failure> {
+    let s = OptimizeSettings::default().with_starts(run.starts as usize);
+    Ok(s.map_err(flag_error)?.with_seed(run.seed))
 }
 
 /// A damping ratio or a range `LOW,HIGH` from the command line.
@@ -133,14 +139,7 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
     }
     s.require_settled |= a.require_settled;
     s.vertical |= a.vertical;
-    s.validate().map_err(|e| {
-        Failure::input(anyhow::anyhow!(
-            "--{} must be {}, got {}",
-            e.key.replace('_', "-"),
-            e.rule,
-            e.value
-        ))
-    })?;
+    s.validate().map_err(flag_error)?;
     Ok(s)
 }
 
@@ -270,12 +269,14 @@ pub fn speed_model(problem: &Problem, args: &ModelArgs, default: SpeedModel) -> 
 }
 
 /// The simulation model's optimiser settings from the run options.
-pub fn walk_settings(run: &RunArgs) -> stickslip::walk::WalkSettings {
-    stickslip::walk::WalkSettings {
+pub fn walk_settings(run: &RunArgs) -> Result<stickslip::walk::WalkSettings, Failure> {
+    let w = stickslip::walk::WalkSettings {
         starts: run.starts as usize,
         seed: run.seed,
         ..Default::default()
-    }
+    };
+    w.validate().map_err(flag_error)?;
+    Ok(w)
 }
 
 /// A problem file for a study, its `[simulation]` overridden by the command line.
@@ -291,12 +292,12 @@ pub fn optimiser(
     model: &ModelArgs,
     default: SpeedModel,
     run: &RunArgs,
-) -> stickslip::study::Optimiser {
+) -> Result<stickslip::study::Optimiser, Failure> {
     use stickslip::study::Optimiser;
-    match speed_model(problem, model, default) {
-        SpeedModel::Formula => Optimiser::Formula(settings_of(run)),
-        SpeedModel::Simulation => Optimiser::Simulation(walk_settings(run)),
-    }
+    Ok(match speed_model(problem, model, default) {
+        SpeedModel::Formula => Optimiser::Formula(settings_of(run)?),
+        SpeedModel::Simulation => Optimiser::Simulation(walk_settings(run)?),
+    })
 }
 
 /// Warns on stderr about answers that do not walk; the exit code `--strict` asks for.

@@ -14,6 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use stickslip::problem::limits;
 
 /// Exit code: success.
 pub const EXIT_OK: u8 = 0;
@@ -108,7 +109,7 @@ enum Command {
         /// The problem file (TOML).
         problem: PathBuf,
         /// Number of tolerance targets between the two anchors.
-        #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u64).range(2..=10_000))]
+        #[arg(long, default_value_t = 25, value_parser = clap::value_parser!(u64).range(2..=stickslip::pareto::MAX_POINTS as u64))]
         points: u64,
         /// Only sweep mu_max targets from A to B.
         #[arg(long, num_args = 2, value_names = ["A", "B"])]
@@ -246,7 +247,7 @@ enum Command {
 #[derive(clap::Args, Clone)]
 pub struct RunArgs {
     /// Number of multistart points.
-    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_STARTS as u64))]
     pub starts: u64,
     /// Seed of the Latin-hypercube starts.
     #[arg(long, default_value_t = 0)]
@@ -278,7 +279,7 @@ pub struct ModelArgs {
 #[derive(clap::Args, Clone, Default)]
 pub struct SimArgs {
     /// Cantilever modes (1 to 10).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_MODES as u64))]
     pub modes: Option<u64>,
     /// Modal damping ratio in [0, 1), or a range LOW,HIGH (its ends and geometric middle
     /// are simulated; the worst counts).
@@ -291,10 +292,10 @@ pub struct SimArgs {
     #[arg(long)]
     pub kinetic_friction: Option<f64>,
     /// A fixed number of periods (default: until settled, at most --max-cycles).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_CYCLES as u64))]
     pub cycles: Option<u64>,
     /// The most periods of a run until settled (default 2000).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_CYCLES as u64))]
     pub max_cycles: Option<u64>,
     /// Relative spread of the last steps below which the motion counts as settled.
     #[arg(long)]
@@ -338,6 +339,12 @@ impl Failure {
             code: EXIT_BAD_INPUT,
             error: error.into(),
         }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:#}", self.error)
     }
 }
 

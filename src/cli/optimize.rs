@@ -130,7 +130,7 @@ fn simulated(
     run: &RunArgs,
     title: &str,
 ) -> Result<Answered, Failure> {
-    let w = walk_settings(run);
+    let w = walk_settings(run)?;
     let bar = progress_bar(
         (w.starts + walk::starts::LADDER.len() + 1) as u64,
         run.quiet,
@@ -142,6 +142,7 @@ fn simulated(
     let o = match result {
         Ok(o) => o,
         Err(walk::WalkError::Problem(e)) => return Err(in_file(path)(e)),
+        Err(walk::WalkError::Settings(e)) => return Err(flag_error(e)),
         Err(e @ walk::WalkError::Infeasible(_)) => {
             eprintln!("stickslip: {}: {e}", path.display());
             let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()});
@@ -179,10 +180,9 @@ fn formula(
 ) -> Result<Answered, Failure> {
     let bar = progress_bar(run.starts, run.quiet, 1);
     let tick = || bar.inc(1);
-    let optimum = with_threads(run.threads, || {
-        optimize::optimize(problem, &settings_of(run), &tick)
-    })?
-    .map_err(in_file(path))?;
+    let formula = settings_of(run)?;
+    let optimum = with_threads(run.threads, || optimize::optimize(problem, &formula, &tick))?
+        .map_err(in_file(path))?;
     bar.finish_and_clear();
     let mut json = serde_json::json!({"model": "formula"});
     for (k, v) in report::optimum::optimum_json(&optimum)
@@ -246,12 +246,13 @@ fn optimum_now(
     for m in models {
         match m {
             SpeedModel::Formula => {
-                let o = optimize::optimize(problem, &settings_of(run), &|| {})
-                    .map_err(|e| e.to_string())?;
+                let s = settings_of(run).map_err(|f| f.to_string())?;
+                let o = optimize::optimize(problem, &s, &|| {}).map_err(|e| e.to_string())?;
                 now.formula = Some(Expected::of(&problem.name, &o));
             }
             SpeedModel::Simulation => {
-                let o = walk::optimize(problem, &problem.simulation, &walk_settings(run), &|| {})
+                let w = walk_settings(run).map_err(|f| f.to_string())?;
+                let o = walk::optimize(problem, &problem.simulation, &w, &|| {})
                     .map_err(|e| e.to_string())?;
                 now.simulation = Some(Expected::of_walk(&problem.name, &o));
             }

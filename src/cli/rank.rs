@@ -45,7 +45,7 @@ pub fn rank(
 ) -> Result<u8, Failure> {
     use stickslip::rank;
     let problem = load_with(path, &study.sim)?;
-    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
+    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run)?;
     let validate = !study.model.no_validate;
     let count = |given: usize, library: usize| if given == 0 { library } else { given };
     let pairs = count(piezos.len(), stickslip::materials::piezos().len())

@@ -49,27 +49,21 @@ pub fn pareto(
 ) -> Result<u8, Failure> {
     use stickslip::pareto::{self, ParetoError, ParetoSettings};
     let problem = load_with(path, &study.sim)?;
-    let tolerance_range = match range {
-        Some([a, b]) if a.is_finite() && b.is_finite() && *a > 0.0 && a <= b => Some((*a, *b)),
-        Some(r) => {
-            return Err(Failure::input(anyhow::anyhow!(
-                "--tolerance-range needs 0 < A <= B, got {r:?}"
-            )));
-        }
-        None => None,
-    };
     let settings = ParetoSettings {
         points,
-        tolerance_range,
-        optimize: settings_of(&study.run),
+        tolerance_range: range.map(|r| (r[0], r[1])),
+        optimize: settings_of(&study.run)?,
     };
+    settings.validate().map_err(flag_error)?;
+    let walk = walk_settings(&study.run)?;
+    let tolerance_range = settings.tolerance_range;
     let model = speed_model(&problem, &study.model, SpeedModel::Formula);
     let computed = with_threads(study.run.threads, || -> Result<_, ParetoError> {
         let spin = spinner(study.run.quiet, "formula front");
         let mut front = pareto::pareto(&problem, &settings)?;
         spin.finish_and_clear();
         if model == SpeedModel::Simulation {
-            let w = stickslip::study::continuation(&walk_settings(&study.run));
+            let w = stickslip::study::continuation(&walk);
             let bar = progress_bar(front.points.len() as u64, study.run.quiet, 1);
             let tick = || bar.inc(1);
             let (points, dropped) = pareto::simulated_front(&problem, &front, &w, &tick)?;
@@ -438,7 +432,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     if let Some(note) = whole_number_note(param.name(), (from, to, req.steps), &values) {
         eprintln!("{note}");
     }
-    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run);
+    let optimiser = optimiser(&problem, &study.model, SpeedModel::Simulation, &study.run)?;
     let bar = progress_bar(values.len() as u64, study.run.quiet, 1);
     let tick = || bar.inc(1);
     let points = with_threads(study.run.threads, || {

@@ -9,8 +9,7 @@ use super::nlp::Nlp;
 use crate::constraints::{self, ConstraintKind};
 use crate::model::Variable;
 
-/// Slack below which a constraint or bound counts as active.
-pub const ACTIVE_SLACK: f64 = 1e-7;
+pub use super::active::CERTIFICATE_SLACK as ACTIVE_SLACK;
 
 /// One constraint in the certificate.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -4,6 +4,7 @@
 //! many starts in parallel, polishes the best with Newton's method on its active set, and
 //! certifies it with multipliers recomputed from the model ([`kkt`]).
 
+pub mod active;
 pub mod kkt;
 pub mod multistart;
 pub mod nlp;
@@ -20,6 +21,7 @@ use serde::Serialize;
 
 use crate::constraints::ConstraintKind;
 use crate::evaluate::Evaluation;
+use crate::problem::limits::{self, MAX_STARTS, SettingsError};
 use crate::problem::{Problem, ProblemError};
 pub use kkt::Certificate;
 use nlp::Nlp;
@@ -53,11 +55,24 @@ impl Default for OptimizeSettings {
 }
 
 impl OptimizeSettings {
-    /// With `starts` starting points (at least 1).
-    pub fn with_starts(mut self, starts: usize) -> Self {
-        self.starts = starts.max(1);
-        self
+    /// Checks every setting against its range: 1 to [`MAX_STARTS`] starts, at least one
+    /// iteration, positive finite tolerances.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        limits::whole("starts", self.starts, 1, MAX_STARTS)?;
+        if self.max_iterations == 0 {
+            let rule = "at least 1";
+            return Err(SettingsError::new("max_iterations", 0, rule));
+        }
+        limits::positive("kkt_tolerance", self.kkt_tolerance)?;
+        limits::positive("feasibility_tolerance", self.feasibility_tolerance)
     }
+
+    /// With `starts` starting points, 1 to [`MAX_STARTS`].
+    pub fn with_starts(mut self, starts: usize) -> Result<Self, SettingsError> {
+        self.starts = starts;
+        self.validate().map(|()| self)
+    }
+
     /// With the seed of the starting design.
     pub fn with_seed(mut self, seed: u64) -> Self {
         self.seed = seed;

@@ -4,27 +4,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::active::ActiveSet;
 use super::nlp::Nlp;
-
-/// Which constraints and bounds are held as equalities.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ActiveSet {
-    /// Constraint indices.
-    pub constraints: Vec<usize>,
-    /// Variables held at their lower bound.
-    pub at_lower: Vec<usize>,
-    /// Variables held at their upper bound.
-    pub at_upper: Vec<usize>,
-}
-
-impl ActiveSet {
-    /// Nothing held.
-    pub const EMPTY: ActiveSet = ActiveSet {
-        constraints: Vec::new(),
-        at_lower: Vec::new(),
-        at_upper: Vec::new(),
-    };
-}
 
 /// Newton on `grad v + J_A' lambda = 0` over the variables off their bounds, `g_A = 0`.
 /// Returns the new point when it converges with the inactive constraints still met and

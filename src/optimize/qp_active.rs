@@ -7,7 +7,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::polish::ActiveSet;
+use super::active::{self, ActiveSet};
 use super::qp::{QpSolution, QpStep};
 
 /// Relative tolerance of the KKT conditions checked on a predicted active set.
@@ -17,16 +17,15 @@ const ACCEPT: f64 = 1e-12;
 const CORRECTIONS: usize = 6;
 
 impl ActiveSet {
-    /// The constraints and step limits a QP solution holds with a positive multiplier (above
-    /// `1e-8` of the largest, as interior-point duals of inactive rows are small, not zero).
+    /// The constraints and step limits a QP solution holds with a clear multiplier (above
+    /// [`QP_MULTIPLIER`](active::QP_MULTIPLIER) of `1 +` the largest).
     pub fn of_solution(qp: &QpSolution) -> Self {
         let (ml, mu) = &qp.bound_multipliers;
-        let big = 1e-8 * (1.0 + qp.multipliers.amax().max(ml.amax()).max(mu.amax()));
-        let above = |v: &DVector<f64>| (0..v.len()).filter(|&i| v[i] > big).collect();
+        let level = active::clear_level(active::QP_MULTIPLIER, &[&qp.multipliers, ml, mu]);
         ActiveSet {
-            constraints: above(&qp.multipliers),
-            at_lower: above(ml),
-            at_upper: above(mu),
+            constraints: active::above(&qp.multipliers, level),
+            at_lower: active::above(ml, level),
+            at_upper: active::above(mu, level),
         }
     }
 }

@@ -6,9 +6,10 @@
 use argmin::core::{Executor, State};
 use nalgebra::DVector;
 
+use super::active::{self, ActiveSet, Multipliers};
 use super::kkt::{self, Certificate};
 use super::nlp::Nlp;
-use super::polish::{self, ActiveSet};
+use super::polish;
 use super::sqp::{Ending, Sqp, SqpSettings};
 use super::{OptimizeSettings, StartResult};
 
@@ -124,17 +125,12 @@ impl Run {
         let x = &self.point;
         let values = nlp.values(x);
         let (lambda, (low, high)) = self.solver.multipliers();
-        let big = 1e-7 * (1.0 + lambda.amax().max(low.amax()).max(high.amax()));
-        ActiveSet {
-            constraints: (0..nlp.kinds.len())
-                .filter(|&i| values.slacks[i].abs() < 1e-6 || lambda[i] > big)
-                .collect(),
-            at_lower: (0..nlp.dim())
-                .filter(|&j| x[j] - nlp.lower[j] < 1e-7 || low[j] > big)
-                .collect(),
-            at_upper: (0..nlp.dim())
-                .filter(|&j| nlp.upper[j] - x[j] < 1e-7 || high[j] > big)
-                .collect(),
-        }
+        let m = Multipliers {
+            constraints: lambda,
+            lower: low,
+            upper: high,
+        };
+        let bounds = (&nlp.lower, &nlp.upper);
+        ActiveSet::by_rule(&active::POLISH, x, bounds, &values.slacks, &m)
     }
 }

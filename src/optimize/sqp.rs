@@ -14,9 +14,10 @@ use argmin::core::{
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::Serialize;
 
+use super::active::{self, ActiveSet, Multipliers};
 use super::nlp::{Nlp, SecondOrder};
-use super::polish::ActiveSet;
 use super::qp::{QpError, QpSolution, QpStep};
+use crate::problem::limits::{self, SettingsError};
 
 /// The argmin state of the SQP: parameters and gradients are vectors in log variables.
 pub type SqpState = IterState<DVector<f64>, DVector<f64>, (), DMatrix<f64>, (), f64>;
@@ -37,6 +38,14 @@ pub struct SqpSettings {
     pub step_limit: f64,
     /// The run has converged when the step and the violation are both below this.
     pub step_tolerance: f64,
+}
+
+impl SqpSettings {
+    /// Checks both settings: positive and finite.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        limits::positive("step_limit", self.step_limit)?;
+        limits::positive("step_tolerance", self.step_tolerance)
+    }
 }
 
 impl Default for SqpSettings {
@@ -115,10 +124,8 @@ impl Sqp {
         multipliers: &DVector<f64>,
         jacobian: &DMatrix<f64>,
     ) -> Option<DVector<f64>> {
-        let big = 1e-8 * (1.0 + multipliers.amax());
-        let active: Vec<usize> = (0..multipliers.len())
-            .filter(|&i| multipliers[i] > big)
-            .collect();
+        let level = active::clear_level(active::QP_MULTIPLIER, &[multipliers]);
+        let active = active::above(multipliers, level);
         if active.is_empty() {
             return None;
         }
@@ -150,27 +157,21 @@ impl Sqp {
         }
         let scale = h.amax().max(1.0);
         let g = &so.first.values.slacks;
-        // Interior-point duals of inactive rows are small but not zero: a relative threshold.
-        let big = 1e-8
-            * (1.0
-                + self
-                    .multipliers
-                    .amax()
-                    .max(self.bound_multipliers.0.amax())
-                    .max(self.bound_multipliers.1.amax()));
+        let m = Multipliers {
+            constraints: &self.multipliers,
+            lower: &self.bound_multipliers.0,
+            upper: &self.bound_multipliers.1,
+        };
+        let held = ActiveSet::by_rule(&active::HESSIAN, x, (&nlp.lower, &nlp.upper), g, &m);
         // sum a*a'/|a|^2 over the constraints and bounds that look active.
         let mut normals = DMatrix::zeros(n, n);
-        for i in 0..g.len() {
-            if self.multipliers[i] > big || g[i].abs() < 1e-6 {
-                let a = so.first.jacobian.row(i).transpose();
-                let norm2 = a.norm_squared().max(1e-300);
-                normals += (&a * a.transpose()) / norm2;
-            }
+        for &i in &held.constraints {
+            let a = so.first.jacobian.row(i).transpose();
+            let norm2 = a.norm_squared().max(1e-300);
+            normals += (&a * a.transpose()) / norm2;
         }
         for j in 0..n {
-            let at_lower = x[j] - nlp.lower[j] < 1e-9 || self.bound_multipliers.0[j] > big;
-            let at_upper = nlp.upper[j] - x[j] < 1e-9 || self.bound_multipliers.1[j] > big;
-            if at_lower || at_upper {
+            if held.at_lower.contains(&j) || held.at_upper.contains(&j) {
                 normals[(j, j)] += 1.0;
             }
         }
@@ -202,6 +203,7 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         problem: &mut Problem<Nlp<'_>>,
         state: SqpState,
     ) -> Result<(SqpState, Option<KV>), Error> {
+        self.settings.validate()?;
         let nlp = problem
             .problem
             .as_ref()

@@ -3,6 +3,7 @@
 
 mod design_json;
 pub mod error;
+pub mod limits;
 pub mod magnitudes;
 mod raw;
 mod read;
@@ -12,8 +13,9 @@ pub mod simulation;
 use std::path::Path;
 
 pub use error::{LoadError, Location, ProblemError};
+pub use limits::SettingsError;
 use raw::RawProblem;
-pub use simulation::{Damping, DampingModel, SettingsError, SimulationSettings};
+pub use simulation::{Damping, DampingModel, SimulationSettings};
 
 use crate::model::{Design, LegModel, Variable};
 

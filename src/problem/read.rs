@@ -3,6 +3,7 @@
 
 use toml::Value;
 
+use super::limits;
 use super::raw::{self, Item, RawProblem, RawVariables};
 use super::{Bounds, Constraints, Location, Problem, ProblemError, Range};
 use crate::materials::{self, Metal, Piezo};
@@ -127,7 +128,7 @@ impl Reader<'_> {
             Value::Integer(i) => Err(self.err(
                 item,
                 key,
-                format!("must be a whole number from {low} to {high}, got {i}"),
+                format!("must be {}, got {i}", limits::whole_rule(low, high)),
             )),
             other => Err(self.err(
                 item,
@@ -185,7 +186,7 @@ impl Reader<'_> {
 
         let r = robot.get_ref();
         let legs = match &r.legs {
-            Some(item) => self.integer(item, "robot.legs", 1, 1000)? as u32,
+            Some(item) => self.integer(item, "robot.legs", 1, limits::MAX_LEGS.into())? as u32,
             None => 1,
         };
         let thickness_rule = match &r.thickness_rule {
@@ -223,13 +224,8 @@ impl Reader<'_> {
             "substrate.friction",
             Dimension::DIMENSIONLESS,
         )?;
-        if !(friction > 0.0 && friction < 10.0) {
-            return Err(self.err(
-                friction_item,
-                "substrate.friction",
-                format!("must be in (0, 10), got {friction}"),
-            ));
-        }
+        limits::friction("substrate.friction", friction)
+            .map_err(|e| self.err(friction_item, "substrate.friction", e.message()))?;
 
         let constraints = self.constraints(raw.constraints.as_ref(), &piezo)?;
         let simulation = self.simulation(raw.simulation.as_ref(), friction)?;

@@ -167,7 +167,7 @@ impl Reader<'_> {
                 _ => &s.settle,
             };
             let key = format!("simulation.{}", e.key);
-            let message = format!("must be {}, got {}", e.rule, e.value);
+            let message = e.message();
             match item {
                 Some(i) => self.err(i, &key, message),
                 None => ProblemError::at(self.source, raw.span(), key, message),

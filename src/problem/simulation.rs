@@ -3,6 +3,9 @@
 
 use serde::Serialize;
 
+use super::limits::{self, SettingsError};
+pub use super::limits::{MAX_CYCLES, MAX_MODES};
+
 /// The modal damping ratio: one value, or a range whose two ends and geometric middle are
 /// each simulated, the worst of them counting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -156,10 +159,6 @@ pub struct SimulationSettings {
     pub vertical_tolerance: f64,
 }
 
-/// The most cantilever modes.
-pub const MAX_MODES: usize = 10;
-/// The most periods of one run.
-pub const MAX_CYCLES: usize = 1_000_000;
 /// The default damping ratio.
 pub const DEFAULT_DAMPING: f64 = 0.01;
 
@@ -183,22 +182,6 @@ impl Default for SimulationSettings {
     }
 }
 
-/// A setting out of its range: the key (as in problem files), its value and the rule.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("`{key}` must be {rule}, got {value}")]
-pub struct SettingsError {
-    /// The problem-file key under `[simulation]`.
-    pub key: &'static str,
-    /// The value given.
-    pub value: String,
-    /// What it must be.
-    pub rule: &'static str,
-}
-
-fn friction_ok(x: f64) -> bool {
-    x > 0.0 && x < 10.0
-}
-
 impl SimulationSettings {
     /// The damping ratios simulated, one run each: `damping_ratio`'s cases under the modal
     /// model; one run under Rayleigh damping (its ratio there is reported per run).
@@ -211,59 +194,44 @@ impl SimulationSettings {
 
     /// Checks every setting against its range.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        let fail = |key, value: String, rule| Err(SettingsError { key, value, rule });
-        if !(1..=MAX_MODES).contains(&self.modes) {
-            return fail(
-                "modes",
-                self.modes.to_string(),
-                "a whole number from 1 to 10",
-            );
-        }
+        limits::whole("modes", self.modes, 1, MAX_MODES)?;
         if let Err(rule) = self.damping_ratio.check() {
-            return fail("damping_ratio", self.damping_ratio.to_string(), rule);
+            return Err(SettingsError::new(
+                "damping_ratio",
+                self.damping_ratio,
+                rule,
+            ));
         }
         // the library also takes an infinite static friction: a pinned tip
-        if !(friction_ok(self.static_friction) || self.static_friction == f64::INFINITY) {
-            return fail(
-                "static_friction",
-                self.static_friction.to_string(),
-                "in (0, 10)",
-            );
+        if self.static_friction != f64::INFINITY {
+            limits::friction("static_friction", self.static_friction)?;
         }
-        if !friction_ok(self.kinetic_friction) {
-            return fail(
-                "kinetic_friction",
-                self.kinetic_friction.to_string(),
-                "in (0, 10)",
-            );
-        }
+        limits::friction("kinetic_friction", self.kinetic_friction)?;
         if self.kinetic_friction > self.static_friction {
-            return fail(
+            let rule = "at most the static friction";
+            return Err(SettingsError::new(
                 "kinetic_friction",
-                self.kinetic_friction.to_string(),
-                "at most the static friction",
-            );
+                self.kinetic_friction,
+                rule,
+            ));
         }
-        let cycles_ok = |c: usize| (1..=MAX_CYCLES).contains(&c);
-        if let Some(c) = self.cycles.filter(|&c| !cycles_ok(c)) {
-            return fail("cycles", c.to_string(), "a whole number from 1 to 1000000");
+        if let Some(c) = self.cycles {
+            limits::whole("cycles", c, 1, MAX_CYCLES)?;
         }
-        if !cycles_ok(self.max_cycles) {
-            return fail(
-                "max_cycles",
-                self.max_cycles.to_string(),
-                "a whole number from 1 to 1000000",
-            );
-        }
+        limits::whole("max_cycles", self.max_cycles, 1, MAX_CYCLES)?;
         if !(self.settle > 0.0 && self.settle < 1.0) {
-            return fail("settle", self.settle.to_string(), "in (0, 1)");
+            return Err(SettingsError::new("settle", self.settle, "in (0, 1)"));
         }
         if let Err((key, value, rule)) = self.damping_model.check() {
-            return fail(key, value, rule);
+            return Err(SettingsError::new(key, value, rule));
         }
         if !(self.vertical_tolerance >= 1e-14 && self.vertical_tolerance <= 1e-3) {
-            let value = self.vertical_tolerance.to_string();
-            return fail("vertical_tolerance", value, "in [1e-14, 1e-3]");
+            let value = self.vertical_tolerance;
+            return Err(SettingsError::new(
+                "vertical_tolerance",
+                value,
+                "in [1e-14, 1e-3]",
+            ));
         }
         Ok(())
     }

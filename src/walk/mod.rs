@@ -27,6 +27,7 @@ use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
 use crate::optimize::kkt::End;
 use crate::optimize::{OptimizeSettings, Status};
+use crate::problem::limits::{self, MAX_STARTS, SettingsError};
 use crate::problem::{Problem, ProblemError};
 use crate::simulate::SimulationSettings;
 use crate::simulate::report::SimulationReport;
@@ -73,7 +74,10 @@ impl Default for WalkSettings {
             max_iterations: 60,
             max_confirmations: 8,
             hops: 128,
-            formula: OptimizeSettings::default().with_starts(8),
+            formula: OptimizeSettings {
+                starts: 8,
+                ..OptimizeSettings::default()
+            },
         }
     }
 }
@@ -82,6 +86,23 @@ impl Default for WalkSettings {
 /// (0.15: about 16%). The simulated speed is rugged on that scale: resonances of the free
 /// vibration make neighbouring basins that a compass search from one side does not cross.
 pub const HOP_RADIUS: f64 = 0.15;
+
+impl WalkSettings {
+    /// Checks every setting against its range (no spread starts is allowed: the ladder and
+    /// the designs near are then the only starts), and the ladder's formula settings.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        limits::whole("starts", self.starts, 0, MAX_STARTS)?;
+        limits::whole("local_searches", self.local_searches, 1, MAX_STARTS)?;
+        limits::whole("hops", self.hops, 0, MAX_STARTS)?;
+        limits::positive("initial_step", self.initial_step)?;
+        limits::positive("poll_step", self.poll_step)?;
+        limits::positive("gain_tolerance", self.gain_tolerance)?;
+        if self.max_iterations == 0 {
+            return Err(SettingsError::new("max_iterations", 0, "at least 1"));
+        }
+        self.formula.validate()
+    }
+}
 
 /// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 64
 /// periods, unless the problem fixes the count.
@@ -197,6 +218,9 @@ pub enum WalkError {
     /// No start met the constraints.
     #[error("no feasible design found: {0}")]
     Infeasible(String),
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 /// The start indices of the best `count` distinct finite values (ties to the lower index).
@@ -295,6 +319,8 @@ pub fn optimize_near(
     progress: &(dyn Fn() + Sync),
 ) -> Result<WalkOptimum, WalkError> {
     let clock = Instant::now();
+    w.validate()?;
+    settings.validate()?;
     let bounds = problem.require_bounds()?;
     let search = Objective::new(problem, bounds, search_settings(settings));
     let exact = Objective::new(problem, bounds, *settings);
