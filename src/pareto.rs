@@ -104,15 +104,6 @@ pub enum ParetoError {
     Settings(#[from] SettingsError),
 }
 
-impl From<StudyError> for ParetoError {
-    fn from(e: StudyError) -> Self {
-        match e {
-            StudyError::Problem(e) => ParetoError::Problem(e),
-            StudyError::Settings(e) => ParetoError::Settings(e),
-        }
-    }
-}
-
 fn point(tau: f64, o: &Optimum) -> FrontPoint {
     FrontPoint {
         tau,
@@ -298,7 +289,8 @@ pub fn simulated_front(
         if let Some(prev) = candidates.last() {
             near.push(prev.answer.evaluation.design.to_design());
         }
-        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)?;
+        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)
+            .map_err(StudyError::into_error::<ParetoError>)?;
         progress();
         if answer.solved() {
             candidates.push(SimulatedPoint {

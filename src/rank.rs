@@ -40,15 +40,6 @@ pub enum RankError {
     Settings(#[from] SettingsError),
 }
 
-impl From<StudyError> for RankError {
-    fn from(e: StudyError) -> Self {
-        match e {
-            StudyError::Problem(e) => RankError::Problem(e),
-            StudyError::Settings(e) => RankError::Settings(e),
-        }
-    }
-}
-
 /// Optimises `problem` for each pair of the listed materials (all of the library when the
 /// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
 /// held to its own piezo's field limit from the library, unless the problem file sets
@@ -126,7 +117,8 @@ pub fn rank(
                 answer,
             })
         })
-        .collect::<Result<_, StudyError>>()?;
+        .collect::<Result<_, StudyError>>()
+        .map_err(StudyError::into_error::<RankError>)?;
     sort(&mut out);
     if let Optimiser::Simulation(_) = optimiser {
         let lead = out.len().min(FULL_SEARCHES);
@@ -136,7 +128,8 @@ pub fn rank(
                 let p = pair_problem(&r.piezo, &r.metal);
                 r.answer = study::solve(&p, optimiser, &[])?;
                 Ok(())
-            })?;
+            })
+            .map_err(StudyError::into_error::<RankError>)?;
         sort(&mut out);
     }
     Ok(out)

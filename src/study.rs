@@ -126,6 +126,16 @@ pub enum StudyError {
     Settings(#[from] SettingsError),
 }
 
+impl StudyError {
+    /// As a study's own error, which has a variant for each of these.
+    pub fn into_error<E: From<ProblemError> + From<SettingsError>>(self) -> E {
+        match self {
+            StudyError::Problem(e) => e.into(),
+            StudyError::Settings(e) => e.into(),
+        }
+    }
+}
+
 /// Optimises `problem` with `optimiser`; the simulation model also starts from `near`. A
 /// problem the simulation model finds infeasible answers with status `infeasible` and the
 /// formula's least-violating design.

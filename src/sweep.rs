@@ -60,15 +60,6 @@ pub enum SweepError {
     Settings(#[from] SettingsError),
 }
 
-impl From<StudyError> for SweepError {
-    fn from(e: StudyError) -> Self {
-        match e {
-            StudyError::Problem(e) => SweepError::Problem(e),
-            StudyError::Settings(e) => SweepError::Settings(e),
-        }
-    }
-}
-
 /// A settings rule as a sweep value's reason: `must be RULE`.
 fn rule(e: &SettingsError) -> String {
     format!("must be {}", e.rule)
@@ -305,7 +296,7 @@ pub fn sweep(
                     .map(|a| a.evaluation.design.to_design())
                     .into_iter()
                     .collect();
-                out.push(study::solve(p, o, &near)?);
+                out.push(study::solve(p, o, &near).map_err(StudyError::into_error::<SweepError>)?);
                 progress();
             }
             study::backward_pass(&problems, &mut out, o);
