@@ -4,7 +4,7 @@ use rayon::prelude::*;
 
 use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
-use crate::problem::{Problem, ProblemError};
+use crate::problem::{Problem, ProblemError, SettingsError};
 use crate::study::{self, Answer, Optimiser, StudyError};
 
 /// Pairs that the simulation model searches in full after screening all of them.
@@ -35,6 +35,9 @@ pub enum RankError {
         /// the name
         name: String,
     },
+    /// A setting is out of its range.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
 }
 
 /// Optimises `problem` for each pair of the listed materials (all of the library when the
@@ -115,7 +118,7 @@ pub fn rank(
             })
         })
         .collect::<Result<_, StudyError>>()
-        .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+        .map_err(StudyError::into_error::<RankError>)?;
     sort(&mut out);
     if let Optimiser::Simulation(_) = optimiser {
         let lead = out.len().min(FULL_SEARCHES);
@@ -126,7 +129,7 @@ pub fn rank(
                 r.answer = study::solve(&p, optimiser, &[])?;
                 Ok(())
             })
-            .map_err(|StudyError::Problem(e)| RankError::Problem(e))?;
+            .map_err(StudyError::into_error::<RankError>)?;
         sort(&mut out);
     }
     Ok(out)
