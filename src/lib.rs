@@ -66,6 +66,7 @@ pub mod check;
 pub mod constraints;
 pub mod continuation;
 pub mod evaluate;
+pub mod front_end;
 pub mod materials;
 pub mod model;
 pub mod optimize;

@@ -132,6 +132,61 @@ pub fn rank(
     Ok(out)
 }
 
+/// One row of a ranking: a library pair, or the problem's own (marked, ranked with the rest).
+#[derive(Debug, Clone)]
+pub struct RankRow {
+    /// The pair and its optimum.
+    pub ranked: Ranked,
+    /// Whether it is the problem's own pair rather than a library one.
+    pub own: bool,
+}
+
+/// The problem's own materials optimised as they stand (validated as [`rank`] validates).
+fn own_pair(
+    problem: &Problem,
+    optimiser: &Optimiser,
+    validate: bool,
+) -> Result<RankRow, StudyError> {
+    let mut answer = study::solve(problem, optimiser, &[])?;
+    if validate {
+        study::validate_all(&mut [(problem, &mut answer)]);
+    }
+    let ranked = Ranked {
+        piezo: problem.model.piezo.clone(),
+        metal: problem.model.metal.clone(),
+        answer,
+    };
+    Ok(RankRow { ranked, own: true })
+}
+
+/// [`rank`] of the library pairs with the problem's own pair among them, fastest first (a
+/// stable sort: the own pair after an equally fast library pair); `progress` is called once
+/// more, as the own pair ends.
+pub fn rank_with_own(
+    problem: &Problem,
+    piezos: &[String],
+    metals: &[String],
+    optimiser: &Optimiser,
+    validate: bool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<RankRow>, RankError> {
+    let (library, own) = rayon::join(
+        || rank(problem, piezos, metals, optimiser, validate, progress),
+        || {
+            let own = own_pair(problem, optimiser, validate);
+            progress();
+            own
+        },
+    );
+    let mut rows: Vec<RankRow> = library?
+        .into_iter()
+        .map(|ranked| RankRow { ranked, own: false })
+        .collect();
+    rows.push(own.map_err(|StudyError::Problem(e)| RankError::Problem(e))?);
+    rows.sort_by(|a, b| order_key(&b.ranked).total_cmp(&order_key(&a.ranked)));
+    Ok(rows)
+}
+
 /// Fastest first, infeasible pairs last; a stable sort, so equal speeds keep library order.
 fn sort(out: &mut [Ranked]) {
     out.sort_by(|a, b| order_key(b).total_cmp(&order_key(a)));

@@ -61,7 +61,7 @@ impl Run {
 
 /// `materials --json`.
 pub fn materials() -> Value {
-    json!({ "piezos": stickslip::materials::piezos(), "metals": stickslip::materials::metals() })
+    stickslip::front_end::materials_json()
 }
 
 /// `evaluate --json` of `design`; with `settings`, the simulation's verdict too.
@@ -187,7 +187,7 @@ fn pareto_failure(e: ParetoError) -> Failure {
     }
 }
 
-/// `rank --json` (default model: simulation); the problem's `[simulation]` is the study's.
+/// `rank --json` (default model: simulation), the problem's own pair among the library's; the problem's `[simulation]` is the study's.
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
@@ -195,12 +195,11 @@ pub fn rank(
     run: &Run,
 ) -> Result<Value, Failure> {
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
-    let ranked = rank::rank(problem, piezos, metals, &optimiser, run.validate, &|| {}).map_err(
-        |e| match e {
+    let ranked = rank::rank_with_own(problem, piezos, metals, &optimiser, run.validate, &|| {})
+        .map_err(|e| match e {
             rank::RankError::Problem(e) => Failure::Problem(e),
             e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
-        },
-    )?;
+        })?;
     Ok(report::study::ranking_json(optimiser.model(), &ranked))
 }
 

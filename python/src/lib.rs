@@ -13,6 +13,7 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use stickslip::front_end::{TrajectoryError, trajectory_fits};
 use stickslip::problem::Problem;
 use stickslip::simulate::report as simulation;
 use stickslip::units::Dimension;
@@ -25,11 +26,8 @@ use options::Options;
 #[pyclass(name = "Problem", module = "stickslip._native", frozen)]
 struct NativeProblem {
     problem: Problem,
-}
-
-/// A document as a Python object.
-fn document<'py>(py: Python<'py>, v: PyResult<serde_json::Value>) -> PyResult<Bound<'py, PyAny>> {
-    to_python(py, &v?)
+    /// The file it was read from, as given (`None`: from TOML text).
+    file: Option<String>,
 }
 
 #[pymethods]
@@ -38,8 +36,9 @@ impl NativeProblem {
     #[staticmethod]
     fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         let loaded = py.detach(|| Problem::from_file(&path));
+        let file = Some(path.display().to_string());
         loaded
-            .map(|problem| NativeProblem { problem })
+            .map(|problem| NativeProblem { problem, file })
             .map_err(|e| failure::load_error(py, e))
     }
 
@@ -47,7 +46,10 @@ impl NativeProblem {
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str, name: &str) -> PyResult<Self> {
         Problem::from_toml(text, name)
-            .map(|problem| NativeProblem { problem })
+            .map(|problem| NativeProblem {
+                problem,
+                file: None,
+            })
             .map_err(|e| Failure::Problem(e).into_pyerr(py))
     }
 
@@ -66,7 +68,7 @@ impl NativeProblem {
             .then(|| o.simulation(&self.problem))
             .transpose()?;
         let problem = self.problem.clone();
-        document(
+        self.document(
             py,
             run::run(py, o.threads()?, move || {
                 commands::evaluate(&problem, &design, settings.as_ref())
@@ -78,7 +80,7 @@ impl NativeProblem {
         let (py, o) = (opts.py(), Options::new(opts));
         let (settings, r) = (o.simulation(&self.problem)?, o.run()?);
         let problem = self.problem.clone();
-        document(
+        self.document(
             py,
             run::run(py, o.threads()?, move || {
                 commands::optimize(&problem, &settings, &r)
@@ -97,7 +99,7 @@ impl NativeProblem {
             },
         };
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(
+        self.document(
             py,
             run::run(py, o.threads()?, move || {
                 commands::pareto(&problem, points, range, &r)
@@ -109,7 +111,7 @@ impl NativeProblem {
         let (py, o) = (opts.py(), Options::new(opts));
         let (piezos, metals) = (o.texts("piezos")?, o.texts("metals")?);
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(
+        self.document(
             py,
             run::run(py, o.threads()?, move || {
                 commands::rank(&problem, &piezos, &metals, &r)
@@ -136,7 +138,7 @@ impl NativeProblem {
             optimize: o.flag("optimize", false)?,
         };
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
-        document(
+        self.document(
             py,
             run::run(py, o.threads()?, move || {
                 commands::sweep(&problem, &req, &r)
@@ -154,7 +156,16 @@ impl NativeProblem {
         let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
         let keep = o.flag("trajectory", true)?;
         if keep {
-            trajectory_fits(&self.problem, &design, &settings).map_err(|f| f.into_pyerr(py))?;
+            trajectory_fits(&self.problem, &design, &settings).map_err(|e| {
+                match e {
+                    TrajectoryError::Simulation(e) => Failure::simulation(e),
+                    e => Failure::input(
+                        Some("trajectory"),
+                        format!("{e}: use fewer cycles or max_cycles, or trajectory=False"),
+                    ),
+                }
+                .into_pyerr(py)
+            })?;
         }
         let problem = self.problem.clone();
         let (report, samples) = run::run(py, o.threads()?, move || {
@@ -170,7 +181,7 @@ impl NativeProblem {
         } else {
             py.None().into_bound(py)
         };
-        Ok((to_python(py, &json)?, arrays))
+        Ok((to_python(py, &self.stamp(json))?, arrays))
     }
 
     /// `simulate --frequency-scan A B N --json` of the design.
@@ -191,44 +202,32 @@ impl NativeProblem {
             simulation::frequency_scan(&problem, &design, &settings, low, high, count)
                 .map_err(Failure::simulation)
         })?;
-        to_python(
-            py,
-            &serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?,
-        )
+        let json = serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?;
+        to_python(py, &self.stamp(json))
     }
 }
 
 impl NativeProblem {
+    /// `json` after the problem it answers and the version, as the command line prints it.
+    fn stamp(&self, json: serde_json::Value) -> serde_json::Value {
+        stickslip::front_end::stamped(&self.problem, self.file.as_deref(), json)
+    }
+
+    /// A command's document, stamped, as a Python object.
+    fn document<'py>(
+        &self,
+        py: Python<'py>,
+        v: PyResult<serde_json::Value>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.stamp(v?))
+    }
+
     /// The problem of a study: its `[simulation]` overridden by the arguments.
     fn study_problem(&self, o: &Options<'_>) -> PyResult<Problem> {
         let mut problem = self.problem.clone();
         problem.simulation = o.simulation(&self.problem)?;
         Ok(problem)
     }
-}
-
-/// Refuses a trajectory that would not fit in memory: every exact step is a sample.
-fn trajectory_fits(
-    problem: &Problem,
-    design: &stickslip::model::Design<f64>,
-    settings: &stickslip::problem::SimulationSettings,
-) -> Result<(), Failure> {
-    const MAX_SAMPLES: f64 = 5e6;
-    let xi = settings.damping_ratio.cases()[0];
-    let sim = stickslip::simulate::Simulator::new(&problem.model, design, settings, xi)
-        .map_err(Failure::simulation)?;
-    let (stick, slip) = sim.steps_per_half();
-    let cycles = settings.cycles.unwrap_or(settings.max_cycles);
-    let estimate = cycles as f64 * 2.0 * stick.max(slip);
-    if estimate > MAX_SAMPLES {
-        return Err(Failure::input(
-            Some("trajectory"),
-            format!(
-                "would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer cycles or max_cycles, or trajectory=False"
-            ),
-        ));
-    }
-    Ok(())
 }
 
 /// The samples as one numpy array per quantity (SI), and the phase as booleans.
@@ -246,8 +245,13 @@ fn trajectory<'py>(
     out.set_item("body", column(|s| s.body))?;
     out.set_item("centre_of_mass", column(|s| s.centre_of_mass))?;
     out.set_item("friction", column(|s| s.friction))?;
-    let slipping: Vec<bool> = samples.iter().map(|s| s.slipping).collect();
-    out.set_item("slipping", slipping.into_pyarray(py))?;
+    out.set_item("normal_force", column(|s| s.normal_force))?;
+    out.set_item("tip_height", column(|s| s.tip_height))?;
+    let flags = |f: fn(&stickslip::simulate::Sample) -> bool| {
+        samples.iter().map(f).collect::<Vec<bool>>().into_pyarray(py)
+    };
+    out.set_item("slipping", flags(|s| s.slipping))?;
+    out.set_item("flying", flags(|s| s.flying))?;
     Ok(out)
 }
 

@@ -6,7 +6,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use stickslip::model::{Design, ThicknessRule, Variable};
-use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
+use stickslip::front_end::SimulationOverrides;
+use stickslip::problem::{Damping, DampingModel, Problem, SimulationSettings, SpeedModel};
 use stickslip::units::{Dimension, parse_quantity};
 
 use crate::commands::Run;
@@ -115,42 +116,79 @@ impl<'py> Options<'py> {
         })
     }
 
-    /// The problem's `[simulation]` with the arguments' overrides, checked once by
-    /// [`SimulationSettings::validate`] (the command line's simulation flags).
+    /// The problem's `[simulation]` with the arguments' overrides, by the command line's
+    /// rules ([`SimulationOverrides::apply`]).
     pub fn simulation(&self, problem: &Problem) -> PyResult<SimulationSettings> {
-        let mut s = problem.simulation;
-        if let Some(m) = self.count("modes", 1..=10)? {
-            s.modes = m as usize;
-        }
-        if let Some(d) = self.get("damping_ratio")? {
-            s.damping_ratio = match d.extract::<f64>() {
-                Ok(x) => Damping::Ratio(x),
-                Err(_) => Damping::Range(d.extract::<[f64; 2]>()?),
-            };
-        }
-        let kinetic = self.number("kinetic_friction")?;
-        if let Some(x) = self.number("static_friction")? {
-            s.static_friction = x;
-            if kinetic.is_none() {
-                s.kinetic_friction = s.kinetic_friction.min(x);
+        let count = |key, high| Ok::<_, PyErr>(self.count(key, 1..=high)?.map(|n| n as usize));
+        let overrides = SimulationOverrides {
+            modes: count("modes", 10)?,
+            damping_ratio: self.damping_ratio()?,
+            damping_model: self.damping_model(&problem.simulation.damping_model)?,
+            static_friction: self.number("static_friction")?,
+            kinetic_friction: self.number("kinetic_friction")?,
+            cycles: count("cycles", 1_000_000)?,
+            max_cycles: count("max_cycles", 1_000_000)?,
+            settle: self.number("settle")?,
+            require_settled: self.flag("require_settled", false)?,
+            vertical: self.flag("vertical", false)?,
+        };
+        overrides
+            .apply(&problem.simulation)
+            .map_err(|e| self.bad(e.key, format!("must be {}, got {}", e.rule, e.value)))
+    }
+
+    /// `damping_ratio`: a ratio, or a `(low, high)` range.
+    fn damping_ratio(&self) -> PyResult<Option<Damping>> {
+        let Some(d) = self.get("damping_ratio")? else {
+            return Ok(None);
+        };
+        Ok(Some(match d.extract::<f64>() {
+            Ok(x) => Damping::Ratio(x),
+            Err(_) => Damping::Range(d.extract::<[f64; 2]>()?),
+        }))
+    }
+
+    /// `damping_model` (`"modal"` or `"rayleigh"`) with `rayleigh_ratios` and
+    /// `rayleigh_frequencies`; a pair not given is the file's (`file`), when it has one.
+    fn damping_model(&self, file: &DampingModel) -> PyResult<Option<DampingModel>> {
+        let name = self.text("damping_model")?;
+        let ratios = self.pair("rayleigh_ratios", Dimension::DIMENSIONLESS)?;
+        let frequencies = self.pair("rayleigh_frequencies", Dimension::FREQUENCY)?;
+        let rayleigh = ratios.is_some() || frequencies.is_some();
+        match name.as_deref() {
+            None if !rayleigh => return Ok(None),
+            Some("modal") if rayleigh => {
+                return Err(self.bad("damping_model", "\"modal\" takes no rayleigh_ratios or rayleigh_frequencies"));
+            }
+            Some("modal") => return Ok(Some(DampingModel::Modal)),
+            None | Some("rayleigh") => {}
+            Some(other) => {
+                return Err(self.bad("damping_model", format!("must be \"modal\" or \"rayleigh\", got {other:?}")));
             }
         }
-        if let Some(x) = kinetic {
-            s.kinetic_friction = x;
+        let (file_ratios, file_frequencies) = match *file {
+            DampingModel::Rayleigh { ratios, frequencies } => (Some(ratios), Some(frequencies)),
+            DampingModel::Modal => (None, None),
+        };
+        let needed = |key: &str| self.bad(key, "is required with damping_model=\"rayleigh\" (the problem has none)");
+        Ok(Some(DampingModel::Rayleigh {
+            ratios: ratios.or(file_ratios).ok_or_else(|| needed("rayleigh_ratios"))?,
+            frequencies: frequencies
+                .or(file_frequencies)
+                .ok_or_else(|| needed("rayleigh_frequencies"))?,
+        }))
+    }
+
+    /// Two quantities of `dimension` (SI numbers or texts with units).
+    fn pair(&self, key: &str, dimension: Dimension) -> PyResult<Option<[f64; 2]>> {
+        let Some(v) = self.get(key)? else {
+            return Ok(None);
+        };
+        let items: Vec<Bound<'py, PyAny>> = v.extract()?;
+        match items.as_slice() {
+            [a, b] => Ok(Some([quantity(a, key, dimension)?, quantity(b, key, dimension)?])),
+            _ => Err(self.bad(key, format!("must be two values, got {}", items.len()))),
         }
-        if let Some(c) = self.count("cycles", 1..=1_000_000)? {
-            s.cycles = Some(c as usize);
-        }
-        if let Some(c) = self.count("max_cycles", 1..=1_000_000)? {
-            s.max_cycles = c as usize;
-        }
-        if let Some(x) = self.number("settle")? {
-            s.settle = x;
-        }
-        s.require_settled |= self.flag("require_settled", false)?;
-        s.validate()
-            .map_err(|e| self.bad(e.key, format!("must be {}, got {}", e.rule, e.value)))?;
-        Ok(s)
     }
 
     /// The design to evaluate or simulate: `design`'s values (SI numbers or texts with

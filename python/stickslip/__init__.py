@@ -19,7 +19,15 @@ Simulation keywords, accepted wherever a design is simulated, each overriding th
 ``(low, high)``: both ends and the geometric middle are simulated and the worst counts),
 ``static_friction``, ``kinetic_friction``, ``cycles`` (a fixed number of periods),
 ``max_cycles``, ``settle`` (relative spread of the last steps that counts as settled),
-``require_settled``. ``threads`` is the number of worker threads (default: all cores).
+``require_settled``, ``vertical`` (simulate the tip's vertical motion: the normal force of
+the bending leg, lift-off, flight and touchdown), ``damping_model`` (``"modal"`` or
+``"rayleigh"``) with ``rayleigh_ratios`` ``(xi1, xi2)`` and ``rayleigh_frequencies``
+``(f1, f2)`` (Hz, or texts with units); a ``damping_ratio`` is the modal model's and
+replaces the file's damping of either model. ``threads`` is the number of worker threads
+(default: all cores).
+
+Every document starts, as the command line's, with ``problem`` (``name``, and ``file`` as
+given to :meth:`Problem.load`, ``None`` from :meth:`Problem.from_toml`) and ``version``.
 """
 
 from __future__ import annotations
@@ -126,7 +134,8 @@ class Simulation(Result):
     """A time-domain simulation: the ``simulate --json`` report (``simulated``,
     ``analytic``, ``settled``, ...) and the trajectory as arrays in SI: ``time`` (s),
     ``voltage`` (V), ``tip`` and ``body`` positions (m), ``centre_of_mass`` (m),
-    ``friction`` (N), ``slipping`` (bool). Each exact step is a sample (the worst damping
+    ``friction`` (N), ``normal_force`` (N), ``tip_height`` (m), ``slipping`` and ``flying``
+    (bool). Each exact step is a sample (the worst damping
     case's, with a range)."""
 
     def __init__(self, document: Dict[str, Any], arrays: Optional[Dict[str, np.ndarray]]) -> None:
@@ -145,6 +154,12 @@ class Simulation(Result):
     centre_of_mass = property(lambda self: self._array("centre_of_mass"), doc="Centre of mass, m.")
     friction = property(lambda self: self._array("friction"), doc="Friction force on the tip, N.")
     slipping = property(lambda self: self._array("slipping"), doc="Whether the tip slips.")
+    flying = property(lambda self: self._array("flying"),
+                      doc="Whether the tip is off the floor (always False without ``vertical``).")
+    normal_force = property(lambda self: self._array("normal_force"),
+                            doc="Normal force of the floor on the tip, N.")
+    tip_height = property(lambda self: self._array("tip_height"),
+                          doc="Tip height above the floor, m (0 without ``vertical``).")
 
 
 def _options(given: Dict[str, Any]) -> Dict[str, Any]:
@@ -182,7 +197,10 @@ class Problem:
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                  static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
                  cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-                 settle: Optional[float] = None, threads: Optional[int] = None) -> Result:
+                 settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, threads: Optional[int] = None) -> Result:
         """Performance and constraints of a design (``evaluate --json``): ``design``,
         ``performance``, ``constraints``, ``feasible``, and with ``validate`` the
         simulation's ``validation`` (verdict). ``design`` is a dict of design variables in
@@ -195,7 +213,10 @@ class Problem:
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                  static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
                  cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-                 settle: Optional[float] = None, require_settled: bool = False) -> Result:
+                 settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, require_settled: bool = False) -> Result:
         """The fastest design under every constraint (``optimize --json``): ``model``
         ``"simulation"`` (default, or the file's ``[optimize] model``) maximises the
         simulated speed, ``"formula"`` the closed-form one with its KKT certificate.
@@ -210,7 +231,10 @@ class Problem:
                modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
                cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-               settle: Optional[float] = None, require_settled: bool = False) -> Front:
+               settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, require_settled: bool = False) -> Front:
         """The front of speed against roughness tolerance ``mu_max`` (``pareto --json``),
         of the formula (default) or the simulated speed (``model="simulation"``, minutes).
         Raises :class:`InfeasibleError` when no design is feasible."""
@@ -222,9 +246,13 @@ class Problem:
              modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
              static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
              cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-             settle: Optional[float] = None, require_settled: bool = False) -> Result:
+             settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, require_settled: bool = False) -> Result:
         """The problem optimised for every piezo-and-metal pair of the library (or of
-        ``piezos`` x ``metals``), fastest first (``rank --json``): ``model``, ``ranking``."""
+        ``piezos`` x ``metals``) and for the problem's own pair, fastest first (``rank --json``):
+        ``model``, ``ranking`` (each row's ``own`` marks the problem's own pair)."""
         return Result(self._native.rank(_options(locals())))
 
     def sweep(self, param: str, from_: Quantity, to: Quantity, *, steps: int = 21,
@@ -233,7 +261,10 @@ class Problem:
               modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
               static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
               cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-              settle: Optional[float] = None, require_settled: bool = False) -> Result:
+              settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, require_settled: bool = False) -> Result:
         """One parameter moved from ``from_`` to ``to`` (SI, or texts with units such as
         ``"1 g"``) in ``steps`` values (``sweep --json``): the fixed design, or with
         ``optimize=True`` the optimum at each value. Parameters: friction, body_mass, legs,
@@ -247,7 +278,10 @@ class Problem:
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                  static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
                  cycles: Optional[int] = None, max_cycles: Optional[int] = None,
-                 settle: Optional[float] = None, threads: Optional[int] = None) -> Simulation:
+                 settle: Optional[float] = None, vertical: bool = False,
+                 damping_model: Optional[str] = None,
+                 rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                 rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None, threads: Optional[int] = None) -> Simulation:
         """The time-domain simulation of a design from rest (``simulate --json``), with the
         trajectory as arrays unless ``trajectory=False``. ``design`` as for
         :meth:`evaluate`; default: the problem's ``[design]``."""
@@ -260,6 +294,9 @@ class Problem:
                        static_friction: Optional[float] = None,
                        kinetic_friction: Optional[float] = None, cycles: Optional[int] = None,
                        max_cycles: Optional[int] = None, settle: Optional[float] = None,
+                       vertical: bool = False, damping_model: Optional[str] = None,
+                       rayleigh_ratios: Optional[Tuple[float, float]] = None,
+                       rayleigh_frequencies: Optional[Tuple[Quantity, Quantity]] = None,
                        threads: Optional[int] = None) -> Result:
         """Simulated speed against drive frequency beside the formula's, ``count``
         frequencies from ``low`` to ``high`` (``simulate --frequency-scan --json``):

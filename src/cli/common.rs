@@ -4,6 +4,7 @@ use std::path::Path;
 
 use anyhow::Context;
 
+use stickslip::front_end::{self, SimulationOverrides};
 use stickslip::optimize::OptimizeSettings;
 use stickslip::problem::{Damping, Problem, SimulationSettings, SpeedModel};
 use stickslip::report::{self};
@@ -101,47 +102,29 @@ fn damping(text: &str) -> Result<Damping, Failure> {
     }
 }
 
-/// The problem's `[simulation]` with the command line's overrides, checked once by
-/// [`SimulationSettings::validate`].
+/// The problem's `[simulation]` with the command line's overrides
+/// ([`SimulationOverrides::apply`]).
 pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationSettings, Failure> {
-    let mut s = problem.simulation;
-    if let Some(m) = a.modes {
-        s.modes = m as usize;
-    }
-    if let Some(x) = &a.damping_ratio {
-        // a modal ratio from the command line replaces the file's damping, of either model
-        s.damping_ratio = damping(x)?;
-        s.damping_model = stickslip::problem::DampingModel::Modal;
-    }
-    if let Some(x) = a.static_friction {
-        s.static_friction = x;
-        if a.kinetic_friction.is_none() {
-            s.kinetic_friction = s.kinetic_friction.min(x);
-        }
-    }
-    if let Some(x) = a.kinetic_friction {
-        s.kinetic_friction = x;
-    }
-    if let Some(c) = a.cycles {
-        s.cycles = Some(c as usize);
-    }
-    if let Some(c) = a.max_cycles {
-        s.max_cycles = c as usize;
-    }
-    if let Some(x) = a.settle {
-        s.settle = x;
-    }
-    s.require_settled |= a.require_settled;
-    s.vertical |= a.vertical;
-    s.validate().map_err(|e| {
+    let overrides = SimulationOverrides {
+        modes: a.modes.map(|m| m as usize),
+        damping_ratio: a.damping_ratio.as_deref().map(damping).transpose()?,
+        damping_model: None,
+        static_friction: a.static_friction,
+        kinetic_friction: a.kinetic_friction,
+        cycles: a.cycles.map(|c| c as usize),
+        max_cycles: a.max_cycles.map(|c| c as usize),
+        settle: a.settle,
+        require_settled: a.require_settled,
+        vertical: a.vertical,
+    };
+    overrides.apply(&problem.simulation).map_err(|e| {
         Failure::input(anyhow::anyhow!(
             "--{} must be {}, got {}",
             e.key.replace('_', "-"),
             e.rule,
             e.value
         ))
-    })?;
-    Ok(s)
+    })
 }
 
 pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> String {
@@ -318,21 +301,9 @@ pub fn verdict_exit<'a>(
     }
 }
 
-/// `json` after the problem it answers (`{"name", "file"}`) and the tool's version.
+/// `json` after the problem it answers and the tool's version ([`front_end::stamped`]).
 pub fn stamped(problem: &Problem, path: &Path, json: serde_json::Value) -> serde_json::Value {
-    let mut out = serde_json::json!({
-        "problem": {"name": problem.name, "file": path.display().to_string()},
-        "version": env!("CARGO_PKG_VERSION"),
-    });
-    match json {
-        serde_json::Value::Object(map) => {
-            for (k, v) in map {
-                out[k] = v;
-            }
-        }
-        other => out["result"] = other,
-    }
-    out
+    front_end::stamped(problem, Some(&path.display().to_string()), json)
 }
 
 /// The design a command evaluates: that of `--design FILE.json` (an `optimize` JSON), else

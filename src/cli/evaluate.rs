@@ -3,7 +3,6 @@
 use std::path::Path;
 
 use anyhow::Context;
-use serde_json::json;
 
 use stickslip::evaluate::Evaluation;
 use stickslip::materials;
@@ -17,17 +16,7 @@ pub fn materials(as_json: bool) -> Result<u8, Failure> {
     let piezos = materials::piezos();
     let metals = materials::metals();
     if as_json {
-        let metals: Vec<serde_json::Value> = metals
-            .iter()
-            .map(|m| {
-                let mut j = json!(m);
-                j["aliases"] = json!(materials::metal_aliases(&m.name));
-                j
-            })
-            .collect();
-        emit(&json_text(&json!({
-            "version": env!("CARGO_PKG_VERSION"), "piezos": piezos, "metals": metals
-        })));
+        emit(&json_text(&stickslip::front_end::materials_json()));
         return Ok(EXIT_OK);
     }
     let mut s = String::from("piezo ceramics\n");

@@ -3,39 +3,15 @@
 
 use std::path::Path;
 
-use serde_json::json;
 
 use stickslip::problem::SpeedModel;
+use stickslip::rank::RankRow;
 use stickslip::report::study::{ANSWER_COLUMNS, answer_cells, verdict_cell};
 use stickslip::report::{self, plot};
 
 use super::common::*;
 use super::studies::Study;
 use super::{Failure, Outputs, emit};
-
-/// One row of a ranking: a library pair, or the file's own (marked, ranked with the rest).
-struct RankRow {
-    ranked: stickslip::rank::Ranked,
-    own: bool,
-}
-
-/// The file's own materials optimised as they stand, as a ranking row.
-fn own_pair(
-    problem: &stickslip::problem::Problem,
-    optimiser: &stickslip::study::Optimiser,
-    validate: bool,
-) -> Result<RankRow, stickslip::study::StudyError> {
-    let mut answer = stickslip::study::solve(problem, optimiser, &[])?;
-    if validate {
-        stickslip::study::validate_all(&mut [(problem, &mut answer)]);
-    }
-    let ranked = stickslip::rank::Ranked {
-        piezo: problem.model.piezo.clone(),
-        metal: problem.model.metal.clone(),
-        answer,
-    };
-    Ok(RankRow { ranked, own: true })
-}
 
 pub fn rank(
     path: &Path,
@@ -52,25 +28,11 @@ pub fn rank(
         * count(metals.len(), stickslip::materials::metals().len());
     let bar = progress_bar(pairs as u64 + 1, study.run.quiet, 1);
     let tick = || bar.inc(1);
-    let (library, own) = with_threads(study.run.threads, || {
-        rayon::join(
-            || rank::rank(&problem, piezos, metals, &optimiser, validate, &tick),
-            || {
-                let own = own_pair(&problem, &optimiser, validate);
-                tick();
-                own
-            },
-        )
-    })?;
+    let rows = with_threads(study.run.threads, || {
+        rank::rank_with_own(&problem, piezos, metals, &optimiser, validate, &tick)
+    })?
+    .map_err(in_file(path))?;
     bar.finish_and_clear();
-    let mut rows: Vec<RankRow> = library
-        .map_err(in_file(path))?
-        .into_iter()
-        .map(|ranked| RankRow { ranked, own: false })
-        .collect();
-    rows.push(own.map_err(in_file(path))?);
-    // stable: the file's own pair after an equally fast library pair
-    rows.sort_by(|a, b| rank::order_key(&b.ranked).total_cmp(&rank::order_key(&a.ranked)));
     if let Some(csv) = out.csv.as_deref() {
         save_csv(
             csv,
@@ -83,12 +45,7 @@ pub fn rank(
         plot::save_sized(plot_out, &[chart], out.size)?;
     }
     if out.json {
-        let ranked: Vec<rank::Ranked> = rows.iter().map(|r| r.ranked.clone()).collect();
-        let mut v = report::study::ranking_json(optimiser.model(), &ranked);
-        let marks = v["ranking"].as_array_mut().into_iter().flatten();
-        for (j, row) in marks.zip(&rows) {
-            j["own"] = json!(row.own);
-        }
+        let v = report::study::ranking_json(optimiser.model(), &rows);
         emit(&json_text(&stamped(&problem, path, v)));
     } else {
         emit(&rank_table(&problem.name, path, optimiser.model(), &rows));

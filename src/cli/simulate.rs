@@ -127,19 +127,13 @@ pub fn simulate(
     let mut samples = Vec::new();
     let want_samples = csv_out.is_some() || plot_out.is_some();
     if want_samples {
-        // every exact step is a sample: refuse a trajectory that would not fit in memory
-        const MAX_SAMPLES: f64 = 5e6;
-        let xi = settings.damping_ratio.cases()[0];
-        let sim = stickslip::simulate::Simulator::new(&problem.model, &design, &settings, xi)
-            .map_err(&sim_err)?;
-        let (stick, slip) = sim.steps_per_half();
-        let cycles = settings.cycles.unwrap_or(settings.max_cycles);
-        let estimate = cycles as f64 * 2.0 * stick.max(slip);
-        if estimate > MAX_SAMPLES {
-            return Err(Failure::input(anyhow::anyhow!(
-                "--csv/--plot would record about {estimate:.0} samples (at most {MAX_SAMPLES:.0}): use fewer --cycles or --max-cycles"
-            )));
-        }
+        use stickslip::front_end::{TrajectoryError, trajectory_fits};
+        trajectory_fits(&problem, &design, &settings).map_err(|e| match e {
+            TrajectoryError::Simulation(e) => sim_err(e),
+            e => Failure::input(anyhow::anyhow!(
+                "--csv/--plot {e}: use fewer --cycles or --max-cycles"
+            )),
+        })?;
     }
     let spin = spinner(quiet, "simulating");
     let r = report::simulate(

@@ -32,14 +32,17 @@ pub fn answer_json(mut head: Value, a: &Answer) -> Value {
     head
 }
 
-/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer}]}`.
-pub fn ranking_json(model: crate::problem::SpeedModel, ranked: &[crate::rank::Ranked]) -> Value {
-    let rows: Vec<Value> = ranked
+/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer, "own"}]}`.
+pub fn ranking_json(model: crate::problem::SpeedModel, rows: &[crate::rank::RankRow]) -> Value {
+    let rows: Vec<Value> = rows
         .iter()
         .enumerate()
-        .map(|(i, r)| {
+        .map(|(i, row)| {
+            let r = &row.ranked;
             let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
-            answer_json(head, &r.answer)
+            let mut j = answer_json(head, &r.answer);
+            j["own"] = json!(row.own);
+            j
         })
         .collect();
     json!({ "model": model.name(), "ranking": rows })
