@@ -3,6 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
+mod run;
+pub use run::{CheckError, CheckReport, CheckSettings, check, problem_files};
+
 use crate::evaluate::DesignReport;
 use crate::model::Variable;
 use crate::optimize::{Optimum, Status};

@@ -113,7 +113,11 @@ pub fn trajectory_fits(
 /// `json` after the problem it answers (`{"name", "file"}`, the file as given, `null` for
 /// a problem not read from a file) and the tool's version; a document that is not an
 /// object goes under `result`.
-pub fn stamped(problem: &Problem, file: Option<&str>, json: serde_json::Value) -> serde_json::Value {
+pub fn stamped(
+    problem: &Problem,
+    file: Option<&str>,
+    json: serde_json::Value,
+) -> serde_json::Value {
     let mut out = serde_json::json!({
         "problem": {"name": problem.name, "file": file},
         "version": env!("CARGO_PKG_VERSION"),
@@ -143,4 +147,14 @@ pub fn materials_json() -> serde_json::Value {
     serde_json::json!({
         "version": env!("CARGO_PKG_VERSION"), "piezos": materials::piezos(), "metals": metals
     })
+}
+
+/// `evaluate --json` of an evaluation before any simulation's verdict: the evaluation,
+/// and where the problem has bounds, each variable against them.
+pub fn evaluation_json(problem: &Problem, e: &crate::evaluate::Evaluation) -> serde_json::Value {
+    let mut json = crate::report::evaluation_json(e);
+    if let Some(b) = &problem.bounds {
+        json["bounds"] = crate::report::bounds::bounds_json(b, &e.design);
+    }
+    json
 }

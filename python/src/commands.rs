@@ -14,7 +14,7 @@ use stickslip::report::study::answer_json;
 use stickslip::report::{self, walk::validation_json};
 use stickslip::study::{Answer, Optimiser};
 use stickslip::walk::{self, WalkError, WalkSettings};
-use stickslip::{rank, sweep, verdict};
+use stickslip::{check, rank, sweep, verdict};
 
 use crate::failure::Failure;
 
@@ -70,7 +70,7 @@ pub fn evaluate(
     design: &Design<f64>,
     settings: Option<&SimulationSettings>,
 ) -> Result<Value, Failure> {
-    let mut out = report::evaluation_json(&Evaluation::new(problem, design));
+    let mut out = stickslip::front_end::evaluation_json(problem, &Evaluation::new(problem, design));
     if let Some(s) = settings {
         let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
         out["validation"] = validation_json(&v);
@@ -243,4 +243,40 @@ pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, 
         "optimize": req.optimize,
         "points": rows,
     }))
+}
+
+/// What `check` compares: the run's starts and seed, its model (default: both), `rtol`.
+pub fn check_settings(run: &Run, rtol: f64, bless: bool) -> check::CheckSettings {
+    check::CheckSettings {
+        rtol,
+        models: match run.model {
+            Some(m) => vec![m],
+            None => vec![SpeedModel::Formula, SpeedModel::Simulation],
+        },
+        optimize: run.formula(),
+        walk: run.walk(),
+        bless,
+    }
+}
+
+/// `check --json` of `files` (read as `problems`) in `dir`.
+pub fn check(
+    dir: &std::path::Path,
+    files: &[std::path::PathBuf],
+    problems: &[Problem],
+    settings: &check::CheckSettings,
+) -> Result<Value, Failure> {
+    check::check(dir, files, problems, settings, &|| {})
+        .map(|r| r.json)
+        .map_err(check_failure)
+}
+
+/// A check that could not run, naming the argument to blame.
+pub fn check_failure(e: check::CheckError) -> Failure {
+    let key = match e {
+        check::CheckError::Rtol(_) => Some("rtol"),
+        check::CheckError::NoSuchProblem { .. } => Some("bless"),
+        _ => None,
+    };
+    Failure::input(key, e)
 }

@@ -9,6 +9,8 @@ mod failure;
 mod options;
 mod run;
 
+use std::path::PathBuf;
+
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -248,7 +250,11 @@ fn trajectory<'py>(
     out.set_item("normal_force", column(|s| s.normal_force))?;
     out.set_item("tip_height", column(|s| s.tip_height))?;
     let flags = |f: fn(&stickslip::simulate::Sample) -> bool| {
-        samples.iter().map(f).collect::<Vec<bool>>().into_pyarray(py)
+        samples
+            .iter()
+            .map(f)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py)
     };
     out.set_item("slipping", flags(|s| s.slipping))?;
     out.set_item("flying", flags(|s| s.flying))?;
@@ -261,9 +267,50 @@ fn materials(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     to_python(py, &commands::materials())
 }
 
+/// `check --json` of a folder of problems (or of one problem file in its folder), or
+/// with `bless` the expected files rewritten (`True`: all, a name: only that problem).
+#[pyfunction]
+fn check<'py>(opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+    let (py, o) = (opts.py(), Options::new(opts));
+    let path: PathBuf = o
+        .get("path")?
+        .map_or(Ok("problems".into()), |p| p.extract())?;
+    let bless = o.bless()?;
+    let settings = commands::check_settings(
+        &o.run()?,
+        o.number("rtol")?.unwrap_or(1e-6),
+        bless.is_some(),
+    );
+    let (dir, file) = if path.is_file() {
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+        (dir.map_or(".".into(), PathBuf::from), stem)
+    } else {
+        (path, None)
+    };
+    if let (Some(Some(name)), Some(stem)) = (&bless, &file) {
+        if name != stem {
+            return Err(o.bad("bless", format!("{name} is not the file checked, {stem}")));
+        }
+    }
+    let only = file.or(bless.flatten());
+    let files = stickslip::check::problem_files(&dir, only.as_deref(), &settings)
+        .map_err(|e| commands::check_failure(e).into_pyerr(py))?;
+    let problems = files
+        .iter()
+        .map(|f| Problem::from_file(f))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| failure::load_error(py, e))?;
+    let json = run::run(py, o.threads()?, move || {
+        commands::check(&dir, &files, &problems, &settings)
+    })?;
+    to_python(py, &json)
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeProblem>()?;
     m.add_function(wrap_pyfunction!(materials, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
     Ok(())
 }

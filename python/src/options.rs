@@ -5,8 +5,8 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use stickslip::model::{Design, ThicknessRule, Variable};
 use stickslip::front_end::SimulationOverrides;
+use stickslip::model::{Design, ThicknessRule, Variable};
 use stickslip::problem::{Damping, DampingModel, Problem, SimulationSettings, SpeedModel};
 use stickslip::units::{Dimension, parse_quantity};
 
@@ -92,6 +92,17 @@ impl<'py> Options<'py> {
         }
     }
 
+    /// `bless`: `None` or `False` checks, `True` blesses every problem, a name only that one.
+    pub fn bless(&self) -> PyResult<Option<Option<String>>> {
+        match self.get("bless")? {
+            None => Ok(None),
+            Some(b) if b.is_instance_of::<pyo3::types::PyBool>() => {
+                Ok(b.is_truthy()?.then_some(None))
+            }
+            Some(b) => Ok(Some(Some(b.extract()?))),
+        }
+    }
+
     /// The worker threads (default: all cores).
     pub fn threads(&self) -> PyResult<Option<usize>> {
         Ok(self.count("threads", 1..=1024)?.map(|t| t as usize))
@@ -158,21 +169,37 @@ impl<'py> Options<'py> {
         match name.as_deref() {
             None if !rayleigh => return Ok(None),
             Some("modal") if rayleigh => {
-                return Err(self.bad("damping_model", "\"modal\" takes no rayleigh_ratios or rayleigh_frequencies"));
+                return Err(self.bad(
+                    "damping_model",
+                    "\"modal\" takes no rayleigh_ratios or rayleigh_frequencies",
+                ));
             }
             Some("modal") => return Ok(Some(DampingModel::Modal)),
             None | Some("rayleigh") => {}
             Some(other) => {
-                return Err(self.bad("damping_model", format!("must be \"modal\" or \"rayleigh\", got {other:?}")));
+                return Err(self.bad(
+                    "damping_model",
+                    format!("must be \"modal\" or \"rayleigh\", got {other:?}"),
+                ));
             }
         }
         let (file_ratios, file_frequencies) = match *file {
-            DampingModel::Rayleigh { ratios, frequencies } => (Some(ratios), Some(frequencies)),
+            DampingModel::Rayleigh {
+                ratios,
+                frequencies,
+            } => (Some(ratios), Some(frequencies)),
             DampingModel::Modal => (None, None),
         };
-        let needed = |key: &str| self.bad(key, "is required with damping_model=\"rayleigh\" (the problem has none)");
+        let needed = |key: &str| {
+            self.bad(
+                key,
+                "is required with damping_model=\"rayleigh\" (the problem has none)",
+            )
+        };
         Ok(Some(DampingModel::Rayleigh {
-            ratios: ratios.or(file_ratios).ok_or_else(|| needed("rayleigh_ratios"))?,
+            ratios: ratios
+                .or(file_ratios)
+                .ok_or_else(|| needed("rayleigh_ratios"))?,
             frequencies: frequencies
                 .or(file_frequencies)
                 .ok_or_else(|| needed("rayleigh_frequencies"))?,
@@ -186,7 +213,10 @@ impl<'py> Options<'py> {
         };
         let items: Vec<Bound<'py, PyAny>> = v.extract()?;
         match items.as_slice() {
-            [a, b] => Ok(Some([quantity(a, key, dimension)?, quantity(b, key, dimension)?])),
+            [a, b] => Ok(Some([
+                quantity(a, key, dimension)?,
+                quantity(b, key, dimension)?,
+            ])),
             _ => Err(self.bad(key, format!("must be two values, got {}", items.len()))),
         }
     }

@@ -49,6 +49,7 @@ __all__ = [
     "Front",
     "Simulation",
     "materials",
+    "check",
     "ProblemError",
     "ProblemFileError",
     "InfeasibleError",
@@ -308,3 +309,18 @@ def materials() -> Result:
     """The built-in piezo ceramics and leg metals, each with its source (``materials
     --json``): ``piezos`` and ``metals``, lists of dicts in SI."""
     return Result(_native.materials())
+
+
+def check(path: Union[str, "PathLike[str]"] = "problems", *, bless: Union[bool, str] = False,
+          rtol: float = 1e-6, model: Optional[str] = None, starts: int = 32, seed: int = 0,
+          threads: Optional[int] = None) -> Result:
+    """Re-optimises every problem of a folder (or one problem file) and compares it with
+    its expected result in ``FOLDER/expected/NAME.json`` (``check --json``): ``passed``,
+    ``rtol``, ``folder`` and ``problems`` (each ``problem``, ``result``: ``ok``, ``moved``
+    with its ``changes``, ``missing_expected``; blessing: ``blessed``, ``unchanged``,
+    ``not_blessed``). ``model`` checks one model's optimum (default: both); ``rtol`` is the
+    relative tolerance for speed, ``mu_max`` and each design variable. ``bless=True``
+    rewrites the expected files that changed (only of problems that solved), ``bless=NAME``
+    only that problem's."""
+    return Result(_native.check(dict(path=path, bless=bless, rtol=rtol, model=model,
+                                     starts=starts, seed=seed, threads=threads)))

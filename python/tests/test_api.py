@@ -105,3 +105,32 @@ def test_bad_arguments_name_the_argument():
     with pytest.raises(ss.ProblemError) as e:
         prob.rank(piezos=["unobtainium"])
     assert e.value.key == "piezo"
+
+
+def test_rayleigh_damping_by_keyword_is_the_files_rayleigh_damping():
+    # the same settings in [simulation] and as keywords: the same simulation, to the bit
+    lines = ['damping_model = "rayleigh"', "rayleigh_ratios = [0.01, 0.02]",
+             'rayleigh_frequencies = ["100 Hz", "1 kHz"]']
+    text = BIPED.read_text() + "\n[simulation]\n" + "\n".join(lines) + "\n"
+    in_file = ss.Problem.from_toml(text).simulate(modes=2, cycles=30, trajectory=False)
+    by_keyword = ss.Problem.load(BIPED).simulate(
+        modes=2, cycles=30, trajectory=False, damping_model="rayleigh",
+        rayleigh_ratios=(0.01, 0.02), rayleigh_frequencies=("100 Hz", "1 kHz"))
+    assert in_file.problem["file"] is None
+    assert in_file.simulated == by_keyword.simulated
+    with pytest.raises(ss.ProblemError) as e:
+        ss.Problem.load(BIPED).simulate(damping_model="rayleigh", trajectory=False)
+    assert e.value.key == "rayleigh_ratios"
+    with pytest.raises(ss.ProblemError) as e:
+        ss.Problem.load(BIPED).simulate(damping_model="rayleigh", rayleigh_ratios=(0.01, 0.02),
+                                        rayleigh_frequencies=(1e3, 1e2), trajectory=False)
+    assert e.value.key == "rayleigh_frequencies"
+
+
+def test_vertical_trajectory_has_normal_force_and_flight_flags():
+    sim = ss.Problem.load(BIPED).simulate(modes=1, cycles=20, vertical=True)
+    n = sim.time.shape
+    assert sim.normal_force.shape == sim.tip_height.shape == sim.flying.shape == n
+    assert sim.flying.dtype == bool
+    # the tip never goes below the floor (metres, rounding of the contact solve only)
+    assert np.min(sim.tip_height) >= -1e-12

@@ -63,3 +63,13 @@ def test_frequency_scan_and_materials():
     same(ss.Problem.load(path).frequency_scan("100 Hz", "400 Hz", 3, modes=1),
          cli_json("simulate", path, "--frequency-scan", "100 Hz", "400 Hz", "3", "--modes", "1"))
     same(ss.materials(), cli_json("materials"))
+
+
+def test_vertical_motion_and_the_files_own_pair():
+    path = str(PROBLEMS[0])
+    prob = ss.Problem.load(path)
+    same(prob.simulate(vertical=True, modes=1, cycles=30, trajectory=False),
+         cli_json("simulate", path, "--vertical", "--modes", "1", "--cycles", "30"))
+    ranked = prob.rank(model="formula", piezos=["PZT-4"], metals=["brass"], validate=False)
+    # one library pair and the file's own, marked
+    assert sorted(r["own"] for r in ranked.ranking) == [False, True]

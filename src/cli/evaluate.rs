@@ -67,10 +67,10 @@ pub fn evaluate(
     let problem = load(path)?;
     let design = &chosen_design(&problem, path, design_json)?;
     let e = Evaluation::new(&problem, design);
-    let mut json = stamped(&problem, path, report::evaluation_json(&e));
+    let json = stickslip::front_end::evaluation_json(&problem, &e);
+    let mut json = stamped(&problem, path, json);
     let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
     if let Some(b) = &problem.bounds {
-        json["bounds"] = report::bounds::bounds_json(b, &e.design);
         text.push_str(&report::bounds::bounds_table(b, &e.design));
     }
     let mut walks = true;

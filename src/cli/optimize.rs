@@ -1,11 +1,10 @@
-//! `optimize` and `check`.
+//! `optimize` and `check` (whose work is `stickslip::check`'s).
 
 use std::path::Path;
 
 use anyhow::Context;
-use serde_json::json;
 
-use stickslip::check::{self, Expected, ExpectedFile};
+use stickslip::check;
 use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
@@ -233,207 +232,6 @@ fn exit_code(s: Status) -> u8 {
     }
 }
 
-/// Each model's expected record of a problem's optimum now, for the models checked.
-fn optimum_now(
-    problem: &Problem,
-    models: &[SpeedModel],
-    run: &RunArgs,
-) -> Result<ExpectedFile, String> {
-    let mut now = ExpectedFile {
-        formula: None,
-        simulation: None,
-    };
-    for m in models {
-        match m {
-            SpeedModel::Formula => {
-                let o = optimize::optimize(problem, &settings_of(run), &|| {})
-                    .map_err(|e| e.to_string())?;
-                now.formula = Some(Expected::of(&problem.name, &o));
-            }
-            SpeedModel::Simulation => {
-                let o = walk::optimize(problem, &problem.simulation, &walk_settings(run), &|| {})
-                    .map_err(|e| e.to_string())?;
-                now.simulation = Some(Expected::of_walk(&problem.name, &o));
-            }
-        }
-    }
-    Ok(now)
-}
-
-/// The `*.toml` files of a folder, sorted.
-fn problem_files(dir: &Path) -> Result<Vec<std::path::PathBuf>, Failure> {
-    let mut files: Vec<_> = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read folder {}", dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    if files.is_empty() {
-        return Err(Failure::input(anyhow::anyhow!(
-            "no problem files (*.toml) in {}",
-            dir.display()
-        )));
-    }
-    Ok(files)
-}
-
-/// The changes of one model's record, named by model.
-fn model_changes(
-    model: &str,
-    old: Option<&Expected>,
-    now: Option<&Expected>,
-    rtol: f64,
-) -> Vec<check::Change> {
-    match (old, now) {
-        (_, None) => Vec::new(),
-        (None, Some(_)) => vec![check::Change {
-            quantity: format!("{model}: expected record"),
-            old: check::Reading::Text("missing".into()),
-            new: check::Reading::Text("present".into()),
-            relative_change: None,
-        }],
-        (Some(o), Some(n)) => check::compare(o, n, rtol)
-            .into_iter()
-            .map(|mut c| {
-                c.quantity = format!("{model}: {}", c.quantity);
-                c
-            })
-            .collect(),
-    }
-}
-
-/// Everything that moved between an expected file and the optimum now (a model not
-/// checked now does not count).
-fn file_changes(old: &ExpectedFile, now: &ExpectedFile, rtol: f64) -> Vec<check::Change> {
-    let mut changes = model_changes("formula", old.formula.as_ref(), now.formula.as_ref(), rtol);
-    changes.extend(model_changes(
-        "simulation",
-        old.simulation.as_ref(),
-        now.simulation.as_ref(),
-        rtol,
-    ));
-    changes
-}
-
-/// What one problem's check says: a line of the table and a JSON row, and whether it failed.
-struct Outcome {
-    text: String,
-    row: serde_json::Value,
-    failed: bool,
-}
-
-/// `--bless`: writes the expected file when something moved (a model not checked keeps
-/// its old record), and says what changed.
-fn bless_one(
-    path: &Path,
-    stem: &str,
-    old: Option<ExpectedFile>,
-    now: ExpectedFile,
-    rtol: f64,
-) -> Result<Outcome, Failure> {
-    if !now.solved() {
-        return Ok(Outcome {
-            text: format!("NOT blessed {stem}: not every model solved\n"),
-            row: json!({"problem": stem, "result": "not_blessed"}),
-            failed: true,
-        });
-    }
-    let empty = ExpectedFile {
-        formula: None,
-        simulation: None,
-    };
-    let changes = file_changes(old.as_ref().unwrap_or(&empty), &now, rtol);
-    if old.is_some() && changes.is_empty() {
-        return Ok(Outcome {
-            text: format!("{stem}: unchanged (within rtol {rtol:e}), not rewritten\n"),
-            row: json!({"problem": stem, "result": "unchanged"}),
-            failed: false,
-        });
-    }
-    let keep = old.unwrap_or(empty);
-    let merged = ExpectedFile {
-        formula: now.formula.or(keep.formula),
-        simulation: now.simulation.or(keep.simulation),
-    };
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
-    let body = serde_json::to_string_pretty(&merged).context("json")? + "\n";
-    save(path, body.as_bytes())?;
-    let what: Vec<&str> = changes.iter().map(|c| c.quantity.as_str()).collect();
-    Ok(Outcome {
-        text: format!(
-            "blessed {} (changed: {})\n",
-            path.display(),
-            what.join(", ")
-        ),
-        row: json!({"problem": stem, "result": "blessed", "changes": changes}),
-        failed: false,
-    })
-}
-
-/// The check of one problem against its expected file.
-fn check_one(
-    dir: &Path,
-    (path, stem): (&Path, &str),
-    old: Option<ExpectedFile>,
-    now: &ExpectedFile,
-    rtol: f64,
-) -> Outcome {
-    let Some(old) = old else {
-        return Outcome {
-            text: format!(
-                "{stem}: no expected result ({}); run `stickslip check {} --bless {stem}` on purpose\n",
-                path.display(),
-                dir.display()
-            ),
-            row: json!({"problem": stem, "result": "missing_expected"}),
-            failed: true,
-        };
-    };
-    let changes = file_changes(&old, now, rtol);
-    if changes.is_empty() {
-        let speeds: Vec<String> = [("formula", &now.formula), ("simulation", &now.simulation)]
-            .into_iter()
-            .filter_map(|(m, e)| {
-                e.as_ref()
-                    .map(|e| format!("{m} {}", report::si(e.speed, "m/s")))
-            })
-            .collect();
-        return Outcome {
-            text: format!("{stem}: ok ({}, within rtol {rtol:e})\n", speeds.join(", ")),
-            row: json!({"problem": stem, "result": "ok"}),
-            failed: false,
-        };
-    }
-    let mut text = format!(
-        "{stem}: MOVED\n  {:<30} {:>20} {:>20} {:>12}\n",
-        "quantity", "old", "new", "rel. change"
-    );
-    for c in &changes {
-        let r = c
-            .relative_change
-            .map_or("-".to_string(), |r| format!("{r:.3e}"));
-        text.push_str(&format!(
-            "  {:<30} {:>20} {:>20} {:>12}\n",
-            c.quantity,
-            c.old.to_string(),
-            c.new.to_string(),
-            r
-        ));
-    }
-    Outcome {
-        text,
-        row: json!({"problem": stem, "result": "moved", "changes": changes}),
-        failed: true,
-    }
-}
-
-fn stem_of(file: &Path) -> String {
-    file.file_stem()
-        .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
-}
-
 pub fn check(
     dir: &Path,
     bless: Option<&Option<String>>,
@@ -442,67 +240,48 @@ pub fn check(
     model: Option<&str>,
     as_json: bool,
 ) -> Result<u8, Failure> {
-    use rayon::prelude::*;
-    if !(rtol.is_finite() && rtol >= 0.0) {
-        return Err(Failure::input(anyhow::anyhow!(
-            "--rtol must be a non-negative number, got {rtol}"
-        )));
-    }
-    let models: Vec<SpeedModel> = match model.and_then(SpeedModel::from_name) {
-        Some(m) => vec![m],
-        None => vec![SpeedModel::Formula, SpeedModel::Simulation],
+    let settings = check::CheckSettings {
+        rtol,
+        models: match model.and_then(SpeedModel::from_name) {
+            Some(m) => vec![m],
+            None => vec![SpeedModel::Formula, SpeedModel::Simulation],
+        },
+        optimize: settings_of(run),
+        walk: walk_settings(run),
+        bless: bless.is_some(),
     };
-    let mut files = problem_files(dir)?;
-    if let Some(Some(name)) = bless {
-        files.retain(|f| stem_of(f) == *name);
-        if files.is_empty() {
-            return Err(Failure::input(anyhow::anyhow!(
-                "--bless {name}: no {name}.toml in {}",
-                dir.display()
-            )));
-        }
-    }
+    let only = bless.and_then(|b| b.as_deref());
+    let files = check::problem_files(dir, only, &settings).map_err(check_failure)?;
     let problems = files
         .iter()
         .map(|f| load(f))
         .collect::<Result<Vec<_>, _>>()?;
     let bar = progress_bar(problems.len() as u64, run.quiet, 1);
-    let optima = with_threads(run.threads, || {
-        problems
-            .par_iter()
-            .map(|p| {
-                let o = optimum_now(p, &models, run);
-                bar.inc(1);
-                o
-            })
-            .collect::<Vec<_>>()
-    })?;
+    let tick = || bar.inc(1);
+    let report = with_threads(run.threads, || {
+        check::check(dir, &files, &problems, &settings, &tick)
+    })?
+    .map_err(check_failure)?;
     bar.finish_and_clear();
-    let expected_dir = dir.join("expected");
-    let (mut failed, mut rows, mut text) = (false, Vec::new(), String::new());
-    for (file, now) in files.iter().zip(optima) {
-        let now = now.map_err(|e| Failure::input(anyhow::anyhow!("{}: {e}", file.display())))?;
-        let stem = stem_of(file);
-        let path = expected_dir.join(format!("{stem}.json"));
-        let old: Option<ExpectedFile> = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|s| serde_json::from_str(&s).ok());
-        let outcome = if bless.is_some() {
-            bless_one(&path, &stem, old, now, rtol)?
-        } else {
-            check_one(dir, (&path, &stem), old, &now, rtol)
-        };
-        failed |= outcome.failed;
-        text.push_str(&outcome.text);
-        rows.push(outcome.row);
-    }
-    if as_json {
-        emit(&json_text(
-            &json!({"version": env!("CARGO_PKG_VERSION"), "folder": dir.display().to_string(),
-                    "passed": !failed, "rtol": rtol, "problems": rows}),
-        ));
+    emit(&if as_json {
+        json_text(&report.json)
     } else {
-        emit(&text);
-    }
-    Ok(if failed { EXIT_CHECK_FAILED } else { EXIT_OK })
+        report.text
+    });
+    Ok(if report.failed {
+        EXIT_CHECK_FAILED
+    } else {
+        EXIT_OK
+    })
+}
+
+/// A check that could not run, its flags named as on the command line.
+fn check_failure(e: check::CheckError) -> Failure {
+    use check::CheckError;
+    let text = match &e {
+        CheckError::Rtol(_) => format!("--{e}"),
+        CheckError::NoSuchProblem { .. } => format!("--bless {e}"),
+        _ => e.to_string(),
+    };
+    Failure::input(anyhow::anyhow!(text))
 }

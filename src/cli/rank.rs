@@ -3,7 +3,6 @@
 
 use std::path::Path;
 
-
 use stickslip::problem::SpeedModel;
 use stickslip::rank::RankRow;
 use stickslip::report::study::{ANSWER_COLUMNS, answer_cells, verdict_cell};
