@@ -288,10 +288,10 @@ fn check<'py>(opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
     } else {
         (path, None)
     };
-    if let (Some(Some(name)), Some(stem)) = (&bless, &file) {
-        if name != stem {
-            return Err(o.bad("bless", format!("{name} is not the file checked, {stem}")));
-        }
+    if let (Some(Some(name)), Some(stem)) = (&bless, &file)
+        && name != stem
+    {
+        return Err(o.bad("bless", format!("{name} is not the file checked, {stem}")));
     }
     let only = file.or(bless.flatten());
     let files = stickslip::check::problem_files(&dir, only.as_deref(), &settings)
