@@ -14,7 +14,7 @@ use stickslip::report::study::answer_json;
 use stickslip::report::{self, walk::validation_json};
 use stickslip::study::{Answer, Optimiser};
 use stickslip::walk::{self, WalkError, WalkSettings};
-use stickslip::{rank, sweep, verdict};
+use stickslip::{check, rank, sweep, verdict};
 
 use crate::failure::Failure;
 
@@ -38,9 +38,12 @@ impl Run {
     }
 
     fn formula(&self) -> OptimizeSettings {
-        OptimizeSettings::default()
-            .with_starts(self.starts)
-            .with_seed(self.seed)
+        // `starts` is checked when the keyword arrives; each optimiser validates its settings
+        OptimizeSettings {
+            starts: self.starts,
+            seed: self.seed,
+            ..OptimizeSettings::default()
+        }
     }
 
     fn walk(&self) -> WalkSettings {
@@ -61,7 +64,7 @@ impl Run {
 
 /// `materials --json`.
 pub fn materials() -> Value {
-    json!({ "piezos": stickslip::materials::piezos(), "metals": stickslip::materials::metals() })
+    stickslip::front_end::materials_json()
 }
 
 /// `evaluate --json` of `design`; with `settings`, the simulation's verdict too.
@@ -70,7 +73,7 @@ pub fn evaluate(
     design: &Design<f64>,
     settings: Option<&SimulationSettings>,
 ) -> Result<Value, Failure> {
-    let mut out = report::evaluation_json(&Evaluation::new(problem, design));
+    let mut out = stickslip::front_end::evaluation_json(problem, &Evaluation::new(problem, design));
     if let Some(s) = settings {
         let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
         out["validation"] = validation_json(&v);
@@ -90,6 +93,7 @@ pub fn optimize(
     match walk::optimize(problem, settings, &run.walk(), &|| {}) {
         Ok(o) => Ok(report::walk::walk_json(&o)),
         Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
+        Err(WalkError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
         Err(e @ WalkError::Infeasible(_)) => {
             Ok(json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()}))
         }
@@ -187,7 +191,7 @@ fn pareto_failure(e: ParetoError) -> Failure {
     }
 }
 
-/// `rank --json` (default model: simulation); the problem's `[simulation]` is the study's.
+/// `rank --json` (default model: simulation), the problem's own pair among the library's; the problem's `[simulation]` is the study's.
 pub fn rank(
     problem: &Problem,
     piezos: &[String],
@@ -195,12 +199,12 @@ pub fn rank(
     run: &Run,
 ) -> Result<Value, Failure> {
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
-    let ranked = rank::rank(problem, piezos, metals, &optimiser, run.validate, &|| {}).map_err(
-        |e| match e {
+    let ranked = rank::rank_with_own(problem, piezos, metals, &optimiser, run.validate, &|| {})
+        .map_err(|e| match e {
             rank::RankError::Problem(e) => Failure::Problem(e),
+            rank::RankError::Settings(e) => Failure::input(Some(e.key), e),
             e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
-        },
-    )?;
+        })?;
     Ok(report::study::ranking_json(optimiser.model(), &ranked))
 }
 
@@ -244,4 +248,40 @@ pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, 
         "optimize": req.optimize,
         "points": rows,
     }))
+}
+
+/// What `check` compares: the run's starts and seed, its model (default: both), `rtol`.
+pub fn check_settings(run: &Run, rtol: f64, bless: bool) -> check::CheckSettings {
+    check::CheckSettings {
+        rtol,
+        models: match run.model {
+            Some(m) => vec![m],
+            None => vec![SpeedModel::Formula, SpeedModel::Simulation],
+        },
+        optimize: run.formula(),
+        walk: run.walk(),
+        bless,
+    }
+}
+
+/// `check --json` of `files` (read as `problems`) in `dir`.
+pub fn check(
+    dir: &std::path::Path,
+    files: &[std::path::PathBuf],
+    problems: &[Problem],
+    settings: &check::CheckSettings,
+) -> Result<Value, Failure> {
+    check::check(dir, files, problems, settings, &|| {})
+        .map(|r| r.json)
+        .map_err(check_failure)
+}
+
+/// A check that could not run, naming the argument to blame.
+pub fn check_failure(e: check::CheckError) -> Failure {
+    let key = match e {
+        check::CheckError::Rtol(_) => Some("rtol"),
+        check::CheckError::NoSuchProblem { .. } => Some("bless"),
+        _ => None,
+    };
+    Failure::input(key, e)
 }

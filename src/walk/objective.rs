@@ -92,6 +92,10 @@ impl<'a> Objective<'a> {
     /// The simulation of the design at `x`, from rest (what `simulate` reports).
     pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
         self.simulations.fetch_add(1, Ordering::Relaxed);
+        self.run(x)
+    }
+
+    fn run(&self, x: &DVector<f64>) -> Option<SimulationReport> {
         simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
     }
 
@@ -105,7 +109,7 @@ impl<'a> Objective<'a> {
         if let Some(v) = self.cached(&key) {
             return v;
         }
-        let v = match self.report(x) {
+        let v = match self.run(x) {
             Some(r) if !self.settings.require_settled || r.cases.iter().all(|c| c.settled) => r
                 .cases
                 .iter()
@@ -113,8 +117,12 @@ impl<'a> Objective<'a> {
                 .fold(f64::INFINITY, f64::min),
             _ => f64::NEG_INFINITY,
         };
-        if let Ok(mut c) = self.cache.lock() {
-            c.insert(key, v);
+        // Counted once per design: two threads may simulate the same design at once, and
+        // the count must not depend on that.
+        if let Ok(mut c) = self.cache.lock()
+            && c.insert(key, v).is_none()
+        {
+            self.simulations.fetch_add(1, Ordering::Relaxed);
         }
         v
     }
@@ -123,7 +131,8 @@ impl<'a> Objective<'a> {
         self.cache.lock().ok().and_then(|c| c.get(key).copied())
     }
 
-    /// Simulations run so far.
+    /// Simulations run so far: each design [`Objective::value`] simulated once, plus every
+    /// [`Objective::report`].
     pub fn simulations(&self) -> usize {
         self.simulations.load(Ordering::Relaxed)
     }
