@@ -26,6 +26,10 @@ const CHECK: f64 = 0.5 * (1.0 - 0.951_056_516_295_153_6); // between the first t
 /// Fixed-point iterations at most.
 const MAX_ITERATIONS: usize = 60;
 
+/// A first sweep that changes the friction by less than this fraction of the tolerance
+/// ends the iteration (no contraction to judge by yet).
+const FIRST_SWEEP_SETTLED: f64 = 0.01;
+
 /// The Chebyshev-Lobatto nodes on `[0, 1]`.
 fn nodes() -> [f64; NODES] {
     std::array::from_fn(|j| 0.5 * (1.0 - (std::f64::consts::PI * j as f64 / DEGREE as f64).cos()))
@@ -51,9 +55,9 @@ pub(super) struct Collocation {
     e: Vec<DMatrix<f64>>,
     /// `W_ij` for the nodes `1..=m` and the check node (rows), `j = 0..=m`.
     w: Vec<Vec<DVector<f64>>>,
-    /// The same restricted to the first `reduced` components of the state, flat by node,
-    /// basis polynomial and component.
-    w_reduced: Vec<f64>,
+    /// The same restricted to the first `reduced` components of the state, by node and
+    /// component, each over the basis polynomials.
+    w_reduced: Vec<[f64; NODES]>,
     reduced: usize,
     /// `l_j(s*)`.
     check_basis: [f64; NODES],
@@ -61,19 +65,44 @@ pub(super) struct Collocation {
     z: DVector<f64>,
     /// `l_j'(s_i)`, per unit of `s`.
     derivative: [[f64; NODES]; NODES],
+    /// `l_j(1 + s_i)`: the previous step's friction polynomial at this step's nodes.
+    extrapolation: [[f64; NODES]; NODES],
+    /// `A`, row-major, and `b`: the rates at the nodes.
+    a: Vec<f64>,
+    b: Vec<f64>,
 }
 
 /// A converged step: the node states and rates, and the friction there.
 #[derive(Debug, Clone)]
 pub(super) struct Trial {
-    /// The states at the nodes `0..=m` (times `s_j h`).
-    pub states: Vec<DVector<f64>>,
-    /// Their rates `A w + b u`.
-    pub rates: Vec<DVector<f64>>,
+    /// The states at the nodes `0..=m` (times `s_j h`), flat by node.
+    states: Vec<f64>,
+    /// Their rates `A w + b u`, flat by node.
+    rates: Vec<f64>,
     /// The normal force at the nodes, N.
     pub normals: [f64; NODES],
+    /// The friction at the nodes, N.
+    pub friction: [f64; NODES],
     /// The error estimate, in units of `scale`, at the step's end.
     pub error: f64,
+}
+
+impl Trial {
+    fn size(&self) -> usize {
+        self.states.len() / NODES
+    }
+
+    /// The state at node `i`.
+    pub fn state(&self, i: usize) -> &[f64] {
+        let n = self.size();
+        &self.states[i * n..(i + 1) * n]
+    }
+
+    /// The rate at node `i`.
+    pub fn rate(&self, i: usize) -> &[f64] {
+        let n = self.size();
+        &self.rates[i * n..(i + 1) * n]
+    }
 }
 
 impl Collocation {
@@ -133,10 +162,11 @@ impl Collocation {
                     .sum()
             })
         });
-        let w_reduced: Vec<f64> = w
+        let w_reduced = w
             .iter()
-            .flat_map(|row: &Vec<DVector<f64>>| row.iter())
-            .flat_map(|v| v.as_slice()[..reduced].to_vec())
+            .flat_map(|row: &Vec<DVector<f64>>| {
+                (0..reduced).map(|c| std::array::from_fn(|j| row[j][c]))
+            })
             .collect();
         Collocation {
             h,
@@ -146,8 +176,11 @@ impl Collocation {
             w_reduced,
             reduced,
             check_basis: lagrange(&s, CHECK),
+            extrapolation: s.map(|si| lagrange(&s, 1.0 + si)),
             z,
             derivative,
+            a: a.transpose().as_slice().to_vec(),
+            b: b.as_slice().to_vec(),
         }
     }
 
@@ -164,81 +197,129 @@ impl Collocation {
             / self.h
     }
 
-    fn node_state(&self, base: &DVector<f64>, i: usize, u: &[f64; NODES]) -> DVector<f64> {
-        let mut w = base.clone();
+    /// The full state of node `i` (`1..=m`, then the check node) into `out`.
+    fn node_state(&self, base: &[f64], i: usize, u: &[f64; NODES], out: &mut [f64]) {
+        out.copy_from_slice(base);
         for (j, wij) in self.w[i].iter().enumerate() {
-            w.axpy(u[j], wij, 1.0);
+            for (o, x) in out.iter_mut().zip(wij.iter()) {
+                *o += u[j] * x;
+            }
         }
-        w
+    }
+
+    /// `A w + b u` into `out`.
+    fn rate(&self, w: &[f64], u: f64, out: &mut [f64]) {
+        for ((o, row), b) in out
+            .iter_mut()
+            .zip(self.a.chunks_exact(w.len()))
+            .zip(&self.b)
+        {
+            *o = row.iter().zip(w).map(|(a, x)| a * x).sum::<f64>() + b * u;
+        }
     }
 
     /// The first `reduced` components of node `i`'s state (`1..=m`, then the check node)
     /// for the friction values `u`, into `out`.
-    fn reduced_state(&self, base: &DVector<f64>, i: usize, u: &[f64; NODES], out: &mut [f64]) {
+    fn reduced_state(&self, base: &[f64], i: usize, u: &[f64; NODES], out: &mut [f64]) {
         let r = self.reduced;
-        out.copy_from_slice(&base.as_slice()[..r]);
-        let block = &self.w_reduced[i * NODES * r..(i + 1) * NODES * r];
-        for (uj, wij) in u.iter().zip(block.chunks_exact(r)) {
-            for (o, x) in out.iter_mut().zip(wij) {
-                *o += uj * x;
+        let block = &self.w_reduced[i * r..(i + 1) * r];
+        for ((o, b), wc) in out.iter_mut().zip(base).zip(block) {
+            let mut sum = *b;
+            for j in 0..NODES {
+                sum += wc[j] * u[j];
             }
+            *o = sum;
         }
     }
 
     /// One step from `w0` with the friction `u = fhat N`: `normal(x, t)` is `N` at the
     /// reduced state `x` and the last component `t` of the state (NaN where it cannot be
-    /// solved for), `rate(w, u)` is `A w + b u`; `scale` the state's scale and `tol` the
-    /// fixed point's tolerance relative to `u_scale`. `None` if the normal force is not
-    /// defined on the way or the iteration does not settle.
+    /// solved for); `scale` the state's scale and `tol` the fixed point's tolerance
+    /// relative to `u_scale`; `previous` the friction at the nodes of the step of this
+    /// length that ended at `w0`, if one did (its polynomial extrapolated is the first
+    /// guess). `None` if the normal force is not defined on the way or the iteration does
+    /// not settle.
     pub fn step(
         &self,
         w0: &DVector<f64>,
-        fhat: f64,
+        (fhat, previous): (f64, Option<&[f64; NODES]>),
         normal: &dyn Fn(&[f64], f64) -> f64,
-        rate: &dyn Fn(&DVector<f64>, f64) -> DVector<f64>,
         (scale, u_scale, tol): (&DVector<f64>, f64, f64),
     ) -> Option<Trial> {
-        let last = w0.len() - 1;
-        let base: Vec<DVector<f64>> = self.e.iter().map(|e| e * w0).collect();
+        let size = w0.len();
+        let last = size - 1;
+        // e^{A s_i h} w0 for the nodes 1..=m and the check node, flat
+        let mut base = vec![0.0; NODES * size];
+        for (e, out) in self.e.iter().zip(base.chunks_exact_mut(size)) {
+            e.mul_to(w0, &mut nalgebra::DVectorViewMut::from_slice(out, size));
+        }
+        let base_of = |i: usize| &base[i * size..(i + 1) * size];
         let mut x = vec![0.0; self.reduced];
         let n0 = normal(&w0.as_slice()[..self.reduced], w0[last]);
         let mut normals = [n0; NODES];
         let mut u = [fhat * n0; NODES];
+        if let Some(previous) = previous {
+            for (ui, basis) in u.iter_mut().zip(&self.extrapolation).skip(1) {
+                *ui = basis.iter().zip(previous).map(|(l, p)| l * p).sum();
+            }
+        }
+        let mut last_change = f64::INFINITY;
         for iteration in 1.. {
             let mut change = 0.0f64;
             // Gauss-Seidel: each node sees the friction already updated at the earlier ones
             for i in 1..NODES {
-                self.reduced_state(&base[i - 1], i - 1, &u, &mut x);
-                normals[i] = normal(&x, base[i - 1][last]);
+                self.reduced_state(base_of(i - 1), i - 1, &u, &mut x);
+                normals[i] = normal(&x, base_of(i - 1)[last]);
                 change = change.max((fhat * normals[i] - u[i]).abs());
                 u[i] = fhat * normals[i];
             }
             if normals.iter().any(|x| x.is_nan()) {
                 return None;
             }
-            if change <= tol * u_scale {
+            // the distance to the fixed point is at most theta/(1 - theta) times the last
+            // change, theta the contraction seen (Hairer and Wanner's test for Newton-like
+            // iterations); a first sweep that hardly moves stops at once
+            let theta = change / last_change;
+            let settled = if iteration > 1 && theta < 1.0 {
+                theta / (1.0 - theta) * change <= tol * u_scale
+            } else {
+                change <= FIRST_SWEEP_SETTLED * tol * u_scale
+            };
+            if settled {
                 break;
             }
+            last_change = change;
             if iteration >= MAX_ITERATIONS {
                 return None;
             }
         }
-        let mut states = vec![w0.clone()];
-        states.extend((1..NODES).map(|i| self.node_state(&base[i - 1], i - 1, &u)));
-        self.reduced_state(&base[DEGREE], DEGREE, &u, &mut x);
+        let mut states = vec![0.0; NODES * size];
+        states[..size].copy_from_slice(w0.as_slice());
+        for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
+            self.node_state(base_of(i - 1), i - 1, &u, out);
+        }
+        self.reduced_state(base_of(DEGREE), DEGREE, &u, &mut x);
         let interpolated: f64 = (0..NODES).map(|j| self.check_basis[j] * u[j]).sum();
-        let defect = fhat * normal(&x, base[DEGREE][last]) - interpolated;
+        let defect = fhat * normal(&x, base_of(DEGREE)[last]) - interpolated;
         let error = self
             .z
             .iter()
             .zip(scale.iter())
             .map(|(z, s)| (defect * z / s).abs())
             .fold(0.0, f64::max);
-        let rates = states.iter().zip(&u).map(|(w, &u)| rate(w, u)).collect();
+        let mut rates = vec![0.0; NODES * size];
+        for ((w, out), &u) in states
+            .chunks_exact(size)
+            .zip(rates.chunks_exact_mut(size))
+            .zip(&u)
+        {
+            self.rate(w, u, out);
+        }
         Some(Trial {
             states,
             rates,
             normals,
+            friction: u,
             error,
         })
     }
@@ -249,45 +330,52 @@ impl Collocation {
 #[derive(Debug, Clone)]
 pub(super) struct Dense {
     z: Vec<f64>,
-    coefficients: Vec<DVector<f64>>,
+    /// The divided differences `w[z_0..z_k]`, flat by `k`.
+    coefficients: Vec<f64>,
+    size: usize,
 }
 
 impl Dense {
     /// The interpolant of `trial` on the nodes `times`.
     pub fn new(times: &[f64; NODES], trial: &Trial) -> Self {
         let z: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
-        let q = z.len();
-        // divided differences, column by column
-        let mut table: Vec<DVector<f64>> = (0..q).map(|i| trial.states[i / 2].clone()).collect();
-        let mut coefficients = vec![table[0].clone()];
+        let (q, size) = (z.len(), trial.size());
+        // in place: after order k, entry i holds w[z_{i-k}..z_i]
+        let mut d: Vec<f64> = (0..q).flat_map(|i| trial.state(i / 2).to_vec()).collect();
         for order in 1..q {
-            let mut next = Vec::with_capacity(q - order);
-            for i in 0..q - order {
-                let dz = z[i + order] - z[i];
-                if order == 1 && i % 2 == 0 {
-                    next.push(trial.rates[i / 2].clone());
+            for i in (order..q).rev() {
+                let (low, high) = d.split_at_mut(i * size);
+                let (previous, entry) = (&low[(i - 1) * size..], &mut high[..size]);
+                if order == 1 && i % 2 == 1 {
+                    entry.copy_from_slice(trial.rate(i / 2));
                 } else {
-                    next.push((&table[i + 1] - &table[i]) / dz);
+                    let dz = z[i] - z[i - order];
+                    for (e, p) in entry.iter_mut().zip(previous) {
+                        *e = (*e - p) / dz;
+                    }
                 }
             }
-            coefficients.push(next[0].clone());
-            table = next;
         }
-        Dense { z, coefficients }
+        Dense {
+            z,
+            coefficients: d,
+            size,
+        }
     }
 
     /// The state at time `t` into the step.
     pub fn at(&self, t: f64) -> DVector<f64> {
-        let q = self.coefficients.len();
-        let mut w = self.coefficients[q - 1].clone();
-        for k in (0..q - 1).rev() {
-            w *= t - self.z[k];
-            w += &self.coefficients[k];
+        let size = self.size;
+        let mut terms = self.coefficients.chunks_exact(size).rev();
+        let mut w = DVector::from_column_slice(terms.next().unwrap_or(&[]));
+        for (k, c) in (0..self.z.len() - 1).rev().zip(terms) {
+            for (x, ck) in w.iter_mut().zip(c) {
+                *x = *x * (t - self.z[k]) + ck;
+            }
         }
         w
     }
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -308,15 +396,14 @@ mod tests {
         let run = |h: f64| {
             let col = Collocation::new(&a, &b, h, 2);
             let f = |x: &[f64], _: f64| c[0] * x[0] + c[1] * x[1];
-            let r = |w: &DVector<f64>, u: f64| &a * w + &b * u;
             let trial = col
-                .step(&w0, 1.0, &f, &r, (&scale, 1.0, 1e-15))
+                .step(&w0, (1.0, None), &f, (&scale, 1.0, 1e-15))
                 .expect("step");
             let exact = (&full * h).exp() * &w0;
             let dense = Dense::new(&col.times(), &trial);
             let mid = (&full * (0.3 * h)).exp() * &w0;
             (
-                (&trial.states[DEGREE] - exact).amax(),
+                (DVector::from_column_slice(trial.state(DEGREE)) - exact).amax(),
                 (dense.at(0.3 * h) - mid).amax(),
                 trial.error,
             )

@@ -21,6 +21,28 @@ use super::{Phase, Sample, SimulationError, Simulator, State};
 type StepOutcome = (f64, DVector<f64>, Option<usize>, f64);
 use crate::model::GRAVITY;
 
+/// The last slip step taken: where it ended and the friction at its nodes, the first
+/// guess of a step of the same length that starts there.
+#[derive(Debug, Clone)]
+pub(super) struct SlipHistory {
+    level: u32,
+    half: usize,
+    fhat: f64,
+    end: Vec<f64>,
+    friction: [f64; DEGREE + 1],
+}
+
+impl SlipHistory {
+    /// Whether a step of `level` in `half` with `fhat` from `w0` follows this one.
+    fn follows(&self, level: u32, half: usize, fhat: f64, w0: &DVector<f64>) -> bool {
+        // the drive's time is recomputed from the absolute time: the rest of the state
+        // passes through unchanged
+        let k = w0.len() - 2;
+        (self.level, self.half, self.fhat) == (level, half, fhat)
+            && self.end[..k] == w0.as_slice()[..k]
+    }
+}
+
 /// The centre of mass in flight, ballistic from the lift-off.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Flight {
@@ -358,19 +380,31 @@ impl Simulator {
         // the drive's, as without drive)
         let scale = self.slip_scale.zip_map(w0, |s, w| s.max(w.abs()));
         let mut level = self.slip_level.get();
+        let previous = self.slip_previous.take();
         loop {
             let c = self.collocation(half, level);
             let v = self.vertical.as_ref().expect("vertical model");
             let normal = |x: &[f64], tau: f64| v.slip_normal_reduced(x, tau, half, fhat);
-            let rate = |w: &DVector<f64>, u: f64| v.slip_rate_with(w, half, u);
-            // the fixed point settles far below the step's own error
-            let trial = c.step(w0, fhat, &normal, &rate, (&scale, u_scale, 0.1 * tol));
+            let guess = previous
+                .as_ref()
+                .filter(|p| p.follows(level, half, fhat, w0))
+                .map(|p| &p.friction);
+            // the fixed point settles far below what the test for a longer step resolves
+            let settle = 0.1 * tol / 2f64.powi(DEGREE as i32 + 2);
+            let trial = c.step(w0, (fhat, guess), &normal, (&scale, u_scale, settle));
             match trial {
                 Some(t) if t.error <= tol || level >= MAX_SLIP_HALVINGS => {
                     // the error goes as h^(m+2): a doubled step would still be within
                     let grow = t.error * 2f64.powi(DEGREE as i32 + 2) <= 0.5 * tol;
                     self.slip_level
                         .set(if grow { level.saturating_sub(1) } else { level });
+                    self.slip_previous = Some(SlipHistory {
+                        level,
+                        half,
+                        fhat,
+                        end: t.state(DEGREE).to_vec(),
+                        friction: t.friction,
+                    });
                     return Ok((c, t));
                 }
                 None if level >= MAX_SLIP_HALVINGS => {
@@ -394,8 +428,8 @@ impl Simulator {
         let k = 2 * self.dynamics.modes + 1;
         let s = -fhat.signum();
         (
-            [s * t.states[i][k], t.normals[i]],
-            [s * t.rates[i][k], c.rate_at_node(&t.normals, i)],
+            [s * t.state(i)[k], t.normals[i]],
+            [s * t.rate(i)[k], c.rate_at_node(&t.normals, i)],
         )
     }
 
@@ -447,7 +481,7 @@ impl Simulator {
             }
         }
         let w = if end == c.h {
-            trial.states[times.len() - 1].clone()
+            DVector::from_column_slice(trial.state(times.len() - 1))
         } else {
             at(end)
         };

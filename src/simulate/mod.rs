@@ -6,6 +6,7 @@ mod collocation;
 pub mod contact;
 pub mod dynamics;
 mod events;
+mod normal;
 pub mod report;
 pub mod steady;
 pub mod vertical;
@@ -136,11 +137,14 @@ pub struct Simulator {
     collocation_cache: HashMap<(u8, u32), Arc<collocation::Collocation>>,
     /// The halvings of the longest slip step to try next (vertical model).
     slip_level: Cell<u32>,
+    /// The last slip step (vertical model), whose friction starts the next one's.
+    slip_previous: Option<contact::SlipHistory>,
     /// The scale of each component of the augmented state in the slip step's error.
     slip_scale: DVector<f64>,
 }
 
 const MAX_EVENTS_PER_HALF: usize = 100_000;
+
 fn key(phase: Phase, half: usize) -> (u8, i8) {
     let h = (half % 2) as u8;
     match phase {
@@ -220,6 +224,7 @@ impl Simulator {
             vertical_cache: HashMap::new(),
             collocation_cache: HashMap::new(),
             slip_level: Cell::new(0),
+            slip_previous: None,
             slip_scale,
         })
     }

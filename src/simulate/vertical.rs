@@ -6,6 +6,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::dynamics::{LegDynamics, Phase};
+use super::normal::NormalForm;
 use crate::model::modes::{CantileverMode, integrate};
 use crate::model::{Design, GRAVITY, LegModel};
 
@@ -49,14 +50,14 @@ pub struct VerticalDynamics {
     /// `Lambda` of [`lambda`].
     pub lambda: f64,
     modes: usize,
-    /// `psi_ddot` rows on the augmented state in stick, per half-period.
-    stick_acc: [DMatrix<f64>; 2],
+    /// The stick-phase normal force, per half-period.
+    stick_normal: [NormalForm; 2],
     /// `A` of stick, per half-period.
     stick: [DMatrix<f64>; 2],
     /// `A` of the phase without friction (slip at `F = 0`, flight), per half-period.
     free: [DMatrix<f64>; 2],
-    /// Its `psi_ddot` rows on `(psi, psi_dot, 1, tau)`, row-major, per half-period.
-    free_rows: [Vec<f64>; 2],
+    /// The slip-phase normal force, per half-period.
+    slip_normal: [NormalForm; 2],
     /// `dw'/dF`: how a friction force enters the slip equations.
     friction_column: DVector<f64>,
     /// `(A^-1) e_0` of `A = [[m, -D'], [-D, M]]`: `(p', psi')` per unit tip impulse.
@@ -91,6 +92,13 @@ impl VerticalDynamics {
             .lu()
             .solve(&unit)
             .unwrap_or_else(|| DVector::from_element(n + 1, f64::NAN));
+        let sizes = (design.leg_length, dynamics.weight);
+        let c: Vec<f64> = friction_column.rows(n, n).iter().copied().collect();
+        let slip_normal = free
+            .each_ref()
+            .map(|a| NormalForm::new(&h, &a.rows(n, n).into_owned(), Some(&c), sizes));
+        let stick_normal =
+            offsets.map(|s0| NormalForm::new(&h, &rows(Phase::Stick, s0), None, sizes));
         VerticalDynamics {
             h,
             length: design.leg_length,
@@ -98,15 +106,10 @@ impl VerticalDynamics {
             weight: dynamics.weight,
             lambda: lambda(model, design),
             modes: n,
-            stick_acc: offsets.map(|s0| rows(Phase::Stick, s0)),
+            stick_normal,
             stick: offsets.map(|s0| dynamics.system(Phase::Stick, s0)),
-            free_rows: free.each_ref().map(|a| {
-                let columns: Vec<usize> = (0..2 * n).chain([2 * n + 2, 2 * n + 3]).collect();
-                (n..2 * n)
-                    .flat_map(|r| columns.iter().map(move |&c| a[(r, c)]))
-                    .collect()
-            }),
             free,
+            slip_normal,
             friction_column,
             tip_response,
         }
@@ -131,25 +134,23 @@ impl VerticalDynamics {
         sum
     }
 
-    /// (V1): the normal force in contact at the rates and accelerations of the modes, N.
-    pub fn normal(&self, w: &DVector<f64>, psi_ddot: &DVector<f64>) -> f64 {
-        let (psi, rate) = (self.psi(w), self.psi_dot(w));
-        self.weight
-            - (self.form(rate, rate) + self.form(psi, psi_ddot.rows(0, self.modes))) / self.length
-    }
-
-    /// The normal force with the tip stuck, N.
-    pub fn stick_normal(&self, w: &DVector<f64>, half: usize) -> f64 {
-        self.normal(w, &(&self.stick_acc[half % 2] * w))
-    }
-
-    /// The rate of the stick-phase normal force along `w' = A w` (`a` the stick system).
-    pub fn stick_normal_rate(&self, w: &DVector<f64>, w_dot: &DVector<f64>, half: usize) -> f64 {
-        let acc = &self.stick_acc[half % 2] * w;
-        let jerk = &self.stick_acc[half % 2] * w_dot;
-        let (psi, rate) = (self.psi(w), self.psi_dot(w));
+    /// `(psi, psi_dot)` and `tau` of an augmented state.
+    fn reduced<'a>(&self, w: &'a DVector<f64>) -> (&'a [f64], f64) {
         let n = self.modes;
-        -(3.0 * self.form(rate, acc.rows(0, n)) + self.form(psi, jerk.rows(0, n))) / self.length
+        (&w.as_slice()[..2 * n], w[2 * n + 3])
+    }
+
+    /// (V1): the normal force with the tip stuck, N.
+    pub fn stick_normal(&self, w: &DVector<f64>, half: usize) -> f64 {
+        let (x, tau) = self.reduced(w);
+        self.stick_normal[half % 2].value(x, tau, 0.0)
+    }
+
+    /// The rate of the stick-phase normal force along `w' = w_dot`.
+    pub fn stick_normal_rate(&self, w: &DVector<f64>, w_dot: &DVector<f64>, half: usize) -> f64 {
+        let (x, tau) = self.reduced(w);
+        let x_dot = &w_dot.as_slice()[..2 * self.modes];
+        self.stick_normal[half % 2].rate(x, x_dot, tau, 0.0)
     }
 
     /// The system `w' = A w` of stick.
@@ -168,67 +169,22 @@ impl VerticalDynamics {
     /// `None` where the denominator is not positive (friction and normal force cannot be
     /// solved for: a Painleve paradox).
     pub fn slip_normal(&self, w: &DVector<f64>, half: usize, fhat: f64) -> Option<f64> {
-        let n = self.modes;
-        let a0 = self.free[half % 2].rows(n, n) * w;
-        let normal = self.slip_normal_from(w, a0.rows(0, n), fhat);
+        let (x, tau) = self.reduced(w);
+        let normal = self.slip_normal_reduced(x, tau, half, fhat);
         (!normal.is_nan()).then_some(normal)
-    }
-
-    /// [`Self::slip_normal`] from the frictionless accelerations `a0` (NaN for `None`).
-    fn slip_normal_from(&self, w: &DVector<f64>, a0: nalgebra::DVectorView<f64>, fhat: f64) -> f64 {
-        let n = self.modes;
-        let (psi, rate) = (&w.as_slice()[..n], &w.as_slice()[n..2 * n]);
-        self.normal_parts(psi, rate, |k| a0[k], fhat)
     }
 
     /// [`Self::slip_normal`] from the modal coordinates and rates `x = (psi, psi_dot)` and
     /// the drive's time `tau` in the half-period (NaN for `None`), without allocating.
     pub fn slip_normal_reduced(&self, x: &[f64], tau: f64, half: usize, fhat: f64) -> f64 {
-        let n = self.modes;
-        let rows = &self.free_rows[half % 2];
-        let width = 2 * n + 2;
-        let a0 = |k: usize| {
-            let row = &rows[k * width..(k + 1) * width];
-            let mut sum = row[2 * n] + row[2 * n + 1] * tau;
-            for (r, xi) in row[..2 * n].iter().zip(x) {
-                sum += r * xi;
-            }
-            sum
-        };
-        self.normal_parts(&x[..n], &x[n..2 * n], a0, fhat)
-    }
-
-    /// `N = [m g - (psi_dot' H psi_dot + psi' H a0)/L] / [1 + fhat psi' H c/L]`.
-    fn normal_parts(&self, psi: &[f64], rate: &[f64], a0: impl Fn(usize) -> f64, fhat: f64) -> f64 {
-        let n = self.modes;
-        let h = self.h.as_slice(); // column-major
-        let (mut q, mut psi_hc) = (0.0, 0.0);
-        for k in 0..n {
-            let column = &h[k * n..(k + 1) * n];
-            let (mut h_rate, mut h_psi) = (0.0, 0.0);
-            for i in 0..n {
-                h_rate += column[i] * rate[i];
-                h_psi += column[i] * psi[i];
-            }
-            q += h_rate * rate[k] + h_psi * a0(k);
-            psi_hc += h_psi * self.friction_column[n + k];
-        }
-        let denominator = 1.0 + fhat * psi_hc / self.length;
-        if denominator > 0.0 {
-            (self.weight - q / self.length) / denominator
-        } else {
-            f64::NAN
-        }
+        self.slip_normal[half % 2].value(x, tau, fhat)
     }
 
     /// The slip equations: `w' = A0 w + b fhat N(w)`, and `N` (NaN where it cannot be
     /// solved for).
     pub fn slip_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> (DVector<f64>, f64) {
-        let n = self.modes;
-        let mut rate = &self.free[half % 2] * w;
-        let normal = self.slip_normal_from(w, rate.rows(n, n), fhat);
-        rate.axpy(fhat * normal, &self.friction_column, 1.0);
-        (rate, normal)
+        let normal = self.slip_normal(w, half, fhat).unwrap_or(f64::NAN);
+        (self.slip_rate_with(w, half, fhat * normal), normal)
     }
 
     /// `dw'/dF`: how a friction force enters the slip equations.
@@ -243,28 +199,12 @@ impl VerticalDynamics {
         rate
     }
 
-    /// The rate of the slip-phase normal force along the slip equations: with `a = m g -
-    /// q/L`, `q = psi_dot' H psi_dot + psi' H a0` and `d = 1 + fhat psi' H c/L`,
-    /// `N' = (a' d - a d')/d^2`, `q' = 2 psi_dot' H psi_ddot + psi_dot' H a0 + psi' H a0'`,
-    /// `a0' = A0 w'` (its modal rows), `d' = fhat psi_dot' H c/L`.
+    /// The rate of the slip-phase normal force along the slip equations.
     pub fn slip_normal_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> f64 {
-        let n = self.modes;
-        let (rate, normal) = self.slip_rate(w, half, fhat);
-        let free = &self.free[half % 2];
-        let a0 = free.rows(n, n) * w;
-        let a0_rate = free.rows(n, n) * &rate;
-        let (psi, psi_dot) = (self.psi(w), self.psi_dot(w));
-        let (psi_ddot, c) = (rate.rows(n, n), self.friction_column.rows(n, n));
-        let a0v = a0.rows(0, n);
-        let q = self.form(psi_dot, psi_dot) + self.form(psi, a0v);
-        let q_rate = 2.0 * self.form(psi_dot, psi_ddot)
-            + self.form(psi_dot, a0v)
-            + self.form(psi, a0_rate.rows(0, n));
-        let d = 1.0 + fhat * self.form(psi, c) / self.length;
-        let d_rate = fhat * self.form(psi_dot, c) / self.length;
-        let a = self.weight - q / self.length;
-        debug_assert!((a / d - normal).abs() <= 1e-9 * self.weight.max(normal.abs()));
-        (-q_rate / self.length * d - a * d_rate) / (d * d)
+        let (rate, _) = self.slip_rate(w, half, fhat);
+        let (x, tau) = self.reduced(w);
+        let x_dot = &rate.as_slice()[..2 * self.modes];
+        self.slip_normal[half % 2].rate(x, x_dot, tau, fhat)
     }
 
     /// How far the bending lowers the centre of mass below the tip's contact height:
