@@ -207,9 +207,8 @@ impl Simulator {
                 )
             }
             Mode::Slip(fhat) => {
-                let (w_dot, normal) = v.slip_rate(w, half, fhat);
+                let (w_dot, normal, rate) = v.slip_normal_rate(w, half, fhat);
                 let s = -fhat.signum();
-                let rate = v.slip_normal_rate(w, half, fhat);
                 ([s * w[2 * n + 1], normal], [s * w_dot[2 * n + 1], rate])
             }
             Mode::Flight(f) => {

@@ -70,7 +70,34 @@ impl NormalForm {
 
     /// `q = x' Q x + (b0 + tau b1)' x` and `psi' H c/L`.
     fn parts(&self, x: &[f64], tau: f64) -> (f64, f64) {
-        let m = 2 * self.modes;
+        // the common sizes with their length known to the compiler (unrolled loops)
+        match self.modes {
+            1 => self.parts_of::<2>(x, tau),
+            2 => self.parts_of::<4>(x, tau),
+            3 => self.parts_of::<6>(x, tau),
+            4 => self.parts_of::<8>(x, tau),
+            _ => self.parts_of_any(2 * self.modes, x, tau),
+        }
+    }
+
+    fn parts_of<const M: usize>(&self, x: &[f64], tau: f64) -> (f64, f64) {
+        let x: &[f64; M] = x[..M].try_into().unwrap_or(&[f64::NAN; M]);
+        let mut q = 0.0;
+        for (i, row) in self.q.chunks_exact(M).enumerate().take(M) {
+            let mut qx = self.b0[i] + tau * self.b1[i];
+            for k in 0..M {
+                qx += row[k] * x[k];
+            }
+            q += x[i] * qx;
+        }
+        let mut psi_hc = 0.0;
+        for (a, xk) in self.hc.iter().zip(x) {
+            psi_hc += a * xk;
+        }
+        (q, psi_hc)
+    }
+
+    fn parts_of_any(&self, m: usize, x: &[f64], tau: f64) -> (f64, f64) {
         let mut q = 0.0;
         for (i, row) in self.q.chunks_exact(m).enumerate() {
             let qx: f64 = row.iter().zip(x).map(|(a, b)| a * b).sum();

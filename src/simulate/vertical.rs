@@ -199,12 +199,18 @@ impl VerticalDynamics {
         rate
     }
 
-    /// The rate of the slip-phase normal force along the slip equations.
-    pub fn slip_normal_rate(&self, w: &DVector<f64>, half: usize, fhat: f64) -> f64 {
-        let (rate, _) = self.slip_rate(w, half, fhat);
+    /// The slip equations' rate, the normal force and its rate along them.
+    pub fn slip_normal_rate(
+        &self,
+        w: &DVector<f64>,
+        half: usize,
+        fhat: f64,
+    ) -> (DVector<f64>, f64, f64) {
+        let (rate, normal) = self.slip_rate(w, half, fhat);
         let (x, tau) = self.reduced(w);
         let x_dot = &rate.as_slice()[..2 * self.modes];
-        self.slip_normal[half % 2].rate(x, x_dot, tau, fhat)
+        let normal_rate = self.slip_normal[half % 2].rate(x, x_dot, tau, fhat);
+        (rate, normal, normal_rate)
     }
 
     /// How far the bending lowers the centre of mass below the tip's contact height:
