@@ -53,11 +53,11 @@ pub(super) struct Collocation {
     s: [f64; NODES],
     /// `e^{A s_i h}` for the nodes `1..=m`, then the check node.
     e: Vec<DMatrix<f64>>,
-    /// `W_ij` for the nodes `1..=m` and the check node (rows), `j = 0..=m`.
-    w: Vec<Vec<DVector<f64>>>,
-    /// The same restricted to the first `reduced` components of the state, by node and
-    /// component, each over the basis polynomials.
-    w_reduced: Vec<[f64; NODES]>,
+    /// `W_ij` for the nodes `1..=m` and the check node, by node and component of the
+    /// state, each over the basis polynomials `j = 0..=m`.
+    w: Vec<[f64; NODES]>,
+    /// The state's size and how many of its first components the friction depends on.
+    size: usize,
     reduced: usize,
     /// `l_j(s*)`.
     check_basis: [f64; NODES],
@@ -67,8 +67,9 @@ pub(super) struct Collocation {
     derivative: [[f64; NODES]; NODES],
     /// `l_j(1 + s_i)`: the previous step's friction polynomial at this step's nodes.
     extrapolation: [[f64; NODES]; NODES],
-    /// `A`, row-major, and `b`: the rates at the nodes.
-    a: Vec<f64>,
+    /// `A` by rows, its non-zero entries and their columns, and `b`: the rates at the
+    /// nodes.
+    a: Vec<Vec<(usize, f64)>>,
     b: Vec<f64>,
 }
 
@@ -162,24 +163,30 @@ impl Collocation {
                     .sum()
             })
         });
-        let w_reduced = w
+        let w = w
             .iter()
-            .flat_map(|row: &Vec<DVector<f64>>| {
-                (0..reduced).map(|c| std::array::from_fn(|j| row[j][c]))
-            })
+            .flat_map(|row: &Vec<DVector<f64>>| (0..n).map(|c| std::array::from_fn(|j| row[j][c])))
             .collect();
         Collocation {
             h,
             s,
             e,
             w,
-            w_reduced,
+            size: n,
             reduced,
             check_basis: lagrange(&s, CHECK),
             extrapolation: s.map(|si| lagrange(&s, 1.0 + si)),
             z,
             derivative,
-            a: a.transpose().as_slice().to_vec(),
+            a: a.row_iter()
+                .map(|row| {
+                    row.iter()
+                        .copied()
+                        .enumerate()
+                        .filter(|&(_, x)| x != 0.0)
+                        .collect()
+                })
+                .collect(),
             b: b.as_slice().to_vec(),
         }
     }
@@ -197,38 +204,23 @@ impl Collocation {
             / self.h
     }
 
-    /// The full state of node `i` (`1..=m`, then the check node) into `out`.
+    /// The first `out.len()` components of node `i`'s state (`1..=m`, then the check
+    /// node) for the friction values `u`, into `out`.
     fn node_state(&self, base: &[f64], i: usize, u: &[f64; NODES], out: &mut [f64]) {
-        out.copy_from_slice(base);
-        for (j, wij) in self.w[i].iter().enumerate() {
-            for (o, x) in out.iter_mut().zip(wij.iter()) {
-                *o += u[j] * x;
-            }
-        }
-    }
-
-    /// `A w + b u` into `out`.
-    fn rate(&self, w: &[f64], u: f64, out: &mut [f64]) {
-        for ((o, row), b) in out
-            .iter_mut()
-            .zip(self.a.chunks_exact(w.len()))
-            .zip(&self.b)
-        {
-            *o = row.iter().zip(w).map(|(a, x)| a * x).sum::<f64>() + b * u;
-        }
-    }
-
-    /// The first `reduced` components of node `i`'s state (`1..=m`, then the check node)
-    /// for the friction values `u`, into `out`.
-    fn reduced_state(&self, base: &[f64], i: usize, u: &[f64; NODES], out: &mut [f64]) {
-        let r = self.reduced;
-        let block = &self.w_reduced[i * r..(i + 1) * r];
+        let block = &self.w[i * self.size..i * self.size + out.len()];
         for ((o, b), wc) in out.iter_mut().zip(base).zip(block) {
             let mut sum = *b;
             for j in 0..NODES {
                 sum += wc[j] * u[j];
             }
             *o = sum;
+        }
+    }
+
+    /// `A w + b u` into `out`.
+    fn rate(&self, w: &[f64], u: f64, out: &mut [f64]) {
+        for ((o, row), b) in out.iter_mut().zip(&self.a).zip(&self.b) {
+            *o = row.iter().map(|&(k, a)| a * w[k]).sum::<f64>() + b * u;
         }
     }
 
@@ -268,7 +260,7 @@ impl Collocation {
             let mut change = 0.0f64;
             // Gauss-Seidel: each node sees the friction already updated at the earlier ones
             for i in 1..NODES {
-                self.reduced_state(base_of(i - 1), i - 1, &u, &mut x);
+                self.node_state(base_of(i - 1), i - 1, &u, &mut x);
                 normals[i] = normal(&x, base_of(i - 1)[last]);
                 change = change.max((fhat * normals[i] - u[i]).abs());
                 u[i] = fhat * normals[i];
@@ -298,7 +290,7 @@ impl Collocation {
         for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
             self.node_state(base_of(i - 1), i - 1, &u, out);
         }
-        self.reduced_state(base_of(DEGREE), DEGREE, &u, &mut x);
+        self.node_state(base_of(DEGREE), DEGREE, &u, &mut x);
         let interpolated: f64 = (0..NODES).map(|j| self.check_basis[j] * u[j]).sum();
         let defect = fhat * normal(&x, base_of(DEGREE)[last]) - interpolated;
         let error = self
