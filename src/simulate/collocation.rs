@@ -358,16 +358,18 @@ impl Dense {
     /// The state at time `t` into the step.
     pub fn at(&self, t: f64) -> DVector<f64> {
         let size = self.size;
-        let mut terms = self.coefficients.chunks_exact(size).rev();
-        let mut w = DVector::from_column_slice(terms.next().unwrap_or(&[]));
-        for (k, c) in (0..self.z.len() - 1).rev().zip(terms) {
+        let q = self.z.len();
+        let mut w = self.coefficients[(q - 1) * size..].to_vec();
+        for k in (0..q - 1).rev() {
+            let (c, dz) = (&self.coefficients[k * size..(k + 1) * size], t - self.z[k]);
             for (x, ck) in w.iter_mut().zip(c) {
-                *x = *x * (t - self.z[k]) + ck;
+                *x = *x * dz + ck;
             }
         }
-        w
+        DVector::from_vec(w)
     }
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
