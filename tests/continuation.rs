@@ -4,7 +4,7 @@
 //! agree to rounding when they are the same point, and differ by far more when not).
 
 mod common;
-use common::problem_text;
+use common::{Drawn, drawn_problem};
 use proptest::prelude::*;
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{ParetoSettings, pareto};
@@ -32,12 +32,9 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
     #[test]
     fn every_front_point_is_its_own_optimum(
-        piezo in 0usize..4, metal in 0usize..7, legs in 1u32..7, body_g in 0.2f64..40.0, mu in 0.05f64..1.5,
-        free in any::<bool>(), hp_lo in 30.0f64..150.0, hp_span in 1.5f64..8.0, l_lo in 2.0f64..8.0, l_span in 1.2f64..4.0,
-        v_max in 20.0f64..300.0, f_max in 200.0f64..20000.0, margin in 1.0f64..3.0,
-        ratio in proptest::option::of(2.5f64..8.0), tip in proptest::option::of(0.005f64..0.1),
+        drawn in drawn_problem(),
     ) {
-        let text = problem_text(piezo, metal, legs, body_g, mu, free, (hp_lo, hp_lo * hp_span), (l_lo, l_lo * l_span), v_max, f_max, margin, ratio, tip);
+        let Drawn { text, .. } = drawn;
         let p = Problem::from_toml(&text, "random").expect("valid");
         let settings = ParetoSettings { points: 9, tolerance_range: None, optimize: OptimizeSettings::default() };
         let Ok(front) = pareto(&p, &settings) else { return Ok(()) };
@@ -50,13 +47,10 @@ proptest! {
 
     #[test]
     fn every_sweep_step_is_its_own_optimum(
-        piezo in 0usize..4, metal in 0usize..7, legs in 1u32..7, body_g in 0.2f64..40.0, mu in 0.05f64..1.5,
-        free in any::<bool>(), hp_lo in 30.0f64..150.0, hp_span in 1.5f64..8.0, l_lo in 2.0f64..8.0, l_span in 1.2f64..4.0,
-        v_max in 20.0f64..300.0, f_max in 200.0f64..20000.0, margin in 1.0f64..3.0,
-        ratio in proptest::option::of(2.5f64..8.0), tip in proptest::option::of(0.005f64..0.1),
+        drawn in drawn_problem(),
         param in 0usize..3,
     ) {
-        let text = problem_text(piezo, metal, legs, body_g, mu, free, (hp_lo, hp_lo * hp_span), (l_lo, l_lo * l_span), v_max, f_max, margin, ratio, tip);
+        let Drawn { text, mu, v_max, .. } = drawn;
         let p = Problem::from_toml(&text, "random").expect("valid");
         let (name, values): (&str, Vec<f64>) = match param {
             0 => ("friction", (0..9).map(|k| mu * (0.5 + 0.25 * k as f64)).filter(|&m| m < 10.0).collect()),

@@ -1,4 +1,6 @@
 //! What the random-problem tests share: a problem file from drawn parameters.
+// Each test binary that includes this module uses a part of it.
+#![allow(dead_code)]
 
 const PIEZOS: [&str; 4] = ["PZT-5A", "PZT-5H", "PZT-4", "PZT-8"];
 const METALS: [&str; 7] = [
@@ -48,4 +50,31 @@ pub fn problem_text(
         s.push_str(&format!("max_tip_deflection = {t}\n"));
     }
     s
+}
+
+/// A drawn problem: its file's text, and the drawn values the tests look at again.
+#[derive(Debug, Clone)]
+pub struct Drawn {
+    /// The problem file.
+    pub text: String,
+    /// The floor's friction coefficient.
+    pub mu: f64,
+    /// The upper end of the voltage bound, V.
+    pub v_max: f64,
+    /// The friction margin.
+    pub margin: f64,
+}
+
+proptest::prop_compose! {
+    /// Random problems over the materials, leg counts, bounds, constraints and both
+    /// thickness rules.
+    pub fn drawn_problem()(
+        piezo in 0usize..4, metal in 0usize..7, legs in 1u32..7, body_g in 0.2f64..40.0, mu in 0.05f64..1.5,
+        free in proptest::bool::ANY, hp_lo in 30.0f64..150.0, hp_span in 1.5f64..8.0, l_lo in 2.0f64..8.0, l_span in 1.2f64..4.0,
+        v_max in 20.0f64..300.0, f_max in 200.0f64..20000.0, margin in 1.0f64..3.0,
+        ratio in proptest::option::of(2.5f64..8.0), tip in proptest::option::of(0.005f64..0.1),
+    ) -> Drawn {
+        let text = problem_text(piezo, metal, legs, body_g, mu, free, (hp_lo, hp_lo * hp_span), (l_lo, l_lo * l_span), v_max, f_max, margin, ratio, tip);
+        Drawn { text, mu, v_max, margin }
+    }
 }
