@@ -61,6 +61,12 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
     let o = walk::optimize(&p, &settings, &WalkSettings::default(), &|| {}).expect("feasible");
     assert_eq!(o.status, Status::Optimal);
     assert!(o.simulation.settled && o.simulation.simulated.speed > 0.0);
+    // it walks by stick-slip: the tip sticks for part of each period
+    assert!(
+        matches!(o.validation.verdict, Verdict::Walks | Verdict::WalksSlower),
+        "{:?}",
+        o.validation
+    );
     let best = o.simulation.simulated.speed;
     // the reported figure is a run from rest identical to `simulate`
     let direct = stickslip::simulate::report::simulate(
@@ -138,6 +144,12 @@ fn simulated_verdicts_of_real_designs() {
     s.damping_ratio = Damping::Ratio(0.3);
     let (heavy, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
     assert_eq!(heavy.verdict, Verdict::Slips, "{heavy:?}");
+    // a design that slips does not count as walking for the simulation model's optimiser,
+    // however fast it moves
+    let objective = Objective::new(&p, p.bounds.as_ref().expect("bounds"), s);
+    let x = objective.nlp.point(&d);
+    assert!(objective.feasible(&x));
+    assert_eq!(objective.value(&x), f64::NEG_INFINITY);
     let own = p.design.expect("a [design]");
     let (walks, _) = stickslip::verdict::validate(&p, &own, &p.simulation).expect("simulates");
     assert_eq!(walks.verdict, Verdict::Walks, "{walks:?}");

@@ -13,6 +13,7 @@ use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
 use crate::simulate::SimulationSettings;
 use crate::simulate::report::{SimulationReport, simulate};
+use crate::verdict::SLIP_LIMIT;
 
 /// Scaled violation below which a design counts as feasible (as in the formula model).
 pub const FEASIBILITY: f64 = 1e-9;
@@ -100,7 +101,9 @@ impl<'a> Objective<'a> {
     }
 
     /// The worst simulated speed over the damping cases, m/s; minus infinity where the design
-    /// is infeasible, cannot be simulated, or does not settle when settling is required.
+    /// is infeasible, cannot be simulated, does not walk by stick-slip in every case (its tip
+    /// slips for more than [`SLIP_LIMIT`] of the period: the verdict `slips`), or does not
+    /// settle when settling is required.
     pub fn value(&self, x: &DVector<f64>) -> f64 {
         if !self.feasible(x) {
             return f64::NEG_INFINITY;
@@ -110,7 +113,7 @@ impl<'a> Objective<'a> {
             return v;
         }
         let v = match self.run(x) {
-            Some(r) if !self.settings.require_settled || r.cases.iter().all(|c| c.settled) => r
+            Some(r) if self.admits(&r) => r
                 .cases
                 .iter()
                 .map(|c| c.speed)
@@ -125,6 +128,14 @@ impl<'a> Objective<'a> {
             self.simulations.fetch_add(1, Ordering::Relaxed);
         }
         v
+    }
+
+    /// Whether a run counts: the tip sticks in every damping case, and the motion settles
+    /// where that is required.
+    fn admits(&self, r: &SimulationReport) -> bool {
+        r.cases
+            .iter()
+            .all(|c| c.slip_fraction <= SLIP_LIMIT && (c.settled || !self.settings.require_settled))
     }
 
     fn cached(&self, key: &[u64]) -> Option<f64> {
