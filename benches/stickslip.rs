@@ -88,7 +88,18 @@ fn studies(c: &mut Criterion) {
         |b| b.iter(|| sweep(&p, param, &steps, Some(&optimiser), false, &|| {})),
     );
     group.bench_function("rank, 28 pairs (pzt5a_brass_quad)", |b| {
-        b.iter(|| stickslip::rank::rank(&p, &[], &[], &optimiser, false, &|| {}))
+        b.iter(|| {
+            stickslip::rank::rank(
+                &p,
+                &stickslip::rank::RankRequest {
+                    piezos: &[],
+                    metals: &[],
+                    optimiser: &optimiser,
+                    validate: false,
+                },
+                &|| {},
+            )
+        })
     });
     group.finish();
 }

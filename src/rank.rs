@@ -40,49 +40,61 @@ pub enum RankError {
     Settings(#[from] SettingsError),
 }
 
-/// Optimises `problem` for each pair of the listed materials (all of the library when the
-/// lists are empty) and returns them fastest first; infeasible pairs last. Each pair is
-/// held to its own piezo's field limit from the library, unless the problem file sets
-/// `max_field` itself. With `validate`, each pair's optimum is also simulated (the formula
-/// model's verdict; the simulation model's answers are simulated already). The simulation
-/// model screens every pair with [`study::continuation`]'s lighter search, then searches the
-/// [`FULL_SEARCHES`] fastest again in full (each then equals its own `optimize`), and sorts
-/// again. `progress` is called as each pair's screening ends.
+/// What a ranking ranks, and how.
+#[derive(Debug, Clone, Copy)]
+pub struct RankRequest<'a> {
+    /// Piezo ceramics by library name (all of the library when empty).
+    pub piezos: &'a [String],
+    /// Leg metals by library name (all of the library when empty).
+    pub metals: &'a [String],
+    /// The optimiser of every pair.
+    pub optimiser: &'a Optimiser,
+    /// Whether each formula answer is also simulated for its verdict.
+    pub validate: bool,
+}
+
+/// The library entries `names` asks for (all of `library` when it is empty).
+fn pick<T>(
+    names: &[String],
+    library: fn() -> Vec<T>,
+    find: fn(&str) -> Option<T>,
+    kind: &'static str,
+) -> Result<Vec<T>, RankError> {
+    if names.is_empty() {
+        return Ok(library());
+    }
+    names
+        .iter()
+        .map(|n| {
+            find(n).ok_or_else(|| RankError::Unknown {
+                kind,
+                name: n.clone(),
+            })
+        })
+        .collect()
+}
+
+/// Optimises `problem` for each pair of the listed materials and returns them fastest
+/// first; infeasible pairs last. Each pair is held to its own piezo's field limit from the
+/// library, unless the problem file sets `max_field` itself. With `validate`, each pair's
+/// optimum is also simulated (the formula model's verdict; the simulation model's answers
+/// are simulated already). The simulation model screens every pair with
+/// [`study::continuation`]'s lighter search, then searches the [`FULL_SEARCHES`] fastest
+/// again in full (each then equals its own `optimize`), and sorts again. `progress` is
+/// called as each pair's screening ends.
 pub fn rank(
     problem: &Problem,
-    piezos: &[String],
-    metals: &[String],
-    optimiser: &Optimiser,
-    validate: bool,
+    request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
-    let pick_p: Vec<Piezo> = if piezos.is_empty() {
-        materials::piezos()
-    } else {
-        piezos
-            .iter()
-            .map(|n| {
-                materials::piezo(n).ok_or_else(|| RankError::Unknown {
-                    kind: "piezo",
-                    name: n.clone(),
-                })
-            })
-            .collect::<Result<_, _>>()?
-    };
-    let pick_m: Vec<Metal> = if metals.is_empty() {
-        materials::metals()
-    } else {
-        metals
-            .iter()
-            .map(|n| {
-                materials::metal(n).ok_or_else(|| RankError::Unknown {
-                    kind: "metal",
-                    name: n.clone(),
-                })
-            })
-            .collect::<Result<_, _>>()?
-    };
+    let RankRequest {
+        optimiser,
+        validate,
+        ..
+    } = *request;
+    let pick_p = pick(request.piezos, materials::piezos, materials::piezo, "piezo")?;
+    let pick_m = pick(request.metals, materials::metals, materials::metal, "metal")?;
     let pairs: Vec<(Piezo, Metal)> = pick_p
         .iter()
         .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))
@@ -119,7 +131,7 @@ pub fn rank(
         })
         .collect::<Result<_, StudyError>>()
         .map_err(StudyError::into_error::<RankError>)?;
-    sort(&mut out);
+    out.sort_by(order);
     if let Optimiser::Simulation(_) = optimiser {
         let lead = out.len().min(FULL_SEARCHES);
         out[..lead]
@@ -130,7 +142,7 @@ pub fn rank(
                 Ok(())
             })
             .map_err(StudyError::into_error::<RankError>)?;
-        sort(&mut out);
+        out.sort_by(order);
     }
     Ok(out)
 }
@@ -167,16 +179,13 @@ fn own_pair(
 /// more, as the own pair ends.
 pub fn rank_with_own(
     problem: &Problem,
-    piezos: &[String],
-    metals: &[String],
-    optimiser: &Optimiser,
-    validate: bool,
+    request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RankRow>, RankError> {
     let (library, own) = rayon::join(
-        || rank(problem, piezos, metals, optimiser, validate, progress),
+        || rank(problem, request, progress),
         || {
-            let own = own_pair(problem, optimiser, validate);
+            let own = own_pair(problem, request.optimiser, request.validate);
             progress();
             own
         },
@@ -186,13 +195,14 @@ pub fn rank_with_own(
         .map(|ranked| RankRow { ranked, own: false })
         .collect();
     rows.push(own.map_err(StudyError::into_error::<RankError>)?);
-    rows.sort_by(|a, b| order_key(&b.ranked).total_cmp(&order_key(&a.ranked)));
+    rows.sort_by(|a, b| order(&a.ranked, &b.ranked));
     Ok(rows)
 }
 
-/// Fastest first, infeasible pairs last; a stable sort, so equal speeds keep library order.
-fn sort(out: &mut [Ranked]) {
-    out.sort_by(|a, b| order_key(b).total_cmp(&order_key(a)));
+/// Fastest first, infeasible pairs last (for a stable sort, so equal speeds keep their
+/// order).
+fn order(a: &Ranked, b: &Ranked) -> std::cmp::Ordering {
+    order_key(b).total_cmp(&order_key(a))
 }
 
 /// What a ranking sorts by, fastest first: the speed, infeasible pairs last.

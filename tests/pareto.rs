@@ -88,6 +88,20 @@ fn tolerance_range_limits_the_sweep() {
     }
 }
 
+/// A formula-model ranking of these materials, without verdicts.
+fn request<'a>(
+    piezos: &'a [String],
+    metals: &'a [String],
+    optimiser: &'a Optimiser,
+) -> stickslip::rank::RankRequest<'a> {
+    stickslip::rank::RankRequest {
+        piezos,
+        metals,
+        optimiser,
+        validate: false,
+    }
+}
+
 #[test]
 fn rank_orders_pairs_by_speed_and_matches_optimize() {
     use stickslip::rank::rank;
@@ -96,15 +110,11 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
         .with_starts(8)
         .expect("in range");
     let formula = Optimiser::Formula(settings);
-    let ranked = rank(
-        &p,
-        &["PZT-5A".into(), "PZT-5H".into()],
-        &["brass".into(), "aluminium".into()],
-        &formula,
-        false,
-        &|| {},
-    )
-    .expect("rank");
+    let (piezos, metals) = (
+        ["PZT-5A".into(), "PZT-5H".into()],
+        ["brass".into(), "aluminium".into()],
+    );
+    let ranked = rank(&p, &request(&piezos, &metals, &formula), &|| {}).expect("rank");
     assert_eq!(ranked.len(), 4);
     for w in ranked.windows(2) {
         assert!(
@@ -122,7 +132,7 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
         direct.evaluation.performance.speed,
     );
     assert!((a - b).abs() <= 1e-9 * b);
-    assert!(rank(&p, &["PZT-99".into()], &[], &formula, false, &|| {}).is_err());
+    assert!(rank(&p, &request(&["PZT-99".into()], &[], &formula), &|| {}).is_err());
 }
 
 #[test]

@@ -199,15 +199,14 @@ fn a_simulation_model_ranking_equals_its_direct_optimum() {
     let p = quad_one_mode();
     let w = WalkSettings::default();
     // the file's own pair, held to the file's own max_field: the same problem
-    let ranked = stickslip::rank::rank(
-        &p,
-        &["PZT-5A".into()],
-        &["brass".into()],
-        &Optimiser::Simulation(w),
-        true,
-        &|| {},
-    )
-    .expect("rank");
+    let optimiser = Optimiser::Simulation(w);
+    let request = stickslip::rank::RankRequest {
+        piezos: &["PZT-5A".into()],
+        metals: &["brass".into()],
+        optimiser: &optimiser,
+        validate: true,
+    };
+    let ranked = stickslip::rank::rank(&p, &request, &|| {}).expect("rank");
     let direct = walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
     let r = &ranked[0].answer;
     assert_eq!(r.speed(), direct.simulation.simulated.speed);

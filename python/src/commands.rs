@@ -199,7 +199,13 @@ pub fn rank(
     run: &Run,
 ) -> Result<Value, Failure> {
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
-    let ranked = rank::rank_with_own(problem, piezos, metals, &optimiser, run.validate, &|| {})
+    let request = rank::RankRequest {
+        piezos,
+        metals,
+        optimiser: &optimiser,
+        validate: run.validate,
+    };
+    let ranked = rank::rank_with_own(problem, &request, &|| {})
         .map_err(|e| match e {
             rank::RankError::Problem(e) => Failure::Problem(e),
             rank::RankError::Settings(e) => Failure::input(Some(e.key), e),

@@ -28,7 +28,13 @@ pub fn rank(
     let bar = progress_bar(pairs as u64 + 1, study.run.quiet, 1);
     let tick = || bar.inc(1);
     let rows = with_threads(study.run.threads, || {
-        rank::rank_with_own(&problem, piezos, metals, &optimiser, validate, &tick)
+        let request = rank::RankRequest {
+            piezos,
+            metals,
+            optimiser: &optimiser,
+            validate,
+        };
+        rank::rank_with_own(&problem, &request, &tick)
     })?
     .map_err(in_file(path))?;
     bar.finish_and_clear();
