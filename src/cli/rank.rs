@@ -5,7 +5,9 @@ use std::path::Path;
 
 use stickslip::problem::SpeedModel;
 use stickslip::rank::RankRow;
-use stickslip::report::study::{ANSWER_COLUMNS, answer_cells, verdict_cell};
+use stickslip::report::study::{
+    ANSWER_COLUMNS, answer_cells, leg_cells, status_cell, verdict_cell,
+};
 use stickslip::report::{self, plot};
 
 use super::common::*;
@@ -127,23 +129,10 @@ fn rank_row((i, row): (usize, &RankRow)) -> Vec<String> {
         r.piezo.name.clone(),
         r.metal.name.clone(),
         row.own.to_string(),
-        a.status
-            .map_or("evaluated", report::optimum::status_name)
-            .to_string(),
+        status_cell(a).to_string(),
     ];
-    cells.extend(
-        [
-            a.speed(),
-            q.mu_max,
-            d.piezo_thickness,
-            d.metal_thickness,
-            d.leg_length,
-            d.leg_width,
-            d.voltage,
-            d.frequency,
-        ]
-        .map(|x| x.to_string()),
-    );
+    let figures = [a.speed(), q.mu_max].into_iter().chain(leg_cells(d));
+    cells.extend(figures.map(|x| x.to_string()));
     cells.push(a.active.join(" "));
     cells.extend(answer_cells(a));
     cells

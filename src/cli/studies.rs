@@ -5,7 +5,9 @@ use std::path::Path;
 use serde_json::json;
 
 use stickslip::problem::SpeedModel;
-use stickslip::report::study::{ANSWER_COLUMNS, answer_cells, answer_json, verdict_cell};
+use stickslip::report::study::{
+    ANSWER_COLUMNS, answer_cells, answer_json, leg_cells, status_cell, verdict_cell,
+};
 use stickslip::report::{self, plot};
 use stickslip::study::Answer;
 
@@ -539,30 +541,12 @@ fn active_set_changes(points: &[stickslip::sweep::SweepPoint]) -> Vec<bool> {
 fn sweep_row((p, changed): (&stickslip::sweep::SweepPoint, bool)) -> Vec<String> {
     let a = &p.answer;
     let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
-    let mut row = vec![
-        p.value.to_string(),
-        a.status
-            .map_or("evaluated", report::optimum::status_name)
-            .to_string(),
-    ];
-    row.extend(
-        [
-            a.speed(),
-            q.mu_max,
-            q.natural_frequency,
-            q.frequency_ratio,
-            d.piezo_thickness,
-            d.metal_thickness,
-            d.leg_length,
-            d.leg_width,
-            d.voltage,
-            d.frequency,
-            d.body_mass,
-            q.tip_deflection,
-            q.electric_field,
-        ]
-        .map(|x| x.to_string()),
-    );
+    let mut row = vec![p.value.to_string(), status_cell(a).to_string()];
+    let figures = [a.speed(), q.mu_max, q.natural_frequency, q.frequency_ratio]
+        .into_iter()
+        .chain(leg_cells(d))
+        .chain([d.body_mass, q.tip_deflection, q.electric_field]);
+    row.extend(figures.map(|x| x.to_string()));
     row.push(a.active.join(" "));
     row.push(changed.to_string());
     row.push(violated(a).join(" "));

@@ -15,7 +15,7 @@ pub fn answer_json(mut head: Value, a: &Answer) -> Value {
     let q = &a.evaluation.performance;
     let body = json!({
         "model": a.model.name(),
-        "status": a.status.map_or("evaluated", status_name),
+        "status": status_cell(a),
         "speed": a.speed(),
         "formula_speed": q.speed,
         "simulated_speed": a.simulation.as_ref().map(|r| r.simulated.speed),
@@ -93,4 +93,22 @@ pub fn verdict_warning<'a>(
             "warning: {bad} of {all} {what} do not walk as the formula says in simulation (see the verdict column)"
         )
     })
+}
+
+/// How an answer's optimisation ended (`evaluated` for a fixed design).
+pub fn status_cell(a: &Answer) -> &'static str {
+    a.status.map_or("evaluated", status_name)
+}
+
+/// The leg's design variables in the order every study's CSV lists them: `h_p`, `h_m`, `L`,
+/// `w`, `V0`, `f`, SI.
+pub fn leg_cells(d: &crate::evaluate::DesignReport) -> [f64; 6] {
+    [
+        d.piezo_thickness,
+        d.metal_thickness,
+        d.leg_length,
+        d.leg_width,
+        d.voltage,
+        d.frequency,
+    ]
 }
