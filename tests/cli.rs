@@ -758,9 +758,16 @@ fn at_one_and_two_threads(args: &[&str]) -> (Output, Output) {
     (with("1"), with("2"))
 }
 
+/// Asserts that a command succeeds and prints the same with one thread and with two.
+fn assert_thread_count_changes_nothing(args: &[&str]) {
+    let (a, b) = at_one_and_two_threads(args);
+    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
+    assert_eq!(a.stdout, b.stdout);
+}
+
 #[test]
 fn pareto_and_check_json_are_identical_across_thread_counts() {
-    let (a, b) = at_one_and_two_threads(&[
+    assert_thread_count_changes_nothing(&[
         "pareto",
         "problems/pzt4_aluminium_biped.toml",
         "--json",
@@ -769,8 +776,6 @@ fn pareto_and_check_json_are_identical_across_thread_counts() {
         "--starts",
         "8",
     ]);
-    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
-    assert_eq!(a.stdout, b.stdout);
     let check = |t: &str| {
         run(&[
             "check",
@@ -964,7 +969,7 @@ fn simulation_model_json_is_identical_across_thread_counts() {
 /// JSON for one thread and two.
 #[test]
 fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
-    let (a, b) = at_one_and_two_threads(&[
+    assert_thread_count_changes_nothing(&[
         "sweep",
         "problems/pzt5a_brass_quad.toml",
         "--param",
@@ -981,9 +986,7 @@ fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
         "--no-validate",
         "--json",
     ]);
-    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
-    assert_eq!(a.stdout, b.stdout);
-    let (a, b) = at_one_and_two_threads(&[
+    assert_thread_count_changes_nothing(&[
         "rank",
         "problems/pzt5a_brass_quad.toml",
         "--piezo",
@@ -993,6 +996,4 @@ fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
         "--no-validate",
         "--json",
     ]);
-    assert_eq!(a.status.code(), Some(0), "{}", text(&a));
-    assert_eq!(a.stdout, b.stdout);
 }
