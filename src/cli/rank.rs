@@ -6,7 +6,7 @@ use std::path::Path;
 use stickslip::problem::SpeedModel;
 use stickslip::rank::RankRow;
 use stickslip::report::study::{
-    ANSWER_COLUMNS, answer_cells, leg_cells, status_cell, verdict_cell,
+    ANSWER_COLUMNS, LEG_COLUMNS, answer_cells, leg_cells, status_cell, verdict_cell,
 };
 use stickslip::report::{self, plot};
 
@@ -98,7 +98,7 @@ fn rank_chart(name: &str, model: SpeedModel, rows: &[RankRow]) -> plot::Chart {
 }
 
 fn rank_header() -> Vec<String> {
-    let mut h: Vec<String> = [
+    let lead = [
         "rank",
         "piezo",
         "metal",
@@ -106,18 +106,13 @@ fn rank_header() -> Vec<String> {
         "status",
         "speed [m/s]",
         "mu_max [1]",
-        "piezo_thickness [m]",
-        "metal_thickness [m]",
-        "leg_length [m]",
-        "leg_width [m]",
-        "voltage [V]",
-        "frequency [Hz]",
-        "active",
-    ]
-    .map(String::from)
-    .to_vec();
-    h.extend(ANSWER_COLUMNS.map(String::from));
-    h
+    ];
+    lead.into_iter()
+        .chain(LEG_COLUMNS)
+        .chain(["active"])
+        .chain(ANSWER_COLUMNS)
+        .map(String::from)
+        .collect()
 }
 
 fn rank_row((i, row): (usize, &RankRow)) -> Vec<String> {

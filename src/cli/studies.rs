@@ -6,7 +6,7 @@ use serde_json::json;
 
 use stickslip::problem::SpeedModel;
 use stickslip::report::study::{
-    ANSWER_COLUMNS, answer_cells, answer_json, leg_cells, status_cell, verdict_cell,
+    ANSWER_COLUMNS, LEG_COLUMNS, answer_cells, answer_json, leg_cells, status_cell, verdict_cell,
 };
 use stickslip::report::{self, plot};
 use stickslip::study::Answer;
@@ -452,7 +452,7 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     let unit = param.dimension().si_unit();
     if let Some(out) = out.csv.as_deref() {
         let mut header = vec![format!("{} [{unit}]", param.name())];
-        header.extend(SWEEP_COLUMNS.map(String::from));
+        header.extend(sweep_columns().map(String::from));
         header.extend(ANSWER_COLUMNS.map(String::from));
         let changed = active_set_changes(&points);
         let rows = points.iter().zip(changed).map(sweep_row).collect();
@@ -496,26 +496,26 @@ pub fn sweep(path: &Path, req: &SweepRequest, study: &Study, out: &Outputs) -> R
     ))
 }
 
-const SWEEP_COLUMNS: [&str; 18] = [
-    "status",
-    "speed [m/s]",
-    "mu_max [1]",
-    "natural_frequency [Hz]",
-    "frequency_ratio [1]",
-    "piezo_thickness [m]",
-    "metal_thickness [m]",
-    "leg_length [m]",
-    "leg_width [m]",
-    "voltage [V]",
-    "frequency [Hz]",
-    "body_mass [kg]",
-    "tip_deflection [m]",
-    "electric_field [V/m]",
-    "active",
-    "active_set_changed",
-    "violated",
-    "model",
-];
+/// A sweep step's CSV headers after the parameter's own (the columns of `sweep_row`).
+fn sweep_columns() -> impl Iterator<Item = &'static str> {
+    let lead = [
+        "status",
+        "speed [m/s]",
+        "mu_max [1]",
+        "natural_frequency [Hz]",
+        "frequency_ratio [1]",
+    ];
+    let tail = [
+        "body_mass [kg]",
+        "tip_deflection [m]",
+        "electric_field [V/m]",
+        "active",
+        "active_set_changed",
+        "violated",
+        "model",
+    ];
+    lead.into_iter().chain(LEG_COLUMNS).chain(tail)
+}
 
 /// The constraints a step's design violates, by name.
 fn violated(a: &Answer) -> Vec<&'static str> {

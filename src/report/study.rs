@@ -100,6 +100,16 @@ pub fn status_cell(a: &Answer) -> &'static str {
     a.status.map_or("evaluated", status_name)
 }
 
+/// The CSV headers of [`leg_cells`].
+pub const LEG_COLUMNS: [&str; 6] = [
+    "piezo_thickness [m]",
+    "metal_thickness [m]",
+    "leg_length [m]",
+    "leg_width [m]",
+    "voltage [V]",
+    "frequency [Hz]",
+];
+
 /// The leg's design variables in the order every study's CSV lists them: `h_p`, `h_m`, `L`,
 /// `w`, `V0`, `f`, SI.
 pub fn leg_cells(d: &crate::evaluate::DesignReport) -> [f64; 6] {
