@@ -70,8 +70,8 @@ impl Run {
                 if let Some(x) = r.state().get_param() {
                     self.point = x.clone();
                 }
-                self.ending = Ending::of(r.state().get_termination_status());
                 self.solver = r.solver;
+                self.ending = self.solver.ending().cloned();
                 if self.ending.is_none() && self.iterations >= settings.max_iterations {
                     self.ending = Some(Ending::MaxIterations);
                 }

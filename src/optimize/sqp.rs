@@ -7,10 +7,7 @@
 //! J. Nocedal, S. J. Wright, *Numerical Optimization*, 2nd ed., Springer 2006: ch. 18
 //! (line-search SQP, l1 merit function, elastic mode 18.3).
 
-use argmin::core::{
-    CostFunction, Error, IterState, KV, Problem, Solver, State, TerminationReason,
-    TerminationStatus,
-};
+use argmin::core::{CostFunction, Error, IterState, KV, Problem, Solver, State, TerminationReason};
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::Serialize;
 
@@ -72,6 +69,8 @@ pub struct Sqp {
     qps: usize,
     /// The last QP's active set: the next QP is first solved on it.
     working: Option<ActiveSet>,
+    /// How the run ended, once it has.
+    ending: Option<Ending>,
 }
 
 impl Sqp {
@@ -85,12 +84,25 @@ impl Sqp {
             speed_scale: None,
             qps: 0,
             working: None,
+            ending: None,
         }
     }
 
     /// The objective's scale (1 before the run starts).
     fn scale(&self) -> f64 {
         self.speed_scale.unwrap_or(1.0)
+    }
+
+    /// How the run ended (`None` while it is only paused).
+    pub fn ending(&self) -> Option<&Ending> {
+        self.ending.as_ref()
+    }
+
+    /// Ends the run: records why, and terminates the state with that reason.
+    fn end(&mut self, state: SqpState, ending: Ending) -> (SqpState, Option<KV>) {
+        let reason = ending.reason();
+        self.ending = Some(ending);
+        (state.terminate_with(reason), None)
     }
 
     /// QPs solved so far.
@@ -240,38 +252,23 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .take_param()
             .ok_or_else(|| Error::msg("SQP lost its point"))?;
         if x.is_empty() {
-            return Ok((
-                state.param(x).terminate_with(Ending::Converged.reason()),
-                None,
-            ));
+            return Ok(self.end(state.param(x), Ending::Converged));
         }
         let Some(so) = derivatives(nlp, &x) else {
-            return Ok((
-                state.param(x).terminate_with(Ending::NonFinite.reason()),
-                None,
-            ));
+            return Ok(self.end(state.param(x), Ending::NonFinite));
         };
         let gradient = -&so.first.speed_gradient / self.scale();
         let qp = match self.subproblem(nlp, &x, &so, &gradient) {
             Ok(qp) => qp,
-            Err(e) => {
-                let end = Ending::QpFailure(e.to_string());
-                return Ok((state.param(x).terminate_with(end.reason()), None));
-            }
+            Err(e) => return Ok(self.end(state.param(x), Ending::QpFailure(e.to_string()))),
         };
         if self.kkt_met(nlp, &x, &so, &gradient, &qp) {
             self.multipliers = qp.multipliers;
             self.bound_multipliers = qp.bound_multipliers;
-            return Ok((
-                state.param(x).terminate_with(Ending::Converged.reason()),
-                None,
-            ));
+            return Ok(self.end(state.param(x), Ending::Converged));
         }
         let Some((next, alpha)) = self.line_search(nlp, &x, &so, &gradient, &qp) else {
-            return Ok((
-                state.param(x).terminate_with(Ending::NoProgress.reason()),
-                None,
-            ));
+            return Ok(self.end(state.param(x), Ending::NoProgress));
         };
         self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
         self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
@@ -281,8 +278,9 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
     }
 }
 
-/// Why a run ended before its iteration limit, as the state carries it
-/// ([`TerminationReason::SolverConverged`] or a [`TerminationReason::SolverExit`] naming it).
+/// Why a run ended before its iteration limit. The solver keeps it, and ends argmin's state
+/// with the matching reason ([`TerminationReason::SolverConverged`], or a
+/// [`TerminationReason::SolverExit`] naming it).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Ending {
@@ -315,30 +313,6 @@ impl Ending {
             Ending::QpFailure(why) => format!("qp_failure: {why}"),
             Ending::NonFinite => "non_finite_model".into(),
             Ending::NoProgress => "no_progress".into(),
-        }
-    }
-
-    /// How a run whose state says `status` ended (`None` while it is only paused).
-    pub fn of(status: &TerminationStatus) -> Option<Ending> {
-        match status {
-            TerminationStatus::NotTerminated
-            | TerminationStatus::Terminated(TerminationReason::MaxItersReached) => None,
-            TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
-                Some(Ending::Converged)
-            }
-            TerminationStatus::Terminated(TerminationReason::SolverExit(name)) => {
-                Some(match name.as_str() {
-                    "non_finite_model" => Ending::NonFinite,
-                    "no_progress" => Ending::NoProgress,
-                    other => Ending::QpFailure(
-                        other
-                            .strip_prefix("qp_failure: ")
-                            .unwrap_or(other)
-                            .to_string(),
-                    ),
-                })
-            }
-            TerminationStatus::Terminated(other) => Some(Ending::QpFailure(format!("{other:?}"))),
         }
     }
 }
