@@ -163,8 +163,9 @@ fn the_damping_range_objective_is_the_worst_of_three_runs() {
     s.modes = 1;
     s.damping_ratio = Damping::Range([0.01, 0.09]);
     let o = Objective::new(&p, bounds, s);
-    let f = stickslip::optimize::optimize(&p, &Default::default(), &|| {}).expect("bounds");
-    let x = o.nlp.point(&f.evaluation.design.to_design());
+    // the file's own design, which walks in all three runs (a design that slips in any of
+    // them does not count: minus infinity)
+    let x = o.nlp.point(&p.design.expect("a [design]"));
     let d = o.nlp.design(&x);
     let runs: Vec<f64> = [0.01, 0.03, 0.09]
         .iter()
