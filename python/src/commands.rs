@@ -205,12 +205,11 @@ pub fn rank(
         optimiser: &optimiser,
         validate: run.validate,
     };
-    let ranked = rank::rank_with_own(problem, &request, &|| {})
-        .map_err(|e| match e {
-            rank::RankError::Problem(e) => Failure::Problem(e),
-            rank::RankError::Settings(e) => Failure::input(Some(e.key), e),
-            e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
-        })?;
+    let ranked = rank::rank_with_own(problem, &request, &|| {}).map_err(|e| match e {
+        rank::RankError::Problem(e) => Failure::Problem(e),
+        rank::RankError::Settings(e) => Failure::input(Some(e.key), e),
+        e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
+    })?;
     Ok(report::study::ranking_json(optimiser.model(), &ranked))
 }
 
