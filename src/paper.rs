@@ -2,6 +2,7 @@
 //! Fig. 4 (`v/theta` against `zeta` for several `alpha_F*mu`).
 
 use crate::model::performance::{normalised_mu_max, normalised_speed, zeta_independent_point};
+use crate::report::columns::Column;
 use crate::report::plot::{Chart, Series, Style};
 
 /// Points of `zeta` from 0 to 1.
@@ -22,19 +23,35 @@ pub fn figure4_levels() -> Vec<f64> {
     levels
 }
 
-/// Fig. 4: for each `alpha_F*mu` level, `(zeta, v/theta)`.
-pub fn figure4(points: usize) -> Vec<(f64, Vec<(f64, f64)>)> {
-    figure4_levels()
-        .into_iter()
-        .map(|am| {
+/// Fig. 3's CSV columns, of its points `(zeta, alpha_F*mu_max)`.
+pub fn figure3_columns<'a>() -> Vec<Column<'a, (f64, f64)>> {
+    vec![
+        Column::number("zeta", "1", |p: &(f64, f64)| p.0),
+        Column::number("alpha_f_mu_max", "1", |p: &(f64, f64)| p.1),
+    ]
+}
+
+/// Fig. 4 as CSV rows: `zeta`, then `v/theta` at each level of [`figure4_levels`].
+pub fn figure4_rows(points: usize) -> Vec<(f64, Vec<f64>)> {
+    let levels = figure4_levels();
+    zetas(points)
+        .map(|z| {
             (
-                am,
-                zetas(points)
-                    .map(|z| (z, normalised_speed(z, am)))
-                    .collect(),
+                z,
+                levels.iter().map(|&am| normalised_speed(z, am)).collect(),
             )
         })
         .collect()
+}
+
+/// The CSV columns of [`figure4_rows`].
+pub fn figure4_columns<'a>() -> Vec<Column<'a, (f64, Vec<f64>)>> {
+    let mut columns = vec![Column::number("zeta", "1", |r: &(f64, Vec<f64>)| r.0)];
+    for (i, am) in figure4_levels().into_iter().enumerate() {
+        let name = format!("v_over_theta_at_alpha_f_mu_{am:.4}");
+        columns.push(Column::number(name, "1", move |r: &(f64, Vec<f64>)| r.1[i]));
+    }
+    columns
 }
 
 /// Fig. 3 as a chart.

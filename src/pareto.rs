@@ -3,14 +3,13 @@
 //! them, solved by continuation from both ends ([`continuation`]).
 
 use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::continuation;
 use crate::evaluate::Evaluation;
 use crate::optimize::nlp::{Nlp, Objective};
 use crate::optimize::{self, OptimizeSettings, Optimum, Status};
 use crate::problem::limits;
-use crate::problem::{Problem, ProblemError, SettingsError};
+use crate::problem::{Problem, ProblemError, SettingsError, SpeedModel};
 use crate::simulate::report::{SimulationReport, simulate};
 use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::walk::WalkSettings;
@@ -315,33 +314,85 @@ pub fn simulated_front(
     Ok((kept, dropped))
 }
 
-/// A point as JSON-ready data.
-#[derive(Debug, Clone, Serialize)]
-pub struct PointReport<'a> {
-    /// Target.
+/// One point of a front as a study reports it, in either model.
+#[derive(Debug, Clone)]
+pub struct FrontRow {
+    /// The tolerance target.
     pub tau: f64,
-    /// Speed, m/s.
-    pub speed: f64,
-    /// Roughness tolerance.
-    pub mu_max: f64,
-    /// The design.
-    pub design: &'a crate::evaluate::DesignReport,
-    /// Its performance.
-    pub performance: &'a crate::evaluate::PerformanceReport,
-    /// KKT residual.
-    pub kkt_residual: f64,
+    /// The answer there.
+    pub answer: Answer,
+    /// The formula optimum's KKT residual (none in the simulation model).
+    pub kkt_residual: Option<f64>,
 }
 
-impl FrontPoint {
-    /// The JSON shape of `pareto --json`.
-    pub fn report(&self) -> PointReport<'_> {
-        PointReport {
-            tau: self.tau,
-            speed: self.evaluation.performance.speed,
-            mu_max: self.evaluation.performance.mu_max,
-            design: &self.evaluation.design,
-            performance: &self.evaluation.performance,
-            kkt_residual: self.kkt_residual,
+impl FrontRow {
+    /// A point of the formula's front as an answer of the formula model.
+    pub fn of_formula(p: &FrontPoint) -> Self {
+        FrontRow {
+            tau: p.tau,
+            answer: Answer {
+                model: SpeedModel::Formula,
+                evaluation: p.evaluation.clone(),
+                status: Some(p.status),
+                active: Vec::new(),
+                simulation: p.simulation.clone(),
+            },
+            kkt_residual: Some(p.kkt_residual),
         }
     }
+}
+
+/// A front as a study reports it: its rows in the model asked for, and the formula's front,
+/// whose anchors every report shows.
+#[derive(Debug, Clone)]
+pub struct StudiedFront {
+    /// The model whose speed the rows maximise.
+    pub model: SpeedModel,
+    /// The non-dominated points.
+    pub rows: Vec<FrontRow>,
+    /// Points dropped as dominated or unsolved.
+    pub dropped: usize,
+    /// The formula's front.
+    pub formula: Front,
+}
+
+/// The front of `model`'s speed against `mu_max`: the formula's front ([`pareto`]), then in
+/// the simulation model its simulated front ([`simulated_front`], with `walk`'s lighter
+/// continuation search), or with `validate` the formula front's points simulated for their
+/// verdicts. `progress` is called as each simulated point ends.
+pub fn studied_front(
+    problem: &Problem,
+    settings: &ParetoSettings,
+    (model, walk, validate): (SpeedModel, &WalkSettings, bool),
+    progress: &(dyn Fn() + Sync),
+) -> Result<StudiedFront, ParetoError> {
+    let mut formula = pareto(problem, settings)?;
+    let (rows, dropped) = match model {
+        SpeedModel::Simulation => {
+            let w = study::continuation(walk);
+            let (points, dropped) = simulated_front(problem, &formula, &w, progress)?;
+            let rows = points
+                .into_iter()
+                .map(|p| FrontRow {
+                    tau: p.tau,
+                    answer: p.answer,
+                    kkt_residual: None,
+                })
+                .collect();
+            (rows, dropped)
+        }
+        SpeedModel::Formula => {
+            if validate {
+                self::validate(problem, &mut formula);
+            }
+            let rows = formula.points.iter().map(FrontRow::of_formula).collect();
+            (rows, formula.dropped)
+        }
+    };
+    Ok(StudiedFront {
+        model,
+        rows,
+        dropped,
+        formula,
+    })
 }

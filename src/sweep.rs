@@ -35,11 +35,9 @@ pub enum SweepParameter {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
     /// The parameter name is not known.
-    #[error(
-        "unknown sweep parameter `{0}` (friction, body_mass, max_voltage, max_frequency, legs, max_leg_length, damping_ratio, modes, or a design variable)"
-    )]
+    #[error("unknown sweep parameter `{0}` ({known})", known = known_names())]
     Unknown(String),
-    /// The parameter needs `--optimize`, or cannot have it.
+    /// The parameter moves a bound, so only an optimising sweep can move it.
     #[error("`{0}` moves a bound: it needs an optimising sweep")]
     NeedsOptimize(&'static str),
     /// A value is out of range.
@@ -65,34 +63,46 @@ fn rule(e: &SettingsError) -> String {
     format!("must be {}", e.rule)
 }
 
+/// The parameters that are not design variables, by name.
+const NAMED: [(&str, SweepParameter); 7] = [
+    ("friction", SweepParameter::Friction),
+    ("legs", SweepParameter::Legs),
+    ("max_voltage", SweepParameter::MaxVoltage),
+    ("max_frequency", SweepParameter::MaxFrequency),
+    ("max_leg_length", SweepParameter::MaxLegLength),
+    ("damping_ratio", SweepParameter::DampingRatio),
+    ("modes", SweepParameter::Modes),
+];
+
+/// Every parameter's name, for the error of an unknown one.
+fn known_names() -> String {
+    let named = NAMED.map(|(n, _)| n).join(", ");
+    let design = Variable::ALL.map(Variable::key).join(", ");
+    format!("{named}, or a design variable: {design}")
+}
+
 impl SweepParameter {
-    /// The parameter of a name.
+    /// The parameter of a name, as problem files name it: in any case, with `-` for `_`,
+    /// and with a table's prefix (`substrate.friction`, `design.voltage`) dropped.
     pub fn from_name(name: &str) -> Result<Self, SweepError> {
-        Ok(match name {
-            "friction" => SweepParameter::Friction,
-            "legs" => SweepParameter::Legs,
-            "max_voltage" => SweepParameter::MaxVoltage,
-            "max_frequency" => SweepParameter::MaxFrequency,
-            "max_leg_length" => SweepParameter::MaxLegLength,
-            "damping_ratio" => SweepParameter::DampingRatio,
-            "modes" => SweepParameter::Modes,
-            other => SweepParameter::Design(
-                Variable::from_key(other).ok_or_else(|| SweepError::Unknown(other.to_string()))?,
-            ),
-        })
+        let key = name.trim().to_ascii_lowercase().replace('-', "_");
+        let key = key.rsplit_once('.').map_or(key.as_str(), |(_, k)| k);
+        NAMED
+            .iter()
+            .find(|(n, _)| *n == key)
+            .map(|&(_, p)| p)
+            .or_else(|| Variable::from_key(key).map(SweepParameter::Design))
+            .ok_or_else(|| SweepError::Unknown(name.to_string()))
     }
 
     /// The name.
     pub fn name(self) -> &'static str {
         match self {
-            SweepParameter::Friction => "friction",
-            SweepParameter::Legs => "legs",
-            SweepParameter::MaxVoltage => "max_voltage",
-            SweepParameter::MaxFrequency => "max_frequency",
-            SweepParameter::MaxLegLength => "max_leg_length",
-            SweepParameter::DampingRatio => "damping_ratio",
-            SweepParameter::Modes => "modes",
             SweepParameter::Design(v) => v.key(),
+            named => NAMED
+                .iter()
+                .find(|(_, p)| *p == named)
+                .map_or("", |(n, _)| n),
         }
     }
 
@@ -117,39 +127,11 @@ impl SweepParameter {
         value: f64,
         optimizing: bool,
     ) -> Result<Problem, SweepError> {
-        let bad = |why: String| SweepError::Value {
-            name: self.name(),
-            value,
-            why,
-        };
+        let bad = |why: String| self.bad(value, why);
         if !(value.is_finite() && value > 0.0) {
             return Err(bad("must be a positive finite number".into()));
         }
         let mut p = problem.clone();
-        let raise_upper = |p: &mut Problem, v: Variable| -> Result<(), SweepError> {
-            let b = p
-                .bounds
-                .as_mut()
-                .ok_or(SweepError::NeedsOptimize(self.name()))?;
-            let r = b
-                .get(v)
-                .ok_or_else(|| bad(format!("{} has no bound", v.key())))?;
-            if value < r.low {
-                return Err(bad(format!(
-                    "below the lower bound {} of {}",
-                    r.low,
-                    v.key()
-                )));
-            }
-            b.set(
-                v,
-                Range {
-                    low: r.low,
-                    high: value,
-                },
-            );
-            Ok(())
-        };
         match self {
             SweepParameter::Friction => {
                 limits::friction("friction", value).map_err(|e| bad(rule(&e)))?;
@@ -176,56 +158,94 @@ impl SweepParameter {
                 p.simulation.modes = value as usize;
                 p.simulation.validate().map_err(|e| bad(rule(&e)))?;
             }
-            SweepParameter::MaxVoltage
-            | SweepParameter::MaxFrequency
-            | SweepParameter::MaxLegLength => {
-                if !optimizing {
-                    return Err(SweepError::NeedsOptimize(self.name()));
-                }
-                let v = match self {
-                    SweepParameter::MaxVoltage => Variable::Voltage,
-                    SweepParameter::MaxFrequency => Variable::Frequency,
-                    _ => Variable::LegLength,
-                };
-                raise_upper(&mut p, v)?;
+            SweepParameter::MaxVoltage => {
+                self.raise_upper(&mut p, Variable::Voltage, value, optimizing)?
             }
-            SweepParameter::Design(v) => {
-                if v == Variable::MetalThickness
-                    && p.model.thickness_rule == crate::model::ThicknessRule::Wang
-                {
-                    return Err(bad("the wang rule sets metal_thickness".into()));
-                }
-                if optimizing {
-                    let b = p
-                        .bounds
-                        .as_mut()
-                        .ok_or(SweepError::Problem(ProblemError::nowhere(
-                            "bounds",
-                            "the [bounds] table is required to optimise",
-                        )))?;
-                    b.set(
-                        v,
-                        Range {
-                            low: value,
-                            high: value,
-                        },
-                    );
-                    if v == Variable::BodyMass {
-                        p.body_mass = Some(value);
-                    }
-                } else {
-                    let d = p
-                        .design
-                        .as_mut()
-                        .ok_or(SweepError::Problem(ProblemError::nowhere(
-                            "design",
-                            "the [design] table is required",
-                        )))?;
-                    d.set(v, value);
-                }
+            SweepParameter::MaxFrequency => {
+                self.raise_upper(&mut p, Variable::Frequency, value, optimizing)?
             }
+            SweepParameter::MaxLegLength => {
+                self.raise_upper(&mut p, Variable::LegLength, value, optimizing)?
+            }
+            SweepParameter::Design(v) => self.set_design(&mut p, v, value, optimizing)?,
         }
         Ok(p)
+    }
+
+    /// A value this parameter cannot take, and why.
+    fn bad(self, value: f64, why: String) -> SweepError {
+        SweepError::Value {
+            name: self.name(),
+            value,
+            why,
+        }
+    }
+
+    /// Raises the upper end of `v`'s bound to `value` (an optimising sweep's).
+    fn raise_upper(
+        self,
+        p: &mut Problem,
+        v: Variable,
+        value: f64,
+        optimizing: bool,
+    ) -> Result<(), SweepError> {
+        let needs = SweepError::NeedsOptimize(self.name());
+        let b = p.bounds.as_mut().filter(|_| optimizing).ok_or(needs)?;
+        let r = b
+            .get(v)
+            .ok_or_else(|| self.bad(value, format!("{} has no bound", v.key())))?;
+        if value < r.low {
+            let why = format!("below the lower bound {} of {}", r.low, v.key());
+            return Err(self.bad(value, why));
+        }
+        b.set(
+            v,
+            Range {
+                low: r.low,
+                high: value,
+            },
+        );
+        Ok(())
+    }
+
+    /// Sets design variable `v` to `value`: in the fixed design, or by fixing its bound in
+    /// an optimising sweep.
+    fn set_design(
+        self,
+        p: &mut Problem,
+        v: Variable,
+        value: f64,
+        optimizing: bool,
+    ) -> Result<(), SweepError> {
+        if v == Variable::MetalThickness
+            && p.model.thickness_rule == crate::model::ThicknessRule::Wang
+        {
+            return Err(self.bad(value, "the wang rule sets metal_thickness".into()));
+        }
+        let missing = |key, why| SweepError::Problem(ProblemError::nowhere(key, why));
+        if optimizing {
+            let b = p
+                .bounds
+                .as_mut()
+                .ok_or_else(|| missing("bounds", "the [bounds] table is required to optimise"))?;
+            b.set(
+                v,
+                Range {
+                    low: value,
+                    high: value,
+                },
+            );
+            if v == Variable::BodyMass {
+                p.body_mass = Some(value);
+            }
+        } else {
+            let d = p
+                .design
+                .as_mut()
+                .ok_or_else(|| missing("design", "the [design] table is required"))?;
+            d.set(v, value);
+        }
+        Ok(())
     }
 }
 
@@ -313,4 +333,24 @@ pub fn sweep(
         .zip(answers)
         .map(|(&value, answer)| SweepPoint { value, answer })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_parameter_is_found_by_its_own_name() {
+        let design = Variable::ALL.map(SweepParameter::Design);
+        for p in NAMED.map(|(_, p)| p).into_iter().chain(design) {
+            assert_eq!(SweepParameter::from_name(p.name()), Ok(p));
+        }
+        let p = SweepParameter::from_name("Substrate.Friction");
+        assert_eq!(p, Ok(SweepParameter::Friction));
+        assert_eq!(
+            SweepParameter::from_name("design.body-mass"),
+            Ok(SweepParameter::Design(Variable::BodyMass))
+        );
+        assert!(SweepParameter::from_name("nope").is_err());
+    }
 }

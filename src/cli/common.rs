@@ -7,6 +7,7 @@ use anyhow::Context;
 use stickslip::front_end::{self, SimulationOverrides};
 use stickslip::optimize::OptimizeSettings;
 use stickslip::problem::{Damping, Problem, SettingsError, SimulationSettings, SpeedModel};
+use stickslip::report::columns::{Column, csv_bytes};
 use stickslip::report::{self};
 use stickslip::units::{Dimension, parse_value};
 
@@ -126,96 +127,6 @@ pub fn simulation_settings(problem: &Problem, a: &SimArgs) -> Result<SimulationS
     overrides.apply(&problem.simulation).map_err(flag_error)
 }
 
-pub fn simulation_table(r: &stickslip::simulate::report::SimulationReport) -> String {
-    let (s, a) = (&r.simulated, &r.analytic);
-    let modes = if r.modes == 1 {
-        "1 mode".to_string()
-    } else {
-        format!("{} modes", r.modes)
-    };
-    let mut t = format!(
-        "{modes}, damping ratio {}, {} periods from rest: {}\n",
-        r.damping_ratio,
-        r.periods,
-        if r.settled && r.orbit_period == 1 {
-            format!("settled (the last {} steps agree)", r.averaged_periods)
-        } else if r.settled {
-            format!(
-                "settled to a period-{} orbit (mean over the last {} steps)",
-                r.orbit_period, r.averaged_periods
-            )
-        } else {
-            format!(
-                "NOT settled: the last {} steps have mean {} and spread {}\n  \
-                 (ended at the period limit; try more --max-cycles, more damping, or a looser --settle)",
-                r.averaged_periods,
-                report::si(s.step_length, "m"),
-                report::si(s.step_spread, "m")
-            )
-        }
-    );
-    if r.cases.len() > 1 {
-        t.push_str("damping cases (the worst is reported below):\n");
-        for c in &r.cases {
-            t.push_str(&format!(
-                "  xi = {:<8.4} {:>14}  slip fraction {:.4}  {}\n",
-                c.damping_ratio,
-                report::si(c.speed, "m/s"),
-                c.slip_fraction,
-                if c.settled { "settled" } else { "NOT settled" }
-            ));
-        }
-    }
-    let si = report::si;
-    // a spread below the rounding of the step itself is none
-    let spread = if s.step_spread <= 1e-12 * s.step_length.abs() {
-        0.0
-    } else {
-        s.step_spread
-    };
-    let rows = [
-        ("", "simulated".to_string(), "formula".to_string()),
-        ("average speed", si(s.speed, "m/s"), si(a.speed, "m/s")),
-        (
-            "step length",
-            si(s.step_length, "m"),
-            si(a.step_length, "m"),
-        ),
-        ("step spread", si(spread, "m"), String::new()),
-        (
-            "slip fraction",
-            format!("{:.4}", s.slip_fraction),
-            String::new(),
-        ),
-        ("peak friction", si(s.peak_friction, "N"), String::new()),
-    ];
-    let vertical = report::walk::vertical_line(&s.vertical);
-    for (name, simulated, formula) in rows {
-        let line = format!("  {name:<26} {simulated:>14} {formula:>14}");
-        t.push_str(line.trim_end());
-        t.push('\n');
-    }
-    t.push_str(&format!(
-        "  natural frequency f0 (free tip, eq. 30) {}; with the tip stuck the leg's lowest is {}\n",
-        si(a.natural_frequency, "Hz"),
-        si(s.stick_fundamental, "Hz")
-    ));
-    match r.relative_difference {
-        Some(d) => t.push_str(&format!(
-            "  relative difference of speed (simulated - formula)/formula: {:+.2}%\n",
-            100.0 * d
-        )),
-        None => t.push_str("  the formula predicts no net motion (speed 0)\n"),
-    }
-    t.push_str(&format!("  vertical: {vertical}\n"));
-    t
-}
-
-/// One CSV record from anything displayable.
-pub fn record<T: ToString>(fields: impl IntoIterator<Item = T>) -> Vec<String> {
-    fields.into_iter().map(|f| f.to_string()).collect()
-}
-
 /// Writes `bytes` to `path` atomically, naming the file if it fails.
 pub fn save(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     report::write_atomic(path, bytes)
@@ -223,18 +134,13 @@ pub fn save(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Writes a CSV file atomically: the header, then the rows.
-pub fn save_csv<H: AsRef<[u8]>>(
+/// Writes `rows` under `columns` as a CSV file, atomically.
+pub fn save_table<'r, T: 'r>(
     path: &Path,
-    header: impl IntoIterator<Item = H>,
-    rows: Vec<Vec<String>>,
+    columns: &[Column<'_, T>],
+    rows: impl IntoIterator<Item = &'r T>,
 ) -> Result<(), Failure> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header)?;
-    for row in rows {
-        w.write_record(row)?;
-    }
-    save(path, &w.into_inner().context("csv")?)
+    save(path, &csv_bytes(columns, rows).context("csv")?)
 }
 
 /// Bad input in a problem file, with its path.
@@ -245,8 +151,7 @@ pub fn in_file<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Failure + '_ 
 /// The model a command uses: the flag, else the file's `[optimize] model`, else `default`.
 pub fn speed_model(problem: &Problem, args: &ModelArgs, default: SpeedModel) -> SpeedModel {
     args.model
-        .as_deref()
-        .and_then(SpeedModel::from_name)
+        .map(SpeedModel::from)
         .or(problem.speed_model)
         .unwrap_or(default)
 }
@@ -337,19 +242,4 @@ pub fn chosen_design(
         );
     }
     Ok(d)
-}
-
-/// The CSV columns of a simulation's verdict on a design ([`validation_cells`]).
-pub const VALIDATION_COLUMNS: [&str; 3] = ["simulated_speed [m/s]", "verdict", "settled"];
-
-/// A verdict's cells under [`VALIDATION_COLUMNS`] (empty where not simulated).
-pub fn validation_cells(v: Option<&stickslip::verdict::Validation>) -> Vec<String> {
-    match v {
-        Some(v) => vec![
-            v.simulated_speed.to_string(),
-            v.verdict.name().to_string(),
-            v.settled.to_string(),
-        ],
-        None => vec![String::new(); 3],
-    }
 }

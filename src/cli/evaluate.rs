@@ -5,67 +5,27 @@ use std::path::Path;
 use anyhow::Context;
 
 use stickslip::evaluate::Evaluation;
-use stickslip::materials;
 use stickslip::paper;
+use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self, plot};
 
+use super::args::{EvaluateArgs, MaterialsArgs, PaperArgs, PlotFormat};
 use super::common::*;
-use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, SimArgs, emit};
+use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
 
-pub fn materials(as_json: bool) -> Result<u8, Failure> {
-    let piezos = materials::piezos();
-    let metals = materials::metals();
-    if as_json {
-        emit(&json_text(&stickslip::front_end::materials_json()));
-        return Ok(EXIT_OK);
-    }
-    let mut s = String::from("piezo ceramics\n");
-    s.push_str(&format!(
-        "  {:<10} {:>10} {:>8} {:>12} {:>10}  {}\n",
-        "name", "Y11E GPa", "kg/m^3", "d31 pm/V", "max V/um", "source"
-    ));
-    for p in &piezos {
-        s.push_str(&format!(
-            "  {:<10} {:>10.1} {:>8.0} {:>12.0} {:>10.2}  {}\n",
-            p.name,
-            p.youngs_modulus / 1e9,
-            p.density,
-            p.d31 / 1e-12,
-            p.max_field / 1e6,
-            p.source
-        ));
-    }
-    s.push_str("\nleg metals\n");
-    s.push_str(&format!(
-        "  {:<18} {:>8} {:>8}  {:<28} {}\n",
-        "name", "E GPa", "kg/m^3", "also accepted as", "source"
-    ));
-    for m in &metals {
-        s.push_str(&format!(
-            "  {:<18} {:>8.1} {:>8.0}  {:<28} {}\n",
-            m.name,
-            m.youngs_modulus / 1e9,
-            m.density,
-            materials::metal_aliases(&m.name).join(", "),
-            m.source
-        ));
-    }
-    s.push_str(
-        "\nnames match ignoring case, spaces and dashes (\"pzt5a\" is PZT-5A, \"Stainless Steel\" is stainless-steel)\n",
-    );
-    emit(&s);
+pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
+    emit(&if a.json {
+        json_text(&stickslip::front_end::materials_json())
+    } else {
+        report::materials::materials_table()
+    });
     Ok(EXIT_OK)
 }
 
-pub fn evaluate(
-    path: &Path,
-    (design_json, csv): (Option<&Path>, Option<&Path>),
-    as_json: bool,
-    strict: bool,
-    validate: Option<&SimArgs>,
-) -> Result<u8, Failure> {
+pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
+    let path = &a.problem;
     let problem = load(path)?;
-    let design = &chosen_design(&problem, path, design_json)?;
+    let design = &chosen_design(&problem, path, a.design.as_deref())?;
     let e = Evaluation::new(&problem, design);
     let json = stickslip::front_end::evaluation_json(&problem, &e);
     let mut json = stamped(&problem, path, json);
@@ -75,8 +35,8 @@ pub fn evaluate(
     }
     let mut walks = true;
     let mut validation = None;
-    if let Some(sim) = validate {
-        let settings = simulation_settings(&problem, sim)?;
+    if !a.no_validate {
+        let settings = simulation_settings(&problem, &a.sim)?;
         let (v, _) =
             stickslip::verdict::validate(&problem, design, &settings).map_err(in_file(path))?;
         json["validation"] = report::walk::validation_json(&v);
@@ -90,14 +50,13 @@ pub fn evaluate(
         }
         validation = Some(v);
     }
-    if let Some(csv) = csv {
-        let (mut header, mut cells) = report::evaluation_csv(&e);
-        header.extend(VALIDATION_COLUMNS.map(String::from));
-        cells.extend(validation_cells(validation.as_ref()));
-        save_csv(csv, header, vec![cells])?;
+    let strict_fail = a.strict && (!e.feasible() || !walks);
+    if let Some(csv) = a.csv.as_deref() {
+        let row: Verdicted = (e, validation);
+        save_table(csv, &verdicted_columns(&row.0), [&row])?;
     }
-    emit(&if as_json { json_text(&json) } else { text });
-    Ok(if strict && (!e.feasible() || !walks) {
+    emit(&if a.json { json_text(&json) } else { text });
+    Ok(if strict_fail {
         EXIT_CHECK_FAILED
     } else {
         EXIT_OK
@@ -106,7 +65,7 @@ pub fn evaluate(
 
 /// Where `paper` writes: a folder and the format, or a plot file's folder, its stem as a
 /// prefix and its extension as the format.
-fn paper_files(out: &Path, format: &str) -> (std::path::PathBuf, String, String) {
+fn paper_files(out: &Path, format: PlotFormat) -> (std::path::PathBuf, String, String) {
     let ext = out
         .extension()
         .and_then(|e| e.to_str())
@@ -123,54 +82,26 @@ fn paper_files(out: &Path, format: &str) -> (std::path::PathBuf, String, String)
                 .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
             (dir.to_path_buf(), format!("{stem}-"), ext)
         }
-        None => (
-            out.to_path_buf(),
-            String::new(),
-            format.to_ascii_lowercase(),
-        ),
+        None => (out.to_path_buf(), String::new(), format.extension().into()),
     }
 }
 
-pub fn paper(
-    out: &Path,
-    format: &str,
-    points: usize,
-    size: Option<(u32, u32)>,
-) -> Result<u8, Failure> {
-    let (dir, prefix, format) = paper_files(out, format);
+pub fn paper(a: &PaperArgs) -> Result<u8, Failure> {
+    let (dir, prefix, format) = paper_files(&a.out, a.format);
+    let points = a.points as usize;
     let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let fig3 = paper::figure3(points)
-        .into_iter()
-        .map(|(z, y)| record([z, y]))
-        .collect();
-    save_csv(
-        &file("fig3", "csv"),
-        ["zeta [1]", "alpha_f_mu_max [1]"],
-        fig3,
-    )?;
-    let fig4 = paper::figure4(points);
-    let mut header = vec!["zeta [1]".to_string()];
-    header.extend(
-        fig4.iter()
-            .map(|(am, _)| format!("v_over_theta_at_alpha_f_mu_{am:.4} [1]")),
-    );
-    let rows = (0..points)
-        .map(|i| {
-            record(std::iter::once(fig4[0].1[i].0).chain(fig4.iter().map(|(_, pts)| pts[i].1)))
-        })
-        .collect();
-    save_csv(&file("fig4", "csv"), header, rows)?;
-    plot::save_sized(
-        &file("fig3", &format),
-        &[paper::figure3_chart(points)],
-        size,
-    )?;
-    plot::save_sized(
-        &file("fig4", &format),
-        &[paper::figure4_chart(points)],
-        size,
-    )?;
+    let fig3 = paper::figure3(points);
+    save_table(&file("fig3", "csv"), &paper::figure3_columns(), &fig3)?;
+    let fig4 = paper::figure4_rows(points);
+    save_table(&file("fig4", "csv"), &paper::figure4_columns(), &fig4)?;
+    let charts = [
+        ("fig3", paper::figure3_chart(points)),
+        ("fig4", paper::figure4_chart(points)),
+    ];
+    for (name, chart) in charts {
+        plot::save_sized(&file(name, &format), &[chart], a.size)?;
+    }
     let written: Vec<String> = [
         ("fig3", "csv"),
         ("fig4", "csv"),

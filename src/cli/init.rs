@@ -1,7 +1,6 @@
 //! `init`: a commented template problem to start from.
 
-use std::path::Path;
-
+use super::args::InitArgs;
 use super::common::save;
 use super::{EXIT_OK, Failure, emit};
 
@@ -9,8 +8,9 @@ use super::{EXIT_OK, Failure, emit};
 /// optimise (tested).
 const TEMPLATE: &str = include_str!("template.toml");
 
-pub fn init(path: &Path, force: bool) -> Result<u8, Failure> {
-    if !force && path.exists() {
+pub fn init(a: &InitArgs) -> Result<u8, Failure> {
+    let path = &a.file;
+    if !a.force && path.exists() {
         return Err(Failure::input(anyhow::anyhow!(
             "{} exists; give --force to overwrite it",
             path.display()

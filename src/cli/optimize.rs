@@ -1,21 +1,23 @@
-//! `optimize` and `check` (whose work is `stickslip::check`'s).
+//! `optimize`: the fastest leg in either model, with its certificate or its verdict.
 
 use std::path::Path;
 
 use anyhow::Context;
 
-use stickslip::check;
 use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
+use stickslip::report::columns::Column;
+use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self};
 use stickslip::verdict::Validation;
 use stickslip::{verdict, walk};
 
+use super::args::OptimizeArgs;
 use super::common::*;
 use super::{
     EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, ModelArgs, RunArgs,
-    SimArgs, emit,
+    emit,
 };
 
 /// An optimisation's report: the table, the JSON, the exit code, the status, and the
@@ -30,16 +32,10 @@ struct Answered {
     validation: Option<Validation>,
 }
 
-pub fn optimize(
-    path: &Path,
-    run: &RunArgs,
-    as_json: bool,
-    (out, csv): (Option<&Path>, Option<&Path>),
-    model: &ModelArgs,
-    sim: &SimArgs,
-) -> Result<u8, Failure> {
+pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
+    let (path, run, model) = (&args.problem, &args.run, &args.model);
     let problem = load(path)?;
-    let settings = simulation_settings(&problem, sim)?;
+    let settings = simulation_settings(&problem, &args.sim)?;
     let title = format!("{} ({})", problem.name, path.display());
     let chosen = speed_model(&problem, model, SpeedModel::Simulation);
     let mut a = match chosen {
@@ -47,17 +43,21 @@ pub fn optimize(
         SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
     };
     a.json = stamped(&problem, path, a.json);
-    if let Some(out) = out {
+    if let Some(out) = args.out.as_deref() {
         if is_toml(out) {
             hand_off(path, &problem, chosen, &a, out)?;
         } else {
             save(out, json_text(&a.json).as_bytes())?;
         }
     }
-    if let Some(csv) = csv {
+    if let Some(csv) = args.csv.as_deref() {
         save_optimum_csv(csv, chosen, &a)?;
     }
-    emit(&if as_json { json_text(&a.json) } else { a.text });
+    emit(&if args.json {
+        json_text(&a.json)
+    } else {
+        a.text
+    });
     Ok(a.code)
 }
 
@@ -70,14 +70,12 @@ fn save_optimum_csv(csv: &Path, model: SpeedModel, a: &Answered) -> Result<(), F
             csv.display()
         )));
     };
-    let (columns, figures) = report::evaluation_csv(e);
-    let mut header = vec!["model".to_string(), "status".to_string()];
-    header.extend(columns);
-    header.extend(VALIDATION_COLUMNS.map(String::from));
-    let mut cells = vec![model.name().to_string(), a.status.to_string()];
-    cells.extend(figures);
-    cells.extend(validation_cells(a.validation.as_ref()));
-    save_csv(csv, header, vec![cells])
+    let mut columns = vec![
+        Column::text("model", |_: &Verdicted| model.name().to_string()),
+        Column::text("status", |_: &Verdicted| a.status.to_string()),
+    ];
+    columns.extend(verdicted_columns(e));
+    save_table(csv, &columns, [&(e.clone(), a.validation)])
 }
 
 fn is_toml(path: &Path) -> bool {
@@ -230,58 +228,4 @@ fn exit_code(s: Status) -> u8 {
         Status::Infeasible => EXIT_INFEASIBLE,
         Status::NotConverged => EXIT_NOT_CONVERGED,
     }
-}
-
-pub fn check(
-    dir: &Path,
-    bless: Option<&Option<String>>,
-    rtol: f64,
-    run: &RunArgs,
-    model: Option<&str>,
-    as_json: bool,
-) -> Result<u8, Failure> {
-    let settings = check::CheckSettings {
-        rtol,
-        models: match model.and_then(SpeedModel::from_name) {
-            Some(m) => vec![m],
-            None => vec![SpeedModel::Formula, SpeedModel::Simulation],
-        },
-        optimize: settings_of(run)?,
-        walk: walk_settings(run)?,
-        bless: bless.is_some(),
-    };
-    let only = bless.and_then(|b| b.as_deref());
-    let files = check::problem_files(dir, only, &settings).map_err(check_failure)?;
-    let problems = files
-        .iter()
-        .map(|f| load(f))
-        .collect::<Result<Vec<_>, _>>()?;
-    let bar = progress_bar(problems.len() as u64, run.quiet, 1);
-    let tick = || bar.inc(1);
-    let report = with_threads(run.threads, || {
-        check::check(dir, &files, &problems, &settings, &tick)
-    })?
-    .map_err(check_failure)?;
-    bar.finish_and_clear();
-    emit(&if as_json {
-        json_text(&report.json)
-    } else {
-        report.text
-    });
-    Ok(if report.failed {
-        EXIT_CHECK_FAILED
-    } else {
-        EXIT_OK
-    })
-}
-
-/// A check that could not run, its flags named as on the command line.
-fn check_failure(e: check::CheckError) -> Failure {
-    use check::CheckError;
-    let text = match &e {
-        CheckError::Rtol(_) => format!("--{e}"),
-        CheckError::NoSuchProblem { .. } => format!("--bless {e}"),
-        _ => e.to_string(),
-    };
-    Failure::input(anyhow::anyhow!(text))
 }

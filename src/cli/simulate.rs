@@ -1,210 +1,147 @@
 //! `simulate` and its frequency scan.
 
-use std::path::Path;
-
 use anyhow::Context;
 
-use stickslip::report::plot;
+use stickslip::model::Design;
+use stickslip::problem::{Problem, SimulationSettings};
+use stickslip::report::{plot, simulation, simulation_plot};
+use stickslip::simulate::SimulationError;
+use stickslip::simulate::report as run;
+use stickslip::units::{Dimension, parse_value};
 
+use super::args::SimulateArgs;
 use super::common::*;
-use super::{EXIT_OK, Failure, Outputs, SimArgs, emit};
+use super::{EXIT_OK, Failure, emit};
 
-pub fn simulate(
-    path: &Path,
-    design_json: Option<&Path>,
-    sim: &SimArgs,
-    scan: Option<&[String]>,
-    (threads, quiet): (Option<u64>, bool),
-    (out, last): (&Outputs, Option<u64>),
-) -> Result<u8, Failure> {
-    let (as_json, csv_out, plot_out) = (out.json, out.csv.as_deref(), out.plot.as_deref());
-    use stickslip::simulate::report;
-    use stickslip::units::{Dimension, parse_value};
-    let problem = load(path)?;
-    let design = chosen_design(&problem, path, design_json)?;
-    let settings = simulation_settings(&problem, sim)?;
-    let sim_err = in_file::<stickslip::simulate::SimulationError>(path);
-    if let Some(scan) = scan {
-        let freq = |s: &str| -> Result<f64, Failure> {
-            let f = parse_value(s, Dimension::FREQUENCY)
-                .map_err(|e| Failure::input(anyhow::anyhow!("--frequency-scan: {e}")))?;
-            if f > 0.0 {
-                Ok(f)
-            } else {
-                Err(Failure::input(anyhow::anyhow!(
-                    "--frequency-scan: frequencies must be positive, got {s}"
-                )))
-            }
-        };
-        let (low, high) = (freq(&scan[0])?, freq(&scan[1])?);
-        let count: usize = scan[2]
-            .parse()
-            .ok()
-            .filter(|&n: &usize| (1..=10_000).contains(&n))
-            .ok_or_else(|| {
-                Failure::input(anyhow::anyhow!(
-                    "--frequency-scan: N must be a whole number from 1 to 10000, got {}",
-                    scan[2]
-                ))
-            })?;
-        if low > high {
-            return Err(Failure::input(anyhow::anyhow!(
-                "--frequency-scan: A = {low} Hz exceeds B = {high} Hz"
-            )));
+/// The most frequencies one scan takes.
+const MAX_SCAN_POINTS: usize = 10_000;
+
+pub fn simulate(a: &SimulateArgs, quiet: bool) -> Result<u8, Failure> {
+    let problem = load(&a.problem)?;
+    let design = chosen_design(&problem, &a.problem, a.design.as_deref())?;
+    let settings = simulation_settings(&problem, &a.sim)?;
+    let job = Job {
+        a,
+        quiet,
+        problem: &problem,
+        design: &design,
+        settings: &settings,
+    };
+    match a.frequency_scan.as_deref() {
+        Some(scan) => job.scan(scan_request(scan)?),
+        None => job.run(),
+    }
+}
+
+/// What one `simulate` works on.
+struct Job<'a> {
+    a: &'a SimulateArgs,
+    quiet: bool,
+    problem: &'a Problem,
+    design: &'a Design<f64>,
+    settings: &'a SimulationSettings,
+}
+
+/// `--frequency-scan A B N`: two positive frequencies in order and a count.
+fn scan_request(scan: &[String]) -> Result<(f64, f64, usize), Failure> {
+    let bad = |why: String| Failure::input(anyhow::anyhow!("--frequency-scan: {why}"));
+    let freq = |s: &str| -> Result<f64, Failure> {
+        let f = parse_value(s, Dimension::FREQUENCY).map_err(|e| bad(e.to_string()))?;
+        if f > 0.0 {
+            Ok(f)
+        } else {
+            Err(bad(format!("frequencies must be positive, got {s}")))
         }
-        let bar = progress_bar(count as u64, quiet, 1);
+    };
+    let (low, high) = (freq(&scan[0])?, freq(&scan[1])?);
+    let count: usize = scan[2]
+        .parse()
+        .ok()
+        .filter(|n| (1..=MAX_SCAN_POINTS).contains(n))
+        .ok_or_else(|| {
+            let rule = format!("N must be a whole number from 1 to {MAX_SCAN_POINTS}");
+            bad(format!("{rule}, got {}", scan[2]))
+        })?;
+    if low > high {
+        return Err(bad(format!("A = {low} Hz exceeds B = {high} Hz")));
+    }
+    Ok((low, high, count))
+}
+
+impl Job<'_> {
+    fn title(&self) -> String {
+        format!("{} ({})", self.problem.name, self.a.problem.display())
+    }
+
+    fn failure(&self, e: SimulationError) -> Failure {
+        in_file(&self.a.problem)(e)
+    }
+
+    /// The frequency scan: its CSV, plot, and JSON or table.
+    fn scan(&self, (low, high, count): (f64, f64, usize)) -> Result<u8, Failure> {
+        let (p, d, s, out) = (self.problem, self.design, self.settings, &self.a.out);
+        let bar = progress_bar(count as u64, self.quiet, 1);
         let tick = || bar.inc(1);
-        let result = with_threads(threads, || {
-            report::frequency_scan_with(&problem, &design, &settings, (low, high, count), &tick)
+        let scan = with_threads(self.a.threads, || {
+            run::frequency_scan_with(p, d, s, (low, high, count), &tick)
         })?
-        .map_err(&sim_err)?;
+        .map_err(|e| self.failure(e))?;
         bar.finish_and_clear();
-        if let Some(out) = csv_out {
-            let mut rows: Vec<Vec<String>> = Vec::new();
-            let header = [
-                "frequency [Hz]",
-                "simulated_speed [m/s]",
-                "analytic_speed [m/s]",
-                "settled",
-            ];
-            for p in &result.points {
-                rows.push(record([
-                    p.frequency.to_string(),
-                    p.simulated_speed.to_string(),
-                    p.analytic_speed.to_string(),
-                    p.settled.to_string(),
-                ]));
-            }
-            save_csv(out, header, rows)?;
+        if let Some(csv) = out.csv.as_deref() {
+            save_table(csv, &simulation::scan_columns(), &scan.points)?;
         }
-        if let Some(plot_out) = plot_out {
-            let chart = super::simulate_plots::scan_chart(&problem, &design, &settings, &result);
+        if let Some(plot_out) = out.plot.as_deref() {
+            let chart = simulation_plot::scan_chart(p, d, s, &scan);
             plot::save_sized(plot_out, &[chart], out.size)?;
         }
-        if as_json {
-            let json = serde_json::to_value(&result).context("json")?;
-            emit(&json_text(&stamped(&problem, path, json)));
+        emit(&if out.json {
+            let json = serde_json::to_value(&scan).context("json")?;
+            json_text(&stamped(p, &self.a.problem, json))
         } else {
-            let mut t = format!(
-                "{} ({}): frequency scan, {} modes\n  {:>12} {:>14} {:>14} {:>9} {:>8}\n",
-                problem.name,
-                path.display(),
-                settings.modes,
-                "frequency",
-                "simulated",
-                "formula",
-                "diff",
-                "settled"
-            );
-            for p in &result.points {
-                t.push_str(&format!(
-                    "  {:>12} {:>14} {:>14} {:>+8.1}% {:>8}\n",
-                    stickslip::report::si(p.frequency, "Hz"),
-                    stickslip::report::si(p.simulated_speed, "m/s"),
-                    stickslip::report::si(p.analytic_speed, "m/s"),
-                    100.0 * (p.simulated_speed - p.analytic_speed) / p.analytic_speed,
-                    p.settled
-                ));
-            }
-            t.push_str(&format!(
-                "simulated speed peaks at {}\n",
-                stickslip::report::si(result.peak_frequency, "Hz")
-            ));
-            t.push_str(&match result.agreement_ceiling {
-                Some(f) => format!(
-                    "the formula agrees within 10% at every scanned frequency up to {}\n",
-                    stickslip::report::si(f, "Hz")
-                ),
-                None => {
-                    "the formula is off by more than 10% already at the lowest scanned frequency\n"
-                        .to_string()
-                }
-            });
-            emit(&t);
+            simulation::scan_table(&self.title(), s.modes, &scan)
+        });
+        Ok(EXIT_OK)
+    }
+
+    /// One run from rest: its samples' CSV and plot (the last periods), and JSON or table.
+    fn run(&self) -> Result<u8, Failure> {
+        let (p, d, s, out) = (self.problem, self.design, self.settings, &self.a.out);
+        let mut samples = Vec::new();
+        let want_samples = out.csv.is_some() || out.plot.is_some();
+        if want_samples {
+            use stickslip::front_end::{TrajectoryError, trajectory_fits};
+            trajectory_fits(p, d, s).map_err(|e| match e {
+                TrajectoryError::Simulation(e) => self.failure(e),
+                e => Failure::input(anyhow::anyhow!(
+                    "--csv/--plot {e}: use fewer --cycles or --max-cycles"
+                )),
+            })?;
         }
-        return Ok(EXIT_OK);
-    }
-    let mut samples = Vec::new();
-    let want_samples = csv_out.is_some() || plot_out.is_some();
-    if want_samples {
-        use stickslip::front_end::{TrajectoryError, trajectory_fits};
-        trajectory_fits(&problem, &design, &settings).map_err(|e| match e {
-            TrajectoryError::Simulation(e) => sim_err(e),
-            e => Failure::input(anyhow::anyhow!(
-                "--csv/--plot {e}: use fewer --cycles or --max-cycles"
-            )),
-        })?;
-    }
-    let spin = spinner(quiet, "simulating");
-    let r = report::simulate(
-        &problem,
-        &design,
-        &settings,
-        want_samples.then_some(&mut samples),
-    )
-    .map_err(&sim_err)?;
-    spin.finish_and_clear();
-    if let Some(n) = last {
-        // the last n periods of the run
-        let t_end = samples.last().map_or(0.0, |s| s.time);
-        let start = t_end - n as f64 / design.frequency;
-        samples.retain(|s| s.time >= start);
-    }
-    if let Some(out) = csv_out {
-        let mut rows: Vec<Vec<String>> = Vec::new();
-        let header = [
-            "time [s]",
-            "voltage [V]",
-            "tip_position [m]",
-            "body_position [m]",
-            "centre_of_mass [m]",
-            "friction_force [N]",
-            "normal_force [N]",
-            "tip_height [m]",
-            "phase",
-        ];
-        for s in &samples {
-            // shortest round-trip form, with an exponent for small numbers
-            let mut row: Vec<String> = [
-                s.time,
-                s.voltage,
-                s.tip,
-                s.body,
-                s.centre_of_mass,
-                s.friction,
-                s.normal_force,
-                s.tip_height,
-            ]
-            .iter()
-            .map(|x| format!("{x:?}"))
-            .collect();
-            let phase = match (s.flying, s.slipping) {
-                (true, _) => "flight",
-                (false, true) => "slip",
-                (false, false) => "stick",
-            };
-            row.push(phase.to_string());
-            rows.push(row);
+        let spin = spinner(self.quiet, "simulating");
+        let r = run::simulate(p, d, s, want_samples.then_some(&mut samples))
+            .map_err(|e| self.failure(e))?;
+        spin.finish_and_clear();
+        if let Some(n) = self.a.last {
+            // the last n periods of the run
+            let t_end = samples.last().map_or(0.0, |s| s.time);
+            let start = t_end - n as f64 / d.frequency;
+            samples.retain(|s| s.time >= start);
         }
-        save_csv(out, header, rows)?;
+        if let Some(csv) = out.csv.as_deref() {
+            save_table(csv, &simulation::sample_columns(), &samples)?;
+        }
+        if let Some(plot_out) = out.plot.as_deref() {
+            let periods = self.a.last.map_or(5.0, |n| n as f64);
+            let charts = simulation_plot::trajectory_charts(p, d, s, &samples, periods);
+            plot::save_sized(plot_out, &charts, out.size)?;
+        }
+        emit(&if out.json {
+            let json = serde_json::to_value(&r).context("json")?;
+            json_text(&stamped(p, &self.a.problem, json))
+        } else {
+            let table = simulation::simulation_table(&r);
+            format!("{}: time-domain simulation\n{table}", self.title())
+        });
+        Ok(EXIT_OK)
     }
-    if let Some(plot_out) = plot_out {
-        let periods = last.map_or(5.0, |n| n as f64);
-        let charts = super::simulate_plots::trajectory_charts(
-            &problem, &design, &settings, &samples, periods,
-        );
-        plot::save_sized(plot_out, &charts, out.size)?;
-    }
-    if as_json {
-        let json = serde_json::to_value(&r).context("json")?;
-        emit(&json_text(&stamped(&problem, path, json)));
-    } else {
-        emit(&format!(
-            "{} ({}): time-domain simulation\n{}",
-            problem.name,
-            path.display(),
-            simulation_table(&r)
-        ));
-    }
-    Ok(EXIT_OK)
 }

@@ -3,10 +3,12 @@
 
 use serde_json::{Value, json};
 
+use super::columns::Column;
 use super::optimum::status_name;
 use super::walk::{simulated_json, validation_json};
+use crate::evaluate::DesignReport;
 use crate::study::Answer;
-use crate::verdict::Verdict;
+use crate::verdict::{Validation, Verdict};
 
 /// `head` (a study's own keys: `tau`, `rank`, `value`) followed by `{"model", "status",
 /// "speed", "formula_speed", "simulated_speed", "mu_max", "design", "performance", "active",
@@ -32,38 +34,30 @@ pub fn answer_json(mut head: Value, a: &Answer) -> Value {
     head
 }
 
-/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer, "own"}]}`.
-pub fn ranking_json(model: crate::problem::SpeedModel, rows: &[crate::rank::RankRow]) -> Value {
-    let rows: Vec<Value> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let r = &row.ranked;
-            let head = json!({"rank": i + 1, "piezo": r.piezo.name, "metal": r.metal.name});
-            let mut j = answer_json(head, &r.answer);
-            j["own"] = json!(row.own);
-            j
-        })
-        .collect();
-    json!({ "model": model.name(), "ranking": rows })
+/// The CSV columns every study's row ends with: the formula's speed and the simulation's
+/// verdict on it (empty where not simulated).
+pub fn answer_columns<'a>() -> Vec<Column<'a, Answer>> {
+    let mut columns = vec![Column::number("formula_speed", "m/s", |a: &Answer| {
+        a.evaluation.performance.speed
+    })];
+    columns.extend(validation_columns(Answer::validation));
+    columns
 }
 
-/// The CSV columns [`answer_cells`] fills.
-pub const ANSWER_COLUMNS: [&str; 4] = [
-    "formula_speed [m/s]",
-    "simulated_speed [m/s]",
-    "verdict",
-    "settled",
-];
-
-/// An answer's cells under [`ANSWER_COLUMNS`] (empty where not simulated).
-pub fn answer_cells(a: &Answer) -> Vec<String> {
-    let v = a.validation();
+/// The CSV columns of the simulation's verdict on a design, read by `get` from a row (empty
+/// where not simulated).
+pub fn validation_columns<'a, T: 'a>(
+    get: impl Fn(&T) -> Option<Validation> + Copy + 'a,
+) -> Vec<Column<'a, T>> {
+    let text = move |f: fn(&Validation) -> String| {
+        move |row: &T| get(row).as_ref().map_or(String::new(), f)
+    };
     vec![
-        a.evaluation.performance.speed.to_string(),
-        v.map_or(String::new(), |v| v.simulated_speed.to_string()),
-        v.map_or(String::new(), |v| v.verdict.name().to_string()),
-        v.map_or(String::new(), |v| v.settled.to_string()),
+        Column::optional("simulated_speed", "m/s", move |row: &T| {
+            get(row).map(|v| v.simulated_speed)
+        }),
+        Column::text("verdict", text(|v| v.verdict.name().to_string())),
+        Column::text("settled", text(|v| v.settled.to_string())),
     ]
 }
 
@@ -100,25 +94,15 @@ pub fn status_cell(a: &Answer) -> &'static str {
     a.status.map_or("evaluated", status_name)
 }
 
-/// The CSV headers of [`leg_cells`].
-pub const LEG_COLUMNS: [&str; 6] = [
-    "piezo_thickness [m]",
-    "metal_thickness [m]",
-    "leg_length [m]",
-    "leg_width [m]",
-    "voltage [V]",
-    "frequency [Hz]",
-];
-
 /// The leg's design variables in the order every study's CSV lists them: `h_p`, `h_m`, `L`,
 /// `w`, `V0`, `f`, SI.
-pub fn leg_cells(d: &crate::evaluate::DesignReport) -> [f64; 6] {
-    [
-        d.piezo_thickness,
-        d.metal_thickness,
-        d.leg_length,
-        d.leg_width,
-        d.voltage,
-        d.frequency,
+pub fn leg_columns<'a>() -> Vec<Column<'a, DesignReport>> {
+    vec![
+        Column::number("piezo_thickness", "m", |d: &DesignReport| d.piezo_thickness),
+        Column::number("metal_thickness", "m", |d: &DesignReport| d.metal_thickness),
+        Column::number("leg_length", "m", |d: &DesignReport| d.leg_length),
+        Column::number("leg_width", "m", |d: &DesignReport| d.leg_width),
+        Column::number("voltage", "V", |d: &DesignReport| d.voltage),
+        Column::number("frequency", "Hz", |d: &DesignReport| d.frequency),
     ]
 }

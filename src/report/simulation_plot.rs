@@ -1,11 +1,11 @@
 //! The plots of `simulate`: the frequency scan, and the trajectory's last periods.
 
-use stickslip::model::Design;
-use stickslip::model::performance::GRAVITY;
-use stickslip::problem::{Problem, SimulationSettings};
-use stickslip::report::{plot, si};
-use stickslip::simulate::Sample;
-use stickslip::simulate::report::FrequencyScan;
+use super::{plot, si};
+use crate::model::Design;
+use crate::model::performance::GRAVITY;
+use crate::problem::{Problem, SimulationSettings};
+use crate::simulate::Sample;
+use crate::simulate::report::FrequencyScan;
 
 /// A vertical line at `x` from `y0` to `y1`, named in the legend.
 fn marker(name: String, x: f64, (y0, y1): (f64, f64)) -> plot::Series {
@@ -28,7 +28,7 @@ pub fn scan_chart(
         .model
         .evaluate(design, problem.friction)
         .natural_frequency;
-    let curve = |speed: &dyn Fn(&stickslip::simulate::report::ScanPoint) -> f64| {
+    let curve = |speed: &dyn Fn(&crate::simulate::report::ScanPoint) -> f64| {
         scan.points
             .iter()
             .map(|p| (p.frequency, speed(p) * 1e3))

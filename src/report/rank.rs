@@ -1,0 +1,134 @@
+//! `rank`'s report: the material pairs by optimal speed as a table, JSON, CSV columns and a
+//! bar chart.
+
+use serde_json::{Value, json};
+
+use super::columns::{Column, all_of};
+use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdict_cell};
+use super::{plot, si};
+use crate::problem::SpeedModel;
+use crate::rank::RankRow;
+use crate::study::Answer;
+
+/// A ranked row and its place (1 for the fastest).
+pub type Placed<'a> = (usize, &'a RankRow);
+
+/// The rows of a ranking with their places.
+pub fn placed(rows: &[RankRow]) -> Vec<Placed<'_>> {
+    rows.iter().enumerate().map(|(i, r)| (i + 1, r)).collect()
+}
+
+fn answer<'r>(r: &'r Placed<'_>) -> &'r Answer {
+    &r.1.ranked.answer
+}
+
+/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer, "own"}]}`.
+pub fn ranking_json(model: SpeedModel, rows: &[RankRow]) -> Value {
+    let rows: Vec<Value> = placed(rows)
+        .iter()
+        .map(|&(place, row)| {
+            let r = &row.ranked;
+            let head = json!({"rank": place, "piezo": r.piezo.name, "metal": r.metal.name});
+            let mut j = answer_json(head, &r.answer);
+            j["own"] = json!(row.own);
+            j
+        })
+        .collect();
+    json!({ "model": model.name(), "ranking": rows })
+}
+
+/// `rank --csv`: the place, the pair, the status and speeds, the leg, the active set, then
+/// the answer's columns.
+pub fn rank_columns<'a>() -> Vec<Column<'a, Placed<'a>>> {
+    let mut columns: Vec<Column<'a, Placed<'a>>> = vec![
+        Column::text("rank", |r: &Placed| r.0.to_string()),
+        Column::text("piezo", |r: &Placed| r.1.ranked.piezo.name.clone()),
+        Column::text("metal", |r: &Placed| r.1.ranked.metal.name.clone()),
+        Column::text("own", |r: &Placed| r.1.own.to_string()),
+        Column::text("status", |r: &Placed| status_cell(answer(r)).to_string()),
+        Column::number("speed", "m/s", |r: &Placed| answer(r).speed()),
+        Column::number("mu_max", "1", |r: &Placed| {
+            answer(r).evaluation.performance.mu_max
+        }),
+    ];
+    columns.extend(all_of(leg_columns(), |r: &Placed<'a>| {
+        &answer(r).evaluation.design
+    }));
+    columns.push(Column::text("active", |r: &Placed| {
+        answer(r).active.join(" ")
+    }));
+    columns.extend(all_of(answer_columns(), answer));
+    columns
+}
+
+/// A pair's name in tables and plots; the file's own marked.
+fn pair_name(row: &RankRow) -> String {
+    let r = &row.ranked;
+    let mark = if row.own { " (this file)" } else { "" };
+    format!("{} / {}{mark}", r.piezo.name, r.metal.name)
+}
+
+/// `rank --plot`: each pair's speed as a bar, fastest at the top, the file's own pair in
+/// its own colour.
+pub fn rank_chart(name: &str, model: SpeedModel, rows: &[RankRow]) -> plot::Chart {
+    let n = rows.len();
+    let bars = |own: bool| plot::Series {
+        name: String::new(),
+        points: rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.ranked.answer.solved() && r.own == own)
+            .map(|(i, r)| (r.ranked.answer.speed() * 1e3, (n - 1 - i) as f64))
+            .collect(),
+        style: plot::Style::Bars,
+    };
+    plot::Chart {
+        title: format!(
+            "{name}: optimal speed by material pair ({} model)",
+            model.name()
+        ),
+        x_label: "average speed (mm/s)".into(),
+        y_label: String::new(),
+        series: vec![bars(false), bars(true)],
+        y_names: rows.iter().rev().map(pair_name).collect(),
+        ..Default::default()
+    }
+}
+
+/// `rank`'s table under `title`.
+pub fn rank_table(title: &str, model: SpeedModel, rows: &[RankRow]) -> String {
+    let mut s = format!(
+        "{title}: material pairs by optimal speed ({} model; * the file's own materials)\n",
+        model.name()
+    );
+    s.push_str(&format!(
+        "  {:>3} {:<9} {:<18} {:>13} {:>13} {:>9} {:>10} {:>10} {:>10}  {:<20} {}\n",
+        "#", "piezo", "metal", "speed", "formula", "mu_max", "h_p", "L", "f", "verdict", "active"
+    ));
+    for (place, row) in placed(rows) {
+        let r = &row.ranked;
+        let a = &r.answer;
+        let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
+        let speed = if a.solved() {
+            si(a.speed(), "m/s")
+        } else {
+            "infeasible".to_string()
+        };
+        let piezo = format!("{}{}", if row.own { "*" } else { "" }, r.piezo.name);
+        s.push_str(&format!(
+            "  {:>3} {:<9} {:<18} {:>13} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {:<20} {}\n",
+            place,
+            piezo,
+            r.metal.name,
+            speed,
+            si(q.speed, "m/s"),
+            q.mu_max,
+            si(d.piezo_thickness, "m"),
+            si(d.leg_length, "m"),
+            si(d.frequency, "Hz"),
+            verdict_cell(a),
+            a.active.join(" ")
+        ));
+    }
+    s
+}
