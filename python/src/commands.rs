@@ -12,7 +12,7 @@ use stickslip::pareto::{self, ParetoError, ParetoSettings};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::study::answer_json;
 use stickslip::report::{self, walk::validation_json};
-use stickslip::study::{Answer, Optimiser};
+use stickslip::study::Optimiser;
 use stickslip::walk::{self, WalkError, WalkSettings};
 use stickslip::{check, rank, sweep, verdict};
 
@@ -123,26 +123,6 @@ fn merge(out: &mut Value, extra: Value) {
     }
 }
 
-/// One point of a front: its target, its answer, the formula's KKT residual.
-fn front_json(tau: f64, answer: &Answer, kkt: Option<f64>) -> Value {
-    let mut j = answer_json(json!({ "tau": tau }), answer);
-    if let Some(k) = kkt {
-        j["kkt_residual"] = json!(k);
-    }
-    j
-}
-
-fn formula_point(p: &pareto::FrontPoint) -> Value {
-    let answer = Answer {
-        model: SpeedModel::Formula,
-        evaluation: p.evaluation.clone(),
-        status: Some(p.status),
-        active: Vec::new(),
-        simulation: p.simulation.clone(),
-    };
-    front_json(p.tau, &answer, Some(p.kkt_residual))
-}
-
 /// `pareto --json` (default model: formula); the problem's `[simulation]` is the study's.
 pub fn pareto(
     problem: &Problem,
@@ -156,31 +136,9 @@ pub fn pareto(
         optimize: run.formula(),
     };
     let model = run.model(problem, SpeedModel::Formula);
-    let mut front = pareto::pareto(problem, &settings).map_err(pareto_failure)?;
-    let (rows, dropped) = if model == SpeedModel::Simulation {
-        let w = stickslip::study::continuation(&run.walk());
-        let (points, dropped) =
-            pareto::simulated_front(problem, &front, &w, &|| {}).map_err(pareto_failure)?;
-        let rows: Vec<Value> = points
-            .iter()
-            .map(|p| front_json(p.tau, &p.answer, None))
-            .collect();
-        (rows, dropped)
-    } else {
-        if run.validate {
-            pareto::validate(problem, &mut front);
-        }
-        (
-            front.points.iter().map(formula_point).collect(),
-            front.dropped,
-        )
-    };
-    Ok(json!({
-        "model": model.name(),
-        "points": rows,
-        "anchors": {"fastest": formula_point(&front.fastest), "most_tolerant": formula_point(&front.most_tolerant)},
-        "dropped": dropped,
-    }))
+    let how = (model, &run.walk(), run.validate);
+    let front = pareto::studied_front(problem, &settings, how, &|| {}).map_err(pareto_failure)?;
+    Ok(report::front::front_json(&front))
 }
 
 fn pareto_failure(e: ParetoError) -> Failure {
@@ -210,7 +168,7 @@ pub fn rank(
         rank::RankError::Settings(e) => Failure::input(Some(e.key), e),
         e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
     })?;
-    Ok(report::study::ranking_json(optimiser.model(), &ranked))
+    Ok(report::rank::ranking_json(optimiser.model(), &ranked))
 }
 
 /// What `sweep` moves: the parameter, its values in SI, and whether it re-optimises.
