@@ -7,6 +7,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
@@ -141,12 +142,13 @@ pub enum PlotError {
     #[error("drawing failed: {0}")]
     Draw(String),
     /// The file could not be written.
-    #[error("cannot write {path}: {message}")]
+    #[error("cannot write {path}: {source}")]
     Io {
         /// the path
         path: String,
         /// what the system said
-        message: String,
+        #[source]
+        source: std::io::Error,
     },
 }
 
@@ -182,13 +184,12 @@ fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     Some((lo - pad, hi + pad))
 }
 
-fn draw_chart<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &Chart,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
+/// A chart's drawing context: its axes over `f64` in both directions.
+type Context<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The ranges of a chart's axes: its points and labels, padded; `y_range` where given; the
+/// names' places for a bar chart, whose bars start at 0.
+fn axes(chart: &Chart) -> Result<((f64, f64), (f64, f64)), PlotError> {
     let all = || {
         chart
             .series
@@ -207,6 +208,19 @@ where
     if bars {
         x0 = x0.min(0.0);
     }
+    Ok(((x0, x1), (y0, y1)))
+}
+
+/// The panel's frame: title, axes, tick labels (names on a bar chart's y axis, whole numbers
+/// only where `x_whole`) and the mesh.
+fn frame<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    chart: &Chart,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> Result<Context<'a, DB>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
     let name_width = chart.y_names.iter().map(|n| n.chars().count()).max();
     let mut ctx = ChartBuilder::on(area)
         .caption(&chart.title, (FONT, 20))
@@ -223,6 +237,13 @@ where
             .flatten()
             .unwrap_or_default()
     };
+    let whole = |x: &f64| {
+        if (x - x.round()).abs() < 1e-9 {
+            format!("{x:.0}")
+        } else {
+            String::new()
+        }
+    };
     let mut mesh = ctx.configure_mesh();
     mesh.x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
@@ -232,20 +253,25 @@ where
             .y_label_formatter(&names)
             .disable_y_mesh();
     }
-    let whole = |x: &f64| {
-        if (x - x.round()).abs() < 1e-9 {
-            format!("{x:.0}")
-        } else {
-            String::new()
-        }
-    };
     if chart.x_whole {
         let ticks = (x1.floor() - x0.ceil()) as usize + 1;
         mesh.x_labels(ticks.clamp(2, 20) * 2)
             .x_label_formatter(&whole);
     }
     mesh.draw().map_err(draw_err)?;
-    let clamp = |p: (f64, f64)| (p.0, p.1.clamp(y0, y1));
+    Ok(ctx)
+}
+
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let span = axes(chart)?;
+    let ((x0, x1), (y0, y1)) = span;
+    let mut ctx = frame(area, chart, span)?;
     ctx.draw_series(chart.bands.iter().map(|&(a, b)| {
         Rectangle::new(
             [(a, y0), (b, y1)],
@@ -254,68 +280,7 @@ where
     }))
     .map_err(draw_err)?;
     for (i, s) in chart.series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
-        let pts: Vec<_> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            // a shaded band's points are spans of x, not values of y
-            .map(|p| if s.style == Style::Shade { p } else { clamp(p) })
-            .collect::<Vec<_>>();
-        if s.style == Style::Shade {
-            if pts.is_empty() {
-                continue;
-            }
-            let fill = colour.mix(0.25).filled();
-            ctx.draw_series(
-                pts.iter()
-                    .map(|&(a, b)| Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], fill)),
-            )
-            .map_err(draw_err)?
-            .label(s.name.clone())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));
-            continue;
-        }
-        if s.style == Style::Bars {
-            ctx.draw_series(
-                pts.iter().map(|&(x, y)| {
-                    Rectangle::new([(0.0, y - 0.35), (x, y + 0.35)], colour.filled())
-                }),
-            )
-            .map_err(draw_err)?;
-            continue;
-        }
-        if s.style == Style::Rings {
-            let rings = ctx
-                .draw_series(
-                    pts.iter()
-                        .map(|&p| Circle::new(p, 7, colour.stroke_width(2))),
-                )
-                .map_err(draw_err)?;
-            if !s.name.is_empty() {
-                rings
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.stroke_width(2)));
-            }
-            continue;
-        }
-        // plotters' bitmap backend draws a thick polyline with steep jumps out of its panel
-        // (plotters-rs/plotters#549): dense traces get a 1-pixel line
-        let width = if pts.len() > DENSE_SERIES { 1 } else { 2 };
-        let line = ctx
-            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(width)))
-            .map_err(draw_err)?;
-        // an unnamed series has no legend entry
-        if !s.name.is_empty() {
-            line.label(s.name.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
-            });
-        }
-        if s.style == Style::LineAndMarkers {
-            ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-                .map_err(draw_err)?;
-        }
+        draw_one(&mut ctx, s, COLOURS[i % COLOURS.len()], span)?;
     }
     for (x, y, text) in &chart.labels {
         // above the marker, towards the middle of the panel, so no label leaves it
@@ -338,6 +303,94 @@ where
             .border_style(BLACK)
             .label_font((FONT, 13))
             .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// Draws one series in its style, with its legend entry where it has a name.
+fn draw_one<DB: DrawingBackend>(
+    ctx: &mut Context<'_, DB>,
+    s: &Series,
+    colour: RGBColor,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let pts: Vec<_> = s
+        .points
+        .iter()
+        .copied()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        // a shaded band's points are spans of x, not values of y
+        .map(|p| match s.style {
+            Style::Shade => p,
+            _ => (p.0, p.1.clamp(y0, y1)),
+        })
+        .collect();
+    match s.style {
+        Style::Shade if pts.is_empty() => {}
+        Style::Shade => {
+            let fill = colour.mix(0.25).filled();
+            ctx.draw_series(
+                pts.iter()
+                    .map(|&(a, b)| Rectangle::new([(a.max(x0), y0), (b.min(x1), y1)], fill)),
+            )
+            .map_err(draw_err)?
+            .label(s.name.clone())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], fill));
+        }
+        Style::Bars => {
+            ctx.draw_series(
+                pts.iter().map(|&(x, y)| {
+                    Rectangle::new([(0.0, y - 0.35), (x, y + 0.35)], colour.filled())
+                }),
+            )
+            .map_err(draw_err)?;
+        }
+        Style::Rings => {
+            let rings = ctx
+                .draw_series(
+                    pts.iter()
+                        .map(|&p| Circle::new(p, 7, colour.stroke_width(2))),
+                )
+                .map_err(draw_err)?;
+            if !s.name.is_empty() {
+                rings
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 5, colour.stroke_width(2)));
+            }
+        }
+        Style::Line | Style::LineAndMarkers => draw_line(ctx, s, colour, &pts)?,
+    }
+    Ok(())
+}
+
+/// A line series, with markers at its points for [`Style::LineAndMarkers`].
+fn draw_line<DB: DrawingBackend>(
+    ctx: &mut Context<'_, DB>,
+    s: &Series,
+    colour: RGBColor,
+    pts: &[(f64, f64)],
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    // plotters' bitmap backend draws a thick polyline with steep jumps out of its panel
+    // (plotters-rs/plotters#549): dense traces get a 1-pixel line
+    let width = if pts.len() > DENSE_SERIES { 1 } else { 2 };
+    let line = ctx
+        .draw_series(LineSeries::new(pts.to_vec(), colour.stroke_width(width)))
+        .map_err(draw_err)?;
+    // an unnamed series has no legend entry
+    if !s.name.is_empty() {
+        line.label(s.name.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+        });
+    }
+    if s.style == Style::LineAndMarkers {
+        ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
             .map_err(draw_err)?;
     }
     Ok(())
@@ -376,9 +429,9 @@ pub fn save_sized(
         .map(str::to_ascii_lowercase);
     embedded_font()?;
     let size = size.unwrap_or((PANEL_SIZE.0, PANEL_SIZE.1 * charts.len().max(1) as u32));
-    let io = |e: std::io::Error| PlotError::Io {
+    let io = |source: std::io::Error| PlotError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source,
     };
     match ext.as_deref() {
         Some("svg") => {
