@@ -187,9 +187,12 @@ fn range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 /// A chart's drawing context: its axes over `f64` in both directions.
 type Context<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// A panel's span: `(x0, x1)` and `(y0, y1)`.
+type Span = ((f64, f64), (f64, f64));
+
 /// The ranges of a chart's axes: its points and labels, padded; `y_range` where given; the
 /// names' places for a bar chart, whose bars start at 0.
-fn axes(chart: &Chart) -> Result<((f64, f64), (f64, f64)), PlotError> {
+fn axes(chart: &Chart) -> Result<Span, PlotError> {
     let all = || {
         chart
             .series
@@ -216,7 +219,7 @@ fn axes(chart: &Chart) -> Result<((f64, f64), (f64, f64)), PlotError> {
 fn frame<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     chart: &Chart,
-    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ((x0, x1), (y0, y1)): Span,
 ) -> Result<Context<'a, DB>, PlotError>
 where
     DB::ErrorType: 'static,
@@ -313,7 +316,7 @@ fn draw_one<DB: DrawingBackend>(
     ctx: &mut Context<'_, DB>,
     s: &Series,
     colour: RGBColor,
-    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ((x0, x1), (y0, y1)): Span,
 ) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
