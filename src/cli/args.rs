@@ -272,7 +272,7 @@ pub struct PaperArgs {
     #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
     pub points: u32,
     /// Each plot's size in pixels, WIDTHxHEIGHT (default 900x560).
-    #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
 }
 
@@ -355,7 +355,7 @@ pub struct Outputs {
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// The plot's size in pixels, WIDTHxHEIGHT (default 900x560 a panel).
-    #[arg(long, value_name = "WxH", value_parser = stickslip::report::plot::parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
 }
 
@@ -399,4 +399,15 @@ impl PlotFormat {
 /// `--param`: a sweep parameter by name ([`SweepParameter::from_name`]).
 fn sweep_parameter(name: &str) -> Result<SweepParameter, String> {
     SweepParameter::from_name(name).map_err(|e| e.to_string())
+}
+
+/// A `--size WxH` value: pixels, each from 200 to 10000.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let parsed = text.split_once(['x', 'X']).and_then(|(w, h)| {
+        let (w, h) = (w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?);
+        ((200..=10_000).contains(&w) && (200..=10_000).contains(&h)).then_some((w, h))
+    });
+    parsed.ok_or_else(|| {
+        format!("--size must be WIDTHxHEIGHT in pixels, each 200 to 10000, got `{text}`")
+    })
 }

@@ -1,6 +1,6 @@
 //! `pareto`: the front of speed against roughness tolerance.
 
-use stickslip::pareto::{self, ParetoError, ParetoSettings};
+use stickslip::pareto::{self, ParetoError, ParetoSettings, StudiedFront};
 use stickslip::problem::SpeedModel;
 use stickslip::report::{front, plot};
 
@@ -42,7 +42,7 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
         }
         Err(e) => return Err(in_file(path)(e)),
     };
-    if let Some(note) = front::tolerance_note(settings.tolerance_range, &f) {
+    if let Some(note) = tolerance_note(settings.tolerance_range, &f) {
         eprintln!("{note}");
     }
     if let Some(csv) = a.out.csv.as_deref() {
@@ -58,4 +58,29 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
     });
     let answers = f.rows.iter().map(|r| &r.answer);
     Ok(verdict_exit(answers, "front points", a.model.strict))
+}
+
+/// A note for stderr when `--tolerance-range` reaches past what the designs span, and so
+/// was narrowed to it.
+pub fn tolerance_note(range: Option<(f64, f64)>, f: &StudiedFront) -> Option<String> {
+    let (a, b) = range?;
+    let low = f.formula.fastest.evaluation.performance.mu_max;
+    let high = f.formula.most_tolerant.evaluation.performance.mu_max;
+    let mut why = Vec::new();
+    if a < low {
+        why.push(format!(
+            "the fastest design already has mu_max {low:.5}, so a lower target changes nothing"
+        ));
+    }
+    if b > high * (1.0 + 1e-6) {
+        why.push(format!("no design reaches mu_max above {high:.5}"));
+    }
+    (!why.is_empty()).then(|| {
+        format!(
+            "note: --tolerance-range {a} {b} ran from {:.5} to {:.5}: {}",
+            a.max(low),
+            b.min(high),
+            why.join("; ")
+        )
+    })
 }

@@ -69,31 +69,6 @@ pub fn front_columns<'a>() -> Vec<Column<'a, FrontRow>> {
     columns
 }
 
-/// A note for stderr when `--tolerance-range` reaches past what the designs span, and so
-/// was narrowed to it.
-pub fn tolerance_note(range: Option<(f64, f64)>, f: &StudiedFront) -> Option<String> {
-    let (a, b) = range?;
-    let low = f.formula.fastest.evaluation.performance.mu_max;
-    let high = f.formula.most_tolerant.evaluation.performance.mu_max;
-    let mut why = Vec::new();
-    if a < low {
-        why.push(format!(
-            "the fastest design already has mu_max {low:.5}, so a lower target changes nothing"
-        ));
-    }
-    if b > high * (1.0 + 1e-6) {
-        why.push(format!("no design reaches mu_max above {high:.5}"));
-    }
-    (!why.is_empty()).then(|| {
-        format!(
-            "note: --tolerance-range {a} {b} ran from {:.5} to {:.5}: {}",
-            a.max(low),
-            b.min(high),
-            why.join("; ")
-        )
-    })
-}
-
 /// `pareto`'s table, under a title naming the problem and its file.
 pub fn front_table(title: &str, f: &StudiedFront) -> String {
     let mut s = format!(

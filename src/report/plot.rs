@@ -118,17 +118,6 @@ impl Legend {
 /// A PNG's default size, per panel.
 pub const PANEL_SIZE: (u32, u32) = (900, 560);
 
-/// A `--size WxH` value: pixels, each from 200 to 10000.
-pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let parsed = text.split_once(['x', 'X']).and_then(|(w, h)| {
-        let (w, h) = (w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?);
-        ((200..=10_000).contains(&w) && (200..=10_000).contains(&h)).then_some((w, h))
-    });
-    parsed.ok_or_else(|| {
-        format!("--size must be WIDTHxHEIGHT in pixels, each 200 to 10000, got `{text}`")
-    })
-}
-
 /// Why a plot could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {

@@ -29,7 +29,7 @@ pub fn vertical_line(v: &VerticalFigures) -> String {
         (Some(n), Some(l), Some(f)) => s.push_str(&format!(
             "; least normal force {n:.3} m g, {l:.2} lift-offs a period, in flight {f:.3} of it"
         )),
-        _ => s.push_str(" (vertical motion not simulated: --vertical)"),
+        _ => s.push_str(" (vertical motion not simulated; `vertical = true` in [simulation])"),
     }
     s
 }
