@@ -1,0 +1,159 @@
+//! The front in the simulation model, and the front as a study reports it in either model:
+//! the formula's front simulated for its verdicts, or a front of the simulated speed found by
+//! continuation from the formula's points.
+
+use rayon::prelude::*;
+
+use super::{Front, FrontPoint, ParetoError, ParetoSettings, pareto, with_tolerance};
+use crate::problem::{Problem, SpeedModel};
+use crate::simulate::report::simulate;
+use crate::study::{self, Answer, Optimiser, StudyError};
+use crate::walk::WalkSettings;
+
+/// Simulates every point and both anchors of a front (in parallel) for the simulation's
+/// verdict on each.
+pub fn validate(problem: &Problem, front: &mut Front) {
+    let mut all: Vec<&mut FrontPoint> = front.points.iter_mut().collect();
+    all.push(&mut front.fastest);
+    all.push(&mut front.most_tolerant);
+    all.par_iter_mut().for_each(|p| {
+        let d = p.evaluation.design.to_design();
+        p.simulation = simulate(problem, &d, &problem.simulation, None).ok();
+    });
+}
+
+/// One point of the simulated front: the fastest design in simulation with `mu_max >= tau`.
+#[derive(Debug, Clone)]
+pub struct SimulatedPoint {
+    /// The tolerance target.
+    pub tau: f64,
+    /// The simulation model's optimum under it.
+    pub answer: Answer,
+}
+
+/// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
+/// by the same epsilon-constraint targets as the formula's `front`: each point in order of
+/// `tau`, started from the formula's point there and from its neighbour's simulated optimum
+/// (continuation), with `w`'s spread starts besides, then a backward pass
+/// ([`study::backward_pass`]). Returns the non-dominated points and the number dropped.
+pub fn simulated_front(
+    problem: &Problem,
+    front: &Front,
+    w: &WalkSettings,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Vec<SimulatedPoint>, usize), ParetoError> {
+    let optimiser = Optimiser::Simulation(*w);
+    let mut candidates: Vec<SimulatedPoint> = Vec::new();
+    for fp in &front.points {
+        let mut near = vec![fp.evaluation.design.to_design()];
+        if let Some(prev) = candidates.last() {
+            near.push(prev.answer.evaluation.design.to_design());
+        }
+        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)
+            .map_err(StudyError::into_error::<ParetoError>)?;
+        progress();
+        if answer.solved() {
+            candidates.push(SimulatedPoint {
+                tau: fp.tau,
+                answer,
+            });
+        }
+    }
+    let key = |p: &SimulatedPoint| (p.answer.speed(), p.answer.evaluation.performance.mu_max);
+    let kept: Vec<SimulatedPoint> = candidates
+        .iter()
+        .filter(|c| {
+            let (v, m) = key(c);
+            !candidates.iter().any(|o| {
+                let (vo, mo) = key(o);
+                vo >= v && mo >= m && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
+            })
+        })
+        .cloned()
+        .collect();
+    let dropped = front.points.len() - kept.len();
+    Ok((kept, dropped))
+}
+
+/// One point of a front as a study reports it, in either model.
+#[derive(Debug, Clone)]
+pub struct FrontRow {
+    /// The tolerance target.
+    pub tau: f64,
+    /// The answer there.
+    pub answer: Answer,
+    /// The formula optimum's KKT residual (none in the simulation model).
+    pub kkt_residual: Option<f64>,
+}
+
+impl FrontRow {
+    /// A point of the formula's front as an answer of the formula model.
+    pub fn of_formula(p: &FrontPoint) -> Self {
+        FrontRow {
+            tau: p.tau,
+            answer: Answer {
+                model: SpeedModel::Formula,
+                evaluation: p.evaluation.clone(),
+                status: Some(p.status),
+                active: Vec::new(),
+                simulation: p.simulation.clone(),
+            },
+            kkt_residual: Some(p.kkt_residual),
+        }
+    }
+}
+
+/// A front as a study reports it: its rows in the model asked for, and the formula's front,
+/// whose anchors every report shows.
+#[derive(Debug, Clone)]
+pub struct StudiedFront {
+    /// The model whose speed the rows maximise.
+    pub model: SpeedModel,
+    /// The non-dominated points.
+    pub rows: Vec<FrontRow>,
+    /// Points dropped as dominated or unsolved.
+    pub dropped: usize,
+    /// The formula's front.
+    pub formula: Front,
+}
+
+/// The front of `model`'s speed against `mu_max`: the formula's front ([`pareto`]), then in
+/// the simulation model its simulated front ([`simulated_front`], with `walk`'s lighter
+/// continuation search), or with `validate` the formula front's points simulated for their
+/// verdicts. `progress` is called as each simulated point ends.
+pub fn studied_front(
+    problem: &Problem,
+    settings: &ParetoSettings,
+    (model, walk, validate): (SpeedModel, &WalkSettings, bool),
+    progress: &(dyn Fn() + Sync),
+) -> Result<StudiedFront, ParetoError> {
+    let mut formula = pareto(problem, settings)?;
+    let (rows, dropped) = match model {
+        SpeedModel::Simulation => {
+            let w = study::continuation(walk);
+            let (points, dropped) = simulated_front(problem, &formula, &w, progress)?;
+            let rows = points
+                .into_iter()
+                .map(|p| FrontRow {
+                    tau: p.tau,
+                    answer: p.answer,
+                    kkt_residual: None,
+                })
+                .collect();
+            (rows, dropped)
+        }
+        SpeedModel::Formula => {
+            if validate {
+                self::validate(problem, &mut formula);
+            }
+            let rows = formula.points.iter().map(FrontRow::of_formula).collect();
+            (rows, formula.dropped)
+        }
+    };
+    Ok(StudiedFront {
+        model,
+        rows,
+        dropped,
+        formula,
+    })
+}
