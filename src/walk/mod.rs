@@ -12,216 +12,29 @@
 //! Every figure reported is that of a run from rest identical to `simulate` of the design.
 
 pub mod objective;
+mod optimum;
 pub mod search;
+mod settings;
 pub mod starts;
+
+pub use optimum::{WalkError, WalkOptimum, WalkReport, end_name};
+pub use settings::{HOP_RADIUS, WalkSettings, search_settings};
 
 use std::time::Instant;
 
 use argmin::core::{Executor, State};
 use nalgebra::DVector;
 use rayon::prelude::*;
-use serde::Serialize;
 
-use crate::constraints::{ConstraintKind, ConstraintValue};
 use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
-use crate::optimize::kkt::End;
-use crate::optimize::{OptimizeSettings, Status};
-use crate::problem::limits::{self, MAX_STARTS, SettingsError};
-use crate::problem::{Problem, ProblemError};
+use crate::optimize::Status;
+use crate::problem::Problem;
 use crate::simulate::SimulationSettings;
-use crate::simulate::report::SimulationReport;
 use crate::verdict::Validation;
 use objective::Objective;
 use search::{CompassSearch, poll};
 use starts::Start;
-
-/// Settings of the simulation model's optimiser.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WalkSettings {
-    /// Designs spread over the feasible set, besides the ladder.
-    pub starts: usize,
-    /// Seed of the spread starts.
-    pub seed: u64,
-    /// Compass searches from the best distinct starts.
-    pub local_searches: usize,
-    /// First step of each compass search, in log variables.
-    pub initial_step: f64,
-    /// The final poll's step, in log variables (0.01: about 1% of each variable).
-    pub poll_step: f64,
-    /// A poll gain above this fraction of the speed is an improvement.
-    pub gain_tolerance: f64,
-    /// Most poll rounds of each compass search.
-    pub max_iterations: u64,
-    /// Most confirmation rounds with the problem's own settings.
-    pub max_confirmations: usize,
-    /// Designs tried around the best candidate before the final refinement (basin hopping,
-    /// within [`HOP_RADIUS`] in every log variable); 0 for none.
-    pub hops: usize,
-    /// The formula optimiser's settings for the ladder.
-    pub formula: OptimizeSettings,
-}
-
-impl Default for WalkSettings {
-    fn default() -> Self {
-        WalkSettings {
-            starts: 32,
-            seed: 0,
-            local_searches: 4,
-            initial_step: 0.2,
-            poll_step: 0.01,
-            gain_tolerance: 1e-3,
-            max_iterations: 60,
-            max_confirmations: 8,
-            hops: 128,
-            formula: OptimizeSettings {
-                starts: 8,
-                ..OptimizeSettings::default()
-            },
-        }
-    }
-}
-
-/// How far the basin-hopping designs lie from the best candidate, in every log variable
-/// (0.15: about 16%). The simulated speed is rugged on that scale: resonances of the free
-/// vibration make neighbouring basins that a compass search from one side does not cross.
-pub const HOP_RADIUS: f64 = 0.15;
-
-impl WalkSettings {
-    /// Checks every setting against its range (no spread starts is allowed: the ladder and
-    /// the designs near are then the only starts), and the ladder's formula settings.
-    pub fn validate(&self) -> Result<(), SettingsError> {
-        limits::whole("starts", self.starts, 0, MAX_STARTS)?;
-        limits::whole("local_searches", self.local_searches, 1, MAX_STARTS)?;
-        limits::whole("hops", self.hops, 0, MAX_STARTS)?;
-        limits::positive("initial_step", self.initial_step)?;
-        limits::positive("poll_step", self.poll_step)?;
-        limits::positive("gain_tolerance", self.gain_tolerance)?;
-        if self.max_iterations == 0 {
-            return Err(SettingsError::new("max_iterations", 0, "at least 1"));
-        }
-        self.formula.validate()
-    }
-}
-
-/// The search's settings: settled to `1e-3` (or the problem's, if looser) within at most 64
-/// periods, unless the problem fixes the count.
-pub fn search_settings(s: &SimulationSettings) -> SimulationSettings {
-    let mut out = *s;
-    out.settle = s.settle.max(1e-3);
-    out.max_cycles = s.max_cycles.min(64);
-    out
-}
-
-/// What the optimiser did.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct WalkReport {
-    /// Starting points screened (ladder and spread).
-    pub starts: usize,
-    /// Of which formula optima of the ladder.
-    pub ladder_starts: usize,
-    /// Compass searches run.
-    pub local_searches: usize,
-    /// Where the reported design's search started.
-    pub best_origin: String,
-    /// Simulations run in all (search and confirmation).
-    pub simulations: usize,
-    /// The final poll's step, in log variables.
-    pub poll_step: f64,
-    /// The largest relative gain any feasible move of the final poll found.
-    pub poll_gain: f64,
-    /// The gain below which the poll counts as converged.
-    pub gain_tolerance: f64,
-    /// Wall time, s.
-    pub wall_time: f64,
-}
-
-/// The optimum of the simulated speed.
-#[derive(Debug, Clone)]
-pub struct WalkOptimum {
-    /// `optimal` when the final poll found no gain above tolerance.
-    pub status: Status,
-    /// The formula's figures and the constraints at the design.
-    pub evaluation: Evaluation,
-    /// The run from rest of the design.
-    pub simulation: SimulationReport,
-    /// The verdict on the formula's speed of the same design.
-    pub validation: Validation,
-    /// The solver's evidence.
-    pub solver: WalkReport,
-    /// The free variables with their bounds.
-    pub bounds: Vec<(Variable, f64, f64)>,
-    /// The constraints this model applies ([`objective::program`]).
-    pub kinds: Vec<ConstraintKind>,
-}
-
-impl WalkOptimum {
-    /// The constraints the model applies, each with whether it is active: within one poll
-    /// step of its limit (the poll cannot resolve it more finely).
-    pub fn constraints(&self) -> Vec<(&ConstraintValue, bool)> {
-        self.evaluation
-            .constraints
-            .iter()
-            .filter(|c| self.kinds.contains(&c.kind))
-            .map(|c| (c, c.slack <= self.solver.poll_step))
-            .collect()
-    }
-
-    /// Each free variable with its bounds and the end it sits on, if any (the search stops
-    /// exactly on a bound).
-    pub fn bounds(&self) -> Vec<(Variable, f64, f64, Option<End>)> {
-        self.bounds
-            .iter()
-            .map(|&(v, low, high)| {
-                let x = self.evaluation.design.get(v);
-                let end = if x <= low {
-                    Some(End::Lower)
-                } else if x >= high {
-                    Some(End::Upper)
-                } else {
-                    None
-                };
-                (v, low, high, end)
-            })
-            .collect()
-    }
-
-    /// The active constraints and bounds by name: `max_field`, `leg_length:upper`.
-    pub fn active_names(&self) -> Vec<String> {
-        let constraints = self
-            .constraints()
-            .into_iter()
-            .filter(|(_, active)| *active)
-            .map(|(c, _)| c.kind.name().to_string());
-        let bounds = self
-            .bounds()
-            .into_iter()
-            .filter_map(|(v, _, _, end)| end.map(|e| format!("{}:{}", v.key(), end_name(e))));
-        constraints.chain(bounds).collect()
-    }
-}
-
-/// `lower` or `upper`.
-pub fn end_name(e: End) -> &'static str {
-    match e {
-        End::Lower => "lower",
-        End::Upper => "upper",
-    }
-}
-
-/// Why the simulation model has no answer.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum WalkError {
-    /// The problem file lacks what optimising needs.
-    #[error(transparent)]
-    Problem(#[from] ProblemError),
-    /// No start met the constraints.
-    #[error("no feasible design found: {0}")]
-    Infeasible(String),
-    /// A setting is out of its range.
-    #[error(transparent)]
-    Settings(#[from] SettingsError),
-}
 
 /// The start indices of the best `count` distinct finite values (ties to the lower index).
 fn best_distinct(starts: &[Start], values: &[f64], count: usize) -> Vec<usize> {
