@@ -9,7 +9,6 @@ pub use run::{CheckError, CheckReport, CheckSettings, check, problem_files};
 use crate::evaluate::DesignReport;
 use crate::model::Variable;
 use crate::optimize::{Optimum, Status};
-use crate::report::optimum::status_name;
 use crate::walk::{WalkOptimum, end_name};
 
 /// What a problem's optimum is expected to be.
@@ -40,7 +39,7 @@ impl Expected {
         active.sort();
         Expected {
             problem: problem.to_string(),
-            status: status_name(status).to_string(),
+            status: status.name().to_string(),
             speed,
             mu_max,
             design: Variable::ALL
@@ -105,7 +104,7 @@ impl ExpectedFile {
         [&self.formula, &self.simulation]
             .into_iter()
             .flatten()
-            .all(|e| e.status == status_name(Status::Optimal))
+            .all(|e| e.status == Status::Optimal.name())
     }
 }
 

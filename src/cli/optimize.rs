@@ -160,7 +160,7 @@ fn simulated(
         text: report::walk::walk_table(&o, title),
         json: report::walk::walk_json(&o),
         code: exit_code(o.status),
-        status: report::optimum::status_name(o.status),
+        status: o.status.name(),
         design: Some(o.evaluation),
         validation: Some(o.validation),
     })
@@ -216,7 +216,7 @@ fn formula(
         text,
         json,
         code,
-        status: report::optimum::status_name(optimum.status),
+        status: optimum.status.name(),
         design: Some(optimum.evaluation),
         validation,
     })

@@ -80,9 +80,8 @@ impl OptimizeSettings {
     }
 }
 
-/// How an optimisation ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+/// How an optimisation ended; written in JSON and tables by its [`Status::name`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
     /// A feasible design with a KKT residual below tolerance.
     Optimal,
@@ -90,6 +89,23 @@ pub enum Status {
     Infeasible,
     /// The best feasible design's KKT residual is above tolerance.
     NotConverged,
+}
+
+impl Status {
+    /// The status as JSON and tables write it: `optimal`, `infeasible`, `not_converged`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Optimal => "optimal",
+            Status::Infeasible => "infeasible",
+            Status::NotConverged => "not_converged",
+        }
+    }
+}
+
+impl Serialize for Status {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
 }
 
 /// The result of one start.

@@ -6,15 +6,6 @@ use super::{constraint_json, evaluation_json, evaluation_table, si};
 use crate::optimize::kkt::End;
 use crate::optimize::{Optimum, Status};
 
-/// The status as written in JSON.
-pub fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Optimal => "optimal",
-        Status::Infeasible => "infeasible",
-        Status::NotConverged => "not_converged",
-    }
-}
-
 /// `optimize --json`: `{"status", "design", "performance", "constraints", "bounds", "solver"}`.
 pub fn optimum_json(o: &Optimum) -> Value {
     let mut v = evaluation_json(&o.evaluation);
@@ -51,7 +42,7 @@ pub fn optimum_json(o: &Optimum) -> Value {
             })
         })
         .collect();
-    let mut out = json!({ "status": status_name(o.status) });
+    let mut out = json!({ "status": o.status.name() });
     out["design"] = v["design"].take();
     out["performance"] = v["performance"].take();
     out["constraints"] = json!(constraints);
@@ -80,7 +71,7 @@ pub fn optimum_json(o: &Optimum) -> Value {
 
 /// The text report of `optimize`.
 pub fn optimum_table(o: &Optimum, title: &str) -> String {
-    let mut s = format!("status: {}\n", status_name(o.status));
+    let mut s = format!("status: {}\n", o.status.name());
     if let Some((name, violation)) = &o.infeasibility {
         s.push_str(&format!(
             "infeasible: no start satisfied `{name}`; its smallest scaled violation was {violation:.3e}\n\

@@ -4,9 +4,9 @@
 use serde_json::{Value, json};
 
 use super::columns::Column;
-use super::optimum::status_name;
 use super::walk::{simulated_json, validation_json};
 use crate::evaluate::DesignReport;
+use crate::optimize::Status;
 use crate::study::Answer;
 use crate::verdict::{Validation, Verdict};
 
@@ -91,7 +91,7 @@ pub fn verdict_warning<'a>(
 
 /// How an answer's optimisation ended (`evaluated` for a fixed design).
 pub fn status_cell(a: &Answer) -> &'static str {
-    a.status.map_or("evaluated", status_name)
+    a.status.map_or("evaluated", Status::name)
 }
 
 /// The leg's design variables in the order every study's CSV lists them: `h_p`, `h_m`, `L`,

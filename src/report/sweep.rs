@@ -4,7 +4,6 @@
 use serde_json::{Value, json};
 
 use super::columns::{Column, all_of};
-use super::optimum::status_name;
 use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdict_cell};
 use super::{plot, si};
 use crate::model::Variable;
@@ -277,7 +276,7 @@ fn step_line(param: SweepParameter, r: &SweepRow) -> String {
         Some(st) => format!(
             "{}{}: {}",
             if r.changed { "* " } else { "" },
-            status_name(st),
+            st.name(),
             a.active.join(" ")
         ),
         None => violated(a).join(" "),

@@ -3,7 +3,6 @@
 
 use serde_json::{Value, json};
 
-use super::optimum::status_name;
 use super::{constraint_json, evaluation_json, evaluation_table, si};
 use crate::simulate::report::{SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
@@ -119,7 +118,7 @@ pub fn walk_json(o: &WalkOptimum) -> Value {
                    "active": end.is_some(), "end": end.map(end_name)})
         })
         .collect();
-    let mut out = json!({ "model": "simulation", "status": status_name(o.status) });
+    let mut out = json!({ "model": "simulation", "status": o.status.name() });
     out["design"] = v["design"].take();
     out["performance"] = v["performance"].take();
     out["simulated"] = simulated_json(&o.simulation);
@@ -134,7 +133,7 @@ pub fn walk_json(o: &WalkOptimum) -> Value {
 pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
     let mut s = format!(
         "model: simulation (the time-domain simulation's average speed)\nstatus: {}\n\n",
-        status_name(o.status)
+        o.status.name()
     );
     s.push_str(&evaluation_table(&o.evaluation, title));
     let r = &o.simulation;
