@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::model::{Design, Performance};
 use crate::problem::Problem;
+use crate::units::Dimension;
 
 /// Which constraint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -38,6 +39,16 @@ pub enum Sense {
 }
 
 impl ConstraintKind {
+    /// Every constraint, in the order a problem lists them.
+    pub const ALL: [ConstraintKind; 6] = [
+        ConstraintKind::FrictionMargin,
+        ConstraintKind::MinFrequencyRatio,
+        ConstraintKind::MaxFrequencyRatio,
+        ConstraintKind::MaxField,
+        ConstraintKind::MaxTipDeflection,
+        ConstraintKind::MinMuMax,
+    ];
+
     /// The name used in reports and JSON.
     pub fn name(self) -> &'static str {
         match self {
@@ -60,62 +71,81 @@ impl ConstraintKind {
         }
     }
 
-    /// The unit of the value and the limit.
-    pub fn unit(self) -> &'static str {
+    /// The dimension of the value and the limit.
+    pub fn dimension(self) -> Dimension {
         match self {
             ConstraintKind::FrictionMargin
             | ConstraintKind::MinFrequencyRatio
             | ConstraintKind::MaxFrequencyRatio
-            | ConstraintKind::MinMuMax => "1",
-            ConstraintKind::MaxField => "V/m",
-            ConstraintKind::MaxTipDeflection => "m",
+            | ConstraintKind::MinMuMax => Dimension::DIMENSIONLESS,
+            ConstraintKind::MaxField => Dimension::FIELD,
+            ConstraintKind::MaxTipDeflection => Dimension::LENGTH,
+        }
+    }
+
+    /// The value of this constraint's key in `problem`, or `None` where the problem does not
+    /// impose it (an optional limit left out).
+    pub fn key(self, problem: &Problem) -> Option<f64> {
+        let c = &problem.constraints;
+        match self {
+            ConstraintKind::FrictionMargin => Some(c.friction_margin),
+            ConstraintKind::MinFrequencyRatio => Some(c.min_frequency_ratio),
+            ConstraintKind::MaxFrequencyRatio => c.max_frequency_ratio,
+            ConstraintKind::MaxField => Some(c.max_field),
+            ConstraintKind::MaxTipDeflection => c.max_tip_deflection,
+            ConstraintKind::MinMuMax => c.min_mu_max,
         }
     }
 }
 
-/// The constraints a problem imposes, in a fixed order.
-pub fn active_kinds(problem: &Problem) -> Vec<ConstraintKind> {
-    let c = &problem.constraints;
-    let mut kinds = vec![
-        ConstraintKind::FrictionMargin,
-        ConstraintKind::MinFrequencyRatio,
-    ];
-    if c.max_frequency_ratio.is_some() {
-        kinds.push(ConstraintKind::MaxFrequencyRatio);
-    }
-    kinds.push(ConstraintKind::MaxField);
-    if c.max_tip_deflection.is_some() {
-        kinds.push(ConstraintKind::MaxTipDeflection);
-    }
-    if c.min_mu_max.is_some() {
-        kinds.push(ConstraintKind::MinMuMax);
-    }
-    kinds
+/// A constraint a problem imposes: which, and the value of its key (the limit itself, or
+/// what the limit is made of: the margin of `margin * mu`, the fraction of `fraction * L`).
+/// A constraint the problem leaves out has no `Constraint`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Constraint {
+    /// Which constraint.
+    pub kind: ConstraintKind,
+    /// The value of its key.
+    pub key: f64,
 }
 
-/// The value and the limit of one constraint, generic for differentiation.
-pub fn value_and_limit<T: DualNum<Primitive = f64> + Copy>(
-    kind: ConstraintKind,
-    problem: &Problem,
-    design: &Design<T>,
-    perf: &Performance<T>,
-) -> (T, T) {
-    let c = &problem.constraints;
-    match kind {
-        ConstraintKind::FrictionMargin => {
-            (perf.mu_max, T::from(c.friction_margin * problem.friction))
+/// The constraints a problem imposes, in the order of [`ConstraintKind::ALL`].
+pub fn imposed(problem: &Problem) -> Vec<Constraint> {
+    ConstraintKind::ALL
+        .into_iter()
+        .filter_map(|kind| kind.key(problem).map(|key| Constraint { kind, key }))
+        .collect()
+}
+
+impl Constraint {
+    /// The value and the limit at a design, generic for differentiation.
+    pub fn value_and_limit<T: DualNum<Primitive = f64> + Copy>(
+        self,
+        problem: &Problem,
+        design: &Design<T>,
+        perf: &Performance<T>,
+    ) -> (T, T) {
+        let key = self.key;
+        match self.kind {
+            ConstraintKind::FrictionMargin => (perf.mu_max, T::from(key * problem.friction)),
+            ConstraintKind::MinFrequencyRatio | ConstraintKind::MaxFrequencyRatio => {
+                (perf.frequency_ratio, T::from(key))
+            }
+            ConstraintKind::MaxField => (perf.electric_field, T::from(key)),
+            ConstraintKind::MaxTipDeflection => (perf.tip_deflection, design.leg_length * key),
+            ConstraintKind::MinMuMax => (perf.mu_max, T::from(key)),
         }
-        ConstraintKind::MinFrequencyRatio => (perf.frequency_ratio, T::from(c.min_frequency_ratio)),
-        ConstraintKind::MaxFrequencyRatio => (
-            perf.frequency_ratio,
-            T::from(c.max_frequency_ratio.unwrap_or(f64::INFINITY)),
-        ),
-        ConstraintKind::MaxField => (perf.electric_field, T::from(c.max_field)),
-        ConstraintKind::MaxTipDeflection => (
-            perf.tip_deflection,
-            design.leg_length * c.max_tip_deflection.unwrap_or(f64::INFINITY),
-        ),
-        ConstraintKind::MinMuMax => (perf.mu_max, T::from(c.min_mu_max.unwrap_or(0.0))),
+    }
+
+    /// The scaled slack at a design (see [`slack`]).
+    pub fn slack_at<T: DualNum<Primitive = f64> + Copy>(
+        self,
+        problem: &Problem,
+        design: &Design<T>,
+        perf: &Performance<T>,
+    ) -> T {
+        let (value, limit) = self.value_and_limit(problem, design, perf);
+        slack(self.kind, value, limit)
     }
 }
 
@@ -177,10 +207,11 @@ pub fn evaluate(
     design: &Design<f64>,
     perf: &Performance<f64>,
 ) -> Vec<ConstraintValue> {
-    active_kinds(problem)
+    imposed(problem)
         .into_iter()
-        .map(|kind| {
-            let (value, limit) = value_and_limit(kind, problem, design, perf);
+        .map(|c| {
+            let (value, limit) = c.value_and_limit(problem, design, perf);
+            let kind = c.kind;
             let s = slack(kind, value, limit);
             ConstraintValue {
                 kind,

@@ -144,7 +144,11 @@ fn inside(nlp: &Nlp, design: &Design<f64>) -> DVector<f64> {
 fn distinct(problem: &Problem, o: &Optimum) -> Result<Vec<Design<f64>>, ProblemError> {
     let nlp = Nlp::new(problem, problem.require_bounds()?);
     let mut found: Vec<&optimize::StartResult> = o.starts.iter().filter(|r| r.converged).collect();
-    found.sort_by(|a, b| b.speed.total_cmp(&a.speed).then(a.index.cmp(&b.index)));
+    found.sort_by(|a, b| {
+        b.objective
+            .total_cmp(&a.objective)
+            .then(a.index.cmp(&b.index))
+    });
     let mut kept: Vec<&optimize::StartResult> = Vec::new();
     for r in found {
         if kept

@@ -6,14 +6,11 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::quad;
 use stickslip::cancel::{self, Cancelled};
 use stickslip::optimize::{self, OptimizeSettings};
-use stickslip::problem::Problem;
 use stickslip::walk::{self, WalkSettings};
-
-fn quad() -> Problem {
-    Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml")).expect("valid")
-}
 
 /// A pool whose workers watch `flag`, as an interactive caller builds it.
 fn pool(flag: &cancel::CancelFlag) -> rayon::ThreadPool {

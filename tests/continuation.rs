@@ -4,7 +4,7 @@
 //! agree to rounding when they are the same point, and differ by far more when not).
 
 mod common;
-use common::{Drawn, drawn_problem};
+use common::{Drawn, drawn_problem, with_min_mu_max};
 use proptest::prelude::*;
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{ParetoSettings, pareto};
@@ -22,8 +22,7 @@ fn cases() -> u32 {
 
 /// The full multistart's speed for `problem` with `mu_max >= tau`, if it solves.
 fn single(problem: &Problem, tau: f64) -> Option<f64> {
-    let mut p = problem.clone();
-    p.constraints.min_mu_max = Some(tau);
+    let p = with_min_mu_max(problem, tau);
     let o = optimize::optimize(&p, &OptimizeSettings::default(), &|| {}).ok()?;
     (o.status == Status::Optimal).then_some(o.evaluation.performance.speed)
 }

@@ -2,29 +2,14 @@
 //! a closed-form optimum, a grid search for globality, the free rule against Wang's, and
 //! shadow prices checked by re-optimising.
 
+mod common;
+use common::{best_on_grid, every_shipped, fixed_leg, optimum as solve, shipped_text};
 use nalgebra::DVector;
 use proptest::prelude::*;
 use stickslip::constraints::ConstraintKind;
+use stickslip::optimize::Status;
 use stickslip::optimize::nlp::Nlp;
-use stickslip::optimize::{self, OptimizeSettings, Optimum, Status};
 use stickslip::problem::Problem;
-
-fn solve(p: &Problem) -> Optimum {
-    optimize::optimize(p, &OptimizeSettings::default(), &|| {}).expect("bounds")
-}
-
-fn shipped() -> Vec<(String, Problem)> {
-    let mut out = Vec::new();
-    for entry in std::fs::read_dir("problems").expect("problems/") {
-        let path = entry.expect("entry").path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            let p = Problem::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
-            out.push((path.display().to_string(), p));
-        }
-    }
-    assert!(out.len() >= 3);
-    out
-}
 
 /// A small test problem: PZT-5A on brass, three free variables.
 const SMALL: &str = r#"
@@ -49,7 +34,7 @@ max_tip_deflection = 0.004
 
 #[test]
 fn every_shipped_optimum_is_feasible_and_certified() {
-    for (name, p) in shipped() {
+    for (name, p) in every_shipped() {
         let o = solve(&p);
         assert_eq!(o.status, Status::Optimal, "{name}");
         for c in &o.evaluation.constraints {
@@ -77,7 +62,7 @@ fn shipped_problems_exercise_real_constraints() {
     // frequency ratio and the field fixing f and h_p strictly inside their bounds.
     let mut margin = false;
     let mut ratio_and_field = false;
-    for (_, p) in shipped() {
+    for (_, p) in every_shipped() {
         let o = solve(&p);
         let active = |k: ConstraintKind| {
             o.certificate
@@ -120,7 +105,7 @@ proptest! {
     /// the dual-number Hessian against differences of the exact gradient.
     #[test]
     fn gradients_match_finite_differences(u in nlp_points(), which in 0usize..3) {
-        let problems = shipped();
+        let problems = every_shipped();
         let p = &problems[which % problems.len()].1;
         let nlp = Nlp::new(p, p.bounds.as_ref().expect("bounds"));
         let n = nlp.dim();
@@ -134,9 +119,9 @@ proptest! {
             xp[j] += h;
             xm[j] -= h;
             let (vp, vm) = (nlp.values(&xp), nlp.values(&xm));
-            let fd = (vp.speed - vm.speed) / (2.0 * h);
-            let scale = fo.speed_gradient.amax().max(fo.values.speed.abs());
-            prop_assert!((fd - fo.speed_gradient[j]).abs() <= 1e-6 * scale, "dv/dx{}: {} vs {}", j, fd, fo.speed_gradient[j]);
+            let fd = (vp.objective - vm.objective) / (2.0 * h);
+            let scale = fo.objective_gradient.amax().max(fo.values.objective.abs());
+            prop_assert!((fd - fo.objective_gradient[j]).abs() <= 1e-6 * scale, "dv/dx{}: {} vs {}", j, fd, fo.objective_gradient[j]);
             for i in 0..vp.slacks.len() {
                 let fdg = (vp.slacks[i] - vm.slacks[i]) / (2.0 * h);
                 let scale = fo.jacobian.row(i).amax().max(1.0);
@@ -144,11 +129,11 @@ proptest! {
             }
             let (gp, gm) = (nlp.first_order(&xp), nlp.first_order(&xm));
             for k in 0..n {
-                let fdh = (gp.speed_gradient[k] - gm.speed_gradient[k]) / (2.0 * h);
-                let scale = so.speed_hessian.amax().max(1e-300);
-                prop_assert!((fdh - so.speed_hessian[(j, k)]).abs() <= 1e-5 * scale);
+                let fdh = (gp.objective_gradient[k] - gm.objective_gradient[k]) / (2.0 * h);
+                let scale = so.objective_hessian.amax().max(1e-300);
+                prop_assert!((fdh - so.objective_hessian[(j, k)]).abs() <= 1e-5 * scale);
             }
-            prop_assert!((so.first.speed_gradient[j] - fo.speed_gradient[j]).abs() <= 1e-12 * fo.speed_gradient.amax());
+            prop_assert!((so.first.objective_gradient[j] - fo.objective_gradient[j]).abs() <= 1e-12 * fo.objective_gradient.amax());
         }
     }
 }
@@ -157,25 +142,7 @@ proptest! {
 fn closed_form_optimum_frequency_at_its_ceiling() {
     // Only f free, max_frequency_ratio = 3: v = d*f grows with f and f0 does not depend on
     // f, so the optimum is f = 3*f0 exactly, with f0 from eq. 30 at the fixed design.
-    let text = r#"
-[materials]
-piezo = "PZT-5H"
-metal = "titanium"
-[robot]
-legs = 3
-body_mass = "3 g"
-[substrate]
-friction = 0.3
-[bounds]
-piezo_thickness = "150 um"
-leg_length = "9 mm"
-leg_width = "2 mm"
-voltage = "40 V"
-frequency = ["10 Hz", "100 kHz"]
-[constraints]
-max_frequency_ratio = 3
-"#;
-    let p = Problem::from_toml(text, "closed").expect("valid");
+    let p = fixed_leg("\"40 V\"");
     let o = solve(&p);
     assert_eq!(o.status, Status::Optimal);
     let f0 = o.evaluation.performance.natural_frequency;
@@ -209,24 +176,7 @@ fn optimum_is_global_on_a_grid() {
     let nlp = Nlp::new(&p, p.bounds.as_ref().expect("bounds"));
     let n = nlp.dim();
     assert_eq!(n, 3);
-    let grid = |steps: usize, lo: &DVector<f64>, hi: &DVector<f64>| {
-        let mut top = f64::NEG_INFINITY;
-        let mut arg = lo.clone();
-        for i in 0..steps.pow(n as u32) {
-            let mut k = i;
-            let x = DVector::from_fn(n, |j, _| {
-                let t = (k % steps) as f64 / (steps - 1) as f64;
-                k /= steps;
-                lo[j] + t * (hi[j] - lo[j])
-            });
-            let v = nlp.values(&x);
-            if v.slacks.iter().all(|&s| s >= 0.0) && v.speed > top {
-                top = v.speed;
-                arg = x;
-            }
-        }
-        (top, arg)
-    };
+    let grid = |steps, lo: &DVector<f64>, hi: &DVector<f64>| best_on_grid(&nlp, steps, lo, hi);
     let (coarse, arg) = grid(60, &nlp.lower, &nlp.upper);
     assert!(
         coarse <= best * (1.0 + 1e-9),
@@ -248,7 +198,7 @@ fn optimum_is_global_on_a_grid() {
 
 #[test]
 fn free_rule_is_never_slower_than_wang() {
-    for (name, p) in shipped()
+    for (name, p) in every_shipped()
         .into_iter()
         .filter(|(_, p)| p.model.thickness_rule == stickslip::model::ThicknessRule::Wang)
     {
@@ -280,7 +230,7 @@ fn free_rule_is_never_slower_than_wang() {
 
 #[test]
 fn shadow_prices_predict_the_change_of_speed() {
-    for (name, p) in shipped() {
+    for (name, p) in every_shipped() {
         let o = solve(&p);
         let v0 = o.evaluation.performance.speed;
         for c in o
@@ -332,8 +282,7 @@ fn shadow_prices_predict_the_change_of_speed() {
 /// 3.4 (curvature over a 0.1 step: 5%).
 #[test]
 fn the_friction_margin_price_is_per_unit_of_the_margin() {
-    let path = "problems/pzt5a_brass_quad.toml";
-    let source = std::fs::read_to_string(path).expect("problem");
+    let source = shipped_text("pzt5a_brass_quad");
     let at = |margin: &str| {
         let text = source.replacen(
             "friction_margin = 3.5",

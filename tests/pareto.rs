@@ -1,15 +1,12 @@
 //! Pareto fronts (issue 4): monotone, feasible, each point the optimum of its own
 //! epsilon-constrained problem, and not beaten by a grid.
 
+mod common;
+use common::{best_on_grid, optimum, quad, with_min_mu_max};
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{ParetoSettings, pareto};
 use stickslip::problem::Problem;
 use stickslip::study::Optimiser;
-
-fn quad() -> Problem {
-    Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
-        .unwrap_or_else(|e| panic!("{e}"))
-}
 
 #[test]
 fn front_is_monotone_feasible_and_matches_single_runs() {
@@ -39,9 +36,7 @@ fn front_is_monotone_feasible_and_matches_single_runs() {
         assert!(pt.evaluation.constraints.iter().all(|c| c.slack >= -1e-9));
         assert!(pt.evaluation.performance.mu_max >= pt.tau * (1.0 - 1e-9));
         // the same tolerance as an extra constraint of a single optimize run
-        let mut single = p.clone();
-        single.constraints.min_mu_max = Some(pt.tau);
-        let o = optimize::optimize(&single, &OptimizeSettings::default(), &|| {}).expect("bounds");
+        let o = optimum(&with_min_mu_max(&p, pt.tau));
         let (v1, v2) = (
             o.evaluation.performance.speed,
             pt.evaluation.performance.speed,
@@ -188,7 +183,6 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
 
 #[test]
 fn no_grid_design_beats_a_front_point_at_its_tolerance() {
-    use nalgebra::DVector;
     use stickslip::optimize::nlp::Nlp;
     let text = r#"
 [materials]
@@ -216,24 +210,9 @@ frequency = "1 kHz"
     };
     let front = pareto(&p, &settings).expect("front");
     for pt in &front.points {
-        let mut q = p.clone();
-        q.constraints.min_mu_max = Some(pt.tau);
+        let q = with_min_mu_max(&p, pt.tau);
         let nlp = Nlp::new(&q, q.bounds.as_ref().expect("bounds"));
-        let n = nlp.dim();
-        let steps = 40usize;
-        let mut best = f64::NEG_INFINITY;
-        for i in 0..steps.pow(n as u32) {
-            let mut k = i;
-            let x = DVector::from_fn(n, |j, _| {
-                let t = (k % steps) as f64 / (steps - 1) as f64;
-                k /= steps;
-                nlp.lower[j] + t * (nlp.upper[j] - nlp.lower[j])
-            });
-            let v = nlp.values(&x);
-            if v.slacks.iter().all(|&s| s >= 0.0) {
-                best = best.max(v.speed);
-            }
-        }
+        let (best, _) = best_on_grid(&nlp, 40, &nlp.lower, &nlp.upper);
         let speed = pt.evaluation.performance.speed;
         assert!(
             best <= speed * (1.0 + 1e-9),
@@ -271,9 +250,7 @@ fn continuation_lands_on_the_global_point_on_both_sides_of_an_active_set_switch(
         }
         switches += 1;
         for pt in w {
-            let mut single = p.clone();
-            single.constraints.min_mu_max = Some(pt.tau);
-            let o = optimize::optimize(&single, &OptimizeSettings::default(), &|| {}).expect("run");
+            let o = optimum(&with_min_mu_max(&p, pt.tau));
             let (v1, v2) = (
                 o.evaluation.performance.speed,
                 pt.evaluation.performance.speed,

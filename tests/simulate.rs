@@ -2,6 +2,8 @@
 //! momentum balances, convergence in modes and in step size, and the figures the issue
 //! measured with an independent implementation.
 
+mod common;
+use common::{biped, quad};
 use stickslip::model::modes::constants;
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::Problem;
@@ -209,8 +211,7 @@ fn momentum_changes_only_by_the_friction_impulse() {
 
 #[test]
 fn speed_converges_in_modes_and_step_size() {
-    let p = Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
-        .expect("problem");
+    let p = quad();
     let d = p.design.expect("design");
     let v = |modes: usize, per_cycle: f64| {
         let mut s = settings(modes, 0.01, p.friction, p.friction);
@@ -307,8 +308,7 @@ mod random_designs {
 /// speed by 1.2%.)
 #[test]
 fn coarse_event_sampling_misses_no_excursion() {
-    let p = Problem::from_file(std::path::Path::new("problems/pzt4_aluminium_biped.toml"))
-        .expect("problem");
+    let p = biped();
     let d = p.design.expect("design");
     let run = |per_cycle: f64| {
         let mut s = settings(3, 0.01, p.friction, p.friction);

@@ -6,15 +6,13 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
+mod common;
+use common::{hexapod, quad};
 use stickslip::optimize::Status;
 use stickslip::problem::{Damping, Problem};
 use stickslip::verdict::Verdict;
 use stickslip::walk::objective::Objective;
 use stickslip::walk::{self, WalkSettings, starts};
-
-fn hexapod() -> Problem {
-    Problem::from_file(std::path::Path::new("problems/pzt5h_titanium_hexapod.toml")).expect("valid")
-}
 
 /// The best simulated speed of `count` seeded random feasible designs: half spread over the
 /// box, half within 15% (in each variable) of `centre`.
@@ -188,8 +186,7 @@ fn the_damping_range_objective_is_the_worst_of_three_runs() {
 }
 
 fn quad_one_mode() -> Problem {
-    let mut p =
-        Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml")).expect("valid");
+    let mut p = quad();
     p.simulation.modes = 1;
     p
 }

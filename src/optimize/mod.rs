@@ -108,6 +108,35 @@ impl Serialize for Status {
     }
 }
 
+/// What the least violating point of an infeasible problem violates most.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Violated {
+    /// A constraint.
+    Constraint(ConstraintKind),
+    /// The variables' bounds (no constraint is violated).
+    Bounds,
+}
+
+impl Violated {
+    /// The name in reports: the constraint's, or `variable bounds`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Violated::Constraint(kind) => kind.name(),
+            Violated::Bounds => "variable bounds",
+        }
+    }
+}
+
+/// Why a problem is infeasible: what no start could satisfy, and the smallest scaled
+/// violation any start reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Infeasibility {
+    /// What the least violating point violates most.
+    pub violated: Violated,
+    /// Its largest scaled violation (of a constraint or bound).
+    pub smallest_violation: f64,
+}
+
 /// The result of one start.
 #[derive(Debug, Clone)]
 pub struct StartResult {
@@ -115,8 +144,9 @@ pub struct StartResult {
     pub index: usize,
     /// The final point (log variables).
     pub point: DVector<f64>,
-    /// The formula's speed there.
-    pub speed: f64,
+    /// The objective there (the formula's speed, or `mu_max` under
+    /// [`Objective::MuMax`](nlp::Objective::MuMax)).
+    pub objective: f64,
     /// Largest scaled violation.
     pub violation: f64,
     /// The constraint violated most, if any.
@@ -174,9 +204,8 @@ pub struct Optimum {
     pub certificate: Certificate,
     /// The solver's evidence.
     pub solver: SolverReport,
-    /// For an infeasible problem: the constraint no start could satisfy and its smallest
-    /// scaled violation.
-    pub infeasibility: Option<(String, f64)>,
+    /// For an infeasible problem: what no start could satisfy, and by how little.
+    pub infeasibility: Option<Infeasibility>,
     /// Every start's result, by index.
     pub starts: Vec<StartResult>,
 }
@@ -237,7 +266,7 @@ fn summarise(
         .filter(|r| feasible(r) && r.merged_into.is_none())
     {
         best = match best {
-            Some(b) if r.speed <= b.speed * (1.0 + 1e-9) + 1e-300 => Some(b),
+            Some(b) if r.objective <= b.objective * (1.0 + 1e-9) + 1e-300 => Some(b),
             _ => Some(r),
         };
     }
@@ -255,10 +284,11 @@ fn summarise(
                 .iter()
                 .min_by(|a, b| a.violation.total_cmp(&b.violation))
                 .expect("optimize_from runs at least one start");
-            let name = least
-                .worst
-                .map_or_else(|| "variable bounds".to_string(), |k| k.name().to_string());
-            (Status::Infeasible, least, Some((name, least.violation)))
+            let infeasibility = Infeasibility {
+                violated: least.worst.map_or(Violated::Bounds, Violated::Constraint),
+                smallest_violation: least.violation,
+            };
+            (Status::Infeasible, least, Some(infeasibility))
         }
     };
     let design = nlp.design(&chosen.point);

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_dual::{Derivative, Dual2SVec64, DualNum, DualSVec64};
 
-use crate::constraints::{self, ConstraintKind};
+use crate::constraints::{self, Constraint};
 use crate::model::{Design, Variable};
 use crate::problem::{Bounds, Problem};
 
@@ -20,7 +20,7 @@ pub enum Objective {
 /// The problem in log variables.
 #[derive(Debug, Clone)]
 pub struct Nlp<'a> {
-    /// What is maximised; the field called `speed` in [`Values`] holds its value.
+    /// What is maximised (the `objective` of [`Values`] and its derivatives).
     pub objective: Objective,
     /// The problem (its constraints may carry an extra roughness tolerance).
     pub problem: &'a Problem,
@@ -33,17 +33,18 @@ pub struct Nlp<'a> {
     /// Upper ends of the free variables, `ln`.
     pub upper: DVector<f64>,
     /// The constraints, in order.
-    pub kinds: Vec<ConstraintKind>,
+    pub constraints: Vec<Constraint>,
     /// Each variable's range as the file gives it, so that a fixed value or a bound comes
     /// back exactly (`exp(ln x)` need not be `x`).
     ranges: [Option<(f64, f64)>; 7],
 }
 
-/// Values at a point: the speed formula and the constraint slacks.
+/// Values at a point: the objective and the constraint slacks.
 #[derive(Debug, Clone)]
 pub struct Values {
-    /// The formula's `v` (negative without net motion), m/s.
-    pub speed: f64,
+    /// What the program maximises ([`Nlp::objective`]): the formula's `v` (negative
+    /// without net motion), m/s, or `mu_max`.
+    pub objective: f64,
     /// Scaled slacks `g_i`.
     pub slacks: DVector<f64>,
 }
@@ -53,8 +54,8 @@ pub struct Values {
 pub struct FirstOrder {
     /// Values.
     pub values: Values,
-    /// `d v / d x`.
-    pub speed_gradient: DVector<f64>,
+    /// The objective's gradient.
+    pub objective_gradient: DVector<f64>,
     /// `d g_i / d x`, one row per constraint.
     pub jacobian: DMatrix<f64>,
 }
@@ -64,8 +65,8 @@ pub struct FirstOrder {
 pub struct SecondOrder {
     /// Values and first derivatives.
     pub first: FirstOrder,
-    /// Hessian of `v`.
-    pub speed_hessian: DMatrix<f64>,
+    /// The objective's Hessian.
+    pub objective_hessian: DMatrix<f64>,
     /// Hessian of each `g_i`.
     pub slack_hessians: Vec<DMatrix<f64>>,
 }
@@ -95,7 +96,7 @@ impl<'a> Nlp<'a> {
             base,
             lower: DVector::from_vec(lo),
             upper: DVector::from_vec(hi),
-            kinds: constraints::active_kinds(problem),
+            constraints: constraints::imposed(problem),
             ranges,
         }
     }
@@ -129,17 +130,15 @@ impl<'a> Nlp<'a> {
         DVector::from_iterator(self.dim(), self.free.iter().map(|v| design.get(*v).ln()))
     }
 
-    /// Speed and slacks with any number type, from the full vector of `ln` values.
+    /// The objective and the slacks with any number type, from the full vector of `ln`
+    /// values.
     fn functions<T: DualNum<Primitive = f64> + Copy>(&self, logs: [T; 7]) -> (T, Vec<T>) {
         let design = Design::from_array(logs.map(|l| l.exp()));
         let perf = self.problem.model.evaluate(&design, self.problem.friction);
         let slacks = self
-            .kinds
+            .constraints
             .iter()
-            .map(|&k| {
-                let (value, limit) = constraints::value_and_limit(k, self.problem, &design, &perf);
-                constraints::slack(k, value, limit)
-            })
+            .map(|c| c.slack_at(self.problem, &design, &perf))
             .collect();
         let objective = match self.objective {
             Objective::Speed => perf.speed_formula,
@@ -154,9 +153,9 @@ impl<'a> Nlp<'a> {
         for (i, v) in self.free.iter().enumerate() {
             logs[v.index()] = x[i];
         }
-        let (speed, slacks) = self.functions(logs);
+        let (objective, slacks) = self.functions(logs);
         Values {
-            speed,
+            objective,
             slacks: DVector::from_vec(slacks),
         }
     }
@@ -173,7 +172,7 @@ impl<'a> Nlp<'a> {
             );
             logs[v.index()] = d;
         }
-        let (speed, slacks) = self.functions(logs);
+        let (objective, slacks) = self.functions(logs);
         let grad = |d: &DualSVec64<7>| {
             let full = d
                 .eps
@@ -186,10 +185,10 @@ impl<'a> Nlp<'a> {
         }
         FirstOrder {
             values: Values {
-                speed: speed.re,
+                objective: objective.re,
                 slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)),
             },
-            speed_gradient: grad(&speed),
+            objective_gradient: grad(&objective),
             jacobian,
         }
     }
@@ -206,7 +205,7 @@ impl<'a> Nlp<'a> {
             );
             logs[v.index()] = d;
         }
-        let (speed, slacks) = self.functions(logs);
+        let (objective, slacks) = self.functions(logs);
         let n = self.dim();
         let grad = |d: &Dual2SVec64<7>| {
             let full =
@@ -227,18 +226,18 @@ impl<'a> Nlp<'a> {
         SecondOrder {
             first: FirstOrder {
                 values: Values {
-                    speed: speed.re,
+                    objective: objective.re,
                     slacks: DVector::from_iterator(slacks.len(), slacks.iter().map(|s| s.re)),
                 },
-                speed_gradient: grad(&speed),
+                objective_gradient: grad(&objective),
                 jacobian,
             },
-            speed_hessian: hess(&speed),
+            objective_hessian: hess(&objective),
             slack_hessians: slacks.iter().map(hess).collect(),
         }
     }
 
-    /// The largest constraint violation at a point, with the constraint.
+    /// The largest constraint violation at a point.
     pub fn worst_violation(values: &Values) -> f64 {
         values.slacks.iter().fold(0.0f64, |m, &s| m.max(-s))
     }

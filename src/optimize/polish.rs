@@ -31,15 +31,15 @@ pub fn polish(nlp: &Nlp, x0: &DVector<f64>, active: &ActiveSet) -> Option<DVecto
         return None;
     }
     // lambda for the scaled objective v/scale, so the system is order one.
-    let scale = nlp.first_order(&x).speed_gradient.amax().max(1e-300);
+    let scale = nlp.first_order(&x).objective_gradient.amax().max(1e-300);
     let mut lambda: DVector<f64> = DVector::zeros(m);
     for iteration in 0..30 {
         let so = nlp.second_order(&x);
         let f = &so.first;
-        let mut hl = &so.speed_hessian / scale;
+        let mut hl = &so.objective_hessian / scale;
         let mut r: DVector<f64> = DVector::zeros(k + m);
         for (ii, &j) in moving.iter().enumerate() {
-            r[ii] = f.speed_gradient[j] / scale;
+            r[ii] = f.objective_gradient[j] / scale;
         }
         for (ai, &c) in a.iter().enumerate() {
             hl += &so.slack_hessians[c] * lambda[ai];

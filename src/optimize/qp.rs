@@ -8,7 +8,8 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSettingsBuilderError, DefaultSolver, IPSolver,
+    SolverError, SolverStatus, SupportedConeT,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -46,11 +47,14 @@ pub struct QpSolution {
 
 /// What went wrong in a sub-step: every Clarabel status maps to an outcome here or to a
 /// solution above.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum QpError {
-    /// Clarabel refused the data (dimensions, settings).
+    /// Clarabel refused the settings.
     #[error("QP set-up failed: {0}")]
-    Setup(String),
+    Settings(#[source] DefaultSettingsBuilderError),
+    /// Clarabel refused the data (dimensions).
+    #[error("QP set-up failed: {0}")]
+    Setup(#[source] SolverError),
     /// Clarabel stopped without a solution.
     #[error("QP sub-step failed: {0:?}")]
     Failed(SolverStatus),
@@ -74,6 +78,8 @@ fn csc(m: &DMatrix<f64>, upper_only: bool) -> CscMatrix<f64> {
     CscMatrix::new_from_triplets(m.nrows(), m.ncols(), rows, cols, vals)
 }
 
+/// What a QP's solve gave: the primal and dual solutions, or a proof of infeasibility.
+#[derive(Debug, Clone, PartialEq)]
 enum Outcome {
     Solved(Vec<f64>, Vec<f64>),
     Infeasible,
@@ -96,7 +102,12 @@ fn solve_to(
     b: &[f64],
     tol: f64,
 ) -> Result<Outcome, QpError> {
-    let settings = DefaultSettingsBuilder::default()
+    solve_with(p, q, a, b, settings(tol)?)
+}
+
+/// Clarabel's settings at tolerance `tol`.
+fn settings(tol: f64) -> Result<DefaultSettings<f64>, QpError> {
+    DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
         .equilibrate_enable(true)
@@ -108,15 +119,32 @@ fn solve_to(
         .tol_feas(tol)
         .max_iter(100)
         .build()
-        .map_err(|e| QpError::Setup(e.to_string()))?;
+        .map_err(QpError::Settings)
+}
+
+/// Solves `min 1/2 z'Pz + q'z s.t. Az <= b` with Clarabel under `settings`.
+fn solve_with(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    a: &DMatrix<f64>,
+    b: &[f64],
+    settings: DefaultSettings<f64>,
+) -> Result<Outcome, QpError> {
     let cones = [SupportedConeT::NonnegativeConeT(b.len())];
     let mut solver = DefaultSolver::new(&csc(p, true), q, &csc(a, false), b, &cones, settings)
-        .map_err(|e| QpError::Setup(e.to_string()))?;
+        .map_err(QpError::Setup)?;
     solver.solve();
     let s = &solver.solution;
-    match s.status {
+    outcome(s.status, &s.x, &s.z)
+}
+
+/// What Clarabel's `status` means for the sub-step, with its solution `x`, `z`: a solution
+/// (also an almost-solved one), infeasibility (which the caller answers with the elastic
+/// form), or a failure for every other status.
+fn outcome(status: SolverStatus, x: &[f64], z: &[f64]) -> Result<Outcome, QpError> {
+    match status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            Ok(Outcome::Solved(s.x.clone(), s.z.clone()))
+            Ok(Outcome::Solved(x.to_vec(), z.to_vec()))
         }
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             Ok(Outcome::Infeasible)
@@ -182,5 +210,186 @@ impl QpStep<'_> {
             elastic,
             qps,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Clarabel stops at a duality gap of 1e-11 on order-one data; its iterates are then
+    /// within about the square root of that of the exact solution.
+    const TOL: f64 = 1e-6;
+
+    /// `min d1^2 + d2^2 - 2 d1 - 4 d2` (`B = 2I`, `c = (-2, -4)`, unconstrained minimum
+    /// `(1, 2)`) subject to `1 - d1 - d2 >= 0`, within `step_lower <= d <= step_upper`.
+    fn example() -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>) {
+        (
+            DMatrix::identity(2, 2) * 2.0,
+            DVector::from_vec(vec![-2.0, -4.0]),
+            DVector::from_vec(vec![1.0]),
+            DMatrix::from_row_slice(1, 2, &[-1.0, -1.0]),
+        )
+    }
+
+    fn step<'a>(
+        (b, c, g, j): &'a (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>),
+        lower: [f64; 2],
+        upper: [f64; 2],
+    ) -> QpStep<'a> {
+        QpStep {
+            hessian: b,
+            gradient: c,
+            slacks: g,
+            jacobian: j,
+            step_lower: DVector::from_row_slice(&lower),
+            step_upper: DVector::from_row_slice(&upper),
+        }
+    }
+
+    fn close(a: &DVector<f64>, b: &[f64]) -> bool {
+        (a - DVector::from_row_slice(b)).amax() < TOL
+    }
+
+    #[test]
+    fn a_strictly_convex_qp_reaches_its_hand_solved_kkt_point() {
+        // KKT of the example: B d + c - J' lambda = 0 gives d = (1 - lambda/2, 2 - lambda/2);
+        // the constraint active, d1 + d2 = 1, gives lambda = 2 > 0 and d = (0, 1).
+        let data = example();
+        let s = step(&data, [-10.0; 2], [10.0; 2])
+            .solve(1e6)
+            .expect("solved");
+        assert!(!s.elastic);
+        assert_eq!(s.qps, 1);
+        assert!(close(&s.step, &[0.0, 1.0]), "{}", s.step);
+        assert!(close(&s.multipliers, &[2.0]), "{}", s.multipliers);
+        assert!(close(&s.bound_multipliers.0, &[0.0, 0.0]));
+        assert!(close(&s.bound_multipliers.1, &[0.0, 0.0]));
+    }
+
+    #[test]
+    fn a_step_limit_takes_its_multiplier() {
+        // With d2 <= 0.5 as well: d2 = 0.5 and the constraint make d1 = 0.5; stationarity in
+        // d1, 2 d1 - 2 + lambda = 0, gives lambda = 1, and in d2, 2 d2 - 4 + lambda + mu = 0,
+        // the upper limit's mu = 2.
+        let data = example();
+        let s = step(&data, [-10.0; 2], [10.0, 0.5])
+            .solve(1e6)
+            .expect("solved");
+        assert!(!s.elastic);
+        assert!(close(&s.step, &[0.5, 0.5]), "{}", s.step);
+        assert!(close(&s.multipliers, &[1.0]), "{}", s.multipliers);
+        assert!(close(&s.bound_multipliers.0, &[0.0, 0.0]));
+        assert!(
+            close(&s.bound_multipliers.1, &[0.0, 2.0]),
+            "{:?}",
+            s.bound_multipliers
+        );
+    }
+
+    #[test]
+    fn an_inconsistent_linearisation_is_solved_in_elastic_form() {
+        // d1 >= 1 and d1 <= -1 cannot both hold: Clarabel finds the QP primal infeasible and
+        // the elastic form `+ rho (t1 + t2)` is solved instead. For |d1| < 1 both slacks
+        // t1 = 1 - d1, t2 = 1 + d1 are positive, so both rows carry lambda = rho and
+        // stationarity in d1, 2 d1 + 0.5 - lambda1 + lambda2 = 0, gives d1 = -0.25.
+        let data = (
+            DMatrix::identity(2, 2) * 2.0,
+            DVector::from_vec(vec![0.5, 0.0]),
+            DVector::from_vec(vec![-1.0, -1.0]),
+            DMatrix::from_row_slice(2, 2, &[1.0, 0.0, -1.0, 0.0]),
+        );
+        let s = step(&data, [-10.0; 2], [10.0; 2])
+            .solve(10.0)
+            .expect("elastic");
+        assert!(s.elastic);
+        assert_eq!(s.qps, 2);
+        assert!(close(&s.step, &[-0.25, 0.0]), "{}", s.step);
+        assert!(close(&s.multipliers, &[10.0, 10.0]), "{}", s.multipliers);
+    }
+
+    #[test]
+    fn empty_step_limits_fail_as_primal_infeasible() {
+        // lower > upper in d1: neither form has a feasible point.
+        let data = example();
+        let e = step(&data, [1.0, -10.0], [-1.0, 10.0])
+            .solve(1e6)
+            .expect_err("no point");
+        assert!(
+            matches!(e, QpError::Failed(SolverStatus::PrimalInfeasible)),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_unbounded_qp_fails_as_dual_infeasible() {
+        // min -z s.t. -z <= 0: z grows without end, which Clarabel certifies.
+        let (p, a) = (DMatrix::zeros(1, 1), DMatrix::from_element(1, 1, -1.0));
+        let e = solve(&p, &[-1.0], &a, &[0.0]).expect_err("unbounded");
+        assert!(
+            matches!(
+                e,
+                QpError::Failed(SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible)
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_iteration_limit_fails_as_max_iterations() {
+        // The example needs several interior-point iterations; one is not enough.
+        let (b, c, _, _) = example();
+        let a = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+        let mut one = settings(1e-11).expect("settings");
+        one.max_iter = 1;
+        let e = solve_with(&b, c.as_slice(), &a, &[1.0], one).expect_err("stopped");
+        assert!(
+            matches!(e, QpError::Failed(SolverStatus::MaxIterations)),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_clarabel_status_has_its_outcome() {
+        let (x, z) = ([1.0], [2.0]);
+        let solved = Outcome::Solved(vec![1.0], vec![2.0]);
+        for status in [SolverStatus::Solved, SolverStatus::AlmostSolved] {
+            assert_eq!(outcome(status, &x, &z).expect("solution"), solved);
+        }
+        for status in [
+            SolverStatus::PrimalInfeasible,
+            SolverStatus::AlmostPrimalInfeasible,
+        ] {
+            assert_eq!(
+                outcome(status, &x, &z).expect("infeasible"),
+                Outcome::Infeasible
+            );
+        }
+        for status in [
+            SolverStatus::Unsolved,
+            SolverStatus::DualInfeasible,
+            SolverStatus::AlmostDualInfeasible,
+            SolverStatus::MaxIterations,
+            SolverStatus::MaxTime,
+            SolverStatus::NumericalError,
+            SolverStatus::InsufficientProgress,
+            SolverStatus::CallbackTerminated,
+        ] {
+            let e = outcome(status, &x, &z).expect_err("a failure");
+            assert!(matches!(e, QpError::Failed(s) if s == status), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_set_up_error_keeps_clarabels_error_as_its_source() {
+        // q has two entries for a 1x1 P: Clarabel refuses the dimensions.
+        let (p, a) = (DMatrix::identity(1, 1), DMatrix::from_element(1, 1, 1.0));
+        let e = solve(&p, &[1.0, 2.0], &a, &[1.0]).expect_err("bad dimensions");
+        assert!(
+            matches!(e, QpError::Setup(SolverError::BadInputData(_))),
+            "{e}"
+        );
+        let source = std::error::Error::source(&e).expect("a source");
+        assert!(e.to_string().ends_with(&source.to_string()), "{e}");
     }
 }

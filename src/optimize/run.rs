@@ -34,7 +34,7 @@ impl Run {
         Run {
             index,
             point: x0,
-            solver: Sqp::new(SqpSettings::default(), nlp.dim(), nlp.kinds.len()),
+            solver: Sqp::new(SqpSettings::default(), nlp.dim(), nlp.constraints.len()),
             iterations: 0,
             ending: None,
             merged_into: None,
@@ -97,14 +97,14 @@ impl Run {
             }
         }
         let values = nlp.values(&x);
-        let m = nlp.kinds.len();
+        let m = nlp.constraints.len();
         let worst = (0..m)
             .filter(|&i| values.slacks[i] < 0.0)
             .min_by(|&a, &b| values.slacks[a].total_cmp(&values.slacks[b]))
-            .map(|i| nlp.kinds[i]);
+            .map(|i| nlp.constraints[i].kind);
         StartResult {
             index: self.index,
-            speed: values.speed,
+            objective: values.objective,
             violation: cert.violation,
             worst,
             kkt_residual: cert.kkt_residual,

@@ -22,9 +22,9 @@ pub type SqpState = IterState<DVector<f64>, DVector<f64>, (), DMatrix<f64>, (), 
 impl CostFunction for Nlp<'_> {
     type Param = DVector<f64>;
     type Output = f64;
-    /// The cost argmin tracks: minus the formula's speed.
+    /// The cost argmin tracks: minus the objective.
     fn cost(&self, x: &Self::Param) -> Result<f64, Error> {
-        Ok(-self.values(x).speed)
+        Ok(-self.values(x).objective)
     }
 }
 
@@ -64,7 +64,7 @@ pub struct Sqp {
     bound_multipliers: (DVector<f64>, DVector<f64>),
     penalty: f64,
     /// The objective's scale, fixed at the first start of the run (a resumed run keeps it).
-    speed_scale: Option<f64>,
+    objective_scale: Option<f64>,
     /// QPs solved.
     qps: usize,
     /// The last QP's active set: the next QP is first solved on it.
@@ -81,7 +81,7 @@ impl Sqp {
             multipliers: DVector::zeros(m),
             bound_multipliers: (DVector::zeros(n), DVector::zeros(n)),
             penalty: 1.0,
-            speed_scale: None,
+            objective_scale: None,
             qps: 0,
             working: None,
             ending: None,
@@ -90,7 +90,7 @@ impl Sqp {
 
     /// The objective's scale (1 before the run starts).
     fn scale(&self) -> f64 {
-        self.speed_scale.unwrap_or(1.0)
+        self.objective_scale.unwrap_or(1.0)
     }
 
     /// How the run ended (`None` while it is only paused).
@@ -123,7 +123,8 @@ impl Sqp {
     /// The l1 merit function of the scaled problem.
     fn merit(&self, nlp: &Nlp, x: &DVector<f64>) -> f64 {
         let v = nlp.values(x);
-        -v.speed / self.scale() + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
+        -v.objective / self.scale()
+            + self.penalty * v.slacks.iter().map(|s| (-s).max(0.0)).sum::<f64>()
     }
 
     /// The second-order correction of a trial point: `-J_A'(J_A J_A')^-1 g_A(trial)` over
@@ -163,7 +164,7 @@ impl Sqp {
     /// unchanged), with any eigenvalue still below `delta` lifted to it.
     fn model_hessian(&self, nlp: &Nlp, x: &DVector<f64>, so: &SecondOrder) -> DMatrix<f64> {
         let n = x.len();
-        let mut h = -&so.speed_hessian / self.scale();
+        let mut h = -&so.objective_hessian / self.scale();
         for (i, hg) in so.slack_hessians.iter().enumerate() {
             h -= hg * self.multipliers[i];
         }
@@ -226,15 +227,15 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
             .clone();
         let first = nlp.first_order(&x);
         // The objective is v/v_s with v_s = max(|v|, |grad v|) at the start: positive even
-        // where the formula's speed is not, and fixed for the run.
+        // where the objective is not, and fixed for the run.
         let scale = first
             .values
-            .speed
+            .objective
             .abs()
-            .max(first.speed_gradient.amax())
+            .max(first.objective_gradient.amax())
             .max(1e-12);
-        self.speed_scale.get_or_insert(scale);
-        let cost = -first.values.speed;
+        self.objective_scale.get_or_insert(scale);
+        let cost = -first.values.objective;
         Ok((state.param(x).cost(cost), None))
     }
 
@@ -257,7 +258,7 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         let Some(so) = derivatives(nlp, &x) else {
             return Ok(self.end(state.param(x), Ending::NonFinite));
         };
-        let gradient = -&so.first.speed_gradient / self.scale();
+        let gradient = -&so.first.objective_gradient / self.scale();
         let qp = match self.subproblem(nlp, &x, &so, &gradient) {
             Ok(qp) => qp,
             Err(e) => return Ok(self.end(state.param(x), Ending::QpFailure(e.to_string()))),
@@ -273,7 +274,7 @@ impl Solver<Nlp<'_>, SqpState> for Sqp {
         self.multipliers += (&qp.multipliers - &self.multipliers) * alpha;
         self.bound_multipliers.0 += (&qp.bound_multipliers.0 - &self.bound_multipliers.0) * alpha;
         self.bound_multipliers.1 += (&qp.bound_multipliers.1 - &self.bound_multipliers.1) * alpha;
-        let cost = -nlp.values(&next).speed;
+        let cost = -nlp.values(&next).objective;
         Ok((state.param(next).cost(cost), None))
     }
 }
@@ -320,11 +321,11 @@ impl Ending {
 /// The model's derivatives at `x`, if every one is finite.
 fn derivatives(nlp: &Nlp, x: &DVector<f64>) -> Option<SecondOrder> {
     let so = nlp.second_order(x);
-    let finite = so.first.values.speed.is_finite()
+    let finite = so.first.values.objective.is_finite()
         && so.first.values.slacks.iter().all(|v| v.is_finite())
-        && so.first.speed_gradient.iter().all(|v| v.is_finite())
+        && so.first.objective_gradient.iter().all(|v| v.is_finite())
         && so.first.jacobian.iter().all(|v| v.is_finite())
-        && so.speed_hessian.iter().all(|v| v.is_finite())
+        && so.objective_hessian.iter().all(|v| v.is_finite())
         && so
             .slack_hessians
             .iter()

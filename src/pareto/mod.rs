@@ -151,11 +151,11 @@ fn anchors(problem: &Problem, opt: &OptimizeSettings) -> Result<Anchors, ParetoE
     if !usable(&fastest) {
         let name = fastest
             .infeasibility
-            .map_or_else(|| "constraints".into(), |(n, _)| n);
+            .map_or_else(|| "constraints".into(), |i| i.violated.name().to_string());
         return Err(ParetoError::Infeasible(name));
     }
     let tau_lo = fastest.evaluation.performance.mu_max;
-    let tau_hi_target = most.certificate.speed.max(tau_lo) * (1.0 - 1e-9);
+    let tau_hi_target = most.certificate.objective.max(tau_lo) * (1.0 - 1e-9);
     let tolerant = optimize::optimize(&with_tolerance(problem, tau_hi_target), opt, &none)?;
     Ok(Anchors {
         fastest,

@@ -7,6 +7,7 @@ use super::numbers::{decimals, si, si_digits};
 use super::study::validation_columns;
 use crate::constraints::ConstraintValue;
 use crate::evaluate::{DesignReport, Evaluation, PerformanceReport};
+use crate::units::Dimension;
 use crate::verdict::Validation;
 
 /// A value in the unit of its constraint, readable; a violated constraint's to as many
@@ -17,10 +18,10 @@ fn constraint_number(c: &ConstraintValue, x: f64) -> String {
     } else {
         (2.0 - c.slack.abs().log10().floor()).clamp(4.0, 15.0) as usize
     };
-    match c.kind.unit() {
-        "1" if c.satisfied => format!("{x:.4}"),
-        "1" => format!("{x:.*}", decimals(x, significant).max(4)),
-        u => si_digits(x, u, significant),
+    match c.kind.dimension() {
+        Dimension::DIMENSIONLESS if c.satisfied => format!("{x:.4}"),
+        Dimension::DIMENSIONLESS => format!("{x:.*}", decimals(x, significant).max(4)),
+        d => si_digits(x, d.si_unit(), significant),
     }
 }
 
@@ -106,7 +107,7 @@ pub fn constraint_json(c: &ConstraintValue) -> Value {
         "limit": c.limit,
         "satisfied": c.satisfied,
         "slack": c.slack,
-        "unit": c.kind.unit(),
+        "unit": c.kind.dimension().si_unit(),
     })
 }
 
@@ -153,7 +154,7 @@ pub fn evaluation_columns<'a>(e: &Evaluation) -> Vec<Column<'a, Evaluation>> {
         figure("electric_field", "V/m", |p| p.electric_field),
     ];
     for (i, c) in e.constraints.iter().enumerate() {
-        let (name, unit) = (c.kind.name(), c.kind.unit());
+        let (name, unit) = (c.kind.name(), c.kind.dimension().si_unit());
         columns.extend([
             Column::number(name, unit, move |e: &Evaluation| e.constraints[i].value),
             Column::number(format!("{name}_limit"), unit, move |e: &Evaluation| {

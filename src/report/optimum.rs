@@ -63,8 +63,9 @@ pub fn optimum_json(o: &Optimum) -> Value {
         "complementarity": o.certificate.complementarity,
         "wall_time": o.solver.wall_time,
     });
-    if let Some((name, violation)) = &o.infeasibility {
-        out["infeasibility"] = json!({ "constraint": name, "smallest_violation": violation });
+    if let Some(i) = &o.infeasibility {
+        out["infeasibility"] =
+            json!({ "constraint": i.violated.name(), "smallest_violation": i.smallest_violation });
     }
     out
 }
@@ -72,7 +73,8 @@ pub fn optimum_json(o: &Optimum) -> Value {
 /// The text report of `optimize`.
 pub fn optimum_table(o: &Optimum, title: &str) -> String {
     let mut s = format!("status: {}\n", o.status.name());
-    if let Some((name, violation)) = &o.infeasibility {
+    if let Some(i) = &o.infeasibility {
+        let (name, violation) = (i.violated.name(), i.smallest_violation);
         s.push_str(&format!(
             "infeasible: no start satisfied `{name}`; its smallest scaled violation was {violation:.3e}\n\
              (the design below is the least violating point found)\n"

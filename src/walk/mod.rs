@@ -213,7 +213,7 @@ pub fn optimize_near(
         validation: Validation::of_report(&simulation),
         simulation,
         bounds: free_bounds(problem),
-        kinds: exact.nlp.kinds.clone(),
+        kinds: exact.nlp.constraints.iter().map(|c| c.kind).collect(),
         solver: WalkReport {
             starts: all.len(),
             ladder_starts,

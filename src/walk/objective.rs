@@ -61,8 +61,8 @@ pub struct Objective<'a> {
 pub fn program<'a>(problem: &'a Problem, bounds: &Bounds) -> Nlp<'a> {
     let mut nlp = Nlp::new(problem, bounds);
     if !problem.constraints.min_frequency_ratio_given {
-        nlp.kinds
-            .retain(|&k| k != ConstraintKind::MinFrequencyRatio);
+        nlp.constraints
+            .retain(|c| c.kind != ConstraintKind::MinFrequencyRatio);
     }
     nlp
 }
