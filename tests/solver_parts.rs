@@ -57,6 +57,16 @@ fn constraint(nlp: &Nlp, kind: ConstraintKind) -> usize {
         .expect("imposed")
 }
 
+/// The active set of the constraints `kinds`, no bound.
+fn holding(nlp: &Nlp, kinds: &[ConstraintKind]) -> ActiveSet {
+    let mut constraints: Vec<usize> = kinds.iter().map(|&k| constraint(nlp, k)).collect();
+    constraints.sort_unstable();
+    ActiveSet {
+        constraints,
+        ..ActiveSet::EMPTY
+    }
+}
+
 /// The point `(V0, f)` in the program's log variables.
 fn point(nlp: &Nlp, voltage: f64, frequency: f64) -> DVector<f64> {
     let mut x = DVector::zeros(nlp.dim());
@@ -90,16 +100,10 @@ fn the_polish_lands_on_the_vertex_of_two_active_constraints() {
     let f0 = natural_frequency(&p, &nlp);
     // 1% and 2% off the vertex; the set holds the ceiling and the field limit.
     let x0 = point(&nlp, FIELD_VOLTAGE * 0.99, 3.0 * f0 * 1.02);
-    let mut held = vec![
-        constraint(&nlp, ConstraintKind::MaxFrequencyRatio),
-        constraint(&nlp, ConstraintKind::MaxField),
-    ];
-    held.sort_unstable();
-    let active = ActiveSet {
-        constraints: held,
-        at_lower: vec![],
-        at_upper: vec![],
-    };
+    let active = holding(
+        &nlp,
+        &[ConstraintKind::MaxFrequencyRatio, ConstraintKind::MaxField],
+    );
     let x = polish(&nlp, &x0, &active).expect("a KKT point of this set");
     let (v, f) = voltage_and_frequency(&nlp, &x);
     // Newton on two equations linear in the log variables: exact to rounding.
@@ -113,11 +117,8 @@ fn the_polish_holds_a_bound_at_its_exact_end() {
     let nlp = program(&p);
     let f0 = natural_frequency(&p, &nlp);
     let x0 = point(&nlp, 39.0, 3.0 * f0 * 0.97);
-    let active = ActiveSet {
-        constraints: vec![constraint(&nlp, ConstraintKind::MaxFrequencyRatio)],
-        at_lower: vec![],
-        at_upper: vec![variable(&nlp, Variable::Voltage)],
-    };
+    let mut active = holding(&nlp, &[ConstraintKind::MaxFrequencyRatio]);
+    active.at_upper.push(variable(&nlp, Variable::Voltage));
     let x = polish(&nlp, &x0, &active).expect("a KKT point of this set");
     let (v, f) = voltage_and_frequency(&nlp, &x);
     // The bound comes back as the file's value itself.
@@ -133,16 +134,10 @@ fn the_polish_refuses_a_set_whose_multiplier_has_the_wrong_sign() {
     let nlp = program(&p);
     let f0 = natural_frequency(&p, &nlp);
     let x0 = point(&nlp, FIELD_VOLTAGE * 0.99, 2.0 * f0 * 1.01);
-    let mut held = vec![
-        constraint(&nlp, ConstraintKind::MinFrequencyRatio),
-        constraint(&nlp, ConstraintKind::MaxField),
-    ];
-    held.sort_unstable();
-    let active = ActiveSet {
-        constraints: held,
-        at_lower: vec![],
-        at_upper: vec![],
-    };
+    let active = holding(
+        &nlp,
+        &[ConstraintKind::MinFrequencyRatio, ConstraintKind::MaxField],
+    );
     assert_eq!(polish(&nlp, &x0, &active), None);
 }
 
