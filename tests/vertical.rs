@@ -337,3 +337,141 @@ fn modal_damping_per_phase() {
         );
     }
 }
+
+/// The 8-point Gauss-Legendre rule on `[-1, 1]`: its positive nodes and their weights.
+const GAUSS_NODES: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+const GAUSS_WEIGHTS: [f64; 4] = [
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
+/// What 10 periods of the frictionless tip (mu = 0), undamped, one mode, design A at
+/// f/f0 = 5 and `voltage`, leave of the energies.
+struct SlidingRun {
+    /// The largest `|E_h - E_h0 - W|` over the largest `|W|`, `E_h` the horizontal energy
+    /// and `W` the piezo work.
+    horizontal: f64,
+    /// The largest change of the vertical terms the leading-order model drops, over the
+    /// largest `|W|`.
+    vertical: f64,
+    /// `g H11/(K L)` times the largest elastic energy over the largest `|W|`: the share
+    /// of the weight term in `vertical`.
+    weight_share: f64,
+    /// `gamma = m g G11/(K L)`.
+    gamma: f64,
+    lift_offs: usize,
+}
+
+fn sliding_run(voltage: f64) -> SlidingRun {
+    let (p, mut d) = design_a(5.0);
+    d.voltage = voltage;
+    let mut s = settings(1, 0.0, true);
+    (s.static_friction, s.kinetic_friction) = (0.0, 0.0);
+    let mut sim = Simulator::new(&p.model, &d, &s, 0.0).expect("sim");
+    let v = sim.vertical_dynamics().expect("vertical").clone();
+    let perf = p.model.evaluate(&d, 0.2);
+    let mode = CantileverMode::new(1);
+    let g11 = integrate(|x| mode.slope(x).powi(2));
+    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (VERTICAL.md: 11.596)
+    let j = integrate(|x| {
+        let tail = (1.0 - x) * integrate(|t| mode.slope(x + (1.0 - x) * t).powi(2));
+        tail * tail
+    });
+    let hv = d.body_mass * g11 * g11 + perf.leg_mass * j;
+    let (h, l, k) = (v.h[(0, 0)], v.length, perf.modal_stiffness);
+    // VERTICAL.md's Lagrangian in contact: -(g/(2L)) psi' H psi + Hv (psi psi')^2/(2 L^2)
+    let vertical_energy = |st: &State| {
+        let (x, r) = (st.psi[0], st.psi_dot[0]);
+        -GRAVITY / (2.0 * l) * h * x * x + hv * (x * r).powi(2) / (2.0 * l * l)
+    };
+    // T_h + V_h of MODEL.md: m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2
+    let horizontal_energy = |sim: &Simulator, st: &State| {
+        let dy = &sim.dynamics;
+        sim.leg_energy(st) + 0.5 * dy.mass * st.p_dot * st.p_dot
+            - st.p_dot * dy.coupling.dot(&st.psi_dot)
+    };
+    let mut vs = sim.vertical_rest();
+    let (e0, v0) = (
+        horizontal_energy(&sim, &vs.state),
+        vertical_energy(&vs.state),
+    );
+    let panels = 800;
+    let step = 1.0 / (d.frequency * panels as f64);
+    let (mut work, mut largest_work, mut elastic) = (0.0f64, 0.0f64, 0.0f64);
+    let (mut imbalance, mut residual, mut lift_offs) = (0.0f64, 0.0f64, 0);
+    for i in 0..10 * panels {
+        let mid = (i as f64 + 0.5) * step;
+        for (x, weight) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
+            for t in [mid - 0.5 * step * x, mid + 0.5 * step * x] {
+                let mut at = vs.clone();
+                sim.advance_vertical(&mut at, t, &mut |_, _| {})
+                    .expect("advance");
+                work += 0.5 * step * weight * sim.modal_forcing(t).dot(&at.state.psi_dot);
+            }
+        }
+        let tally = sim
+            .advance_vertical(&mut vs, (i + 1) as f64 * step, &mut |_, _| {})
+            .expect("advance");
+        lift_offs += tally.lift_offs;
+        largest_work = largest_work.max(work.abs());
+        elastic = elastic.max(0.5 * k * vs.state.psi[0].powi(2));
+        residual = residual.max((vertical_energy(&vs.state) - v0).abs());
+        imbalance = imbalance.max((horizontal_energy(&sim, &vs.state) - e0 - work).abs());
+    }
+    SlidingRun {
+        horizontal: imbalance / largest_work,
+        vertical: residual / largest_work,
+        weight_share: GRAVITY * h / (k * l) * elastic / largest_work,
+        gamma: perf.total_mass * GRAVITY * g11 / (k * l),
+        lift_offs,
+    }
+}
+
+/// The frictionless floor (mu = 0), no damping: the tip slides throughout (VERTICAL.md's
+/// energy check (b), "frictionless sliding tip").
+///
+/// * The leading-order model keeps the horizontal equations, and without friction neither
+///   a lift-off nor a touchdown exerts a horizontal impulse: the horizontal energy
+///   `E_h = m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2` gains exactly the piezo work
+///   `Int Q(t) psi' dt` (8-point Gauss on 800 panels a period of the run's own solution,
+///   as tests/simulate.rs for the pinned leg: 1e-9), at VERTICAL.md's 100 V, where the tip
+///   lifts off (mu = 0 removes the friction that keeps `Lambda (1 - mu/mu_max)` below
+///   1/2). A friction leaking into the frictionless slip, a touchdown that stopped the tip
+///   (tried: 0.93 of the work), or slip and flight equations not the free leg's would break it.
+/// * The full Lagrangian's energy adds `E_v = -(g/(2L)) H psi^2 + Hv (psi psi')^2/(2 L^2)`
+///   in contact, which the leading-order model drops: its change is the residual, of order
+///   `gamma = m g G11/(K L)` (VERTICAL.md: "the O(gamma) terms it drops"). At 20 V
+///   (`Lambda` 0.038) the tip stays on the floor for the 10 periods. The weight term's
+///   change is `g H/(K L)` of the elastic energy (`gamma H/(m G11)`, 0.99 gamma); the
+///   inertial term's peaks where `psi psi'` does, not at the leg's turning points
+///   (`psi' = 0`) where the weight term's do, so the largest residual is the weight term's
+///   at the largest elastic energy: asserted to 5% (measured 2.545e-3 of the work against
+///   2.545e-3). Without the weight term (tried) the residual falls to 6.3e-4, the inertial
+///   term's alone, and the test fails.
+#[test]
+fn sliding_energy_leaves_the_documented_residual() {
+    let lifting = sliding_run(100.0);
+    assert!(lifting.lift_offs > 0, "the tip should lift off at 100 V");
+    assert!(lifting.horizontal < 1e-9, "{}", lifting.horizontal);
+    let low = sliding_run(20.0);
+    eprintln!(
+        "sliding residual {:.3e}, weight term {:.3e}, gamma {:.3e}",
+        low.vertical, low.weight_share, low.gamma
+    );
+    assert_eq!(low.lift_offs, 0, "at 20 V the tip stays on the floor");
+    assert!(low.horizontal < 1e-9, "{}", low.horizontal);
+    assert!(
+        (low.vertical / low.weight_share - 1.0).abs() < 0.05,
+        "residual {} against the weight term's {}",
+        low.vertical,
+        low.weight_share
+    );
+    assert!(low.vertical < low.gamma && low.vertical > 0.5 * low.gamma);
+}
