@@ -333,7 +333,10 @@ impl Dense {
         let z: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
         let (q, size) = (z.len(), trial.size());
         // in place: after order k, entry i holds w[z_{i-k}..z_i]
-        let mut d: Vec<f64> = (0..q).flat_map(|i| trial.state(i / 2).to_vec()).collect();
+        let mut d = Vec::with_capacity(q * size);
+        for i in 0..q {
+            d.extend_from_slice(trial.state(i / 2));
+        }
         for order in 1..q {
             for i in (order..q).rev() {
                 let (low, high) = d.split_at_mut(i * size);

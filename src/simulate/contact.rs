@@ -258,21 +258,47 @@ impl Simulator {
             let Some(s) = Self::interior_minimum(r0[j], r1[j], g0[j], g1[j], h) else {
                 continue;
             };
-            if bound.is_none_or(|b| s < b) && self.conditions(mode, &at(s), half).0[j] < 0.0 {
+            if bound.is_none_or(|b| s < b) && self.condition_values(mode, &at(s), half)[j] < 0.0 {
                 bound = Some(s);
             }
         }
         bound
     }
 
+    /// The conditions of a mode at `w` in `half`, without their rates.
+    fn condition_values(&self, mode: Mode, w: &DVector<f64>, half: usize) -> [f64; 2] {
+        let v = self.vertical.as_ref().expect("vertical model");
+        let n = self.dynamics.modes;
+        match mode {
+            Mode::Stick => {
+                let mu = self.settings.static_friction;
+                if !mu.is_finite() {
+                    return [f64::INFINITY; 2];
+                }
+                let hold = self.hold_rows[half % 2].dot(w);
+                let normal = mu * v.stick_normal(w, half);
+                [normal - hold, normal + hold]
+            }
+            Mode::Slip(fhat) => {
+                let (x, tau) = (&w.as_slice()[..2 * n], w[2 * n + 3]);
+                let normal = v.slip_normal_reduced(x, tau, half, fhat);
+                [-fhat.signum() * w[2 * n + 1], normal]
+            }
+            Mode::Flight(f) => {
+                let t = self.half_start(half) + w[2 * n + 3];
+                [f.height_at(t) + v.lowering_only(w), f64::INFINITY]
+            }
+        }
+    }
+
     fn margin(&self, mode: Mode, w: &DVector<f64>, half: usize) -> f64 {
-        let (g, _) = self.conditions(mode, w, half);
+        let g = self.condition_values(mode, w, half);
         g[0].min(g[1])
     }
 
     /// The failing condition just after the event at `w`.
     fn failing(&self, mode: Mode, w_after: &DVector<f64>, half: usize) -> usize {
-        let (g, _) = self.conditions(mode, w_after, half);
+        let g = self.condition_values(mode, w_after, half);
         if g[1] < g[0] { 1 } else { 0 }
     }
 
@@ -466,7 +492,8 @@ impl Simulator {
                     continue;
                 };
                 let s = t0 + s;
-                if bound.is_none_or(|b| s < b) && self.conditions(mode, &at(s), half).0[j] < 0.0 {
+                if bound.is_none_or(|b| s < b) && self.condition_values(mode, &at(s), half)[j] < 0.0
+                {
                     bound = Some(s);
                 }
             }

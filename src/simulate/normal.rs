@@ -82,9 +82,10 @@ impl NormalForm {
 
     fn parts_of<const M: usize>(&self, x: &[f64], tau: f64) -> (f64, f64) {
         let x: &[f64; M] = x[..M].try_into().unwrap_or(&[f64::NAN; M]);
+        let (b0, b1) = (&self.b0[..M], &self.b1[..M]);
         let mut q = 0.0;
-        for (i, row) in self.q.chunks_exact(M).enumerate().take(M) {
-            let mut qx = self.b0[i] + tau * self.b1[i];
+        for (i, row) in self.q[..M * M].chunks_exact(M).enumerate() {
+            let mut qx = b0[i] + tau * b1[i];
             for k in 0..M {
                 qx += row[k] * x[k];
             }

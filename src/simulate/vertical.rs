@@ -125,11 +125,12 @@ impl VerticalDynamics {
 
     /// `u' H v`.
     fn form(&self, u: nalgebra::DVectorView<f64>, v: nalgebra::DVectorView<f64>) -> f64 {
+        let n = self.modes;
+        let (h, u, v) = (self.h.as_slice(), u.as_slice(), v.as_slice());
         let mut sum = 0.0;
-        for k in 0..self.modes {
-            let column = self.h.column(k);
-            let hv: f64 = (0..self.modes).map(|i| column[i] * u[i]).sum();
-            sum += hv * v[k];
+        for (column, vk) in h.chunks_exact(n).zip(v) {
+            let hv: f64 = column.iter().zip(u).map(|(c, ui)| c * ui).sum();
+            sum += hv * vk;
         }
         sum
     }
@@ -222,6 +223,13 @@ impl VerticalDynamics {
             self.form(psi, psi) / (2.0 * scale),
             self.form(psi, rate) / scale,
         )
+    }
+
+    /// How far the bending lowers the centre of mass, [`Self::lowering`] without its rate, m.
+    pub fn lowering_only(&self, w: &DVector<f64>) -> f64 {
+        let psi = self.psi(w);
+        let scale = self.mass * self.length;
+        self.form(psi, psi) / (2.0 * scale)
     }
 
     /// `(p', psi')` per unit horizontal impulse on the tip.
