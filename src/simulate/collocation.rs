@@ -73,13 +73,11 @@ pub(super) struct Collocation {
     b: Vec<f64>,
 }
 
-/// A converged step: the node states and rates, and the friction there.
+/// A converged step: the node states, and the friction there.
 #[derive(Debug, Clone)]
 pub(super) struct Trial {
     /// The states at the nodes `0..=m` (times `s_j h`), flat by node.
     states: Vec<f64>,
-    /// Their rates `A w + b u`, flat by node.
-    rates: Vec<f64>,
     /// The normal force at the nodes, N.
     pub normals: [f64; NODES],
     /// The friction at the nodes, N.
@@ -97,12 +95,6 @@ impl Trial {
     pub fn state(&self, i: usize) -> &[f64] {
         let n = self.size();
         &self.states[i * n..(i + 1) * n]
-    }
-
-    /// The rate at node `i`.
-    pub fn rate(&self, i: usize) -> &[f64] {
-        let n = self.size();
-        &self.rates[i * n..(i + 1) * n]
     }
 }
 
@@ -217,11 +209,22 @@ impl Collocation {
         }
     }
 
-    /// `A w + b u` into `out`.
-    fn rate(&self, w: &[f64], u: f64, out: &mut [f64]) {
-        for ((o, row), b) in out.iter_mut().zip(&self.a).zip(&self.b) {
-            *o = row.iter().map(|&(k, a)| a * w[k]).sum::<f64>() + b * u;
-        }
+    /// Component `k` of the rate `A w + b u`.
+    fn rate_component(&self, w: &[f64], u: f64, k: usize) -> f64 {
+        self.a[k].iter().map(|&(j, a)| a * w[j]).sum::<f64>() + self.b[k] * u
+    }
+
+    /// Component `k` of the rate at node `i` of a trial (the rates in full are needed only
+    /// where the interpolant is).
+    pub fn node_rate(&self, t: &Trial, i: usize, k: usize) -> f64 {
+        self.rate_component(t.state(i), t.friction[i], k)
+    }
+
+    /// The rates `A w + b u` at the nodes of a trial, flat by node.
+    fn rates(&self, t: &Trial) -> Vec<f64> {
+        (0..NODES)
+            .flat_map(|i| (0..self.size).map(move |k| self.node_rate(t, i, k)))
+            .collect()
     }
 
     /// One step from `w0` with the friction `u = fhat N`: `normal(x, t)` is `N` at the
@@ -299,17 +302,8 @@ impl Collocation {
             .zip(scale.iter())
             .map(|(z, s)| (defect * z / s).abs())
             .fold(0.0, f64::max);
-        let mut rates = vec![0.0; NODES * size];
-        for ((w, out), &u) in states
-            .chunks_exact(size)
-            .zip(rates.chunks_exact_mut(size))
-            .zip(&u)
-        {
-            self.rate(w, u, out);
-        }
         Some(Trial {
             states,
-            rates,
             normals,
             friction: u,
             error,
@@ -328,8 +322,10 @@ pub(super) struct Dense {
 }
 
 impl Dense {
-    /// The interpolant of `trial` on the nodes `times`.
-    pub fn new(times: &[f64; NODES], trial: &Trial) -> Self {
+    /// The interpolant of `trial`, a step of `c`.
+    pub fn new(c: &Collocation, trial: &Trial) -> Self {
+        let times = c.times();
+        let rates = c.rates(trial);
         let z: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
         let (q, size) = (z.len(), trial.size());
         // in place: after order k, entry i holds w[z_{i-k}..z_i]
@@ -342,7 +338,7 @@ impl Dense {
                 let (low, high) = d.split_at_mut(i * size);
                 let (previous, entry) = (&low[(i - 1) * size..], &mut high[..size]);
                 if order == 1 && i % 2 == 1 {
-                    entry.copy_from_slice(trial.rate(i / 2));
+                    entry.copy_from_slice(&rates[(i / 2) * size..(i / 2 + 1) * size]);
                 } else {
                     let dz = z[i] - z[i - order];
                     for (e, p) in entry.iter_mut().zip(previous) {
@@ -397,7 +393,7 @@ mod tests {
                 .step(&w0, (1.0, None), &f, (&scale, 1.0, 1e-15))
                 .expect("step");
             let exact = (&full * h).exp() * &w0;
-            let dense = Dense::new(&col.times(), &trial);
+            let dense = Dense::new(&col, &trial);
             let mid = (&full * (0.3 * h)).exp() * &w0;
             (
                 (DVector::from_column_slice(trial.state(DEGREE)) - exact).amax(),

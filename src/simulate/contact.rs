@@ -454,7 +454,7 @@ impl Simulator {
         let s = -fhat.signum();
         (
             [s * t.state(i)[k], t.normals[i]],
-            [s * t.rate(i)[k], c.rate_at_node(&t.normals, i)],
+            [s * c.node_rate(t, i, k), c.rate_at_node(&t.normals, i)],
         )
     }
 
@@ -472,7 +472,7 @@ impl Simulator {
         let end = c.h.min(h_max);
         let times = c.times();
         let dense = std::cell::OnceCell::new();
-        let at = |s: f64| dense.get_or_init(|| Dense::new(&times, &trial)).at(s);
+        let at = |s: f64| dense.get_or_init(|| Dense::new(&c, &trial)).at(s);
         let mut least = f64::INFINITY;
         for i in 1..times.len() {
             let (t0, t1) = (times[i - 1], times[i].min(end));

@@ -83,13 +83,14 @@ impl NormalForm {
     fn parts_of<const M: usize>(&self, x: &[f64], tau: f64) -> (f64, f64) {
         let x: &[f64; M] = x[..M].try_into().unwrap_or(&[f64::NAN; M]);
         let (b0, b1) = (&self.b0[..M], &self.b1[..M]);
+        // Q symmetric: the diagonal once, the upper triangle twice
         let mut q = 0.0;
         for (i, row) in self.q[..M * M].chunks_exact(M).enumerate() {
-            let mut qx = b0[i] + tau * b1[i];
-            for k in 0..M {
-                qx += row[k] * x[k];
+            let mut upper = 0.0;
+            for k in i + 1..M {
+                upper += row[k] * x[k];
             }
-            q += x[i] * qx;
+            q += x[i] * (b0[i] + tau * b1[i] + row[i] * x[i] + 2.0 * upper);
         }
         let mut psi_hc = 0.0;
         for (a, xk) in self.hc.iter().zip(x) {
