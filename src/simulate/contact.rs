@@ -19,6 +19,9 @@ use super::{Phase, Sample, SimulationError, Simulator, State};
 /// the least normal force seen inside the step (infinite where only the ends were looked
 /// at), N.
 type StepOutcome = (f64, DVector<f64>, Option<usize>, f64);
+
+/// The two conditions of a mode, `g >= 0` while it goes on, and their rates.
+type Conditions = ([f64; 2], [f64; 2]);
 use crate::model::GRAVITY;
 
 /// The last slip step taken: where it ended and the friction at its nodes, the first
@@ -187,7 +190,7 @@ impl Simulator {
     }
 
     /// The conditions of a mode at `w` in `half`, and their rates.
-    fn conditions(&self, mode: Mode, w: &DVector<f64>, half: usize) -> ([f64; 2], [f64; 2]) {
+    fn conditions(&self, mode: Mode, w: &DVector<f64>, half: usize) -> Conditions {
         let v = self.vertical.as_ref().expect("vertical model");
         let n = self.dynamics.modes;
         match mode {
@@ -242,22 +245,23 @@ impl Simulator {
         (s > 0.0 && s < 1.0).then_some(s * h)
     }
 
-    /// The earliest time in `(0, h]` at which a condition is found violated: the step's
-    /// end, or a bracketed interior minimum.
+    /// The earliest time in `(t0, t1]` at which a condition is found violated, from the
+    /// conditions and rates at the interval's ends: the end, or a bracketed interior
+    /// minimum (tested on `at`).
     fn violation(
         &self,
-        mode: Mode,
-        half: usize,
-        (w0, w1, h): (&DVector<f64>, &DVector<f64>, f64),
+        (mode, half): (Mode, usize),
+        (t0, start): (f64, Conditions),
+        (t1, end): (f64, Conditions),
         at: &dyn Fn(f64) -> DVector<f64>,
     ) -> Option<f64> {
-        let (g0, r0) = self.conditions(mode, w0, half);
-        let (g1, r1) = self.conditions(mode, w1, half);
-        let mut bound = (g1[0] < 0.0 || g1[1] < 0.0).then_some(h);
+        let ((g0, r0), (g1, r1)) = (start, end);
+        let mut bound = (g1[0] < 0.0 || g1[1] < 0.0).then_some(t1);
         for j in 0..2 {
-            let Some(s) = Self::interior_minimum(r0[j], r1[j], g0[j], g1[j], h) else {
+            let Some(s) = Self::interior_minimum(r0[j], r1[j], g0[j], g1[j], t1 - t0) else {
                 continue;
             };
+            let s = t0 + s;
             if bound.is_none_or(|b| s < b) && self.condition_values(mode, &at(s), half)[j] < 0.0 {
                 bound = Some(s);
             }
@@ -363,7 +367,11 @@ impl Simulator {
         let step = solution.step.min(h);
         let w1 = solution.propagate(w0, step);
         let at = |s: f64| solution.propagate(w0, s);
-        let Some(bound) = self.violation(mode, half, (w0, &w1, step), &at) else {
+        let ends = (
+            (0.0, self.conditions(mode, w0, half)),
+            (step, self.conditions(mode, &w1, half)),
+        );
+        let Some(bound) = self.violation((mode, half), ends.0, ends.1, &at) else {
             return Ok((step, w1, None, f64::INFINITY));
         };
         let (dt, w) = solution.last_holding(w0, bound, |w| self.margin(mode, w, half) >= 0.0);
@@ -443,13 +451,7 @@ impl Simulator {
     }
 
     /// The conditions of slip at node `i` of a trial, and their rates.
-    fn node_conditions(
-        &self,
-        fhat: f64,
-        c: &Collocation,
-        t: &Trial,
-        i: usize,
-    ) -> ([f64; 2], [f64; 2]) {
+    fn node_conditions(&self, fhat: f64, c: &Collocation, t: &Trial, i: usize) -> Conditions {
         let k = 2 * self.dynamics.modes + 1;
         let s = -fhat.signum();
         (
@@ -474,29 +476,21 @@ impl Simulator {
         let dense = std::cell::OnceCell::new();
         let at = |s: f64| dense.get_or_init(|| Dense::new(&c, &trial)).at(s);
         let mut least = f64::INFINITY;
+        let mut start = self.node_conditions(fhat, &c, &trial, 0);
         for i in 1..times.len() {
             let (t0, t1) = (times[i - 1], times[i].min(end));
             if t1 <= t0 {
                 break;
             }
-            let (g0, r0) = self.node_conditions(fhat, &c, &trial, i - 1);
-            least = least.min(g0[1]);
-            let (g1, r1) = if times[i] <= end {
+            least = least.min(start.0[1]);
+            let finish = if times[i] <= end {
                 self.node_conditions(fhat, &c, &trial, i)
             } else {
                 self.conditions(mode, &at(end), half)
             };
-            let mut bound = (g1[0] < 0.0 || g1[1] < 0.0).then_some(t1);
-            for j in 0..2 {
-                let Some(s) = Self::interior_minimum(r0[j], r1[j], g0[j], g1[j], t1 - t0) else {
-                    continue;
-                };
-                let s = t0 + s;
-                if bound.is_none_or(|b| s < b) && self.condition_values(mode, &at(s), half)[j] < 0.0
-                {
-                    bound = Some(s);
-                }
-            }
+            let (g1, _) = finish;
+            let bound = self.violation((mode, half), (t0, start), (t1, finish), &at);
+            start = finish;
             if let Some(bound) = bound {
                 let (dt, w, after) = self.last_holding_along(mode, half, (t0, bound), &at);
                 let which = self.failing(mode, &after, half);
