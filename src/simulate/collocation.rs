@@ -12,7 +12,7 @@
 //! approximated. The error estimate is the defect `fhat N - u` at an extra node `s*`
 //! times the endpoint's response to the interpolation error `omega(s)/omega(s*)`,
 //! `omega = prod (s - s_j)`. Between the nodes the state is the Hermite interpolant of the
-//! node values and rates (degree `2m + 1`), which locates events and ends a step early.
+//! node values and rates (`hermite.rs`), which locates events and ends a step early.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -43,6 +43,31 @@ fn lagrange(nodes: &[f64; NODES], s: f64) -> [f64; NODES] {
             .map(|k| (s - nodes[k]) / (nodes[j] - nodes[k]))
             .product()
     })
+}
+
+/// The normal force at a reduced state and the drive's time (NaN where it cannot be
+/// solved for), N.
+pub(super) type NormalForce<'a> = &'a dyn Fn(&[f64], f64) -> f64;
+
+/// The endpoint's response `z` to the forcing `omega(s)/omega(s*)`, `omega = prod (s -
+/// s_j)`, from `p`, the endpoint's responses to the monomials `s^q`.
+fn error_response(s: &[f64; NODES], p: &DMatrix<f64>) -> DVector<f64> {
+    // omega's monomial coefficients
+    let mut omega = vec![1.0];
+    for &r in s {
+        let mut next = vec![0.0; omega.len() + 1];
+        for (q, &c) in omega.iter().enumerate() {
+            next[q + 1] += c;
+            next[q] -= r * c;
+        }
+        omega = next;
+    }
+    let at_check: f64 = s.iter().map(|r| CHECK - r).product();
+    let mut z = DVector::zeros(p.nrows());
+    for (q, &c) in omega.iter().enumerate() {
+        z.axpy(c / at_check, &p.column(q), 1.0);
+    }
+    z
 }
 
 /// The precomputed maps of one step length.
@@ -87,7 +112,8 @@ pub(super) struct Trial {
 }
 
 impl Trial {
-    fn size(&self) -> usize {
+    /// The state's size.
+    pub fn size(&self) -> usize {
         self.states.len() / NODES
     }
 
@@ -131,20 +157,8 @@ impl Collocation {
                     .collect(),
             );
             if i == DEGREE - 1 {
-                // the last node is the step's end: omega's monomial coefficients
-                let mut omega = vec![1.0];
-                for &r in &s {
-                    let mut next = vec![0.0; omega.len() + 1];
-                    for (q, &c) in omega.iter().enumerate() {
-                        next[q + 1] += c;
-                        next[q] -= r * c;
-                    }
-                    omega = next;
-                }
-                let at_check: f64 = s.iter().map(|r| CHECK - r).product();
-                for (q, &c) in omega.iter().enumerate() {
-                    z.axpy(c / at_check, &p.column(q), 1.0);
-                }
+                // the last node is the step's end
+                z = error_response(&s, &p);
             }
         }
         let derivative = std::array::from_fn(|i| {
@@ -221,10 +235,57 @@ impl Collocation {
     }
 
     /// The rates `A w + b u` at the nodes of a trial, flat by node.
-    fn rates(&self, t: &Trial) -> Vec<f64> {
+    pub fn rates(&self, t: &Trial) -> Vec<f64> {
         (0..NODES)
             .flat_map(|i| (0..self.size).map(move |k| self.node_rate(t, i, k)))
             .collect()
+    }
+
+    /// The fixed point `u_i = fhat N(w(s_i h))` at the nodes `1..=m` from the first guess
+    /// `u` (with the normal force `normals` there), to `tol` of `u_scale`; `base` the nodes' states
+    /// without friction, flat. `None` where the normal force is not defined or the iteration
+    /// does not settle.
+    fn settle(
+        &self,
+        base: &[f64],
+        (fhat, normal): (f64, NormalForce),
+        (u, normals): (&mut [f64; NODES], &mut [f64; NODES]),
+        (tol, u_scale): (f64, f64),
+    ) -> Option<()> {
+        let size = self.size;
+        let base_of = |i: usize| &base[i * size..(i + 1) * size];
+        let mut x = vec![0.0; self.reduced];
+        let mut last_change = f64::INFINITY;
+        for iteration in 1.. {
+            let mut change = 0.0f64;
+            // Gauss-Seidel: each node sees the friction already updated at the earlier ones
+            for i in 1..NODES {
+                self.node_state(base_of(i - 1), i - 1, u, &mut x);
+                normals[i] = normal(&x, base_of(i - 1)[size - 1]);
+                change = change.max((fhat * normals[i] - u[i]).abs());
+                u[i] = fhat * normals[i];
+            }
+            if normals.iter().any(|x| x.is_nan()) {
+                return None;
+            }
+            // the distance to the fixed point is at most theta/(1 - theta) times the last
+            // change, theta the contraction seen (Hairer and Wanner's test for Newton-like
+            // iterations); a first sweep that hardly moves stops at once
+            let theta = change / last_change;
+            let settled = if iteration > 1 && theta < 1.0 {
+                theta / (1.0 - theta) * change <= tol * u_scale
+            } else {
+                change <= FIRST_SWEEP_SETTLED * tol * u_scale
+            };
+            if settled {
+                return Some(());
+            }
+            last_change = change;
+            if iteration >= MAX_ITERATIONS {
+                return None;
+            }
+        }
+        None
     }
 
     /// One step from `w0` with the friction `u = fhat N`: `normal(x, t)` is `N` at the
@@ -238,7 +299,7 @@ impl Collocation {
         &self,
         w0: &DVector<f64>,
         (fhat, previous): (f64, Option<&[f64; NODES]>),
-        normal: &dyn Fn(&[f64], f64) -> f64,
+        normal: NormalForce,
         (scale, u_scale, tol): (&DVector<f64>, f64, f64),
     ) -> Option<Trial> {
         let size = w0.len();
@@ -258,36 +319,12 @@ impl Collocation {
                 *ui = basis.iter().zip(previous).map(|(l, p)| l * p).sum();
             }
         }
-        let mut last_change = f64::INFINITY;
-        for iteration in 1.. {
-            let mut change = 0.0f64;
-            // Gauss-Seidel: each node sees the friction already updated at the earlier ones
-            for i in 1..NODES {
-                self.node_state(base_of(i - 1), i - 1, &u, &mut x);
-                normals[i] = normal(&x, base_of(i - 1)[last]);
-                change = change.max((fhat * normals[i] - u[i]).abs());
-                u[i] = fhat * normals[i];
-            }
-            if normals.iter().any(|x| x.is_nan()) {
-                return None;
-            }
-            // the distance to the fixed point is at most theta/(1 - theta) times the last
-            // change, theta the contraction seen (Hairer and Wanner's test for Newton-like
-            // iterations); a first sweep that hardly moves stops at once
-            let theta = change / last_change;
-            let settled = if iteration > 1 && theta < 1.0 {
-                theta / (1.0 - theta) * change <= tol * u_scale
-            } else {
-                change <= FIRST_SWEEP_SETTLED * tol * u_scale
-            };
-            if settled {
-                break;
-            }
-            last_change = change;
-            if iteration >= MAX_ITERATIONS {
-                return None;
-            }
-        }
+        self.settle(
+            &base,
+            (fhat, normal),
+            (&mut u, &mut normals),
+            (tol, u_scale),
+        )?;
         let mut states = vec![0.0; NODES * size];
         states[..size].copy_from_slice(w0.as_slice());
         for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
@@ -311,66 +348,9 @@ impl Collocation {
     }
 }
 
-/// The Hermite interpolant of a step's node states and rates (Newton form on the doubled
-/// nodes), degree `2m + 1`.
-#[derive(Debug, Clone)]
-pub(super) struct Dense {
-    z: Vec<f64>,
-    /// The divided differences `w[z_0..z_k]`, flat by `k`.
-    coefficients: Vec<f64>,
-    size: usize,
-}
-
-impl Dense {
-    /// The interpolant of `trial`, a step of `c`.
-    pub fn new(c: &Collocation, trial: &Trial) -> Self {
-        let times = c.times();
-        let rates = c.rates(trial);
-        let z: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
-        let (q, size) = (z.len(), trial.size());
-        // in place: after order k, entry i holds w[z_{i-k}..z_i]
-        let mut d = Vec::with_capacity(q * size);
-        for i in 0..q {
-            d.extend_from_slice(trial.state(i / 2));
-        }
-        for order in 1..q {
-            for i in (order..q).rev() {
-                let (low, high) = d.split_at_mut(i * size);
-                let (previous, entry) = (&low[(i - 1) * size..], &mut high[..size]);
-                if order == 1 && i % 2 == 1 {
-                    entry.copy_from_slice(&rates[(i / 2) * size..(i / 2 + 1) * size]);
-                } else {
-                    let dz = z[i] - z[i - order];
-                    for (e, p) in entry.iter_mut().zip(previous) {
-                        *e = (*e - p) / dz;
-                    }
-                }
-            }
-        }
-        Dense {
-            z,
-            coefficients: d,
-            size,
-        }
-    }
-
-    /// The state at time `t` into the step.
-    pub fn at(&self, t: f64) -> DVector<f64> {
-        let size = self.size;
-        let q = self.z.len();
-        let mut w = self.coefficients[(q - 1) * size..].to_vec();
-        for k in (0..q - 1).rev() {
-            let (c, dz) = (&self.coefficients[k * size..(k + 1) * size], t - self.z[k]);
-            for (x, ck) in w.iter_mut().zip(c) {
-                *x = *x * dz + ck;
-            }
-        }
-        DVector::from_vec(w)
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::hermite::Dense;
     use super::*;
 
     /// A damped oscillator whose friction is linear in the state, `u = c' w`: the exact

@@ -1,15 +1,33 @@
 //! The time-domain stick-slip simulation: `N` modes, Coulomb friction with static and
 //! kinetic coefficients, stick and slip as separate phases solved exactly between events,
 //! events located by root finding on the exact solution.
+//!
+//! Where each part lives: the state and the simulator of a design here; the equations in
+//! `dynamics.rs` (and the vertical ones in `vertical.rs`, the normal force's form in
+//! `normal.rs`); the drive's half-periods in `drive.rs`; Coulomb's law in `coulomb.rs`;
+//! the horizontal run in `horizontal.rs` over the exact phases of `events.rs`; the vertical
+//! run in `vertical_run.rs`, its contact events in `contact.rs`, the phases' conditions in
+//! `conditions.rs` and its slip phase in `slip.rs` (over `collocation.rs` and
+//! `hermite.rs`); the records of each period in `periods.rs`; a simulation from rest in
+//! `run.rs`, its report in `report.rs` and the steady state in `steady.rs`.
 
 mod collocation;
+mod conditions;
 pub mod contact;
+mod coulomb;
+mod drive;
 pub mod dynamics;
 mod events;
+mod hermite;
+mod horizontal;
 mod normal;
+mod periods;
 pub mod report;
+mod run;
+mod slip;
 pub mod steady;
 pub mod vertical;
+mod vertical_run;
 
 use std::cell::Cell;
 use std::collections::HashMap;
@@ -21,6 +39,7 @@ use serde::Serialize;
 pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
 use events::PhaseSolution;
+pub use run::{frequency_scan, frequency_scan_with, simulate};
 pub use vertical::VerticalDynamics;
 
 use crate::model::{Design, LegModel};
@@ -138,36 +157,9 @@ pub struct Simulator {
     /// The halvings of the longest slip step to try next (vertical model).
     slip_level: Cell<u32>,
     /// The last slip step (vertical model), whose friction starts the next one's.
-    slip_previous: Option<contact::SlipHistory>,
+    slip_previous: Option<slip::SlipHistory>,
     /// The scale of each component of the augmented state in the slip step's error.
     slip_scale: DVector<f64>,
-}
-
-const MAX_EVENTS_PER_HALF: usize = 100_000;
-
-fn key(phase: Phase, half: usize) -> (u8, i8) {
-    let h = (half % 2) as u8;
-    match phase {
-        Phase::Stick => (h, 0),
-        Phase::Slip(f) => (h, if f > 0.0 { 1 } else { -1 }),
-    }
-}
-
-/// The scale of each component of the augmented state `(psi, psi', p, p', 1, tau)`: the
-/// static modal amplitude, it over the fastest mode's period, one, and the period.
-fn state_scale(d: &LegDynamics, fastest: f64) -> DVector<f64> {
-    let n = d.modes;
-    let amplitude = (0..n)
-        .map(|i| (d.forcing[i] / d.stiffness[i]).abs())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
-    let mut s = DVector::from_element(d.size(), amplitude);
-    for i in (n..2 * n).chain([2 * n + 1]) {
-        s[i] = amplitude * fastest;
-    }
-    s[2 * n + 2] = 1.0;
-    s[2 * n + 3] = d.period;
-    s
 }
 
 impl Simulator {
@@ -212,7 +204,7 @@ impl Simulator {
         let vertical = settings
             .vertical
             .then(|| VerticalDynamics::new(model, design, &dynamics));
-        let slip_scale = state_scale(&dynamics, dynamics.highest_frequency(Phase::Slip(1.0)));
+        let slip_scale = slip::state_scale(&dynamics, dynamics.highest_frequency(Phase::Slip(1.0)));
         Ok(Simulator {
             dynamics,
             settings: *settings,
@@ -265,19 +257,7 @@ impl Simulator {
         }
     }
 
-    /// The half-period `t` falls in; a time within rounding of a boundary belongs to the
-    /// half that starts there.
-    fn half_of(&self, t: f64) -> usize {
-        let x = (t / (self.dynamics.period / 2.0)).max(0.0);
-        let r = x.round();
-        if (x - r).abs() <= 1e-13 * r.max(1.0) {
-            r as usize
-        } else {
-            x.floor() as usize
-        }
-    }
-
-    fn pack(&self, s: &State, tau: f64) -> DVector<f64> {
+    pub(super) fn pack(&self, s: &State, tau: f64) -> DVector<f64> {
         let n = self.dynamics.modes;
         let mut w = DVector::zeros(self.dynamics.size());
         w.rows_mut(0, n).copy_from(&s.psi);
@@ -289,7 +269,7 @@ impl Simulator {
         w
     }
 
-    fn unpack(&self, w: &DVector<f64>, time: f64, phase: Phase) -> State {
+    pub(super) fn unpack(&self, w: &DVector<f64>, time: f64, phase: Phase) -> State {
         let n = self.dynamics.modes;
         State {
             psi: w.rows(0, n).into_owned(),
@@ -305,53 +285,10 @@ impl Simulator {
         }
     }
 
-    /// The normalised sawtooth's offset in a half-period: the drive is `s0 + 2 tau/T`.
-    fn offset(half: usize) -> f64 {
-        if half.is_multiple_of(2) { 0.0 } else { -1.0 }
-    }
-
-    /// The drive voltage of eq. 1 at time `t` for amplitude `v0`.
-    pub fn voltage(&self, t: f64, v0: f64) -> f64 {
-        let half = self.half_of(t);
-        let tau = t - half as f64 * self.dynamics.period / 2.0;
-        -v0 * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
-    }
-
-    /// The exact solution of a phase in a half-period, with its event functionals (built
-    /// once per phase and half, then cached).
-    fn solution(&mut self, phase: Phase, half: usize) -> Arc<PhaseSolution> {
-        if let Some(s) = self.cache.get(&key(phase, half)) {
-            return s.clone();
-        }
-        let n = self.dynamics.modes;
-        let size = self.dynamics.size();
-        let limit = self.settings.static_friction * self.dynamics.weight;
-        let (step, events) = match phase {
-            Phase::Stick if limit.is_finite() => {
-                let hold = &self.hold_rows[half % 2];
-                let mut within = DVector::zeros(size);
-                within[2 * n + 2] = limit; // the constant entry of w is 1
-                (self.step_stick, vec![&within - hold, &within + hold])
-            }
-            Phase::Stick => (self.step_stick, vec![]),
-            Phase::Slip(f) => {
-                // slipping against friction f: p_dot has the sign of -f
-                let mut against = DVector::zeros(size);
-                against[2 * n + 1] = -f.signum();
-                (self.step_slip, vec![against])
-            }
-        };
-        let a = self.dynamics.system(phase, Self::offset(half));
-        let solution = Arc::new(PhaseSolution::new(&a, step, events));
-        self.cache.insert(key(phase, half), solution.clone());
-        solution
-    }
-
     /// The force holding the tip in stick at a state, N.
     pub fn holding_force(&self, s: &State) -> f64 {
-        let half = self.half_of(s.time);
-        let tau = s.time - half as f64 * self.dynamics.period / 2.0;
-        self.hold_rows[half % 2].dot(&self.pack(s, tau))
+        let (half, w) = self.packed(s);
+        self.hold_rows[half % 2].dot(&w)
     }
 
     /// The friction force on the tip at a state, N.
@@ -374,13 +311,6 @@ impl Simulator {
         self.dynamics.mass * s.p_dot - self.dynamics.coupling.dot(&s.psi_dot)
     }
 
-    /// The generalised piezo force on each mode at time `t`, N.
-    pub fn modal_forcing(&self, t: f64) -> DVector<f64> {
-        let half = self.half_of(t);
-        let tau = t - half as f64 * self.dynamics.period / 2.0;
-        &self.dynamics.forcing * (Self::offset(half) + 2.0 * tau / self.dynamics.period)
-    }
-
     /// Body position, m.
     pub fn body(&self, s: &State) -> f64 {
         s.p - self.dynamics.tip.dot(&s.psi)
@@ -400,196 +330,5 @@ impl Simulator {
             normal_force: self.dynamics.weight,
             tip_height: 0.0,
         }
-    }
-
-    /// The phase that follows an event at state `s` (tip at rest or stuck): stick when the
-    /// holding force is within the static limit, otherwise slip against it.
-    fn next_phase(&self, s: &State) -> Phase {
-        let hold = self.holding_force(s);
-        let limit = self.settings.static_friction * self.dynamics.weight;
-        if hold.abs() <= limit {
-            Phase::Stick
-        } else {
-            self.slip_against(hold)
-        }
-    }
-
-    /// Slip with the kinetic friction force in the direction of the holding force `hold`.
-    fn slip_against(&self, hold: f64) -> Phase {
-        Phase::Slip(self.settings.kinetic_friction * self.dynamics.weight * hold.signum())
-    }
-
-    /// A stuck tip whose holding force exceeds the static limit breaks loose (at the
-    /// sawtooth's jump, or where an event landed on a half-period's end).
-    fn recheck_stick(&self, state: &mut State) {
-        if state.phase == Phase::Stick {
-            state.phase = self.next_phase(state);
-        }
-    }
-
-    /// Advances `state` to time `until` exactly, calling `observe(state)` after each step
-    /// and event. Returns the time spent slipping.
-    pub fn advance(
-        &mut self,
-        state: &mut State,
-        until: f64,
-        observe: &mut dyn FnMut(&Simulator, &State),
-    ) -> Result<f64, SimulationError> {
-        let half_len = self.dynamics.period / 2.0;
-        let mut slip_time = 0.0;
-        let mut events = 0usize;
-        let mut current_half = usize::MAX;
-        while state.time < until * (1.0 - 1e-15) - 1e-300 {
-            let half = self.half_of(state.time);
-            if half != current_half {
-                current_half = half;
-                events = 0;
-                // The sawtooth jumps at each half-period: a stuck tip may break loose.
-                self.recheck_stick(state);
-            }
-            let half_end = (half + 1) as f64 * half_len;
-            let seg_end = half_end.min(until);
-            let phase = state.phase;
-            let solution = self.solution(phase, half);
-            let step = solution.step.min(seg_end - state.time);
-            let w0 = self.pack(state, state.time - half as f64 * half_len);
-            let w1 = solution.propagate(&w0, step);
-            let (dt, w, event) = match solution.first_event(&w0, &w1, step) {
-                None => (step, w1, false),
-                Some((dt, w)) => (dt, w, true),
-            };
-            if matches!(phase, Phase::Slip(_)) {
-                slip_time += dt;
-            }
-            if event {
-                *state = self.after_event(phase, &w, state.time + dt);
-                events += 1;
-                if events > MAX_EVENTS_PER_HALF {
-                    return Err(SimulationError::Chatter(MAX_EVENTS_PER_HALF));
-                }
-            } else {
-                let t1 = if step == seg_end - state.time {
-                    seg_end
-                } else {
-                    state.time + step
-                };
-                *state = self.unpack(&w, t1.min(half_end), phase);
-            }
-            self.recheck_stick(state);
-            observe(self, state);
-        }
-        Ok(slip_time)
-    }
-
-    /// The state just after an event of `phase` at the augmented state `w`, time `t`: a
-    /// slipping tip comes to rest, then sticks or slips on; a stick that reached the limit
-    /// slips in the holding force's direction.
-    fn after_event(&self, phase: Phase, w: &DVector<f64>, t: f64) -> State {
-        let mut s = self.unpack(w, t, phase);
-        s.p_dot = 0.0;
-        s.phase = Phase::Stick;
-        s.phase = self.next_phase(&s);
-        if let (Phase::Stick, Phase::Stick) = (phase, s.phase) {
-            // the limit was reached but the holding force sits on it: slip in its direction
-            s.phase = self.slip_against(self.holding_force(&s));
-        }
-        s
-    }
-
-    /// Runs `cycles` periods from `start`, recording each period and, if asked, samples.
-    pub fn run(
-        &mut self,
-        start: State,
-        cycles: usize,
-        v0: f64,
-        samples: Option<&mut Vec<Sample>>,
-    ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
-        self.run_until(start, cycles, v0, samples, &mut |_| false)
-    }
-
-    /// Runs at most `cycles` periods from `start`, stopping after the first period at whose
-    /// end `done(records)` is true.
-    pub fn run_until(
-        &mut self,
-        start: State,
-        cycles: usize,
-        v0: f64,
-        mut samples: Option<&mut Vec<Sample>>,
-        done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
-    ) -> Result<(State, Vec<PeriodRecord>), SimulationError> {
-        if self.vertical.is_some() {
-            let start = VerticalState {
-                state: start,
-                flight: None,
-            };
-            let (end, records) = self.run_vertical(start, cycles, v0, samples, done)?;
-            return Ok((end.state, records));
-        }
-        let mut state = start;
-        let mut records = Vec::with_capacity(cycles.min(4096));
-        let t0 = state.time;
-        for k in 0..cycles {
-            crate::cancel::checkpoint();
-            let body0 = self.body(&state);
-            let mut peak = self.friction(&state).abs();
-            let end = t0 + (k + 1) as f64 * self.dynamics.period;
-            let mut observe = |sim: &Simulator, s: &State| {
-                peak = peak.max(sim.friction(s).abs());
-                if let Some(out) = samples.as_deref_mut() {
-                    out.push(sim.sample(s, v0));
-                }
-            };
-            let slip_time = self.advance(&mut state, end, &mut observe)?;
-            records.push(PeriodRecord {
-                step: self.body(&state) - body0,
-                slip_time,
-                peak_friction: peak,
-                flight_time: 0.0,
-                lift_offs: 0,
-                min_normal_force: self.dynamics.weight,
-            });
-            if done(&records) {
-                break;
-            }
-        }
-        Ok((state, records))
-    }
-
-    /// [`Simulator::run_until`] of the vertical model, from a vertical state.
-    pub fn run_vertical(
-        &mut self,
-        start: VerticalState,
-        cycles: usize,
-        v0: f64,
-        mut samples: Option<&mut Vec<Sample>>,
-        done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
-    ) -> Result<(VerticalState, Vec<PeriodRecord>), SimulationError> {
-        let mut vs = start;
-        let mut records = Vec::with_capacity(cycles.min(4096));
-        let t0 = vs.state.time;
-        for k in 0..cycles {
-            let body0 = self.body(&vs.state);
-            let mut peak = self.vertical_friction(&vs).abs();
-            let end = t0 + (k + 1) as f64 * self.dynamics.period;
-            let mut observe = |sim: &Simulator, s: &VerticalState| {
-                peak = peak.max(sim.vertical_friction(s).abs());
-                if let Some(out) = samples.as_deref_mut() {
-                    out.push(sim.vertical_sample(s, v0));
-                }
-            };
-            let tally = self.advance_vertical(&mut vs, end, &mut observe)?;
-            records.push(PeriodRecord {
-                step: self.body(&vs.state) - body0,
-                slip_time: tally.slip_time,
-                peak_friction: peak,
-                flight_time: tally.flight_time,
-                lift_offs: tally.lift_offs,
-                min_normal_force: tally.min_normal,
-            });
-            if done(&records) {
-                break;
-            }
-        }
-        Ok((vs, records))
     }
 }

@@ -1,0 +1,224 @@
+//! A simulation from rest: one run per damping case until settled (or a fixed count of
+//! periods), the worst case beside the formula, and a scan over drive frequencies.
+
+use super::report::{
+    Analytic, Case, FrequencyScan, ScanPoint, Simulated, SimulationReport, VerticalFigures,
+};
+use super::{Sample, SimulationError, SimulationSettings, Simulator, steady};
+use crate::model::Design;
+use crate::problem::Problem;
+
+/// The periods of a run from rest, until settled or a fixed count, and the window of the
+/// last periods the steady state is judged over.
+fn from_rest(
+    sim: &mut Simulator,
+    voltage: f64,
+    settings: &SimulationSettings,
+    samples: Option<&mut Vec<Sample>>,
+) -> Result<(Vec<super::PeriodRecord>, usize), SimulationError> {
+    let (cycles, window) = match settings.cycles {
+        Some(c) => (c.max(1), steady::fixed_window(c)),
+        None => (settings.max_cycles.max(1), steady::WINDOW),
+    };
+    let until_settled = settings.cycles.is_none();
+    let mut done = |records: &[super::PeriodRecord]| {
+        until_settled && records.len() >= window + steady::MAX_ORBIT && {
+            let steps: Vec<f64> = records[records.len() - window - steady::MAX_ORBIT..]
+                .iter()
+                .map(|r| r.step)
+                .collect();
+            steady::steady(&steps, window, settings.settle).settled
+        }
+    };
+    let start = sim.rest();
+    let (_, records) = sim.run_until(start, cycles, voltage, samples, &mut done)?;
+    Ok((records, window))
+}
+
+/// One run from rest with damping ratio `xi` and its figures.
+fn run_case(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    xi: f64,
+    samples: Option<&mut Vec<Sample>>,
+) -> Result<CaseRun, SimulationError> {
+    let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
+    let (records, window) = from_rest(&mut sim, design.voltage, settings, samples)?;
+    let steps: Vec<f64> = records.iter().map(|r| r.step).collect();
+    let st = steady::steady(&steps, window, settings.settle);
+    let last = &records[records.len() - st.averaged..];
+    let period = 1.0 / design.frequency;
+    let slip_fraction =
+        last.iter().map(|r| r.slip_time).sum::<f64>() / (last.len() as f64 * period);
+    let speed = st.mean_step * design.frequency;
+    let lambda = super::vertical::lambda(&problem.model, design);
+    let weight = sim.dynamics.weight;
+    let vertical = VerticalFigures::of(last, lambda, settings.vertical, weight, period);
+    let xi = sim.damping_ratio(xi);
+    let simulated = Simulated {
+        speed,
+        step_length: st.mean_step,
+        step_spread: st.spread,
+        slip_fraction,
+        peak_friction: last.iter().map(|r| r.peak_friction).fold(0.0, f64::max),
+        stick_fundamental: sim.dynamics.stick_fundamental(),
+        settled: st.settled,
+        orbit_period: st.orbit_period,
+        vertical,
+    };
+    let case = Case {
+        damping_ratio: xi,
+        speed,
+        settled: st.settled,
+        slip_fraction,
+        orbit_period: st.orbit_period,
+        periods: records.len(),
+        vertical,
+    };
+    Ok(CaseRun {
+        simulated,
+        case,
+        modes: sim.dynamics.modes,
+        averaged: st.averaged,
+        trace: Vec::new(),
+    })
+}
+
+/// One case's run and what the report needs of it.
+struct CaseRun {
+    simulated: Simulated,
+    case: Case,
+    modes: usize,
+    averaged: usize,
+    trace: Vec<Sample>,
+}
+
+/// Simulates `design` under `problem` from rest, once per damping case (the worst, the
+/// lowest speed, is the headline); `samples` collects the worst case's trajectory.
+pub fn simulate(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    samples: Option<&mut Vec<Sample>>,
+) -> Result<SimulationReport, SimulationError> {
+    let keep = samples.is_some();
+    let mut worst: Option<CaseRun> = None;
+    let mut cases = Vec::new();
+    for xi in settings.damping_cases() {
+        let mut trace = Vec::new();
+        let mut run = run_case(problem, design, settings, xi, keep.then_some(&mut trace))?;
+        run.trace = trace;
+        cases.push(run.case);
+        if worst
+            .as_ref()
+            .is_none_or(|w| run.simulated.speed < w.simulated.speed)
+        {
+            worst = Some(run);
+        }
+    }
+    let Some(CaseRun {
+        simulated,
+        case,
+        modes,
+        averaged,
+        trace,
+    }) = worst
+    else {
+        return Err(SimulationError::NoCases);
+    };
+    if let Some(out) = samples {
+        *out = trace;
+    }
+    let perf = problem.model.evaluate(design, problem.friction);
+    let analytic_speed = perf.speed();
+    Ok(SimulationReport {
+        settled: simulated.settled,
+        periods: case.periods,
+        averaged_periods: averaged,
+        orbit_period: simulated.orbit_period,
+        modes,
+        damping_ratio: case.damping_ratio,
+        simulated,
+        analytic: Analytic {
+            speed: analytic_speed,
+            step_length: perf.step_length(),
+            natural_frequency: perf.natural_frequency,
+        },
+        relative_difference: (analytic_speed != 0.0)
+            .then(|| (simulated.speed - analytic_speed) / analytic_speed),
+        cases,
+    })
+}
+
+/// Simulates the design at `count` frequencies from `low` to `high` in parallel.
+pub fn frequency_scan(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    low: f64,
+    high: f64,
+    count: usize,
+) -> Result<FrequencyScan, SimulationError> {
+    frequency_scan_with(problem, design, settings, (low, high, count), &|| {})
+}
+
+/// [`frequency_scan`], calling `progress` as each frequency's run ends.
+pub fn frequency_scan_with(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    (low, high, count): (f64, f64, usize),
+    progress: &(dyn Fn() + Sync),
+) -> Result<FrequencyScan, SimulationError> {
+    use rayon::prelude::*;
+    let n = count.max(1);
+    let freqs: Vec<f64> = (0..n)
+        .map(|i| {
+            if n == 1 {
+                low
+            } else {
+                low + (high - low) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect();
+    let points: Vec<ScanPoint> = freqs
+        .par_iter()
+        .map(|&f| {
+            let mut d = *design;
+            d.frequency = f;
+            let r = simulate(problem, &d, settings, None)?;
+            progress();
+            Ok(ScanPoint {
+                frequency: f,
+                simulated_speed: r.simulated.speed,
+                analytic_speed: r.analytic.speed,
+                settled: r.settled,
+            })
+        })
+        .collect::<Result<_, SimulationError>>()?;
+    let peak_frequency = points
+        .iter()
+        .fold((f64::NEG_INFINITY, f64::NAN), |(best, f), p| {
+            if p.simulated_speed > best {
+                (p.simulated_speed, p.frequency)
+            } else {
+                (best, f)
+            }
+        })
+        .1;
+    let mut agreement_ceiling = None;
+    for p in &points {
+        let agrees = p.analytic_speed != 0.0
+            && ((p.simulated_speed - p.analytic_speed) / p.analytic_speed).abs() <= 0.1;
+        if !agrees {
+            break;
+        }
+        agreement_ceiling = Some(p.frequency);
+    }
+    Ok(FrequencyScan {
+        points,
+        peak_frequency,
+        agreement_ceiling,
+    })
+}
