@@ -4,7 +4,7 @@
 
 mod common;
 use common::{biped, quad};
-use stickslip::model::modes::constants;
+use stickslip::model::modes::{GAUSS_NODES, GAUSS_WEIGHTS, constants};
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::Problem;
 use stickslip::simulate::report::simulate;
@@ -122,18 +122,7 @@ fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
     let period = 1.0 / d.frequency;
     let start = sim.rest();
     // 8-point Gauss-Legendre on 400 panels per half-period of the exact solution.
-    let nodes = [
-        0.183_434_642_495_649_8,
-        0.525_532_409_916_329,
-        0.796_666_477_413_626_7,
-        0.960_289_856_497_536_3,
-    ];
-    let weights = [
-        0.362_683_783_378_362,
-        0.313_706_645_877_887_3,
-        0.222_381_034_453_374_5,
-        0.101_228_536_290_376_3,
-    ];
+    let (nodes, weights) = (GAUSS_NODES, GAUSS_WEIGHTS);
     let mut work = 0.0;
     let panels = 800;
     let h = period / panels as f64;

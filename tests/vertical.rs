@@ -4,7 +4,7 @@
 //! unbalanced by the leading-order terms, and Rayleigh damping.
 
 use nalgebra::DVector;
-use stickslip::model::modes::{CantileverMode, integrate};
+use stickslip::model::modes::{CantileverMode, GAUSS_NODES, GAUSS_WEIGHTS, integrate};
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::{DampingModel, Problem};
 use stickslip::simulate::report::{SimulationReport, simulate};
@@ -212,6 +212,33 @@ fn flight_time_follows_the_ballistic_equation() {
     assert!((landed - lo).abs() < 1e-9 * lo, "{landed} vs {lo}");
 }
 
+/// The energy of the terms of VERTICAL.md's Lagrangian that the leading-order model drops,
+/// in contact, one mode: `-(g/(2L)) H psi^2 + Hv (psi psi')^2/(2 L^2)`, `Hv = m_b G11^2 +
+/// m_leg J`; and `G11`.
+fn dropped_energy(
+    sim: &Simulator,
+    p: &Problem,
+    d: &Design<f64>,
+) -> (impl Fn(&State) -> f64 + use<>, f64) {
+    let v = sim.vertical_dynamics().expect("vertical");
+    let perf = p.model.evaluate(d, 0.2);
+    let mode = CantileverMode::new(1);
+    let g11 = integrate(|x| mode.slope(x).powi(2));
+    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (VERTICAL.md: 11.596)
+    let j = integrate(|x| {
+        let tail = (1.0 - x) * integrate(|t| mode.slope(x + (1.0 - x) * t).powi(2));
+        tail * tail
+    });
+    assert!((j - 11.596).abs() < 2e-3, "J = {j}");
+    let hv = d.body_mass * g11 * g11 + perf.leg_mass * j;
+    let (h, l) = (v.h[(0, 0)], v.length);
+    let energy = move |st: &State| {
+        let (x, r) = (st.psi[0], st.psi_dot[0]);
+        -GRAVITY / (2.0 * l) * h * x * x + hv * (x * r).powi(2) / (2.0 * l * l)
+    };
+    (energy, g11)
+}
+
 /// The tip pinned (infinite static friction), no damping, one mode, 10 periods: the
 /// leading-order model keeps the horizontal equations, whose energy balances the piezo
 /// work to 1e-9 (tests/simulate.rs), so the full Lagrangian's energy (VERTICAL.md: plus
@@ -225,22 +252,9 @@ fn pinned_energy_leaves_the_documented_residual() {
     let mut s = settings(1, 0.0, true);
     s.static_friction = f64::INFINITY;
     let mut sim = Simulator::new(&p.model, &d, &s, 0.0).expect("sim");
-    let v = sim.vertical_dynamics().expect("vertical").clone();
     let perf = p.model.evaluate(&d, 0.2);
-    let mode = CantileverMode::new(1);
-    let g11 = integrate(|x| mode.slope(x).powi(2));
-    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (VERTICAL.md: 11.596)
-    let j = integrate(|x| {
-        let tail = (1.0 - x) * integrate(|t| mode.slope(x + (1.0 - x) * t).powi(2));
-        tail * tail
-    });
-    assert!((j - 11.596).abs() < 2e-3, "J = {j}");
-    let hv = d.body_mass * g11 * g11 + perf.leg_mass * j;
-    let (h, l) = (v.h[(0, 0)], v.length);
-    let vertical_energy = |st: &State| {
-        let (x, r) = (st.psi[0], st.psi_dot[0]);
-        -GRAVITY / (2.0 * l) * h * x * x + hv * (x * r).powi(2) / (2.0 * l * l)
-    };
+    let (vertical_energy, g11) = dropped_energy(&sim, &p, &d);
+    let l = d.leg_length;
     let mut vs = sim.vertical_rest();
     let (e0, v0) = (sim.leg_energy(&vs.state), vertical_energy(&vs.state));
     let (mut work, mut residual) = (0.0f64, 0.0f64);
@@ -338,20 +352,6 @@ fn modal_damping_per_phase() {
     }
 }
 
-/// The 8-point Gauss-Legendre rule on `[-1, 1]`: its positive nodes and their weights.
-const GAUSS_NODES: [f64; 4] = [
-    0.183_434_642_495_649_8,
-    0.525_532_409_916_329,
-    0.796_666_477_413_626_7,
-    0.960_289_856_497_536_3,
-];
-const GAUSS_WEIGHTS: [f64; 4] = [
-    0.362_683_783_378_362,
-    0.313_706_645_877_887_3,
-    0.222_381_034_453_374_5,
-    0.101_228_536_290_376_3,
-];
-
 /// What 10 periods of the frictionless tip (mu = 0), undamped, one mode, design A at
 /// f/f0 = 5 and `voltage`, leave of the energies.
 struct SlidingRun {
@@ -375,22 +375,10 @@ fn sliding_run(voltage: f64) -> SlidingRun {
     let mut s = settings(1, 0.0, true);
     (s.static_friction, s.kinetic_friction) = (0.0, 0.0);
     let mut sim = Simulator::new(&p.model, &d, &s, 0.0).expect("sim");
-    let v = sim.vertical_dynamics().expect("vertical").clone();
     let perf = p.model.evaluate(&d, 0.2);
-    let mode = CantileverMode::new(1);
-    let g11 = integrate(|x| mode.slope(x).powi(2));
-    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (VERTICAL.md: 11.596)
-    let j = integrate(|x| {
-        let tail = (1.0 - x) * integrate(|t| mode.slope(x + (1.0 - x) * t).powi(2));
-        tail * tail
-    });
-    let hv = d.body_mass * g11 * g11 + perf.leg_mass * j;
-    let (h, l, k) = (v.h[(0, 0)], v.length, perf.modal_stiffness);
-    // VERTICAL.md's Lagrangian in contact: -(g/(2L)) psi' H psi + Hv (psi psi')^2/(2 L^2)
-    let vertical_energy = |st: &State| {
-        let (x, r) = (st.psi[0], st.psi_dot[0]);
-        -GRAVITY / (2.0 * l) * h * x * x + hv * (x * r).powi(2) / (2.0 * l * l)
-    };
+    let (vertical_energy, g11) = dropped_energy(&sim, &p, &d);
+    let h = sim.vertical_dynamics().expect("vertical").h[(0, 0)];
+    let (l, k) = (d.leg_length, perf.modal_stiffness);
     // T_h + V_h of MODEL.md: m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2
     let horizontal_energy = |sim: &Simulator, st: &State| {
         let dy = &sim.dynamics;

@@ -86,27 +86,31 @@ impl CantileverMode {
     }
 }
 
+/// The 8-point Gauss-Legendre rule on `[-1, 1]`: its positive nodes (the others are
+/// their negatives)...
+pub const GAUSS_NODES: [f64; 4] = [
+    0.183_434_642_495_649_8,
+    0.525_532_409_916_329,
+    0.796_666_477_413_626_7,
+    0.960_289_856_497_536_3,
+];
+/// ...and their weights.
+pub const GAUSS_WEIGHTS: [f64; 4] = [
+    0.362_683_783_378_362,
+    0.313_706_645_877_887_3,
+    0.222_381_034_453_374_5,
+    0.101_228_536_290_376_3,
+];
+
 /// `Int_0^1 f(X) dX` by 64-panel, 8-point Gauss-Legendre quadrature: exact to rounding for
 /// the smooth mode shapes of the first ten modes.
 pub fn integrate(f: impl Fn(f64) -> f64) -> f64 {
-    const NODES: [f64; 4] = [
-        0.183_434_642_495_649_8,
-        0.525_532_409_916_329,
-        0.796_666_477_413_626_7,
-        0.960_289_856_497_536_3,
-    ];
-    const WEIGHTS: [f64; 4] = [
-        0.362_683_783_378_362,
-        0.313_706_645_877_887_3,
-        0.222_381_034_453_374_5,
-        0.101_228_536_290_376_3,
-    ];
     const PANELS: usize = 64;
     let h = 1.0 / PANELS as f64;
     let mut sum = 0.0;
     for p in 0..PANELS {
         let mid = (p as f64 + 0.5) * h;
-        for (x, w) in NODES.iter().zip(WEIGHTS) {
+        for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
             sum += w * (f(mid + 0.5 * h * x) + f(mid - 0.5 * h * x));
         }
     }

@@ -4,17 +4,18 @@
 use super::contact::{Tally, VerticalState};
 use super::{PeriodRecord, Sample, SimulationError, Simulator, State};
 
+/// What is called after each step and event of an advance.
+type Observer<'a, S> = &'a mut dyn FnMut(&Simulator, &S);
+
+/// What an advance adds up.
+type Advanced = Result<Tally, SimulationError>;
+
 /// A state a run advances: the horizontal model's or the vertical model's.
 trait Motion {
     fn state(&self) -> &State;
     fn friction(&self, sim: &Simulator) -> f64;
     fn sample(&self, sim: &Simulator, v0: f64) -> Sample;
-    fn advance(
-        &mut self,
-        sim: &mut Simulator,
-        until: f64,
-        observe: &mut dyn FnMut(&Simulator, &Self),
-    ) -> Result<Tally, SimulationError>;
+    fn advance(&mut self, sim: &mut Simulator, until: f64, observe: Observer<Self>) -> Advanced;
 }
 
 impl Motion for State {
@@ -30,12 +31,7 @@ impl Motion for State {
         sim.sample(self, v0)
     }
 
-    fn advance(
-        &mut self,
-        sim: &mut Simulator,
-        until: f64,
-        observe: &mut dyn FnMut(&Simulator, &Self),
-    ) -> Result<Tally, SimulationError> {
+    fn advance(&mut self, sim: &mut Simulator, until: f64, observe: Observer<Self>) -> Advanced {
         Ok(Tally {
             slip_time: sim.advance(self, until, observe)?,
             flight_time: 0.0,
@@ -58,12 +54,7 @@ impl Motion for VerticalState {
         sim.vertical_sample(self, v0)
     }
 
-    fn advance(
-        &mut self,
-        sim: &mut Simulator,
-        until: f64,
-        observe: &mut dyn FnMut(&Simulator, &Self),
-    ) -> Result<Tally, SimulationError> {
+    fn advance(&mut self, sim: &mut Simulator, until: f64, observe: Observer<Self>) -> Advanced {
         sim.advance_vertical(self, until, observe)
     }
 }
