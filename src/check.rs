@@ -17,7 +17,8 @@ pub struct Expected {
     /// The problem's name.
     pub problem: String,
     /// `optimal`, `infeasible` or `not_converged`.
-    pub status: String,
+    #[serde(deserialize_with = "status_serde::deserialize")]
+    pub status: Status,
     /// Average speed, m/s.
     pub speed: f64,
     /// Roughness tolerance.
@@ -39,7 +40,7 @@ impl Expected {
         active.sort();
         Expected {
             problem: problem.to_string(),
-            status: status.name().to_string(),
+            status,
             speed,
             mu_max,
             design: Variable::ALL
@@ -89,6 +90,37 @@ impl Expected {
     }
 }
 
+/// [`Status`] read from expected files by its own [`Status::name`] (it derives no
+/// `Deserialize`); written by its own `Serialize`.
+mod status_serde {
+    use serde::{Deserialize, Deserializer, de::Error};
+
+    use crate::optimize::Status;
+
+    /// Every status. The match below stops compiling when `Status` gains a variant, until
+    /// it is added here.
+    const STATUSES: [Status; 3] = [Status::Optimal, Status::Infeasible, Status::NotConverged];
+    const _: fn(Status) = |s| match s {
+        Status::Optimal | Status::Infeasible | Status::NotConverged => {}
+    };
+
+    /// A status, or an error naming the key and the value (the JSON reader adds the line).
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Status, D::Error> {
+        let name = String::deserialize(d)?;
+        STATUSES
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| {
+                let known: Vec<String> =
+                    STATUSES.iter().map(|s| format!("`{}`", s.name())).collect();
+                D::Error::custom(format_args!(
+                    "key `status`: unknown status `{name}`, expected one of {}",
+                    known.join(", ")
+                ))
+            })
+    }
+}
+
 /// An expected file: each model's optimum.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExpectedFile {
@@ -104,7 +136,7 @@ impl ExpectedFile {
         [&self.formula, &self.simulation]
             .into_iter()
             .flatten()
-            .all(|e| e.status == Status::Optimal.name())
+            .all(|e| e.status == Status::Optimal)
     }
 }
 
@@ -154,8 +186,8 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
     if old.status != new.status {
         changes.push(Change {
             quantity: "status".into(),
-            old: Reading::Text(old.status.clone()),
-            new: Reading::Text(new.status.clone()),
+            old: Reading::Text(old.status.name().into()),
+            new: Reading::Text(new.status.name().into()),
             relative_change: None,
         });
     }
@@ -187,4 +219,39 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
         });
     }
     changes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RECORD: &str = r#"{"problem": "p", "status": "STATUS", "speed": 0.1, "mu_max": 1.0,
+        "design": {"leg_length": 0.01}, "active": ["max_field"]}"#;
+
+    #[test]
+    fn status_reads_and_writes_as_the_optimiser_names_it() {
+        // the optimiser's own Serialize is the reference: each status an expected file holds
+        // reads back as itself and writes as that name
+        for status in [Status::Optimal, Status::Infeasible, Status::NotConverged] {
+            let name = serde_json::to_value(status).expect("status");
+            let name = name.as_str().expect("a string");
+            let text = RECORD.replace("STATUS", name);
+            let e: Expected = serde_json::from_str(&text).expect("a record");
+            assert_eq!(e.status, status);
+            let back = serde_json::to_value(&e).expect("json");
+            assert_eq!(back["status"], name);
+        }
+    }
+
+    #[test]
+    fn a_bad_status_names_key_value_and_line() {
+        let text = RECORD.replace("STATUS", "optimall");
+        let e = serde_json::from_str::<Expected>(&text).expect_err("not a status");
+        let message = e.to_string();
+        assert!(message.contains("key `status`"), "{message}");
+        assert!(message.contains("`optimall`"), "{message}");
+        // the status is on the first line of RECORD
+        assert_eq!(e.line(), 1, "{message}");
+        assert!(message.contains("line 1"), "{message}");
+    }
 }

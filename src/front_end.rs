@@ -54,10 +54,7 @@ impl SimulationOverrides {
             s.damping_model = m;
         }
         if let Some(x) = self.static_friction {
-            s.static_friction = x;
-            if self.kinetic_friction.is_none() {
-                s.kinetic_friction = s.kinetic_friction.min(x);
-            }
+            s = s.with_static_friction(x);
         }
         if let Some(x) = self.kinetic_friction {
             s.kinetic_friction = x;

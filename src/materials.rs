@@ -13,8 +13,9 @@ pub struct Piezo {
     pub density: f64,
     /// Piezoelectric strain coefficient `d31`, m/V (negative for PZT; the model uses `|d31|`).
     pub d31: f64,
-    /// Largest drive field the ceramic tolerates under the bipolar sawtooth, V/m.
-    pub max_field: f64,
+    /// Largest drive field the ceramic tolerates under the bipolar sawtooth, V/m (every
+    /// library ceramic has one; an inline table may leave it to `[constraints] max_field`).
+    pub max_field: Option<f64>,
     /// Where the numbers come from.
     pub source: String,
 }
@@ -93,7 +94,7 @@ fn piezo_from_row(r: &PiezoRow) -> Piezo {
         youngs_modulus: r.1 * 1e9,
         d31: r.2 * 1e-12,
         density: r.3,
-        max_field: r.4 * 1e6,
+        max_field: Some(r.4 * 1e6),
         source: r.5.to_string(),
     }
 }

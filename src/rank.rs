@@ -101,8 +101,8 @@ pub fn rank(
         .collect();
     let pair_problem = |piezo: &Piezo, metal: &Metal| {
         let mut p = problem.clone();
-        if !p.constraints.max_field_given {
-            p.constraints.max_field = piezo.max_field;
+        if let (false, Some(own)) = (p.constraints.max_field_given, piezo.max_field) {
+            p.constraints.max_field = own;
         }
         p.model.piezo = piezo.clone();
         p.model.metal = metal.clone();

@@ -75,7 +75,10 @@ impl From<ProblemError> for Failure {
 impl From<LoadError> for Failure {
     fn from(e: LoadError) -> Self {
         match e {
-            LoadError::Io { path, message } => Failure::File { path, message },
+            LoadError::Io { path, source } => Failure::File {
+                path,
+                message: source.to_string(),
+            },
             LoadError::Invalid { path, error } => Failure::File {
                 path,
                 message: error.to_string(),

@@ -44,6 +44,14 @@ pub enum CheckError {
     /// A folder or file that cannot be read or written, or a folder without problems.
     #[error("{0}")]
     Files(String),
+    /// An expected file that is not one (rewrite it with `bless`).
+    #[error("{file}: not an expected file: {message}")]
+    BadExpected {
+        /// The expected file.
+        file: String,
+        /// What is wrong, with the line and column.
+        message: String,
+    },
     /// A problem that cannot be optimised (it lacks bounds).
     #[error("{file}: {message}")]
     Problem {
@@ -126,12 +134,12 @@ pub fn check(
         })?;
         let stem = stem_of(file);
         let path = expected_dir.join(format!("{stem}.json"));
-        let old: Option<ExpectedFile> = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|s| serde_json::from_str(&s).ok());
         let outcome = if settings.bless {
+            // blessing rewrites an expected file that cannot be read
+            let old = read_expected(&path).ok().flatten();
             bless_one(&path, &stem, old, now, settings.rtol)?
         } else {
+            let old = read_expected(&path)?;
             check_one(dir, (&path, &stem), old, &now, settings.rtol)
         };
         failed |= outcome.failed;
@@ -141,6 +149,26 @@ pub fn check(
     let json = json!({"version": env!("CARGO_PKG_VERSION"), "folder": dir.display().to_string(),
                       "passed": !failed, "rtol": settings.rtol, "problems": rows});
     Ok(CheckReport { text, json, failed })
+}
+
+/// The expected file at `path`; `None` when there is none.
+fn read_expected(path: &Path) -> Result<Option<ExpectedFile>, CheckError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => {
+            return Err(CheckError::Files(format!(
+                "cannot read {}: {e}",
+                path.display()
+            )));
+        }
+    };
+    serde_json::from_str(&text)
+        .map(Some)
+        .map_err(|e| CheckError::BadExpected {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })
 }
 
 /// Each model's expected record of a problem's optimum now, for the models checked.
@@ -335,4 +363,24 @@ fn moved_table(stem: &str, changes: &[Change]) -> String {
         ));
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_missing_expected_file_is_none_and_a_bad_one_an_error() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("p.json");
+        assert_eq!(read_expected(&path), Ok(None));
+        std::fs::write(&path, "{\"formula\": {\"problem\": 3}}").expect("write");
+        match read_expected(&path) {
+            Err(CheckError::BadExpected { file, message }) => {
+                assert_eq!(file, path.display().to_string());
+                assert!(message.contains("line 1"), "{message}");
+            }
+            other => panic!("expected BadExpected, got {other:?}"),
+        }
+    }
 }

@@ -36,7 +36,8 @@ fn read(path: &Path) -> Result<Problem, Failure> {
             .is_some_and(|x| x.eq_ignore_ascii_case("json"));
         if json {
             let hint = "a JSON `optimize` wrote goes with --design FILE.json, after a problem file";
-            Failure::input(anyhow::anyhow!("{e}\n({hint})"))
+            let e = anyhow::Error::from(e);
+            Failure::input(anyhow::anyhow!("{e:#}\n({hint})"))
         } else {
             Failure::input(e)
         }

@@ -77,13 +77,15 @@ impl ProblemError {
 /// Why a problem file could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
-    /// The file could not be read.
-    #[error("cannot read {path}: {message}")]
+    /// The file could not be read, or is not text. The message names the path; what the
+    /// system said is the source, as an error chain (`{:#}` of anyhow) shows it.
+    #[error("cannot read {path}")]
     Io {
         /// the path
         path: String,
-        /// what the system said
-        message: String,
+        /// what the system said (`InvalidData` for a file that is not UTF-8)
+        #[source]
+        source: std::io::Error,
     },
     /// The file was read but is not a valid problem.
     #[error("{path}: {error}")]

@@ -3,6 +3,7 @@
 //! these (via each settings struct's `validate()`), so a rule and its message live here only.
 
 use std::fmt::Display;
+use std::ops::RangeInclusive;
 
 /// A setting out of its range: the key (as in problem files), its value and the rule.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -36,6 +37,13 @@ impl SettingsError {
 pub const MAX_FRICTION: f64 = 10.0;
 /// The most legs of a robot.
 pub const MAX_LEGS: u32 = 1000;
+/// The number of legs a robot may have.
+pub const LEGS: RangeInclusive<u32> = 1..=MAX_LEGS;
+/// The least `[constraints] friction_margin` (below it the robot would not move), and its
+/// default.
+pub const MIN_FRICTION_MARGIN: f64 = 1.0;
+/// The least `[constraints] min_frequency_ratio` (eq. 34's stick condition), and its default.
+pub const MIN_FREQUENCY_RATIO: f64 = 2.0;
 /// The most cantilever modes.
 pub const MAX_MODES: usize = 10;
 /// The most periods of one run.
@@ -75,12 +83,13 @@ pub fn friction(key: &'static str, value: f64) -> Result<(), SettingsError> {
     }
 }
 
-/// A number of legs given as a real number (a sweep's value): whole, 1 to [`MAX_LEGS`].
+/// A number of legs given as a real number (a sweep's value): whole, in [`LEGS`].
 pub fn legs(value: f64) -> Result<u32, SettingsError> {
-    if value.fract() == 0.0 && (1.0..=f64::from(MAX_LEGS)).contains(&value) {
+    let (low, high) = (*LEGS.start(), *LEGS.end());
+    if value.fract() == 0.0 && (f64::from(low)..=f64::from(high)).contains(&value) {
         Ok(value as u32)
     } else {
-        Err(SettingsError::new("legs", value, whole_rule(1, MAX_LEGS)))
+        Err(SettingsError::new("legs", value, whole_rule(low, high)))
     }
 }
 

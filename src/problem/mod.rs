@@ -7,7 +7,6 @@ pub mod limits;
 pub mod magnitudes;
 mod raw;
 mod read;
-mod read_simulation;
 pub mod simulation;
 
 use std::path::Path;
@@ -141,16 +140,15 @@ impl Problem {
     /// Reads and checks a problem file.
     pub fn from_file(path: &Path) -> Result<Problem, LoadError> {
         let shown = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| LoadError::Io {
+        let io = |source| LoadError::Io {
             path: shown.clone(),
-            message: e.to_string(),
-        })?;
-        let text = String::from_utf8(bytes).map_err(|e| LoadError::Io {
-            path: shown.clone(),
-            message: format!(
-                "not a text file (invalid UTF-8 at byte {})",
-                e.utf8_error().valid_up_to()
-            ),
+            source,
+        };
+        let bytes = std::fs::read(path).map_err(io)?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let reason = format!("not a text file (invalid UTF-8 at byte {at})");
+            io(std::io::Error::new(std::io::ErrorKind::InvalidData, reason))
         })?;
         let stem = path.file_stem().map_or_else(
             || "problem".to_string(),
@@ -195,5 +193,37 @@ impl Problem {
                 "the [design] table is required to evaluate a design",
             )
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_that_is_not_text_keeps_the_reason_as_its_source() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("binary.toml");
+        // `name = "` is 8 bytes, so the invalid byte 0xff is at byte 8
+        std::fs::write(&path, b"name = \"\xff\"\n").expect("write");
+        let e = Problem::from_file(&path).expect_err("not text");
+        let LoadError::Io { source, .. } = &e else {
+            panic!("expected Io, got {e:?}")
+        };
+        assert_eq!(source.kind(), std::io::ErrorKind::InvalidData);
+        let chain = format!("{:#}", anyhow::Error::from(e));
+        let expected = format!(
+            "cannot read {}: not a text file (invalid UTF-8 at byte 8)",
+            path.display()
+        );
+        assert_eq!(chain, expected);
+    }
+
+    #[test]
+    fn a_missing_file_keeps_the_system_error() {
+        let e = Problem::from_file(Path::new("/nonexistent/p.toml")).expect_err("missing");
+        let source = std::error::Error::source(&e).expect("a source");
+        let io = source.downcast_ref::<std::io::Error>().expect("io");
+        assert_eq!(io.kind(), std::io::ErrorKind::NotFound);
     }
 }

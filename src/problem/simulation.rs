@@ -236,6 +236,14 @@ impl SimulationSettings {
         Ok(())
     }
 
+    /// The settings with static friction `static_friction`, the kinetic one lowered to it
+    /// where above (a kinetic coefficient that is given as well is set after this).
+    pub fn with_static_friction(mut self, static_friction: f64) -> Self {
+        self.static_friction = static_friction;
+        self.kinetic_friction = self.kinetic_friction.min(static_friction);
+        self
+    }
+
     /// The settings with the substrate friction as both friction coefficients.
     pub fn with_friction(mut self, friction: f64) -> Self {
         self.static_friction = friction;

@@ -11,12 +11,13 @@ pub fn materials_table() -> String {
     ));
     for p in &materials::piezos() {
         s.push_str(&format!(
-            "  {:<10} {:>10.1} {:>8.0} {:>12.0} {:>10.2}  {}\n",
+            "  {:<10} {:>10.1} {:>8.0} {:>12.0} {:>10}  {}\n",
             p.name,
             p.youngs_modulus / 1e9,
             p.density,
             p.d31 / 1e-12,
-            p.max_field / 1e6,
+            p.max_field
+                .map_or_else(|| "-".into(), |f| format!("{:.2}", f / 1e6)),
             p.source
         ));
     }

@@ -3,9 +3,11 @@
 
 use toml::{Spanned, Value};
 
-use super::raw::{Item, RawOptimize, RawSimulation};
-use super::read::{Reader, type_name};
-use super::{Damping, DampingModel, ProblemError, SimulationSettings, SpeedModel};
+use super::Reader;
+use crate::problem::raw::{Item, RawOptimize, RawSimulation};
+use crate::problem::{
+    Damping, DampingModel, ProblemError, SettingsError, SimulationSettings, SpeedModel,
+};
 use crate::units::Dimension;
 
 impl Reader<'_> {
@@ -30,32 +32,6 @@ impl Reader<'_> {
                 key,
                 Dimension::DIMENSIONLESS,
             )?)),
-        }
-    }
-
-    fn boolean(&self, item: &Item, key: &str) -> Result<bool, ProblemError> {
-        match item.get_ref() {
-            Value::Boolean(b) => Ok(*b),
-            other => Err(self.err(
-                item,
-                key,
-                format!("expected true or false, found {}", type_name(other)),
-            )),
-        }
-    }
-
-    /// Two numbers of dimension `dim` (`[a, b]`) at `key`.
-    fn pair(&self, item: &Item, key: &str, dim: Dimension) -> Result<[f64; 2], ProblemError> {
-        match item.get_ref() {
-            Value::Array(a) if a.len() == 2 => Ok([
-                self.value_quantity(&a[0], item, key, dim)?,
-                self.value_quantity(&a[1], item, key, dim)?,
-            ]),
-            other => Err(self.err(
-                item,
-                key,
-                format!("expected two values [a, b], found {}", type_name(other)),
-            )),
         }
     }
 
@@ -130,8 +106,7 @@ impl Reader<'_> {
             out.damping_ratio = self.damping(i)?;
         }
         if let Some(i) = &s.static_friction {
-            out.static_friction = number(i, "simulation.static_friction")?;
-            out.kinetic_friction = out.kinetic_friction.min(out.static_friction);
+            out = out.with_static_friction(number(i, "simulation.static_friction")?);
         }
         if let Some(i) = &s.kinetic_friction {
             out.kinetic_friction = number(i, "simulation.kinetic_friction")?;
@@ -154,26 +129,31 @@ impl Reader<'_> {
         if let Some(m) = self.damping_model(s)? {
             out.damping_model = m;
         }
-        out.validate().map_err(|e| {
-            let item = match e.key {
-                "modes" => &s.modes,
-                "damping_ratio" => &s.damping_ratio,
-                "static_friction" => &s.static_friction,
-                "kinetic_friction" => &s.kinetic_friction,
-                "cycles" => &s.cycles,
-                "max_cycles" => &s.max_cycles,
-                "rayleigh_ratios" => &s.rayleigh_ratios,
-                "rayleigh_frequencies" => &s.rayleigh_frequencies,
-                _ => &s.settle,
-            };
-            let key = format!("simulation.{}", e.key);
-            let message = e.message();
-            match item {
-                Some(i) => self.err(i, &key, message),
-                None => ProblemError::at(self.source, raw.span(), key, message),
-            }
-        })?;
+        out.validate().map_err(|e| self.settings_error(&e, raw))?;
         Ok(out)
+    }
+
+    /// A `[simulation]` setting out of its range, placed on its key's line (or the table's
+    /// when the key is not written there).
+    fn settings_error(&self, e: &SettingsError, raw: &Spanned<RawSimulation>) -> ProblemError {
+        let s = raw.get_ref();
+        let item = match e.key {
+            "modes" => &s.modes,
+            "damping_ratio" => &s.damping_ratio,
+            "static_friction" => &s.static_friction,
+            "kinetic_friction" => &s.kinetic_friction,
+            "cycles" => &s.cycles,
+            "max_cycles" => &s.max_cycles,
+            "rayleigh_ratios" => &s.rayleigh_ratios,
+            "rayleigh_frequencies" => &s.rayleigh_frequencies,
+            _ => &s.settle,
+        };
+        let key = format!("simulation.{}", e.key);
+        let message = e.message();
+        match item {
+            Some(i) => self.err(i, &key, message),
+            None => ProblemError::at(self.source, raw.span(), key, message),
+        }
     }
 
     pub(super) fn speed_model(
