@@ -11,9 +11,6 @@ use crate::problem::ProblemError;
 use crate::problem::raw::{Item, RawMetal, RawPiezo};
 use crate::units::Dimension;
 
-const PIEZO: &str = "materials.piezo";
-const METAL: &str = "materials.metal";
-
 /// What every inline layer gives.
 struct Layer {
     name: String,
@@ -23,30 +20,27 @@ struct Layer {
 }
 
 impl Reader<'_> {
-    /// A material by library name, or an inline table read by `inline`.
-    fn material<M, R: serde::de::DeserializeOwned>(
-        &self,
-        item: &Item,
-        (key, kind): (&str, &str),
-        lookup: impl Fn(&str) -> Option<M>,
-        known: Vec<String>,
-        inline: impl FnOnce(R) -> Result<M, ProblemError>,
-    ) -> Result<M, ProblemError> {
+    /// A material of kind `M` by library name, or an inline table.
+    pub(super) fn material<M: Material>(&self, item: &Item) -> Result<M, ProblemError> {
+        let key = M::KEY;
         match item.get_ref() {
-            Value::String(name) => lookup(name).ok_or_else(|| {
+            Value::String(name) => M::lookup(name).ok_or_else(|| {
+                let known = M::library().join(", ");
+                let kind = M::KIND;
                 self.err(
                     item,
                     key,
-                    format!("unknown {kind} `{name}` (known: {})", known.join(", ")),
+                    format!("unknown {kind} `{name}` (known: {known})"),
                 )
             }),
             Value::Table(t) => {
-                let raw: R = Value::Table(t.clone())
-                    .try_into()
-                    .map_err(|e: toml::de::Error| {
-                        self.err(item, key, e.message().trim().to_string())
-                    })?;
-                inline(raw)
+                let raw: M::Raw =
+                    Value::Table(t.clone())
+                        .try_into()
+                        .map_err(|e: toml::de::Error| {
+                            self.err(item, key, e.message().trim().to_string())
+                        })?;
+                M::inline(self, (item, key), raw)
             }
             other => Err(self.err(
                 item,
@@ -112,53 +106,73 @@ impl Reader<'_> {
             source: "problem file".into(),
         })
     }
+}
 
-    pub(super) fn piezo(&self, item: &Item) -> Result<Piezo, ProblemError> {
-        let known = materials::piezos().into_iter().map(|p| p.name).collect();
-        let at = (item, PIEZO);
-        self.material(
-            item,
-            (PIEZO, "piezo"),
-            materials::piezo,
-            known,
-            |raw: RawPiezo| {
-                let layer = self.layer(at, raw.name, &raw.youngs_modulus, &raw.density)?;
-                let d31 = (Dimension::PIEZO_COEFFICIENT, Sign::Nonzero);
-                Ok(Piezo {
-                    d31: self.required_field(at, "d31", &raw.d31, d31)?,
-                    // optional: [constraints] max_field may give it instead
-                    max_field: self.inline_field(
-                        at,
-                        "max_field",
-                        &raw.max_field,
-                        (Dimension::FIELD, Sign::Positive),
-                    )?,
-                    name: layer.name,
-                    youngs_modulus: layer.youngs_modulus,
-                    density: layer.density,
-                    source: layer.source,
-                })
-            },
-        )
+/// A layer's material: its key in `[materials]`, its library, and its inline table.
+pub(super) trait Material: Sized {
+    /// The key in problem files.
+    const KEY: &'static str;
+    /// What error messages call it.
+    const KIND: &'static str;
+    /// The inline table as TOML gives it.
+    type Raw: serde::de::DeserializeOwned;
+    /// The library's entry of a name.
+    fn lookup(name: &str) -> Option<Self>;
+    /// The library's names, in its order.
+    fn library() -> Vec<String>;
+    /// The material of an inline table at `at`.
+    fn inline(reader: &Reader, at: (&Item, &str), raw: Self::Raw) -> Result<Self, ProblemError>;
+}
+
+impl Material for Piezo {
+    const KEY: &'static str = "materials.piezo";
+    const KIND: &'static str = "piezo";
+    type Raw = RawPiezo;
+
+    fn lookup(name: &str) -> Option<Self> {
+        materials::piezo(name)
     }
 
-    pub(super) fn metal(&self, item: &Item) -> Result<Metal, ProblemError> {
-        let known = materials::metals().into_iter().map(|m| m.name).collect();
-        let at = (item, METAL);
-        self.material(
-            item,
-            (METAL, "metal"),
-            materials::metal,
-            known,
-            |raw: RawMetal| {
-                let layer = self.layer(at, raw.name, &raw.youngs_modulus, &raw.density)?;
-                Ok(Metal {
-                    name: layer.name,
-                    youngs_modulus: layer.youngs_modulus,
-                    density: layer.density,
-                    source: layer.source,
-                })
-            },
-        )
+    fn library() -> Vec<String> {
+        materials::piezos().into_iter().map(|p| p.name).collect()
+    }
+
+    fn inline(reader: &Reader, at: (&Item, &str), raw: RawPiezo) -> Result<Self, ProblemError> {
+        let layer = reader.layer(at, raw.name, &raw.youngs_modulus, &raw.density)?;
+        let d31 = (Dimension::PIEZO_COEFFICIENT, Sign::Nonzero);
+        let field = (Dimension::FIELD, Sign::Positive);
+        Ok(Piezo {
+            d31: reader.required_field(at, "d31", &raw.d31, d31)?,
+            // optional: [constraints] max_field may give it instead
+            max_field: reader.inline_field(at, "max_field", &raw.max_field, field)?,
+            name: layer.name,
+            youngs_modulus: layer.youngs_modulus,
+            density: layer.density,
+            source: layer.source,
+        })
+    }
+}
+
+impl Material for Metal {
+    const KEY: &'static str = "materials.metal";
+    const KIND: &'static str = "metal";
+    type Raw = RawMetal;
+
+    fn lookup(name: &str) -> Option<Self> {
+        materials::metal(name)
+    }
+
+    fn library() -> Vec<String> {
+        materials::metals().into_iter().map(|m| m.name).collect()
+    }
+
+    fn inline(reader: &Reader, at: (&Item, &str), raw: RawMetal) -> Result<Self, ProblemError> {
+        let layer = reader.layer(at, raw.name, &raw.youngs_modulus, &raw.density)?;
+        Ok(Metal {
+            name: layer.name,
+            youngs_modulus: layer.youngs_modulus,
+            density: layer.density,
+            source: layer.source,
+        })
     }
 }

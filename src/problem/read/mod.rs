@@ -124,7 +124,7 @@ impl Reader<'_> {
                 "a library name such as \"PZT-5A\" or an inline table",
             )
         })?;
-        let piezo = self.piezo(piezo)?;
+        let piezo = self.material(piezo)?;
         let metal = m.metal.as_ref().ok_or_else(|| {
             self.missing(
                 table,
@@ -132,7 +132,7 @@ impl Reader<'_> {
                 "a library name such as \"brass\" or an inline table",
             )
         })?;
-        Ok((piezo, self.metal(metal)?))
+        Ok((piezo, self.material(metal)?))
     }
 
     /// `[robot]`: legs (default 1), the thickness rule (default Wang's), the body mass.
@@ -224,6 +224,14 @@ mod tests {
     const INLINE: &str =
         "{ youngs_modulus = \"61 GPa\", density = \"7750 kg/m^3\", d31 = \"-171 pm/V\"";
 
+    /// Whether the piezo's own limit is `expected` V/m (to a micro-volt per metre).
+    fn own_limit_is(p: &Problem, expected: f64) -> bool {
+        p.model
+            .piezo
+            .max_field
+            .is_some_and(|f| (f - expected).abs() < 1e-6)
+    }
+
     #[test]
     fn an_inline_piezo_may_leave_its_field_limit_to_the_constraints() {
         // 0.4 V/um = 0.4e6 V/m; the piezo itself has none
@@ -239,12 +247,7 @@ mod tests {
         let text = with_piezo(&format!("{INLINE}, max_field = \"0.5 V/um\" }}"), "");
         let p = Problem::from_toml(&text, "t").expect("valid");
         // 0.5 V/um = 0.5e6 V/m, in both the piezo and the constraint it sets
-        assert!(
-            p.model
-                .piezo
-                .max_field
-                .is_some_and(|f| (f - 0.5e6).abs() < 1e-6)
-        );
+        assert!(own_limit_is(&p, 0.5e6));
         assert!((p.constraints.max_field - 0.5e6).abs() < 1e-6);
         assert!(!p.constraints.max_field_given);
         let e = Problem::from_toml(&with_piezo(&format!("{INLINE} }}"), ""), "t")
@@ -258,12 +261,7 @@ mod tests {
     fn the_library_piezo_keeps_its_own_limit() {
         // docs: PZT-5A's bipolar limit is 0.5 V/um (materials.rs)
         let p = Problem::from_toml(&with_piezo("\"PZT-5A\"", ""), "t").expect("valid");
-        assert!(
-            p.model
-                .piezo
-                .max_field
-                .is_some_and(|f| (f - 0.5e6).abs() < 1e-6)
-        );
+        assert!(own_limit_is(&p, 0.5e6));
         assert!((p.constraints.max_field - 0.5e6).abs() < 1e-6);
     }
 }

@@ -28,22 +28,24 @@ impl Reader<'_> {
     ) -> Result<Constraints, ProblemError> {
         let c = raw.map(|r| r.get_ref());
         let item = |pick: fn(&RawConstraints) -> &Option<Item>| c.and_then(|c| pick(c).as_ref());
-        let friction_margin = self
-            .pure_number(
-                item(|c| &c.friction_margin),
-                "constraints.friction_margin",
-                |x| x >= MIN_FRICTION_MARGIN,
-                &format!("must be at least {MIN_FRICTION_MARGIN} (mu_max >= margin*mu; below 1 the robot would not move)"),
-            )?
-            .unwrap_or(MIN_FRICTION_MARGIN);
-        let min_frequency_ratio = self
-            .pure_number(
-                item(|c| &c.min_frequency_ratio),
-                "constraints.min_frequency_ratio",
-                |x| x >= MIN_FREQUENCY_RATIO,
-                &format!("must be at least {MIN_FREQUENCY_RATIO} (below 2 eq. 34's stick condition fails)"),
-            )?
-            .unwrap_or(MIN_FREQUENCY_RATIO);
+        // a lower limit that is also the default
+        let at_least = |pick, key, least: f64, why: &str| -> Result<f64, ProblemError> {
+            let rule = format!("must be at least {least} ({why})");
+            let x = self.pure_number(item(pick), key, |x| x >= least, &rule)?;
+            Ok(x.unwrap_or(least))
+        };
+        let friction_margin = at_least(
+            |c| &c.friction_margin,
+            "constraints.friction_margin",
+            MIN_FRICTION_MARGIN,
+            "mu_max >= margin*mu; below 1 the robot would not move",
+        )?;
+        let min_frequency_ratio = at_least(
+            |c| &c.min_frequency_ratio,
+            "constraints.min_frequency_ratio",
+            MIN_FREQUENCY_RATIO,
+            "below 2 eq. 34's stick condition fails",
+        )?;
         let max_frequency_ratio = self.pure_number(
             item(|c| &c.max_frequency_ratio),
             "constraints.max_frequency_ratio",
