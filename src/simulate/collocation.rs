@@ -8,7 +8,8 @@
 //! computed once per step length from the exponential of `A` augmented by the generator of
 //! the monomials. The `u_j` solve `u_j = fhat N(w(s_j h))` by fixed-point iteration (the
 //! friction's pull on the modes is a few per cent of the elastic forces, so it contracts
-//! fast). The fast leg modes are in `e^{A t}` exactly; only the friction's time history is
+//! fast) to a tolerance on what the `u_j` move: the node states and the error estimate.
+//! The fast leg modes are in `e^{A t}` exactly; only the friction's time history is
 //! approximated. The error estimate is the defect `fhat N - u` at an extra node `s*`
 //! times the endpoint's response to the interpolation error `omega(s)/omega(s*)`,
 //! `omega = prod (s - s_j)`. Between the nodes the state is the Hermite interpolant of the
@@ -70,6 +71,21 @@ fn error_response(s: &[f64; NODES], p: &DMatrix<f64>) -> DVector<f64> {
     z
 }
 
+/// By component, the most a node state (`w`, by node and component) moves when every
+/// friction value moves by one, `sum_j |W_ij|`, or the error estimate's numerator does:
+/// the defect `fhat N - sum_j l_j(s*) u_j` moves by at most `1 + sum_j |l_j(s*)|` (the
+/// first term by less than one, the iteration contracting), times `|z|`.
+fn sensitivity(w: &[[f64; NODES]], z: &DVector<f64>, check_basis: &[f64; NODES]) -> Vec<f64> {
+    let n = z.len();
+    let lebesgue = 1.0 + check_basis.iter().map(|l| l.abs()).sum::<f64>();
+    let mut out: Vec<f64> = z.iter().map(|z| lebesgue * z.abs()).collect();
+    for (k, row) in w.iter().enumerate() {
+        let moved: f64 = row.iter().map(|x| x.abs()).sum();
+        out[k % n] = out[k % n].max(moved);
+    }
+    out
+}
+
 /// The precomputed maps of one step length.
 #[derive(Debug, Clone)]
 pub(super) struct Collocation {
@@ -88,6 +104,9 @@ pub(super) struct Collocation {
     check_basis: [f64; NODES],
     /// The endpoint's response to the forcing `omega(s)/omega(s*)`.
     z: DVector<f64>,
+    /// By component of the state, the most that the node states or the error estimate's
+    /// numerator `defect z` move when each friction value moves by one.
+    sensitivity: Vec<f64>,
     /// `l_j'(s_i)`, per unit of `s`.
     derivative: [[f64; NODES]; NODES],
     /// `l_j(1 + s_i)`: the previous step's friction polynomial at this step's nodes.
@@ -169,10 +188,12 @@ impl Collocation {
                     .sum()
             })
         });
-        let w = w
+        let w: Vec<[f64; NODES]> = w
             .iter()
             .flat_map(|row: &Vec<DVector<f64>>| (0..n).map(|c| std::array::from_fn(|j| row[j][c])))
             .collect();
+        let check_basis = lagrange(&s, CHECK);
+        let sensitivity = sensitivity(&w, &z, &check_basis);
         Collocation {
             h,
             s,
@@ -180,9 +201,10 @@ impl Collocation {
             w,
             size: n,
             reduced,
-            check_basis: lagrange(&s, CHECK),
+            check_basis,
             extrapolation: s.map(|si| lagrange(&s, 1.0 + si)),
             z,
+            sensitivity,
             derivative,
             a: a.row_iter()
                 .map(|row| {
@@ -242,15 +264,15 @@ impl Collocation {
     }
 
     /// The fixed point `u_i = fhat N(w(s_i h))` at the nodes `1..=m` from the first guess
-    /// `u` (with the normal force `normals` there), to `tol` of `u_scale`; `base` the nodes' states
-    /// without friction, flat. `None` where the normal force is not defined or the iteration
-    /// does not settle.
+    /// `u` (with the normal force `normals` there), to `u_tol` in each `u_i`, N; `base` the
+    /// nodes' states without friction, flat. `None` where the normal force is not defined
+    /// or the iteration does not settle.
     fn settle(
         &self,
         base: &[f64],
         (fhat, normal): (f64, NormalForce),
         (u, normals): (&mut [f64; NODES], &mut [f64; NODES]),
-        (tol, u_scale): (f64, f64),
+        u_tol: f64,
     ) -> Option<()> {
         let size = self.size;
         let base_of = |i: usize| &base[i * size..(i + 1) * size];
@@ -273,9 +295,9 @@ impl Collocation {
             // iterations); a first sweep that hardly moves stops at once
             let theta = change / last_change;
             let settled = if iteration > 1 && theta < 1.0 {
-                theta / (1.0 - theta) * change <= tol * u_scale
+                theta / (1.0 - theta) * change <= u_tol
             } else {
-                change <= FIRST_SWEEP_SETTLED * tol * u_scale
+                change <= FIRST_SWEEP_SETTLED * u_tol
             };
             if settled {
                 return Some(());
@@ -290,17 +312,17 @@ impl Collocation {
 
     /// One step from `w0` with the friction `u = fhat N`: `normal(x, t)` is `N` at the
     /// reduced state `x` and the last component `t` of the state (NaN where it cannot be
-    /// solved for); `scale` the state's scale and `tol` the fixed point's tolerance
-    /// relative to `u_scale`; `previous` the friction at the nodes of the step of this
-    /// length that ended at `w0`, if one did (its polynomial extrapolated is the first
-    /// guess). `None` if the normal force is not defined on the way or the iteration does
+    /// solved for); `scale` the state's scale and `tol` the fixed point's tolerance on the
+    /// node states and the error estimate, in units of `scale`; `previous` the friction at
+    /// the nodes of the step of this length that ended at `w0`, if one did (its polynomial
+    /// extrapolated is the first guess). `None` if the normal force is not defined on the way or the iteration does
     /// not settle.
     pub fn step(
         &self,
         w0: &DVector<f64>,
         (fhat, previous): (f64, Option<&[f64; NODES]>),
         normal: NormalForce,
-        (scale, u_scale, tol): (&DVector<f64>, f64, f64),
+        (scale, tol): (&DVector<f64>, f64),
     ) -> Option<Trial> {
         let size = w0.len();
         let last = size - 1;
@@ -319,12 +341,16 @@ impl Collocation {
                 *ui = basis.iter().zip(previous).map(|(l, p)| l * p).sum();
             }
         }
-        self.settle(
-            &base,
-            (fhat, normal),
-            (&mut u, &mut normals),
-            (tol, u_scale),
-        )?;
+        // the friction's tolerance: what moves no component of a node state or of the
+        // error estimate by more than `tol` of its scale
+        let moved = self
+            .sensitivity
+            .iter()
+            .zip(scale.iter())
+            .map(|(m, s)| m / s)
+            .fold(0.0, f64::max);
+        let u_tol = tol / moved.max(f64::MIN_POSITIVE);
+        self.settle(&base, (fhat, normal), (&mut u, &mut normals), u_tol)?;
         let mut states = vec![0.0; NODES * size];
         states[..size].copy_from_slice(w0.as_slice());
         for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
@@ -370,7 +396,7 @@ mod tests {
             let col = Collocation::new(&a, &b, h, 2);
             let f = |x: &[f64], _: f64| c[0] * x[0] + c[1] * x[1];
             let trial = col
-                .step(&w0, (1.0, None), &f, (&scale, 1.0, 1e-15))
+                .step(&w0, (1.0, None), &f, (&scale, 1e-15))
                 .expect("step");
             let exact = (&full * h).exp() * &w0;
             let dense = Dense::new(&col, &trial);

@@ -90,7 +90,6 @@ impl Simulator {
         w0: &DVector<f64>,
     ) -> Result<(Arc<Collocation>, Trial), SimulationError> {
         let tol = self.settings.vertical_tolerance;
-        let u_scale = (fhat.abs() * self.dynamics.weight).max(f64::MIN_POSITIVE);
         // each component's scale, or its size at the start if larger (a motion far from
         // the drive's, as without drive)
         let scale = self.slip_scale.zip_map(w0, |s, w| s.max(w.abs()));
@@ -104,9 +103,10 @@ impl Simulator {
                 .as_ref()
                 .filter(|p| p.follows(level, half, fhat, w0))
                 .map(|p| &p.friction);
-            // the fixed point settles far below what the test for a longer step resolves
+            // the fixed point moves the state far below what the test for a longer step
+            // resolves
             let settle = 0.1 * tol / 2f64.powi(DEGREE as i32 + 2);
-            let trial = c.step(w0, (fhat, guess), &normal, (&scale, u_scale, settle));
+            let trial = c.step(w0, (fhat, guess), &normal, (&scale, settle));
             match trial {
                 Some(t) if t.error <= tol || level >= MAX_SLIP_HALVINGS => {
                     // the error goes as h^(m+2): a doubled step would still be within
