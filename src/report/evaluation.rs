@@ -4,9 +4,10 @@ use serde_json::{Value, json};
 
 use super::columns::{Column, all_of};
 use super::numbers::{decimals, si, si_digits};
+use super::study::design_columns;
 use super::study::validation_columns;
 use crate::constraints::ConstraintValue;
-use crate::evaluate::{DesignReport, Evaluation, PerformanceReport};
+use crate::evaluate::{Evaluation, PerformanceReport};
 use crate::units::Dimension;
 use crate::verdict::Validation;
 
@@ -120,39 +121,45 @@ pub fn evaluation_json(e: &Evaluation) -> Value {
     })
 }
 
+/// The formula's figures of a design: name, SI unit, value; each written once for every CSV.
+type Figure = (&'static str, &'static str, fn(&PerformanceReport) -> f64);
+const FIGURES: [Figure; 13] = [
+    ("speed", "m/s", |p| p.speed),
+    ("step_length", "m", |p| p.step_length),
+    ("mu_max", "1", |p| p.mu_max),
+    ("natural_frequency", "Hz", |p| p.natural_frequency),
+    ("frequency_ratio", "1", |p| p.frequency_ratio),
+    ("zeta", "1", |p| p.zeta),
+    ("alpha_f", "1", |p| p.alpha_f),
+    ("theta", "m/s", |p| p.theta),
+    ("tip_deflection", "m", |p| p.tip_deflection),
+    ("tip_deflection_half_period", "m", |p| {
+        p.tip_deflection_half_period
+    }),
+    ("total_mass", "kg", |p| p.total_mass),
+    ("leg_mass", "kg", |p| p.leg_mass),
+    ("electric_field", "V/m", |p| p.electric_field),
+];
+
+/// The columns of the formula's figures named in `names`, in that order (every figure when
+/// `names` is empty).
+pub fn figure_columns<'a>(names: &[&str]) -> Vec<Column<'a, PerformanceReport>> {
+    let picked = |&(name, _, _): &&Figure| names.is_empty() || names.contains(name);
+    let mut figures: Vec<&Figure> = FIGURES.iter().filter(picked).collect();
+    if !names.is_empty() {
+        figures.sort_by_key(|f| names.iter().position(|n| *n == f.0));
+    }
+    figures
+        .into_iter()
+        .map(|&(name, unit, value)| Column::number(name, unit, value))
+        .collect()
+}
+
 /// One design's CSV columns (SI): the design, the formula's figures, and each of `e`'s
 /// constraints' value, limit and whether it is met.
 pub fn evaluation_columns<'a>(e: &Evaluation) -> Vec<Column<'a, Evaluation>> {
-    let design = |name: &'static str, unit, f: fn(&DesignReport) -> f64| {
-        Column::number(name, unit, move |e: &Evaluation| f(&e.design))
-    };
-    let figure = |name: &'static str, unit, f: fn(&PerformanceReport) -> f64| {
-        Column::number(name, unit, move |e: &Evaluation| f(&e.performance))
-    };
-    let mut columns = vec![
-        design("piezo_thickness", "m", |d| d.piezo_thickness),
-        design("metal_thickness", "m", |d| d.metal_thickness),
-        design("leg_length", "m", |d| d.leg_length),
-        design("leg_width", "m", |d| d.leg_width),
-        design("body_mass", "kg", |d| d.body_mass),
-        design("voltage", "V", |d| d.voltage),
-        design("frequency", "Hz", |d| d.frequency),
-        figure("speed", "m/s", |p| p.speed),
-        figure("step_length", "m", |p| p.step_length),
-        figure("mu_max", "1", |p| p.mu_max),
-        figure("natural_frequency", "Hz", |p| p.natural_frequency),
-        figure("frequency_ratio", "1", |p| p.frequency_ratio),
-        figure("zeta", "1", |p| p.zeta),
-        figure("alpha_f", "1", |p| p.alpha_f),
-        figure("theta", "m/s", |p| p.theta),
-        figure("tip_deflection", "m", |p| p.tip_deflection),
-        figure("tip_deflection_half_period", "m", |p| {
-            p.tip_deflection_half_period
-        }),
-        figure("total_mass", "kg", |p| p.total_mass),
-        figure("leg_mass", "kg", |p| p.leg_mass),
-        figure("electric_field", "V/m", |p| p.electric_field),
-    ];
+    let mut columns = all_of(design_columns(), |e: &Evaluation| &e.design);
+    columns.extend(all_of(figure_columns(&[]), |e: &Evaluation| &e.performance));
     for (i, c) in e.constraints.iter().enumerate() {
         let (name, unit) = (c.kind.name(), c.kind.dimension().si_unit());
         columns.extend([

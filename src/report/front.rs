@@ -3,9 +3,10 @@
 use serde_json::{Value, json};
 
 use super::columns::{Column, all_of};
-use super::study::{answer_columns, answer_json, verdict_cell};
+use super::evaluation::figure_columns;
+use super::study::{answer_columns, answer_json, design_columns, verdict_cell};
 use super::{plot, si};
-use crate::evaluate::{DesignReport, PerformanceReport};
+use crate::evaluate::PerformanceReport;
 use crate::pareto::{FrontPoint, FrontRow, StudiedFront};
 use crate::problem::{Problem, SpeedModel};
 use crate::verdict::Verdict;
@@ -30,41 +31,35 @@ fn row_json(r: &FrontRow) -> Value {
     j
 }
 
+/// A row's formula figures.
+fn performance(r: &FrontRow) -> &PerformanceReport {
+    &r.answer.evaluation.performance
+}
+
 /// `pareto --csv`: the target, the model's speed, the design and the formula's figures, then
 /// the answer's columns.
 pub fn front_columns<'a>() -> Vec<Column<'a, FrontRow>> {
-    let design = |name: &'static str, unit, f: fn(&DesignReport) -> f64| {
-        Column::number(name, unit, move |r: &FrontRow| {
-            f(&r.answer.evaluation.design)
-        })
-    };
-    let figure = |name: &'static str, unit, f: fn(&PerformanceReport) -> f64| {
-        Column::number(name, unit, move |r: &FrontRow| {
-            f(&r.answer.evaluation.performance)
-        })
-    };
     let mut columns = vec![
         Column::number("tau", "1", |r: &FrontRow| r.tau),
         Column::number("speed", "m/s", |r: &FrontRow| r.answer.speed()),
-        figure("mu_max", "1", |q| q.mu_max),
-        design("piezo_thickness", "m", |d| d.piezo_thickness),
-        design("metal_thickness", "m", |d| d.metal_thickness),
-        design("leg_length", "m", |d| d.leg_length),
-        design("leg_width", "m", |d| d.leg_width),
-        design("body_mass", "kg", |d| d.body_mass),
-        design("voltage", "V", |d| d.voltage),
-        design("frequency", "Hz", |d| d.frequency),
-        figure("step_length", "m", |q| q.step_length),
-        figure("natural_frequency", "Hz", |q| q.natural_frequency),
-        figure("frequency_ratio", "1", |q| q.frequency_ratio),
-        figure("zeta", "1", |q| q.zeta),
-        figure("alpha_f", "1", |q| q.alpha_f),
-        figure("theta", "m/s", |q| q.theta),
-        figure("tip_deflection", "m", |q| q.tip_deflection),
-        figure("total_mass", "kg", |q| q.total_mass),
-        figure("leg_mass", "kg", |q| q.leg_mass),
-        figure("electric_field", "V/m", |q| q.electric_field),
     ];
+    columns.extend(all_of(figure_columns(&["mu_max"]), performance));
+    columns.extend(all_of(design_columns(), |r: &FrontRow| {
+        &r.answer.evaluation.design
+    }));
+    let figures = [
+        "step_length",
+        "natural_frequency",
+        "frequency_ratio",
+        "zeta",
+        "alpha_f",
+        "theta",
+        "tip_deflection",
+        "total_mass",
+        "leg_mass",
+        "electric_field",
+    ];
+    columns.extend(all_of(figure_columns(&figures), performance));
     columns.extend(all_of(answer_columns(), |r: &FrontRow| &r.answer));
     columns
 }

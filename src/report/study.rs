@@ -6,6 +6,7 @@ use serde_json::{Value, json};
 use super::columns::Column;
 use super::walk::{simulated_json, validation_json};
 use crate::evaluate::DesignReport;
+use crate::model::Variable;
 use crate::optimize::Status;
 use crate::study::Answer;
 use crate::verdict::{Validation, Verdict};
@@ -94,15 +95,27 @@ pub fn status_cell(a: &Answer) -> &'static str {
     a.status.map_or("evaluated", Status::name)
 }
 
+/// A design variable's CSV column: its key, its SI unit, its value.
+fn variable_column<'a>(v: Variable) -> Column<'a, DesignReport> {
+    Column::number(v.key(), v.dimension().si_unit(), move |d: &DesignReport| {
+        d.get(v)
+    })
+}
+
 /// The leg's design variables in the order every study's CSV lists them: `h_p`, `h_m`, `L`,
 /// `w`, `V0`, `f`, SI.
 pub fn leg_columns<'a>() -> Vec<Column<'a, DesignReport>> {
-    vec![
-        Column::number("piezo_thickness", "m", |d: &DesignReport| d.piezo_thickness),
-        Column::number("metal_thickness", "m", |d: &DesignReport| d.metal_thickness),
-        Column::number("leg_length", "m", |d: &DesignReport| d.leg_length),
-        Column::number("leg_width", "m", |d: &DesignReport| d.leg_width),
-        Column::number("voltage", "V", |d: &DesignReport| d.voltage),
-        Column::number("frequency", "Hz", |d: &DesignReport| d.frequency),
-    ]
+    Variable::ALL
+        .into_iter()
+        .filter(|&v| v != Variable::BodyMass)
+        .map(variable_column)
+        .collect()
+}
+
+/// The whole design in the order a design's own CSV lists it: the leg's dimensions, the
+/// body mass, then the drive.
+pub fn design_columns<'a>() -> Vec<Column<'a, DesignReport>> {
+    let mut columns = leg_columns();
+    columns.insert(4, variable_column(Variable::BodyMass));
+    columns
 }
