@@ -17,6 +17,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::problem::limits::MAX_MODES;
+
 /// Degree `m` of the friction's polynomial on a step (`m + 1` nodes).
 pub const DEGREE: usize = 8;
 const NODES: usize = DEGREE + 1;
@@ -258,9 +260,11 @@ impl Collocation {
 
     /// The rates `A w + b u` at the nodes of a trial, flat by node.
     pub fn rates(&self, t: &Trial) -> Vec<f64> {
-        (0..NODES)
-            .flat_map(|i| (0..self.size).map(move |k| self.node_rate(t, i, k)))
-            .collect()
+        let mut out = Vec::with_capacity(NODES * self.size);
+        for (w, &u) in t.states.chunks_exact(self.size).zip(&t.friction) {
+            out.extend((0..self.size).map(|k| self.rate_component(w, u, k)));
+        }
+        out
     }
 
     /// The fixed point `u_i = fhat N(w(s_i h))` at the nodes `1..=m` from the first guess
@@ -276,14 +280,15 @@ impl Collocation {
     ) -> Option<()> {
         let size = self.size;
         let base_of = |i: usize| &base[i * size..(i + 1) * size];
-        let mut x = vec![0.0; self.reduced];
+        let mut scratch = [0.0; 2 * MAX_MODES];
+        let x = &mut scratch[..self.reduced];
         let mut last_change = f64::INFINITY;
         for iteration in 1.. {
             let mut change = 0.0f64;
             // Gauss-Seidel: each node sees the friction already updated at the earlier ones
             for i in 1..NODES {
-                self.node_state(base_of(i - 1), i - 1, u, &mut x);
-                normals[i] = normal(&x, base_of(i - 1)[size - 1]);
+                self.node_state(base_of(i - 1), i - 1, u, x);
+                normals[i] = normal(x, base_of(i - 1)[size - 1]);
                 change = change.max((fhat * normals[i] - u[i]).abs());
                 u[i] = fhat * normals[i];
             }
@@ -332,7 +337,8 @@ impl Collocation {
             e.mul_to(w0, &mut nalgebra::DVectorViewMut::from_slice(out, size));
         }
         let base_of = |i: usize| &base[i * size..(i + 1) * size];
-        let mut x = vec![0.0; self.reduced];
+        let mut scratch = [0.0; 2 * MAX_MODES];
+        let x = &mut scratch[..self.reduced];
         let n0 = normal(&w0.as_slice()[..self.reduced], w0[last]);
         let mut normals = [n0; NODES];
         let mut u = [fhat * n0; NODES];
@@ -356,9 +362,9 @@ impl Collocation {
         for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
             self.node_state(base_of(i - 1), i - 1, &u, out);
         }
-        self.node_state(base_of(DEGREE), DEGREE, &u, &mut x);
+        self.node_state(base_of(DEGREE), DEGREE, &u, x);
         let interpolated: f64 = (0..NODES).map(|j| self.check_basis[j] * u[j]).sum();
-        let defect = fhat * normal(&x, base_of(DEGREE)[last]) - interpolated;
+        let defect = fhat * normal(x, base_of(DEGREE)[last]) - interpolated;
         let error = self
             .z
             .iter()
