@@ -19,6 +19,9 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::problem::limits::MAX_MODES;
 
+/// The augmented state's size at most (`LegDynamics::size` of the most modes).
+const MAX_SIZE: usize = 2 * MAX_MODES + 4;
+
 /// Degree `m` of the friction's polynomial on a step (`m + 1` nodes).
 pub const DEGREE: usize = 8;
 const NODES: usize = DEGREE + 1;
@@ -99,6 +102,9 @@ pub(super) struct Collocation {
     /// `W_ij` for the nodes `1..=m` and the check node, by node and component of the
     /// state, each over the basis polynomials `j = 0..=m`.
     w: Vec<[f64; NODES]>,
+    /// The same for the first `reduced` components, by node, basis polynomial and
+    /// component (a reduced node state is a sum of columns).
+    w_reduced: Vec<f64>,
     /// The state's size and how many of its first components the friction depends on.
     size: usize,
     reduced: usize,
@@ -194,6 +200,12 @@ impl Collocation {
             .iter()
             .flat_map(|row: &Vec<DVector<f64>>| (0..n).map(|c| std::array::from_fn(|j| row[j][c])))
             .collect();
+        let w_reduced = w
+            .chunks_exact(n)
+            .flat_map(|node| {
+                (0..NODES).flat_map(move |j| node[..reduced].iter().map(move |c| c[j]))
+            })
+            .collect();
         let check_basis = lagrange(&s, CHECK);
         let sensitivity = sensitivity(&w, &z, &check_basis);
         Collocation {
@@ -201,6 +213,7 @@ impl Collocation {
             s,
             e,
             w,
+            w_reduced,
             size: n,
             reduced,
             check_basis,
@@ -247,6 +260,36 @@ impl Collocation {
         }
     }
 
+    /// The first `reduced` components of node `i`'s state into `out`: as
+    /// [`Self::node_state`], each component summed in the same order, by columns of a
+    /// length known to the compiler for the common sizes (unrolled and paired).
+    fn reduced_state(&self, base: &[f64], i: usize, u: &[f64; NODES], out: &mut [f64]) {
+        match self.reduced {
+            2 => self.reduced_state_of::<2>(base, i, u, out),
+            4 => self.reduced_state_of::<4>(base, i, u, out),
+            6 => self.reduced_state_of::<6>(base, i, u, out),
+            8 => self.reduced_state_of::<8>(base, i, u, out),
+            _ => self.node_state(base, i, u, out),
+        }
+    }
+
+    fn reduced_state_of<const L: usize>(
+        &self,
+        base: &[f64],
+        i: usize,
+        u: &[f64; NODES],
+        out: &mut [f64],
+    ) {
+        let mut sum: [f64; L] = std::array::from_fn(|r| base[r]);
+        let block = &self.w_reduced[i * NODES * L..(i + 1) * NODES * L];
+        for (column, &uj) in block.chunks_exact(L).zip(u) {
+            for r in 0..L {
+                sum[r] += column[r] * uj;
+            }
+        }
+        out[..L].copy_from_slice(&sum);
+    }
+
     /// Component `k` of the rate `A w + b u`.
     fn rate_component(&self, w: &[f64], u: f64, k: usize) -> f64 {
         self.a[k].iter().map(|&(j, a)| a * w[j]).sum::<f64>() + self.b[k] * u
@@ -287,7 +330,7 @@ impl Collocation {
             let mut change = 0.0f64;
             // Gauss-Seidel: each node sees the friction already updated at the earlier ones
             for i in 1..NODES {
-                self.node_state(base_of(i - 1), i - 1, u, x);
+                self.reduced_state(base_of(i - 1), i - 1, u, x);
                 normals[i] = normal(x, base_of(i - 1)[size - 1]);
                 change = change.max((fhat * normals[i] - u[i]).abs());
                 u[i] = fhat * normals[i];
@@ -332,7 +375,8 @@ impl Collocation {
         let size = w0.len();
         let last = size - 1;
         // e^{A s_i h} w0 for the nodes 1..=m and the check node, flat
-        let mut base = vec![0.0; NODES * size];
+        let mut space = [0.0; NODES * MAX_SIZE];
+        let base = &mut space[..NODES * size];
         for (e, out) in self.e.iter().zip(base.chunks_exact_mut(size)) {
             e.mul_to(w0, &mut nalgebra::DVectorViewMut::from_slice(out, size));
         }
@@ -356,13 +400,13 @@ impl Collocation {
             .map(|(m, s)| m / s)
             .fold(0.0, f64::max);
         let u_tol = tol / moved.max(f64::MIN_POSITIVE);
-        self.settle(&base, (fhat, normal), (&mut u, &mut normals), u_tol)?;
+        self.settle(base, (fhat, normal), (&mut u, &mut normals), u_tol)?;
         let mut states = vec![0.0; NODES * size];
         states[..size].copy_from_slice(w0.as_slice());
         for (i, out) in states.chunks_exact_mut(size).enumerate().skip(1) {
             self.node_state(base_of(i - 1), i - 1, &u, out);
         }
-        self.node_state(base_of(DEGREE), DEGREE, &u, x);
+        self.reduced_state(base_of(DEGREE), DEGREE, &u, x);
         let interpolated: f64 = (0..NODES).map(|j| self.check_basis[j] * u[j]).sum();
         let defect = fhat * normal(x, base_of(DEGREE)[last]) - interpolated;
         let error = self
