@@ -5,6 +5,8 @@
 //! certifies it with multipliers recomputed from the model ([`kkt`]).
 
 pub mod active;
+pub mod dual;
+pub mod elastic;
 pub mod kkt;
 pub mod multistart;
 pub mod nlp;

@@ -13,6 +13,9 @@ use clarabel::solver::{
 };
 use nalgebra::{DMatrix, DVector};
 
+use super::active::ActiveSet;
+use super::dual::{self, DualEnd};
+
 /// One QP sub-problem.
 #[derive(Debug, Clone)]
 pub struct QpStep<'a> {
@@ -155,11 +158,30 @@ fn outcome(status: SolverStatus, x: &[f64], z: &[f64]) -> Result<Outcome, QpErro
 
 impl QpStep<'_> {
     /// Solves the sub-problem; falls back to the elastic form with penalty `elastic_penalty`
-    /// when the linearisation is inconsistent within the step limits.
+    /// when the linearisation is inconsistent within the step limits. The dual active-set
+    /// method ([`dual`]) solves it first; Clarabel solves it where that method fails, and
+    /// solves every elastic form.
     pub fn solve(&self, elastic_penalty: f64) -> Result<QpSolution, QpError> {
+        let (a, b) = self.rows();
+        match dual::solve(self.hessian, self.gradient, &a, &b) {
+            DualEnd::Solved(held) => {
+                if let Some(s) = self.solve_near(&self.held_set(&held)) {
+                    return Ok(s);
+                }
+            }
+            DualEnd::Infeasible => return self.solve_elastic(&a, &b, elastic_penalty),
+            DualEnd::Failed => {}
+        }
+        if let Outcome::Solved(x, z) = solve(self.hessian, self.gradient.as_slice(), &a, &b)? {
+            return Ok(self.unpack(&x, &z, false, 1));
+        }
+        self.solve_elastic(&a, &b, elastic_penalty)
+    }
+
+    /// The QP's rows `a z <= b`: `-J d <= g` (m), `d <= hi` (n), `-d <= -lo` (n).
+    pub(super) fn rows(&self) -> (DMatrix<f64>, Vec<f64>) {
         let n = self.gradient.len();
         let m = self.slacks.len();
-        // rows: -J d <= g (m), d <= hi (n), -d <= -lo (n)
         let mut a = DMatrix::zeros(m + 2 * n, n);
         let mut b = vec![0.0; m + 2 * n];
         for i in 0..m {
@@ -174,18 +196,47 @@ impl QpStep<'_> {
             a[(m + n + j, j)] = -1.0;
             b[m + n + j] = -self.step_lower[j];
         }
-        if let Outcome::Solved(x, z) = solve(self.hessian, self.gradient.as_slice(), &a, &b)? {
-            return Ok(self.unpack(&x, &z, false, 1));
+        (a, b)
+    }
+
+    /// The active set of the rows (of [`rows`](Self::rows)) in `held`.
+    pub(super) fn held_set(&self, held: &[usize]) -> ActiveSet {
+        let n = self.gradient.len();
+        let m = self.slacks.len();
+        let pick = |from: usize, to: usize| -> Vec<usize> {
+            let mut v: Vec<usize> = held
+                .iter()
+                .filter(|&&i| (from..to).contains(&i))
+                .map(|&i| i - from)
+                .collect();
+            v.sort_unstable();
+            v
+        };
+        ActiveSet {
+            constraints: pick(0, m),
+            at_lower: pick(m + n, m + 2 * n),
+            at_upper: pick(m, m + n),
         }
-        // Elastic: variables (d, t); -J d - t <= g, -t <= 0, the step limits.
+    }
+
+    /// The elastic form (variables `(d, t)`; `-J d - t <= g`, `-t <= 0`, the step limits,
+    /// the penalty `elastic_penalty * sum t`), by Clarabel.
+    pub(super) fn solve_elastic_by_clarabel(
+        &self,
+        a: &DMatrix<f64>,
+        b: &[f64],
+        elastic_penalty: f64,
+    ) -> Result<QpSolution, QpError> {
+        let n = self.gradient.len();
+        let m = self.slacks.len();
         let mut p = DMatrix::zeros(n + m, n + m);
         p.view_mut((0, 0), (n, n)).copy_from(self.hessian);
         let mut q = vec![elastic_penalty; n + m];
         q[..n].copy_from_slice(self.gradient.as_slice());
         let mut ae = DMatrix::zeros(2 * m + 2 * n, n + m);
         let mut be = vec![0.0; 2 * m + 2 * n];
-        ae.view_mut((0, 0), (m + 2 * n, n)).copy_from(&a);
-        be[..m + 2 * n].copy_from_slice(&b);
+        ae.view_mut((0, 0), (m + 2 * n, n)).copy_from(a);
+        be[..m + 2 * n].copy_from_slice(b);
         for i in 0..m {
             ae[(i, n + i)] = -1.0;
             ae[(m + 2 * n + i, n + i)] = -1.0;
@@ -197,7 +248,7 @@ impl QpStep<'_> {
         }
     }
 
-    fn unpack(&self, x: &[f64], z: &[f64], elastic: bool, qps: usize) -> QpSolution {
+    pub(super) fn unpack(&self, x: &[f64], z: &[f64], elastic: bool, qps: usize) -> QpSolution {
         let n = self.gradient.len();
         let m = self.slacks.len();
         QpSolution {

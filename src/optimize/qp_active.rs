@@ -153,7 +153,11 @@ impl QpStep<'_> {
         for (c, &w) in working.iter().enumerate() {
             rhs[k + c] = self.slacks[w] + jd[w];
         }
-        let z = kkt.lu().solve(&rhs)?;
+        // One step of iterative refinement: partial pivoting on a Hessian much larger than
+        // the constraint rows leaves those rows' residuals far above the acceptance test.
+        let lu = kkt.clone().lu();
+        let mut z = lu.solve(&rhs)?;
+        z += lu.solve(&(&rhs - &kkt * &z))?;
         if !z.iter().all(|v| v.is_finite()) {
             return None;
         }
