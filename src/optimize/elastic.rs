@@ -77,18 +77,18 @@ impl QpStep<'_> {
         let form = ElasticForm::new(self, penalty);
         let exact = form.step(&form.hessian, self.slacks);
         let (ae, be) = exact.rows();
-        if let DualEnd::Solved(held) = dual::solve(&form.regularised, &form.gradient, &ae, &be) {
-            if let Some(s) = exact.solve_near(&exact.held_set(&held)) {
-                let n = self.gradient.len();
-                let (ml, mu) = &s.bound_multipliers;
-                return Ok(QpSolution {
-                    step: s.step.rows(0, n).into_owned(),
-                    multipliers: s.multipliers,
-                    bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
-                    elastic: true,
-                    qps: 2,
-                });
-            }
+        if let DualEnd::Solved(held) = dual::solve(&form.regularised, &form.gradient, &ae, &be)
+            && let Some(s) = exact.solve_near(&exact.held_set(&held))
+        {
+            let n = self.gradient.len();
+            let (ml, mu) = &s.bound_multipliers;
+            return Ok(QpSolution {
+                step: s.step.rows(0, n).into_owned(),
+                multipliers: s.multipliers,
+                bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
+                elastic: true,
+                qps: 2,
+            });
         }
         self.solve_elastic_by_clarabel(a, b, penalty)
     }
