@@ -6,12 +6,16 @@
 //! the point and the multipliers together so that every point it visits is the minimum
 //! over the rows it holds, with non-negative multipliers; a held row whose multiplier would
 //! turn negative on the way leaves. It ends at the QP's solution when no row is violated,
-//! or with a proof of infeasibility when a violated row cannot be reached. Each iteration
-//! is a few solves with the Cholesky factor of `G` and of the held rows' `q x q` matrix
-//! `N G^-1 N'`, formed afresh: on the SQP's QPs (at most 6 variables, about 20 rows) that
-//! costs a few thousand flops, against an interior-point solver's set-up.
+//! or with a proof of infeasibility when a violated row cannot be reached.
+//!
+//! In Goldfarb and Idnani's form the rows are `n_i'x >= -b_i` with `n_i = -a_i`. Each step
+//! needs `G^-1 n_i` for the rows involved and the held rows' matrix `N G^-1 N'`, whose
+//! entries `n_j' G^-1 n_k` are computed once per pair and kept; the `q x q` matrix is then
+//! factored afresh (`q` at most the number of variables). On the SQP's QPs (6 variables,
+//! about 20 rows; twice as many in the elastic form) a solve costs a few thousand flops,
+//! against an interior-point solver's set-up.
 
-use nalgebra::{Cholesky, DMatrix, DVector, Dyn};
+use nalgebra::{DMatrix, DVector};
 
 /// Relative size of a row's component outside the span of the held rows (in the metric of
 /// `G^-1`) below which it counts as dependent on them.
@@ -34,18 +38,10 @@ pub enum DualEnd {
 
 /// Solves `min 1/2 x'Gx + c'x  s.t.  Ax <= b` and returns the rows active at the solution.
 pub fn solve(g: &DMatrix<f64>, c: &DVector<f64>, a: &DMatrix<f64>, b: &[f64]) -> DualEnd {
-    let Some(factor) = g.clone().cholesky() else {
+    let Some(inverse) = g.clone().cholesky().map(|f| f.inverse()) else {
         return DualEnd::Failed;
     };
-    let x = -factor.solve(c);
-    let mut state = State {
-        factor,
-        a,
-        b,
-        x,
-        held: Vec::new(),
-        u: Vec::new(),
-    };
+    let mut state = State::new(inverse, c, a, b);
     let limit = 10 * (a.nrows() + a.ncols()) + 10;
     for _ in 0..limit {
         let Some(p) = state.most_violated() else {
@@ -60,14 +56,23 @@ pub fn solve(g: &DMatrix<f64>, c: &DVector<f64>, a: &DMatrix<f64>, b: &[f64]) ->
     DualEnd::Failed
 }
 
-/// The iterate: the point `x`, the held rows and their multipliers `u`.
+/// The iterate (the point `x`, the held rows and their multipliers `u`) and what is kept
+/// of the rows: `G^-1 n_i` and the products `n_j' G^-1 n_k`, each computed when first
+/// needed.
 struct State<'a> {
-    factor: Cholesky<f64, Dyn>,
-    a: &'a DMatrix<f64>,
+    inverse: DMatrix<f64>,
+    /// `A'`: row `i` of `A` as a contiguous column.
+    at: DMatrix<f64>,
     b: &'a [f64],
+    norms: Vec<f64>,
     x: DVector<f64>,
     held: Vec<usize>,
     u: Vec<f64>,
+    /// `G^-1 n_i` as column `i`, valid where `known[i]`.
+    w: DMatrix<f64>,
+    known: Vec<bool>,
+    /// `n_j' G^-1 n_k` at `j * rows + k`, `NaN` until computed.
+    products: Vec<f64>,
 }
 
 /// What adding a violated row came to.
@@ -77,18 +82,45 @@ enum Reach {
     Failed,
 }
 
-impl State<'_> {
+/// The primal direction `z = H n_p`, the dual one `r = N* n_p` (over the held rows) and
+/// `n_p' G^-1 n_p`, of Goldfarb and Idnani.
+struct Directions {
+    z: DVector<f64>,
+    r: Vec<f64>,
+    w_norm: f64,
+}
+
+impl<'a> State<'a> {
+    fn new(inverse: DMatrix<f64>, c: &DVector<f64>, a: &DMatrix<f64>, b: &'a [f64]) -> Self {
+        let rows = a.nrows();
+        let at = a.transpose();
+        State {
+            x: -(&inverse * c),
+            norms: at.column_iter().map(|r| r.norm().max(1e-300)).collect(),
+            w: DMatrix::zeros(a.ncols(), rows),
+            at,
+            known: vec![false; rows],
+            products: vec![f64::NAN; rows * rows],
+            held: Vec::new(),
+            u: Vec::new(),
+            inverse,
+            b,
+        }
+    }
+
     /// The row (not held) with the largest violation `a_i x - b_i` relative to `|a_i|`,
     /// among those violated beyond [`VIOLATED`].
     fn most_violated(&self) -> Option<usize> {
         let scale = 1.0 + self.x.amax();
         let mut worst = None;
         let mut most = 0.0;
-        for i in (0..self.a.nrows()).filter(|i| !self.held.contains(i)) {
-            let row = self.a.row(i);
-            let norm = row.norm();
-            let excess = (row.dot(&self.x.transpose()) - self.b[i]) / norm.max(1e-300);
-            if excess > VIOLATED * (scale + self.b[i].abs() / norm.max(1e-300)) && excess > most {
+        for i in 0..self.b.len() {
+            if !self.b[i].is_finite() || self.held.contains(&i) {
+                continue;
+            }
+            let excess = (self.at.column(i).dot(&self.x) - self.b[i]) / self.norms[i];
+            let tolerance = VIOLATED * (scale + self.b[i].abs() / self.norms[i]);
+            if excess > tolerance && excess > most {
                 most = excess;
                 worst = Some(i);
             }
@@ -96,19 +128,40 @@ impl State<'_> {
         worst
     }
 
+    /// Makes column `i` of `w`, `G^-1 n_i`, known.
+    fn know(&mut self, i: usize) {
+        if !self.known[i] {
+            self.w
+                .column_mut(i)
+                .gemv(-1.0, &self.inverse, &self.at.column(i), 0.0);
+            self.known[i] = true;
+        }
+    }
+
+    /// `n_j' G^-1 n_k`, computed on first use.
+    fn product(&mut self, j: usize, k: usize) -> f64 {
+        let rows = self.b.len();
+        if self.products[j * rows + k].is_nan() {
+            self.know(k);
+            let v = -self.at.column(j).dot(&self.w.column(k));
+            self.products[j * rows + k] = v;
+            self.products[k * rows + j] = v;
+        }
+        self.products[j * rows + k]
+    }
+
     /// Moves the point and multipliers until row `p` holds, dropping held rows whose
     /// multipliers reach zero on the way (at most `limit` drops).
     fn reach(&mut self, p: usize, limit: usize) -> Reach {
-        // In Goldfarb and Idnani's form `n'x >= b'`: `n = -a_p`, `b' = -b_p`.
-        let normal = -self.a.row(p).transpose();
         let mut up = 0.0;
         for _ in 0..limit {
-            let Some((z, r, w_norm)) = self.directions(&normal) else {
+            let Some(Directions { z, r, w_norm }) = self.directions(p) else {
                 return Reach::Failed;
             };
-            let curvature = z.dot(&normal);
-            let primal = (curvature > DEPENDENT * w_norm)
-                .then(|| -(normal.dot(&self.x) + self.b[p]) / curvature);
+            // `n_p = -a_p`: the row's slack in the form `n_p'x + b_p >= 0`, and `z'n_p`.
+            let slack = self.b[p] - self.at.column(p).dot(&self.x);
+            let curvature = -self.at.column(p).dot(&z);
+            let primal = (curvature > DEPENDENT * w_norm).then(|| -slack / curvature);
             let dual = self.blocking(&r);
             let t = match (primal, dual) {
                 (None, None) => return Reach::Unreachable,
@@ -117,9 +170,9 @@ impl State<'_> {
                 (None, Some((t1, _))) => t1,
             };
             if primal.is_some() {
-                self.x += &z * t;
+                self.x.axpy(t, &z, 1.0);
             }
-            for (uj, rj) in self.u.iter_mut().zip(r.iter()) {
+            for (uj, rj) in self.u.iter_mut().zip(&r) {
                 *uj -= t * rj;
             }
             up += t;
@@ -135,30 +188,43 @@ impl State<'_> {
         Reach::Failed
     }
 
-    /// The primal direction `z = H a_p` and the dual one `r = N* a_p` of Goldfarb and
-    /// Idnani, for the normal `a_p` of the row being added, with `a_p' G^-1 a_p`; `None`
-    /// if the held rows' matrix is singular.
-    fn directions(&self, normal: &DVector<f64>) -> Option<(DVector<f64>, DVector<f64>, f64)> {
-        let w = self.factor.solve(normal);
-        let w_norm = w.dot(normal);
-        let n = DMatrix::from_fn(self.held.len(), self.a.ncols(), |r, c| {
-            -self.a[(self.held[r], c)]
-        });
-        if self.held.is_empty() {
-            return Some((w, DVector::zeros(0), w_norm));
+    /// The directions for adding row `p`; `None` if the held rows' matrix is not positive
+    /// definite to working precision.
+    fn directions(&mut self, p: usize) -> Option<Directions> {
+        let held = self.held.clone();
+        let q = held.len();
+        let mut m = DMatrix::zeros(q, q);
+        let mut rhs = DVector::zeros(q);
+        for (j, &hj) in held.iter().enumerate() {
+            for (k, &hk) in held.iter().enumerate().take(j + 1) {
+                m[(j, k)] = self.product(hj, hk);
+                m[(k, j)] = m[(j, k)];
+            }
+            rhs[j] = self.product(hj, p);
         }
-        let ginv_nt = self.factor.solve(&n.transpose());
-        let m = &n * &ginv_nt;
-        let r = m.cholesky()?.solve(&(&n * &w));
-        let z = w - ginv_nt * &r;
-        Some((z, r, w_norm))
+        let r = if q == 0 {
+            rhs
+        } else {
+            m.cholesky()?.solve(&rhs)
+        };
+        self.know(p);
+        let mut z = self.w.column(p).into_owned();
+        for (j, &hj) in held.iter().enumerate() {
+            z.axpy(-r[j], &self.w.column(hj), 1.0);
+        }
+        let w_norm = self.product(p, p);
+        Some(Directions {
+            z,
+            r: r.iter().copied().collect(),
+            w_norm,
+        })
     }
 
     /// The largest dual step before a held row's multiplier reaches zero, with that row's
     /// place in the held list; `None` if no multiplier decreases.
-    fn blocking(&self, r: &DVector<f64>) -> Option<(f64, usize)> {
+    fn blocking(&self, r: &[f64]) -> Option<(f64, usize)> {
         let mut best: Option<(f64, usize)> = None;
-        for (k, (&uj, &rj)) in self.u.iter().zip(r.iter()).enumerate() {
+        for (k, (&uj, &rj)) in self.u.iter().zip(r).enumerate() {
             if rj > 0.0 {
                 let t = uj.max(0.0) / rj;
                 if best.is_none_or(|(b, _)| t < b) {
