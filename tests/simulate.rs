@@ -315,3 +315,25 @@ fn coarse_event_sampling_misses_no_excursion() {
     );
     assert!((coarse.slip_fraction - fine.slip_fraction).abs() <= 1e-9);
 }
+
+/// A run started from the state another run ended in (a warm start) on a settled orbit is
+/// on that orbit already: it settles in the fewest periods the steady test looks at
+/// (`WINDOW + MAX_ORBIT`, 28) instead of the hundreds a run from rest takes, and its speed
+/// is the same orbit's, to the settling tolerance (1e-6 of the step, here asserted to 1e-5).
+#[test]
+fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
+    use stickslip::simulate::simulate_from;
+    use stickslip::simulate::steady::{MAX_ORBIT, WINDOW};
+    let (p, d) = issue_problem(4.0);
+    let s = SimulationSettings {
+        cycles: None,
+        ..settings(3, 0.01, 0.2, 0.2)
+    };
+    let (cold, ends) = simulate_from(&p, &d, &s, None, &[]).expect("simulates");
+    assert!(cold.settled && cold.periods > 2 * (WINDOW + MAX_ORBIT), "{}", cold.periods);
+    let (warm, _) = simulate_from(&p, &d, &s, None, &ends).expect("simulates");
+    assert!(warm.settled);
+    assert_eq!(warm.periods, WINDOW + MAX_ORBIT);
+    let relative = (warm.simulated.speed - cold.simulated.speed) / cold.simulated.speed;
+    assert!(relative.abs() < 1e-5, "{relative:e}");
+}

@@ -39,7 +39,7 @@ use serde::Serialize;
 pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
 use events::PhaseSolution;
-pub use run::{frequency_scan, frequency_scan_with, simulate};
+pub use run::{frequency_scan, frequency_scan_with, simulate, simulate_from};
 pub use vertical::VerticalDynamics;
 
 use crate::model::{Design, LegModel};

@@ -4,18 +4,19 @@
 use super::report::{
     Analytic, Case, FrequencyScan, ScanPoint, Simulated, SimulationReport, VerticalFigures,
 };
-use super::{Sample, SimulationError, SimulationSettings, Simulator, steady};
+use super::{Sample, SimulationError, SimulationSettings, Simulator, State, steady};
 use crate::model::Design;
 use crate::problem::Problem;
 
-/// The periods of a run from rest, until settled or a fixed count, and the window of the
-/// last periods the steady state is judged over.
-fn from_rest(
+/// The periods of a run from rest (or from `start`), until settled or a fixed count, the
+/// window of the last periods the steady state is judged over, and the state at the end.
+fn periods_from(
     sim: &mut Simulator,
+    start: Option<&State>,
     voltage: f64,
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
-) -> Result<(Vec<super::PeriodRecord>, usize), SimulationError> {
+) -> Result<(Vec<super::PeriodRecord>, usize, State), SimulationError> {
     let (cycles, window) = match settings.cycles {
         Some(c) => (c.max(1), steady::fixed_window(c)),
         None => (settings.max_cycles.max(1), steady::WINDOW),
@@ -30,21 +31,28 @@ fn from_rest(
             steady::steady(&steps, window, settings.settle).settled
         }
     };
-    let start = sim.rest();
-    let (_, records) = sim.run_until(start, cycles, voltage, samples, &mut done)?;
-    Ok((records, window))
+    let start = match start {
+        Some(s) if s.psi.len() == sim.dynamics.modes => State {
+            p: 0.0,
+            time: 0.0,
+            ..s.clone()
+        },
+        _ => sim.rest(),
+    };
+    let (end, records) = sim.run_until(start, cycles, voltage, samples, &mut done)?;
+    Ok((records, window, end))
 }
 
-/// One run from rest with damping ratio `xi` and its figures.
+/// One run from rest (or from `start`) with damping ratio `xi` and its figures.
 fn run_case(
     problem: &Problem,
     design: &Design<f64>,
-    settings: &SimulationSettings,
-    xi: f64,
+    (settings, xi): (&SimulationSettings, f64),
+    start: Option<&State>,
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
-    let (records, window) = from_rest(&mut sim, design.voltage, settings, samples)?;
+    let (records, window, end) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
     let steps: Vec<f64> = records.iter().map(|r| r.step).collect();
     let st = steady::steady(&steps, window, settings.settle);
     let last = &records[records.len() - st.averaged..];
@@ -82,6 +90,7 @@ fn run_case(
         modes: sim.dynamics.modes,
         averaged: st.averaged,
         trace: Vec::new(),
+        end,
     })
 }
 
@@ -92,6 +101,7 @@ struct CaseRun {
     modes: usize,
     averaged: usize,
     trace: Vec<Sample>,
+    end: State,
 }
 
 /// Simulates `design` under `problem` from rest, once per damping case (the worst, the
@@ -102,14 +112,38 @@ pub fn simulate(
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<SimulationReport, SimulationError> {
+    simulate_from(problem, design, settings, samples, &[]).map(|(r, _)| r)
+}
+
+/// [`simulate`], each damping case started from its state in `starts` where given (a warm
+/// start: the state at the end of a neighbouring design's run, its time and tip position
+/// reset) instead of from rest; also returns each case's state at the end. A warm-started
+/// run can settle on another orbit than the run from rest: its figures are a search's, not a
+/// report's.
+pub fn simulate_from(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    samples: Option<&mut Vec<Sample>>,
+    starts: &[State],
+) -> Result<(SimulationReport, Vec<State>), SimulationError> {
     let keep = samples.is_some();
     let mut worst: Option<CaseRun> = None;
     let mut cases = Vec::new();
-    for xi in settings.damping_cases() {
+    let mut ends = Vec::new();
+    for (k, xi) in settings.damping_cases().into_iter().enumerate() {
         let mut trace = Vec::new();
-        let mut run = run_case(problem, design, settings, xi, keep.then_some(&mut trace))?;
+        let case = (settings, xi);
+        let mut run = run_case(
+            problem,
+            design,
+            case,
+            starts.get(k),
+            keep.then_some(&mut trace),
+        )?;
         run.trace = trace;
         cases.push(run.case);
+        ends.push(run.end.clone());
         if worst
             .as_ref()
             .is_none_or(|w| run.simulated.speed < w.simulated.speed)
@@ -123,6 +157,7 @@ pub fn simulate(
         modes,
         averaged,
         trace,
+        ..
     }) = worst
     else {
         return Err(SimulationError::NoCases);
@@ -132,7 +167,7 @@ pub fn simulate(
     }
     let perf = problem.model.evaluate(design, problem.friction);
     let analytic_speed = perf.speed();
-    Ok(SimulationReport {
+    let report = SimulationReport {
         settled: simulated.settled,
         periods: case.periods,
         averaged_periods: averaged,
@@ -148,7 +183,8 @@ pub fn simulate(
         relative_difference: (analytic_speed != 0.0)
             .then(|| (simulated.speed - analytic_speed) / analytic_speed),
         cases,
-    })
+    };
+    Ok((report, ends))
 }
 
 /// Simulates the design at `count` frequencies from `low` to `high` in parallel.

@@ -4,9 +4,13 @@
 //!    over the feasible set ([`starts`]), each simulated with the search settings (a looser
 //!    settling tolerance and fewer periods than a report).
 //! 2. **Local searches**: a compass search ([`search`]) from the best few distinct starts, in
-//!    parallel, deterministic for any thread count.
+//!    parallel, deterministic for any thread count. A study's neighbouring optimum among
+//!    them is not searched here: it is a local optimum of a problem close by, and the
+//!    refinement below moves it.
 //! 3. **Confirmation**: the candidates re-simulated with the problem's own settings, the best
-//!    kept, then polled at [`WalkSettings::poll_step`] with those settings until no move
+//!    kept, refined by a compass search with those settings (in a study, each run started
+//!    from the state the best candidate's run ends in: it settles in fewer periods), then
+//!    polled at [`WalkSettings::poll_step`] with those settings, from rest, until no move
 //!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`.
 //!
 //! Every figure reported is that of a run from rest identical to `simulate` of the design.
@@ -157,9 +161,15 @@ pub fn optimize_near(
         })
         .collect();
     let picks = best_distinct(&all, &values, w.local_searches);
+    // A neighbour's optimum is a local optimum of a problem close to this one: the
+    // refinement with the problem's own settings below takes it the rest of the way.
+    let is_near = |i: usize| (ladder_starts..ladder_starts + near_count).contains(&i);
     let found: Vec<DVector<f64>> = picks
         .par_iter()
-        .map(|&i| local_search(&search, &all[i].point, w, (w.initial_step, w.poll_step)))
+        .map(|&i| match is_near(i) {
+            true => all[i].point.clone(),
+            false => local_search(&search, &all[i].point, w, (w.initial_step, w.poll_step)),
+        })
         .collect();
     // confirm with the problem's own settings: the searches' ends, the best ladder start and
     // every neighbouring optimum (so that a study never falls below its neighbour's design)
@@ -185,8 +195,14 @@ pub fn optimize_near(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
-    // refine with the problem's own settings, to half the poll step
-    let mut x = local_search(&exact, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
+    // refine with the problem's own settings, to half the poll step; in a study (designs
+    // near given) from the warm start of the refinement's first design
+    let warm = (near_count > 0)
+        .then(|| exact.end_states(&x))
+        .flatten()
+        .map(|states| Objective::warm_started(problem, bounds, *settings, states));
+    let refining = warm.as_ref().unwrap_or(&exact);
+    let mut x = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
     let mut fx = exact.value(&x);
     let mut last = poll(&exact, &x, fx, w.poll_step);
     for _ in 0..w.max_confirmations {
@@ -219,7 +235,9 @@ pub fn optimize_near(
             ladder_starts,
             local_searches: picks.len(),
             best_origin: origin,
-            simulations: search.simulations() + exact.simulations(),
+            simulations: search.simulations()
+                + exact.simulations()
+                + warm.as_ref().map_or(0, Objective::simulations),
             poll_step: w.poll_step,
             poll_gain: last.gain,
             gain_tolerance: w.gain_tolerance,

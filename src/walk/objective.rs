@@ -11,8 +11,8 @@ use nalgebra::{DMatrix, DVector};
 use crate::constraints::ConstraintKind;
 use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
-use crate::simulate::SimulationSettings;
-use crate::simulate::report::{SimulationReport, simulate};
+use crate::simulate::report::{SimulationReport, simulate, simulate_from};
+use crate::simulate::{SimulationSettings, State};
 use crate::verdict::SLIP_LIMIT;
 
 /// Scaled violation below which a design counts as feasible (as in the formula model).
@@ -53,6 +53,8 @@ pub struct Objective<'a> {
     pub settings: SimulationSettings,
     cache: Mutex<HashMap<Vec<u64>, f64>>,
     simulations: AtomicUsize,
+    /// Each damping case's start state for [`value`](Self::value), from rest where empty.
+    warm: Vec<State>,
 }
 
 /// The program of the simulation model: every constraint of the problem, except the
@@ -75,7 +77,34 @@ impl<'a> Objective<'a> {
             settings,
             cache: Mutex::new(HashMap::new()),
             simulations: AtomicUsize::new(0),
+            warm: Vec::new(),
         }
+    }
+
+    /// The objective of `problem` under `settings` whose values are runs started from
+    /// `states` (each damping case's state at the end of a run of a design close by), not
+    /// from rest: a warm start settles in fewer periods, but can settle on another orbit, so
+    /// its values guide a search and are never reported ([`report`](Self::report) stays a
+    /// run from rest).
+    pub fn warm_started(
+        problem: &'a Problem,
+        bounds: &Bounds,
+        settings: SimulationSettings,
+        states: Vec<State>,
+    ) -> Self {
+        Objective {
+            warm: states,
+            ..Objective::new(problem, bounds, settings)
+        }
+    }
+
+    /// Each damping case's state at the end of the run from rest of `x`.
+    pub fn end_states(&self, x: &DVector<f64>) -> Option<Vec<State>> {
+        self.simulations.fetch_add(1, Ordering::Relaxed);
+        let design = self.nlp.design(x);
+        simulate_from(self.nlp.problem, &design, &self.settings, None, &[])
+            .ok()
+            .map(|(_, ends)| ends)
     }
 
     /// Whether `x` lies in the box and meets every constraint.
@@ -93,11 +122,15 @@ impl<'a> Objective<'a> {
     /// The simulation of the design at `x`, from rest (what `simulate` reports).
     pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        self.run(x)
+        simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
     }
 
+    /// The run behind [`value`](Self::value): from the warm start where there is one.
     fn run(&self, x: &DVector<f64>) -> Option<SimulationReport> {
-        simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
+        let design = self.nlp.design(x);
+        simulate_from(self.nlp.problem, &design, &self.settings, None, &self.warm)
+            .ok()
+            .map(|(r, _)| r)
     }
 
     /// The worst simulated speed over the damping cases, m/s; minus infinity where the design
