@@ -1,6 +1,7 @@
 //! Criterion benches: model evaluation, exact gradient and Hessian, one SQP run, `optimize`
-//! with 32 starts, a front, simulations and the simulation model's optimiser, on the shipped
-//! problems. Run with `cargo bench`.
+//! with 32 starts and 25-point fronts (every shipped problem and the five-variable fixture),
+//! the formula model's sweep and ranking, simulations, the simulation model's optimiser and
+//! a sweep of it. Run with `cargo bench`.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -11,9 +12,21 @@ use stickslip::optimize::{self, OptimizeSettings, multistart};
 use stickslip::problem::Problem;
 
 fn problem(name: &str) -> Problem {
-    Problem::from_file(Path::new(&format!("problems/{name}.toml")))
-        .unwrap_or_else(|e| panic!("{e}"))
+    let path = match name {
+        "five_variables" => "tests/fixtures/five_variables.toml".to_string(),
+        shipped => format!("problems/{shipped}.toml"),
+    };
+    Problem::from_file(Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// The shipped problems and the five-variable one with an active friction margin.
+const FORMULA_PROBLEMS: [&str; 5] = [
+    "pzt4_aluminium_biped",
+    "pzt5a_brass_quad",
+    "pzt5h_steel_payload",
+    "pzt5h_titanium_hexapod",
+    "five_variables",
+];
 
 fn model(c: &mut Criterion) {
     let p = problem("pzt5a_brass_quad");
@@ -45,11 +58,10 @@ fn solver(c: &mut Criterion) {
         c.bench_function(&format!("one SQP run ({name})"), |b| {
             b.iter(|| optimize::run_start(&nlp, black_box(start.clone()), 0, &settings))
         });
-        let o = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
-        eprintln!(
-            "{name}: optimize with 32 starts: {} iterations, {} QPs",
-            o.solver.iterations, o.solver.qps
-        );
+    }
+    for name in FORMULA_PROBLEMS {
+        let p = problem(name);
+        let settings = OptimizeSettings::default();
         c.bench_function(&format!("optimize, 32 starts ({name})"), |b| {
             b.iter(|| optimize::optimize(&p, &settings, &|| {}))
         });
@@ -58,7 +70,6 @@ fn solver(c: &mut Criterion) {
 
 fn front(c: &mut Criterion) {
     use stickslip::pareto::{ParetoSettings, pareto};
-    let p = problem("pzt5a_brass_quad");
     let settings = ParetoSettings {
         points: 25,
         tolerance_range: None,
@@ -66,9 +77,12 @@ fn front(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("pareto");
     group.sample_size(10);
-    group.bench_function("25-point front (pzt5a_brass_quad)", |b| {
-        b.iter(|| pareto(&p, &settings))
-    });
+    for name in FORMULA_PROBLEMS {
+        let p = problem(name);
+        group.bench_function(format!("25-point front ({name})"), |b| {
+            b.iter(|| pareto(&p, &settings))
+        });
+    }
     group.finish();
 }
 
@@ -133,7 +147,11 @@ fn simulation(c: &mut Criterion) {
     group.finish();
 }
 
+/// The simulation model's optimiser, and a 5-step optimising friction sweep beside it (the
+/// issue's target: a study at most 3 optimizes per 10 points).
 fn simulation_model(c: &mut Criterion) {
+    use stickslip::study::Optimiser;
+    use stickslip::sweep::{SweepParameter, sweep, values};
     let p = problem("pzt4_aluminium_biped");
     let w = stickslip::walk::WalkSettings::default();
     let mut group = c.benchmark_group("simulation model");
@@ -141,6 +159,13 @@ fn simulation_model(c: &mut Criterion) {
     group.bench_function("optimize (pzt4_aluminium_biped)", |b| {
         b.iter(|| stickslip::walk::optimize(&p, &p.simulation, &w, &|| {}))
     });
+    let param = SweepParameter::from_name("friction").expect("parameter");
+    let steps = values(param, 0.25, 0.35, 5);
+    let optimiser = Optimiser::Simulation(w);
+    group.bench_function(
+        "sweep --optimize, 5 friction steps (pzt4_aluminium_biped)",
+        |b| b.iter(|| sweep(&p, param, &steps, Some(&optimiser), false, &|| {})),
+    );
     group.finish();
 }
 

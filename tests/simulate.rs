@@ -330,7 +330,11 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
         ..settings(3, 0.01, 0.2, 0.2)
     };
     let (cold, ends) = simulate_from(&p, &d, &s, None, &[]).expect("simulates");
-    assert!(cold.settled && cold.periods > 2 * (WINDOW + MAX_ORBIT), "{}", cold.periods);
+    assert!(
+        cold.settled && cold.periods > 2 * (WINDOW + MAX_ORBIT),
+        "{}",
+        cold.periods
+    );
     let (warm, _) = simulate_from(&p, &d, &s, None, &ends).expect("simulates");
     assert!(warm.settled);
     assert_eq!(warm.periods, WINDOW + MAX_ORBIT);
