@@ -189,18 +189,23 @@ impl Sqp {
             }
         }
         // Where the reduced Hessian is positive definite, a large enough sigma makes the
-        // whole matrix so (Finsler's lemma) and the Newton step is kept exactly.
+        // whole matrix so (Finsler's lemma) and the Newton step is kept exactly. A Cholesky
+        // factor of `B - delta I` proves every eigenvalue of `B` above `delta`.
         let delta = 1e-6 * scale;
+        let shifted = DMatrix::identity(n, n) * delta;
         let mut sigma = scale;
-        let mut eig = SymmetricEigen::new(&h + &normals * sigma);
-        for _ in 0..2 {
-            if eig.eigenvalues.min() >= delta {
-                break;
+        let mut b = &h + &normals * sigma;
+        for _ in 0..3 {
+            b = (&b + b.transpose()) * 0.5;
+            if (&b - &shifted).cholesky().is_some() {
+                return b;
             }
             sigma *= 10.0;
-            let b = &h + &normals * sigma;
-            eig = SymmetricEigen::new((&b + b.transpose()) * 0.5);
+            b = &h + &normals * sigma;
         }
+        // Still not: lift the eigenvalues below delta of the last tried.
+        let b = &h + &normals * (sigma / 10.0);
+        let eig = SymmetricEigen::new((&b + b.transpose()) * 0.5);
         let lifted = eig.eigenvalues.map(|l| l.max(delta));
         &eig.eigenvectors * DMatrix::from_diagonal(&lifted) * eig.eigenvectors.transpose()
     }
