@@ -1,6 +1,6 @@
 //! The optimiser: the fastest leg under every constraint of a problem, with its proof.
 //!
-//! [`optimize`] runs [`sqp::Sqp`] (an argmin solver whose sub-steps are Clarabel QPs) from
+//! [`optimize`] runs [`sqp::Sqp`] (an argmin solver whose sub-steps are QPs: [`qp`]) from
 //! many starts in parallel, polishes the best with Newton's method on its active set, and
 //! certifies it with multipliers recomputed from the model ([`kkt`]).
 

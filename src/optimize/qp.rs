@@ -1,5 +1,6 @@
-//! The SQP sub-step: a convex QP solved by Clarabel, with an elastic fallback when the
-//! linearised constraints are inconsistent.
+//! The SQP sub-step: a strictly convex QP solved by the dual active-set method ([`dual`]),
+//! with an elastic form ([`elastic`](super::elastic)) when the linearised constraints are
+//! inconsistent, and Clarabel where either fails (and as the tests' reference).
 //!
 //! The step `d` solves
 //! `min 1/2 d'Bd + c'd  s.t.  g + J d >= 0,  lo <= d <= hi`
@@ -176,6 +177,16 @@ impl QpStep<'_> {
             return Ok(self.unpack(&x, &z, false, 1));
         }
         self.solve_elastic(&a, &b, elastic_penalty)
+    }
+
+    /// The sub-problem by Clarabel alone, the elastic form too: what [`solve`](Self::solve)
+    /// falls back on, and the tests' independent reference for it.
+    pub fn solve_by_clarabel(&self, elastic_penalty: f64) -> Result<QpSolution, QpError> {
+        let (a, b) = self.rows();
+        if let Outcome::Solved(x, z) = solve(self.hessian, self.gradient.as_slice(), &a, &b)? {
+            return Ok(self.unpack(&x, &z, false, 1));
+        }
+        self.solve_elastic_by_clarabel(&a, &b, elastic_penalty)
     }
 
     /// The QP's rows `a z <= b`: `-J d <= g` (m), `d <= hi` (n), `-d <= -lo` (n).

@@ -232,7 +232,7 @@ mod tests {
                 step_lower: DVector::from_element(n, -1.0),
                 step_upper: DVector::from_element(n, 1.0),
             };
-            let Ok(reference) = step.solve(1e6) else { return Ok(()) };
+            let Ok(reference) = step.solve_by_clarabel(1e6) else { return Ok(()) };
             prop_assume!(!reference.elastic);
             let on_its_set = step.solve_near(&ActiveSet::of_solution(&reference));
             prop_assert!(on_its_set.is_some());
@@ -240,6 +240,32 @@ mod tests {
                 prop_assert!((&s.step - &reference.step).amax() < 1e-6);
                 prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6);
             }
+        }
+
+        /// The dual active-set method (and the elastic form on its regularised form's active
+        /// set, when the box makes the rows inconsistent) gives Clarabel's solution: each is
+        /// the strictly convex QP's (or the elastic form's) unique step. Boxes from 0.05 to 1
+        /// make some of the QPs inconsistent. Tolerance 1e-6 as above, relative to the
+        /// largest multiplier for the multipliers (the elastic rows carry the penalty, 10).
+        #[test]
+        fn the_dual_method_agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
+                                                 limit in 0.05f64..1.0,
+                                                 data in prop::collection::vec(-1.0f64..1.0, 16)) {
+            let (b, c, g, j) = qp(n, m, &data);
+            let step = QpStep {
+                hessian: &b,
+                gradient: &c,
+                slacks: &g,
+                jacobian: &j,
+                step_lower: DVector::from_element(n, -limit),
+                step_upper: DVector::from_element(n, limit),
+            };
+            let Ok(reference) = step.solve_by_clarabel(10.0) else { return Ok(()) };
+            let s = step.solve(10.0).expect("solves where Clarabel does");
+            prop_assert_eq!(s.elastic, reference.elastic);
+            prop_assert!((&s.step - &reference.step).amax() < 1e-6, "{} {}", s.step, reference.step);
+            let scale = 1.0 + reference.multipliers.amax();
+            prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6 * scale);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Sequential quadratic programming as an argmin [`Solver`]: exact Hessians of the
 //! Lagrangian from second-order dual numbers, made positive definite without spoiling the
-//! Newton step on the active constraints, Clarabel QP sub-steps, and a line search on the
-//! l1 merit function.
+//! Newton step on the active constraints, QP sub-steps ([`qp`](super::qp)), and a line
+//! search on the l1 merit function.
 //!
 //! # Reference
 //! J. Nocedal, S. J. Wright, *Numerical Optimization*, 2nd ed., Springer 2006: ch. 18
@@ -213,7 +213,7 @@ impl Sqp {
 
 impl Solver<Nlp<'_>, SqpState> for Sqp {
     fn name(&self) -> &str {
-        "SQP (exact Hessian, Clarabel sub-steps)"
+        "SQP (exact Hessian, dual active-set QP sub-steps)"
     }
 
     fn init(
@@ -340,7 +340,7 @@ fn derivatives(nlp: &Nlp, x: &DVector<f64>) -> Option<SecondOrder> {
 
 impl Sqp {
     /// The QP sub-step at `x`: first on the last QP's active set (or the empty one), then by
-    /// Clarabel; a QP that Clarabel cannot finish (an ill-conditioned model Hessian) is
+    /// [`QpStep::solve`]; a QP that cannot be finished (an ill-conditioned model Hessian) is
     /// retried with a scaled identity in its place, a projected-gradient step that always
     /// solves.
     fn subproblem(
