@@ -196,12 +196,11 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// A strictly convex QP (`B = L L' + I/2`) with `m` random linear constraints and a box.
-    fn qp(
-        n: usize,
-        m: usize,
-        data: &[f64],
-    ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>) {
+    /// A QP's `B`, `c`, `g` and `J`.
+    type Qp = (DMatrix<f64>, DVector<f64>, DVector<f64>, DMatrix<f64>);
+
+    /// A strictly convex QP (`B = L L' + I/2`) with `m` random linear constraints.
+    fn qp(n: usize, m: usize, data: &[f64]) -> Qp {
         let mut k = 0;
         let mut next = || {
             k += 1;
@@ -215,6 +214,19 @@ mod tests {
         (b, c, g, j)
     }
 
+    /// The sub-step of the QP `q` within the box `[-limit, limit]`.
+    fn boxed(q: &Qp, limit: f64) -> QpStep<'_> {
+        let n = q.1.len();
+        QpStep {
+            hessian: &q.0,
+            gradient: &q.1,
+            slacks: &q.2,
+            jacobian: &q.3,
+            step_lower: DVector::from_element(n, -limit),
+            step_upper: DVector::from_element(n, limit),
+        }
+    }
+
     proptest! {
         /// On the active set Clarabel's solution shows, and from the empty set when the
         /// corrections succeed, the linear solve gives Clarabel's solution: the QP being
@@ -223,15 +235,8 @@ mod tests {
         #[test]
         fn agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
                                 data in prop::collection::vec(-1.0f64..1.0, 16)) {
-            let (b, c, g, j) = qp(n, m, &data);
-            let step = QpStep {
-                hessian: &b,
-                gradient: &c,
-                slacks: &g,
-                jacobian: &j,
-                step_lower: DVector::from_element(n, -1.0),
-                step_upper: DVector::from_element(n, 1.0),
-            };
+            let q = qp(n, m, &data);
+            let step = boxed(&q, 1.0);
             let Ok(reference) = step.solve_by_clarabel(1e6) else { return Ok(()) };
             prop_assume!(!reference.elastic);
             let on_its_set = step.solve_near(&ActiveSet::of_solution(&reference));
@@ -251,15 +256,8 @@ mod tests {
         fn the_dual_method_agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
                                                  limit in 0.05f64..1.0,
                                                  data in prop::collection::vec(-1.0f64..1.0, 16)) {
-            let (b, c, g, j) = qp(n, m, &data);
-            let step = QpStep {
-                hessian: &b,
-                gradient: &c,
-                slacks: &g,
-                jacobian: &j,
-                step_lower: DVector::from_element(n, -limit),
-                step_upper: DVector::from_element(n, limit),
-            };
+            let q = qp(n, m, &data);
+            let step = boxed(&q, limit);
             let Ok(reference) = step.solve_by_clarabel(10.0) else { return Ok(()) };
             let s = step.solve(10.0).expect("solves where Clarabel does");
             prop_assert_eq!(s.elastic, reference.elastic);
