@@ -4,10 +4,10 @@
 //! and, with a penalty above the multipliers, gives the QP's own step when that exists.
 //!
 //! The form has no curvature along `t`, which the dual method ([`dual`]) needs, so the
-//! dual method finds the active set of the form with the small curvature
-//! `1e-6 * penalty` on each `t` (`REGULARISATION`), and the exact form is then solved on that set
-//! (corrected where it differs) as one linear KKT solve. Clarabel solves the exact form
-//! where that fails.
+//! dual method finds the active set of the form with the small curvature `1e-6 * penalty`
+//! on each `t` (`REGULARISATION`), and the exact form is then solved on that set (corrected
+//! where it differs) as one linear KKT solve. Clarabel solves the exact form where that
+//! fails.
 
 use nalgebra::{DMatrix, DVector};
 
