@@ -261,7 +261,8 @@ mod tests {
             let Ok(reference) = step.solve_by_clarabel(10.0) else { return Ok(()) };
             let s = step.solve(10.0).expect("solves where Clarabel does");
             prop_assert_eq!(s.elastic, reference.elastic);
-            prop_assert!((&s.step - &reference.step).amax() < 1e-6, "{} {}", s.step, reference.step);
+            let off = (&s.step - &reference.step).amax();
+            prop_assert!(off < 1e-6, "{} against {}", s.step, reference.step);
             let scale = 1.0 + reference.multipliers.amax();
             prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6 * scale);
         }
