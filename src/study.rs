@@ -35,8 +35,9 @@ impl Optimiser {
 /// The simulation model's settings for a point of a study that continues from its
 /// neighbour: a quarter of the spread starts (at least 4), screened as ever, and one local
 /// search from the best of them, the ladder and the neighbour's optimum, with a first step
-/// a quarter of the full search's (the neighbour's optimum is close), and a quarter of the
-/// basin-hopping designs.
+/// a quarter of the full search's (the neighbour's optimum is close; where it screens best
+/// it is not searched there, the refinement moves it), and a quarter of the basin-hopping
+/// designs.
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),

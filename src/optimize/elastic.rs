@@ -74,22 +74,30 @@ impl QpStep<'_> {
         b: &[f64],
         penalty: f64,
     ) -> Result<QpSolution, QpError> {
+        match self.solve_elastic_by_dual(penalty) {
+            Some(s) => Ok(s),
+            None => self.solve_elastic_by_clarabel(a, b, penalty),
+        }
+    }
+
+    /// The elastic form by the dual method on the regularised form, then on its active set;
+    /// `None` where either step fails.
+    pub(super) fn solve_elastic_by_dual(&self, penalty: f64) -> Option<QpSolution> {
         let form = ElasticForm::new(self, penalty);
         let exact = form.step(&form.hessian, self.slacks);
         let (ae, be) = exact.rows();
-        if let DualEnd::Solved(held) = dual::solve(&form.regularised, &form.gradient, &ae, &be)
-            && let Some(s) = exact.solve_near(&exact.held_set(&held))
-        {
-            let n = self.gradient.len();
-            let (ml, mu) = &s.bound_multipliers;
-            return Ok(QpSolution {
-                step: s.step.rows(0, n).into_owned(),
-                multipliers: s.multipliers,
-                bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
-                elastic: true,
-                qps: 2,
-            });
-        }
-        self.solve_elastic_by_clarabel(a, b, penalty)
+        let DualEnd::Solved(held) = dual::solve(&form.regularised, &form.gradient, &ae, &be) else {
+            return None;
+        };
+        let s = exact.solve_near(&exact.held_set(&held))?;
+        let n = self.gradient.len();
+        let (ml, mu) = &s.bound_multipliers;
+        Some(QpSolution {
+            step: s.step.rows(0, n).into_owned(),
+            multipliers: s.multipliers,
+            bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
+            elastic: true,
+            qps: 2,
+        })
     }
 }

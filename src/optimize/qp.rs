@@ -160,8 +160,8 @@ fn outcome(status: SolverStatus, x: &[f64], z: &[f64]) -> Result<Outcome, QpErro
 impl QpStep<'_> {
     /// Solves the sub-problem; falls back to the elastic form with penalty `elastic_penalty`
     /// when the linearisation is inconsistent within the step limits. The dual active-set
-    /// method ([`dual`]) solves it first; Clarabel solves it where that method fails, and
-    /// solves every elastic form.
+    /// method ([`dual`]) solves it first, the elastic form too
+    /// ([`elastic`](super::elastic)); Clarabel solves either where that method fails.
     pub fn solve(&self, elastic_penalty: f64) -> Result<QpSolution, QpError> {
         let (a, b) = self.rows();
         match dual::solve(self.hessian, self.gradient, &a, &b) {
@@ -351,8 +351,8 @@ mod tests {
 
     #[test]
     fn an_inconsistent_linearisation_is_solved_in_elastic_form() {
-        // d1 >= 1 and d1 <= -1 cannot both hold: Clarabel finds the QP primal infeasible and
-        // the elastic form `+ rho (t1 + t2)` is solved instead. For |d1| < 1 both slacks
+        // d1 >= 1 and d1 <= -1 cannot both hold: the QP is infeasible (the dual method proves
+        // it) and the elastic form `+ rho (t1 + t2)` is solved instead. For |d1| < 1 both slacks
         // t1 = 1 - d1, t2 = 1 + d1 are positive, so both rows carry lambda = rho and
         // stationarity in d1, 2 d1 + 0.5 - lambda1 + lambda2 = 0, gives d1 = -0.25.
         let data = (

@@ -3,7 +3,8 @@
 //! linear KKT solve. The solution is accepted only where it satisfies every KKT condition of
 //! the whole QP (primal feasibility, signs of the multipliers); the QP being strictly convex,
 //! that makes it the QP's unique solution, the same one Clarabel would approach. Otherwise
-//! the caller solves the QP with Clarabel.
+//! the caller solves the QP by [`QpStep::solve`] (the dual active-set method, then
+//! Clarabel).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -13,7 +14,7 @@ use super::qp::{QpSolution, QpStep};
 /// Relative tolerance of the KKT conditions checked on a predicted active set.
 const ACCEPT: f64 = 1e-12;
 
-/// Most active-set corrections before the QP goes to Clarabel.
+/// Most active-set corrections before the QP goes to [`QpStep::solve`].
 const CORRECTIONS: usize = 6;
 
 impl ActiveSet {
@@ -193,6 +194,7 @@ impl QpStep<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::dual::{self, DualEnd};
     use super::*;
     use proptest::prelude::*;
 
@@ -214,6 +216,34 @@ mod tests {
         (b, c, g, j)
     }
 
+    /// How far Clarabel's answer may be from the exact one. It stops at a duality gap of
+    /// `1e-11` on these order-one QPs, and with `B >= I/2` the objective grows by at least
+    /// `|d - d*|^2 / 4` away from the solution, so its step is within `sqrt(4e-11)`, 6.3e-6,
+    /// of the QP's (degenerate QPs, rows with no slack, come near that bound).
+    const CLARABEL: f64 = 1e-5;
+
+    /// Whether a QP's multipliers at its solution `s` are unique (and so comparable): the
+    /// active rows, constraint normals and bound directions, are linearly independent, with
+    /// a smallest singular value above 1e-3. Where they are not (a row of zeros held at no
+    /// slack, say) any split of the multipliers among them is a solution.
+    fn unique_multipliers(step: &QpStep, s: &QpSolution) -> bool {
+        let active = ActiveSet::of_solution(s);
+        let n = step.gradient.len();
+        let mut rows: Vec<DVector<f64>> = active
+            .constraints
+            .iter()
+            .map(|&i| step.jacobian.row(i).transpose())
+            .collect();
+        for &j in active.at_lower.iter().chain(&active.at_upper) {
+            rows.push(DVector::from_fn(n, |k, _| if k == j { 1.0 } else { 0.0 }));
+        }
+        match rows.len() {
+            0 => true,
+            k if k > n => false,
+            _ => DMatrix::from_columns(&rows).singular_values().min() > 1e-3,
+        }
+    }
+
     /// The sub-step of the QP `q` within the box `[-limit, limit]`.
     fn boxed(q: &Qp, limit: f64) -> QpStep<'_> {
         let n = q.1.len();
@@ -231,7 +261,7 @@ mod tests {
         /// On the active set Clarabel's solution shows, and from the empty set when the
         /// corrections succeed, the linear solve gives Clarabel's solution: the QP being
         /// strictly convex, a point meeting its KKT conditions is its unique solution.
-        /// Tolerance 1e-6: Clarabel stops at a duality gap of 1e-11 on order-one data.
+        /// Tolerance [`CLARABEL`].
         #[test]
         fn agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
                                 data in prop::collection::vec(-1.0f64..1.0, 16)) {
@@ -241,16 +271,18 @@ mod tests {
             prop_assume!(!reference.elastic);
             let on_its_set = step.solve_near(&ActiveSet::of_solution(&reference));
             prop_assert!(on_its_set.is_some());
+            let unique = unique_multipliers(&step, &reference);
             for s in on_its_set.iter().chain(step.solve_near(&ActiveSet::EMPTY).iter()) {
-                prop_assert!((&s.step - &reference.step).amax() < 1e-6);
-                prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6);
+                prop_assert!((&s.step - &reference.step).amax() < CLARABEL);
+                let dual_off = (&s.multipliers - &reference.multipliers).amax();
+                prop_assert!(!unique || dual_off < CLARABEL);
             }
         }
 
         /// The dual active-set method (and the elastic form on its regularised form's active
         /// set, when the box makes the rows inconsistent) gives Clarabel's solution: each is
         /// the strictly convex QP's (or the elastic form's) unique step. Boxes from 0.05 to 1
-        /// make some of the QPs inconsistent. Tolerance 1e-6 as above, relative to the
+        /// make some of the QPs inconsistent. Tolerance [`CLARABEL`], relative to the
         /// largest multiplier for the multipliers (the elastic rows carry the penalty, 10).
         #[test]
         fn the_dual_method_agrees_with_clarabel(n in 2usize..6, m in 1usize..7,
@@ -262,9 +294,58 @@ mod tests {
             let s = step.solve(10.0).expect("solves where Clarabel does");
             prop_assert_eq!(s.elastic, reference.elastic);
             let off = (&s.step - &reference.step).amax();
-            prop_assert!(off < 1e-6, "{} against {}", s.step, reference.step);
+            prop_assert!(off < CLARABEL, "{} against {}", s.step, reference.step);
+            // Multipliers are unique where the active rows are independent; in the elastic
+            // form each row off its linearised limit has one too (the penalty where it is
+            // violated, zero where it holds with slack), whatever the others do.
             let scale = 1.0 + reference.multipliers.amax();
-            prop_assert!((&s.multipliers - &reference.multipliers).amax() < 1e-6 * scale);
+            let linearised = &q.2 + &q.3 * &reference.step;
+            let compared: Vec<usize> = (0..m)
+                .filter(|&i| match reference.elastic {
+                    true => linearised[i].abs() > CLARABEL,
+                    false => unique_multipliers(&step, &reference),
+                })
+                .collect();
+            for i in compared {
+                let off = (s.multipliers[i] - reference.multipliers[i]).abs();
+                prop_assert!(off < CLARABEL * scale, "row {}: {} against {}", i,
+                             s.multipliers, reference.multipliers);
+            }
         }
+    }
+
+    /// The dual method answers by itself (without the fallback to Clarabel) on at least 98%
+    /// of 2000 seeded random QPs of the proptests' kind, half of them inconsistent: so the
+    /// agreement above is the dual method's, not Clarabel's agreeing with itself.
+    #[test]
+    fn the_dual_method_rarely_falls_back() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut fell_back, total) = (0, 2000);
+        for _ in 0..total {
+            let n = 2 + (uniform() * 4.0) as usize;
+            let m = 1 + (uniform() * 6.0) as usize;
+            let limit = 0.05 + 0.95 * uniform();
+            let data: Vec<f64> = (0..16).map(|_| 2.0 * uniform() - 1.0).collect();
+            let q = qp(n, m, &data);
+            let step = boxed(&q, limit);
+            let (a, limits) = step.rows();
+            let answered = match dual::solve(&q.0, &q.1, &a, &limits) {
+                DualEnd::Solved(held) => step.solve_near(&step.held_set(&held)).is_some(),
+                DualEnd::Infeasible => step.solve_elastic_by_dual(10.0).is_some(),
+                DualEnd::Failed => false,
+            };
+            fell_back += usize::from(!answered);
+        }
+        eprintln!("fell back on {fell_back} of {total}");
+        assert!(
+            fell_back * 50 <= total,
+            "fell back on {fell_back} of {total}"
+        );
     }
 }

@@ -31,8 +31,9 @@ fn periods_from(
             steady::steady(&steps, window, settings.settle).settled
         }
     };
+    // The vertical model's state has a flight phase besides `State`: it starts from rest.
     let start = match start {
-        Some(s) if s.psi.len() == sim.dynamics.modes => State {
+        Some(s) if s.psi.len() == sim.dynamics.modes && !settings.vertical => State {
             p: 0.0,
             time: 0.0,
             ..s.clone()
@@ -117,7 +118,7 @@ pub fn simulate(
 
 /// [`simulate`], each damping case started from its state in `starts` where given (a warm
 /// start: the state at the end of a neighbouring design's run, its time and tip position
-/// reset) instead of from rest; also returns each case's state at the end. A warm-started
+/// reset; horizontal runs only, the vertical model runs from rest) instead of from rest; also returns each case's state at the end. A warm-started
 /// run can settle on another orbit than the run from rest: its figures are a search's, not a
 /// report's.
 pub fn simulate_from(

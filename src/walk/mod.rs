@@ -196,14 +196,20 @@ pub fn optimize_near(
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
     // refine with the problem's own settings, to half the poll step; in a study (designs
-    // near given) from the warm start of the refinement's first design
+    // near given) each run starts warm, from the state the run from rest of the
+    // refinement's first design ends in
     let warm = (near_count > 0)
         .then(|| exact.end_states(&x))
         .flatten()
         .map(|states| Objective::warm_started(problem, bounds, *settings, states));
     let refining = warm.as_ref().unwrap_or(&exact);
-    let mut x = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
-    let mut fx = exact.value(&x);
+    let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
+    // a warm-started search rates designs by other runs than from rest: keep its end only
+    // where the run from rest agrees that it is faster
+    let (mut x, mut fx) = match (exact.value(&refined), exact.value(&x)) {
+        (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
+        (_, f0) => (x, f0),
+    };
     let mut last = poll(&exact, &x, fx, w.poll_step);
     for _ in 0..w.max_confirmations {
         match &last.best {
