@@ -97,7 +97,7 @@ enum Reach {
 /// `n_p' G^-1 n_p`, of Goldfarb and Idnani.
 struct Directions {
     z: DVector<f64>,
-    r: Vec<f64>,
+    r: DVector<f64>,
     w_norm: f64,
 }
 
@@ -183,7 +183,7 @@ impl<'a> State<'a> {
             if primal.is_some() {
                 self.x.axpy(t, &z, 1.0);
             }
-            for (uj, rj) in self.u.iter_mut().zip(&r) {
+            for (uj, rj) in self.u.iter_mut().zip(r.iter()) {
                 *uj -= t * rj;
             }
             up += t;
@@ -202,16 +202,15 @@ impl<'a> State<'a> {
     /// The directions for adding row `p`; `None` if the held rows' matrix is not positive
     /// definite to working precision.
     fn directions(&mut self, p: usize) -> Option<Directions> {
-        let held = self.held.clone();
-        let q = held.len();
+        let q = self.held.len();
         let mut m = DMatrix::zeros(q, q);
         let mut rhs = DVector::zeros(q);
-        for (j, &hj) in held.iter().enumerate() {
-            for (k, &hk) in held.iter().enumerate().take(j + 1) {
-                m[(j, k)] = self.product(hj, hk);
+        for j in 0..q {
+            for k in 0..=j {
+                m[(j, k)] = self.product(self.held[j], self.held[k]);
                 m[(k, j)] = m[(j, k)];
             }
-            rhs[j] = self.product(hj, p);
+            rhs[j] = self.product(self.held[j], p);
         }
         let r = if q == 0 {
             rhs
@@ -220,20 +219,16 @@ impl<'a> State<'a> {
         };
         self.know(p);
         let mut z = self.w.column(p).into_owned();
-        for (j, &hj) in held.iter().enumerate() {
+        for (j, &hj) in self.held.iter().enumerate() {
             z.axpy(-r[j], &self.w.column(hj), 1.0);
         }
         let w_norm = self.product(p, p);
-        Some(Directions {
-            z,
-            r: r.iter().copied().collect(),
-            w_norm,
-        })
+        Some(Directions { z, r, w_norm })
     }
 
     /// The largest dual step before a held row's multiplier reaches zero, with that row's
     /// place in the held list; `None` if no multiplier decreases.
-    fn blocking(&self, r: &[f64]) -> Option<(f64, usize)> {
+    fn blocking(&self, r: &DVector<f64>) -> Option<(f64, usize)> {
         let mut best: Option<(f64, usize)> = None;
         for (k, (&uj, &rj)) in self.u.iter().zip(r).enumerate() {
             if rj > 0.0 {
