@@ -44,6 +44,10 @@ fn restore_into_box(nlp: &Nlp, x0: &DVector<f64>) -> DVector<f64> {
     x
 }
 
+/// A design's value and each damping case's state at the end of its run, kept by the bits
+/// of its log variables.
+type Evaluated = (f64, Vec<State>);
+
 /// The simulated-speed objective of a problem.
 #[derive(Debug)]
 pub struct Objective<'a> {
@@ -51,7 +55,7 @@ pub struct Objective<'a> {
     pub nlp: Nlp<'a>,
     /// The settings every simulation runs with.
     pub settings: SimulationSettings,
-    cache: Mutex<HashMap<Vec<u64>, f64>>,
+    cache: Mutex<HashMap<Vec<u64>, Evaluated>>,
     simulations: AtomicUsize,
     /// Each damping case's start state for [`value`](Self::value), from rest where empty.
     warm: Vec<State>,
@@ -98,8 +102,18 @@ impl<'a> Objective<'a> {
         }
     }
 
-    /// Each damping case's state at the end of the run from rest of `x`.
+    /// Each damping case's state at the end of the run from rest of `x`: the one
+    /// [`value`](Self::value) ran, where it did.
     pub fn end_states(&self, x: &DVector<f64>) -> Option<Vec<State>> {
+        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
+        let known = self
+            .cache
+            .lock()
+            .ok()
+            .and_then(|c| c.get(&key).map(|e| e.1.clone()));
+        if let Some(ends) = known.filter(|e| self.warm.is_empty() && !e.is_empty()) {
+            return Some(ends);
+        }
         self.simulations.fetch_add(1, Ordering::Relaxed);
         let design = self.nlp.design(x);
         simulate_from(self.nlp.problem, &design, &self.settings, None, &[])
@@ -125,12 +139,11 @@ impl<'a> Objective<'a> {
         simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
     }
 
-    /// The run behind [`value`](Self::value): from the warm start where there is one.
-    fn run(&self, x: &DVector<f64>) -> Option<SimulationReport> {
+    /// The run behind [`value`](Self::value), from the warm start where there is one, and
+    /// the states it ended in.
+    fn run(&self, x: &DVector<f64>) -> Option<(SimulationReport, Vec<State>)> {
         let design = self.nlp.design(x);
-        simulate_from(self.nlp.problem, &design, &self.settings, None, &self.warm)
-            .ok()
-            .map(|(r, _)| r)
+        simulate_from(self.nlp.problem, &design, &self.settings, None, &self.warm).ok()
     }
 
     /// The worst simulated speed over the damping cases, m/s; minus infinity where the design
@@ -145,18 +158,21 @@ impl<'a> Objective<'a> {
         if let Some(v) = self.cached(&key) {
             return v;
         }
-        let v = match self.run(x) {
-            Some(r) if self.admits(&r) => r
-                .cases
-                .iter()
-                .map(|c| c.speed)
-                .fold(f64::INFINITY, f64::min),
-            _ => f64::NEG_INFINITY,
+        let (v, ends) = match self.run(x) {
+            Some((r, ends)) if self.admits(&r) => (
+                r.cases
+                    .iter()
+                    .map(|c| c.speed)
+                    .fold(f64::INFINITY, f64::min),
+                ends,
+            ),
+            Some((_, ends)) => (f64::NEG_INFINITY, ends),
+            None => (f64::NEG_INFINITY, Vec::new()),
         };
         // Counted once per design: two threads may simulate the same design at once, and
         // the count must not depend on that.
         if let Ok(mut c) = self.cache.lock()
-            && c.insert(key, v).is_none()
+            && c.insert(key, (v, ends)).is_none()
         {
             self.simulations.fetch_add(1, Ordering::Relaxed);
         }
@@ -172,7 +188,7 @@ impl<'a> Objective<'a> {
     }
 
     fn cached(&self, key: &[u64]) -> Option<f64> {
-        self.cache.lock().ok().and_then(|c| c.get(key).copied())
+        self.cache.lock().ok().and_then(|c| c.get(key).map(|e| e.0))
     }
 
     /// Simulations run so far: each design [`Objective::value`] simulated once, plus every
