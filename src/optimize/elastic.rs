@@ -12,7 +12,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::dual::{self, DualEnd};
-use super::qp::{QpError, QpSolution, QpStep};
+use clarabel::solver::SolverStatus;
+
+use super::qp::{self, Outcome, QpError, QpSolution, QpStep};
 
 /// The curvature on each elastic variable, relative to the penalty, in the form whose
 /// active set the dual method finds: its unconstrained minimum, where the method starts,
@@ -66,17 +68,45 @@ impl ElasticForm {
 }
 
 impl QpStep<'_> {
-    /// Solves the elastic form with the penalty `penalty`; `a`, `b` are the QP's own rows
-    /// (of [`rows`](QpStep::rows)), which Clarabel's fallback extends.
-    pub(super) fn solve_elastic(
-        &self,
-        a: &DMatrix<f64>,
-        b: &[f64],
-        penalty: f64,
-    ) -> Result<QpSolution, QpError> {
+    /// Solves the elastic form with the penalty `penalty`.
+    pub(super) fn solve_elastic(&self, penalty: f64) -> Result<QpSolution, QpError> {
         match self.solve_elastic_by_dual(penalty) {
             Some(s) => Ok(s),
-            None => self.solve_elastic_by_clarabel(a, b, penalty),
+            None => self.solve_elastic_by_clarabel(penalty),
+        }
+    }
+
+    /// The exact elastic form by Clarabel: its rows, but for the slacks' upper limits, which
+    /// do not exist.
+    pub(super) fn solve_elastic_by_clarabel(&self, penalty: f64) -> Result<QpSolution, QpError> {
+        let form = ElasticForm::new(self, penalty);
+        let exact = form.step(&form.hessian, self.slacks);
+        let (a, b) = exact.rows();
+        let kept: Vec<usize> = (0..b.len()).filter(|&i| b[i].is_finite()).collect();
+        let a_kept = DMatrix::from_fn(kept.len(), a.ncols(), |r, c| a[(kept[r], c)]);
+        let b_kept: Vec<f64> = kept.iter().map(|&i| b[i]).collect();
+        match qp::solve(&form.hessian, form.gradient.as_slice(), &a_kept, &b_kept)? {
+            Outcome::Solved(x, z_kept) => {
+                let mut z = vec![0.0; b.len()];
+                kept.iter().zip(z_kept).for_each(|(&i, zi)| z[i] = zi);
+                Ok(self.of_elastic(exact.unpack(&x, &z, true, 2)))
+            }
+            // The elastic form is feasible by construction; only empty step limits fail.
+            Outcome::Infeasible => Err(QpError::Failed(SolverStatus::PrimalInfeasible)),
+        }
+    }
+
+    /// The elastic form's solution `s` as this step's: the step and its limits' multipliers
+    /// without the slacks.
+    fn of_elastic(&self, s: QpSolution) -> QpSolution {
+        let n = self.gradient.len();
+        let (ml, mu) = &s.bound_multipliers;
+        QpSolution {
+            step: s.step.rows(0, n).into_owned(),
+            bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
+            multipliers: s.multipliers,
+            elastic: true,
+            qps: 2,
         }
     }
 
@@ -90,14 +120,6 @@ impl QpStep<'_> {
             return None;
         };
         let s = exact.solve_near(&exact.held_set(&held))?;
-        let n = self.gradient.len();
-        let (ml, mu) = &s.bound_multipliers;
-        Some(QpSolution {
-            step: s.step.rows(0, n).into_owned(),
-            multipliers: s.multipliers,
-            bound_multipliers: (ml.rows(0, n).into_owned(), mu.rows(0, n).into_owned()),
-            elastic: true,
-            qps: 2,
-        })
+        Some(self.of_elastic(s))
     }
 }

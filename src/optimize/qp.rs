@@ -84,7 +84,7 @@ fn csc(m: &DMatrix<f64>, upper_only: bool) -> CscMatrix<f64> {
 
 /// What a QP's solve gave: the primal and dual solutions, or a proof of infeasibility.
 #[derive(Debug, Clone, PartialEq)]
-enum Outcome {
+pub(super) enum Outcome {
     Solved(Vec<f64>, Vec<f64>),
     Infeasible,
 }
@@ -92,7 +92,12 @@ enum Outcome {
 /// Solves `min 1/2 z'Pz + q'z s.t. Az <= b` and maps Clarabel's status: first to tight
 /// tolerances (the SQP's last steps need them), then, if Clarabel stalls there, to its
 /// default ones.
-fn solve(p: &DMatrix<f64>, q: &[f64], a: &DMatrix<f64>, b: &[f64]) -> Result<Outcome, QpError> {
+pub(super) fn solve(
+    p: &DMatrix<f64>,
+    q: &[f64],
+    a: &DMatrix<f64>,
+    b: &[f64],
+) -> Result<Outcome, QpError> {
     match solve_to(p, q, a, b, 1e-11) {
         Err(QpError::Failed(_)) => solve_to(p, q, a, b, 1e-8),
         other => other,
@@ -170,13 +175,13 @@ impl QpStep<'_> {
                     return Ok(s);
                 }
             }
-            DualEnd::Infeasible => return self.solve_elastic(&a, &b, elastic_penalty),
+            DualEnd::Infeasible => return self.solve_elastic(elastic_penalty),
             DualEnd::Failed => {}
         }
         if let Outcome::Solved(x, z) = solve(self.hessian, self.gradient.as_slice(), &a, &b)? {
             return Ok(self.unpack(&x, &z, false, 1));
         }
-        self.solve_elastic(&a, &b, elastic_penalty)
+        self.solve_elastic(elastic_penalty)
     }
 
     /// The sub-problem by Clarabel alone, the elastic form too: what [`solve`](Self::solve)
@@ -186,7 +191,7 @@ impl QpStep<'_> {
         if let Outcome::Solved(x, z) = solve(self.hessian, self.gradient.as_slice(), &a, &b)? {
             return Ok(self.unpack(&x, &z, false, 1));
         }
-        self.solve_elastic_by_clarabel(&a, &b, elastic_penalty)
+        self.solve_elastic_by_clarabel(elastic_penalty)
     }
 
     /// The QP's rows `a z <= b`: `-J d <= g` (m), `d <= hi` (n), `-d <= -lo` (n).
@@ -227,35 +232,6 @@ impl QpStep<'_> {
             constraints: pick(0, m),
             at_lower: pick(m + n, m + 2 * n),
             at_upper: pick(m, m + n),
-        }
-    }
-
-    /// The elastic form (variables `(d, t)`; `-J d - t <= g`, `-t <= 0`, the step limits,
-    /// the penalty `elastic_penalty * sum t`), by Clarabel.
-    pub(super) fn solve_elastic_by_clarabel(
-        &self,
-        a: &DMatrix<f64>,
-        b: &[f64],
-        elastic_penalty: f64,
-    ) -> Result<QpSolution, QpError> {
-        let n = self.gradient.len();
-        let m = self.slacks.len();
-        let mut p = DMatrix::zeros(n + m, n + m);
-        p.view_mut((0, 0), (n, n)).copy_from(self.hessian);
-        let mut q = vec![elastic_penalty; n + m];
-        q[..n].copy_from_slice(self.gradient.as_slice());
-        let mut ae = DMatrix::zeros(2 * m + 2 * n, n + m);
-        let mut be = vec![0.0; 2 * m + 2 * n];
-        ae.view_mut((0, 0), (m + 2 * n, n)).copy_from(a);
-        be[..m + 2 * n].copy_from_slice(b);
-        for i in 0..m {
-            ae[(i, n + i)] = -1.0;
-            ae[(m + 2 * n + i, n + i)] = -1.0;
-        }
-        match solve(&p, &q, &ae, &be)? {
-            Outcome::Solved(x, z) => Ok(self.unpack(&x[..n], &z, true, 2)),
-            // The elastic form is feasible by construction; only empty step limits fail.
-            Outcome::Infeasible => Err(QpError::Failed(SolverStatus::PrimalInfeasible)),
         }
     }
 
