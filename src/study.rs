@@ -44,6 +44,7 @@ pub fn continuation(w: &WalkSettings) -> WalkSettings {
         local_searches: 1,
         initial_step: w.initial_step / 4.0,
         hops: w.hops / 4,
+        extrapolate: true,
         ..*w
     }
 }

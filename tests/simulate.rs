@@ -322,22 +322,106 @@ fn coarse_event_sampling_misses_no_excursion() {
 /// is the same orbit's, to the settling tolerance (1e-6 of the step, here asserted to 1e-5).
 #[test]
 fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
-    use stickslip::simulate::simulate_from;
     use stickslip::simulate::steady::{MAX_ORBIT, WINDOW};
+    use stickslip::simulate::{Warmup, simulate_from};
     let (p, d) = issue_problem(4.0);
     let s = SimulationSettings {
         cycles: None,
         ..settings(3, 0.01, 0.2, 0.2)
     };
-    let (cold, ends) = simulate_from(&p, &d, &s, None, &[]).expect("simulates");
+    let (cold, ends) = simulate_from(&p, &d, &s, None, &Warmup::default()).expect("simulates");
     assert!(
         cold.settled && cold.periods > 2 * (WINDOW + MAX_ORBIT),
         "{}",
         cold.periods
     );
-    let (warm, _) = simulate_from(&p, &d, &s, None, &ends).expect("simulates");
+    let (warm, _) = simulate_from(
+        &p,
+        &d,
+        &s,
+        None,
+        &Warmup {
+            states: ends,
+            extrapolate: false,
+        },
+    )
+    .expect("simulates");
     assert!(warm.settled);
     assert_eq!(warm.periods, WINDOW + MAX_ORBIT);
     let relative = (warm.simulated.speed - cold.simulated.speed) / cold.simulated.speed;
     assert!(relative.abs() < 1e-5, "{relative:e}");
+}
+
+/// An extrapolated run (reduced rank extrapolation of the period map, `extrapolate.rs`)
+/// reaches the orbit of the run from rest in a fraction of its periods where the light
+/// damping makes that run slow (here 480 to 1020 periods at `f = 5 f0` and `6 f0`), and
+/// both land on the same orbit: each within 1e-5 of the orbit's speed, taken from a run from
+/// rest settled to 1e-10. Why 1e-5: the steady test stops a run once 24 successive steps
+/// agree to 1e-6 of their mean; a transient decaying by `rho` a period then leaves the
+/// mean off the orbit by at most `1e-6 rho^12 / (1 - rho^24)`, 2.7e-6 at this damping's
+/// `rho = 0.985`.
+#[test]
+fn an_extrapolated_run_reaches_the_orbit_sooner() {
+    use stickslip::simulate::{Warmup, simulate_from};
+    let extrapolated = Warmup {
+        states: Vec::new(),
+        extrapolate: true,
+    };
+    for (ratio, modes) in [(5.0, 1), (5.0, 3), (6.0, 1), (6.0, 3)] {
+        let (p, d) = issue_problem(ratio);
+        let s = SimulationSettings {
+            cycles: None,
+            ..settings(modes, 0.01, 0.2, 0.2)
+        };
+        let tight = SimulationSettings {
+            settle: 1e-10,
+            max_cycles: 20_000,
+            ..s
+        };
+        let orbit = simulate(&p, &d, &tight, None).expect("simulates");
+        let cold = simulate(&p, &d, &s, None).expect("simulates");
+        let (fast, _) = simulate_from(&p, &d, &s, None, &extrapolated).expect("simulates");
+        assert!(orbit.settled && cold.settled && fast.settled);
+        assert!(
+            3 * fast.periods < cold.periods,
+            "f = {ratio} f0, {modes} modes: {} periods against {}",
+            fast.periods,
+            cold.periods
+        );
+        for r in [&cold, &fast] {
+            let off = (r.simulated.speed - orbit.simulated.speed) / orbit.simulated.speed;
+            assert!(off.abs() < 1e-5, "f = {ratio} f0, {modes} modes: {off:e}");
+        }
+    }
+}
+
+/// Extrapolation applies to horizontal runs until settled without samples: a run of a
+/// fixed count of periods, a sampled run and a vertical run are the runs from rest to the
+/// last bit.
+#[test]
+fn only_runs_until_settled_are_extrapolated() {
+    use stickslip::simulate::{Warmup, simulate_from};
+    let extrapolated = Warmup {
+        states: Vec::new(),
+        extrapolate: true,
+    };
+    let (p, d) = issue_problem(6.0);
+    let until = SimulationSettings {
+        cycles: None,
+        ..settings(2, 0.01, 0.2, 0.2)
+    };
+    let vertical = SimulationSettings {
+        vertical: true,
+        max_cycles: 300,
+        ..until
+    };
+    for s in [settings(2, 0.01, 0.2, 0.2), vertical] {
+        let plain = simulate(&p, &d, &s, None).expect("simulates");
+        let (fast, _) = simulate_from(&p, &d, &s, None, &extrapolated).expect("simulates");
+        assert_eq!(plain, fast);
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let plain = simulate(&p, &d, &until, Some(&mut a)).expect("simulates");
+    let (fast, _) = simulate_from(&p, &d, &until, Some(&mut b), &extrapolated).expect("simulates");
+    assert_eq!((plain, a), (fast, b));
 }

@@ -18,6 +18,7 @@ mod coulomb;
 mod drive;
 pub mod dynamics;
 mod events;
+mod extrapolate;
 mod hermite;
 mod horizontal;
 mod normal;
@@ -39,7 +40,7 @@ use serde::Serialize;
 pub use contact::{Flight, Tally, VerticalState};
 pub use dynamics::{LegDynamics, Phase};
 use events::PhaseSolution;
-pub use run::{frequency_scan, frequency_scan_with, simulate, simulate_from};
+pub use run::{Warmup, frequency_scan, frequency_scan_with, simulate, simulate_from};
 pub use vertical::VerticalDynamics;
 
 use crate::model::{Design, LegModel};

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-pub use super::run::{frequency_scan, frequency_scan_with, simulate, simulate_from};
+pub use super::run::{Warmup, frequency_scan, frequency_scan_with, simulate, simulate_from};
 
 /// The figures of the tip's vertical motion over the averaged periods.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -1,6 +1,7 @@
 //! A simulation from rest: one run per damping case until settled (or a fixed count of
 //! periods), the worst case beside the formula, and a scan over drive frequencies.
 
+use super::extrapolate::RunRecords;
 use super::report::{
     Analytic, Case, FrequencyScan, ScanPoint, Simulated, SimulationReport, VerticalFigures,
 };
@@ -8,15 +9,33 @@ use super::{Sample, SimulationError, SimulationSettings, Simulator, State, stead
 use crate::model::Design;
 use crate::problem::Problem;
 
-/// The periods of a run from rest (or from `start`), until settled or a fixed count, the
-/// window of the last periods the steady state is judged over, and the state at the end.
+/// How a run begins: from rest or from a state per damping case (a warm start), and whether
+/// it jumps toward its periodic orbit ([`extrapolate`](super::extrapolate)).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Warmup {
+    /// Each damping case's start state, its time and tip position reset; from rest where
+    /// missing. Horizontal runs only: the vertical model's state has a flight phase
+    /// besides, and its runs start from rest.
+    pub states: Vec<State>,
+    /// Whether a run until settled extrapolates toward its orbit (horizontal runs without
+    /// samples); its steady state is then judged over the periods after its last jump.
+    pub extrapolate: bool,
+}
+
+/// The residual of an extrapolation round (a period's largest change of a state component,
+/// relative to the component's size), as a fraction of the settling tolerance, at or below
+/// which a run is near enough its orbit that it makes no further jump.
+const ON_ORBIT: f64 = 1e-2;
+
+/// The periods of a run from `start` (rest where `None`), until settled or a fixed count,
+/// and the window of the last periods the steady state is judged over.
 fn periods_from(
     sim: &mut Simulator,
-    start: Option<&State>,
+    (start, extrapolate): (Option<&State>, bool),
     voltage: f64,
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
-) -> Result<(Vec<super::PeriodRecord>, usize, State), SimulationError> {
+) -> Result<(RunRecords, usize), SimulationError> {
     let (cycles, window) = match settings.cycles {
         Some(c) => (c.max(1), steady::fixed_window(c)),
         None => (settings.max_cycles.max(1), steady::WINDOW),
@@ -31,7 +50,6 @@ fn periods_from(
             steady::steady(&steps, window, settings.settle).settled
         }
     };
-    // The vertical model's state has a flight phase besides `State`: it starts from rest.
     let start = match start {
         Some(s) if s.psi.len() == sim.dynamics.modes && !settings.vertical => State {
             p: 0.0,
@@ -40,8 +58,20 @@ fn periods_from(
         },
         _ => sim.rest(),
     };
+    if extrapolate && until_settled && !settings.vertical && samples.is_none() {
+        let on_orbit = ON_ORBIT * settings.settle;
+        let judged = window + steady::MAX_ORBIT;
+        let run = sim.run_extrapolated(start, (cycles, judged, voltage), on_orbit, &mut done)?;
+        return Ok((run, window));
+    }
     let (end, records) = sim.run_until(start, cycles, voltage, samples, &mut done)?;
-    Ok((records, window, end))
+    let run = RunRecords {
+        periods: records.len(),
+        records,
+        judged_from: 0,
+        end,
+    };
+    Ok((run, window))
 }
 
 /// One run from rest (or from `start`) with damping ratio `xi` and its figures.
@@ -49,12 +79,13 @@ fn run_case(
     problem: &Problem,
     design: &Design<f64>,
     (settings, xi): (&SimulationSettings, f64),
-    start: Option<&State>,
+    start: (Option<&State>, bool),
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
-    let (records, window, end) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
-    let steps: Vec<f64> = records.iter().map(|r| r.step).collect();
+    let (run, window) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
+    let records = &run.records;
+    let steps: Vec<f64> = records[run.judged_from..].iter().map(|r| r.step).collect();
     let st = steady::steady(&steps, window, settings.settle);
     let last = &records[records.len() - st.averaged..];
     let period = 1.0 / design.frequency;
@@ -82,7 +113,7 @@ fn run_case(
         settled: st.settled,
         slip_fraction,
         orbit_period: st.orbit_period,
-        periods: records.len(),
+        periods: run.periods,
         vertical,
     };
     Ok(CaseRun {
@@ -91,7 +122,7 @@ fn run_case(
         modes: sim.dynamics.modes,
         averaged: st.averaged,
         trace: Vec::new(),
-        end,
+        end: run.end,
     })
 }
 
@@ -113,20 +144,18 @@ pub fn simulate(
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<SimulationReport, SimulationError> {
-    simulate_from(problem, design, settings, samples, &[]).map(|(r, _)| r)
+    simulate_from(problem, design, settings, samples, &Warmup::default()).map(|(r, _)| r)
 }
 
-/// [`simulate`], each damping case started from its state in `starts` where given (a warm
-/// start: the state at the end of a neighbouring design's run, its time and tip position
-/// reset; horizontal runs only, the vertical model runs from rest) instead of from rest; also returns each case's state at the end. A warm-started
-/// run can settle on another orbit than the run from rest: its figures are a search's, not a
-/// report's.
+/// [`simulate`], each damping case's run begun as `warmup` says instead of from rest; also
+/// returns each case's state at the end. A warm-started or extrapolated run can settle on
+/// another orbit than the run from rest: its figures are a search's, not a report's.
 pub fn simulate_from(
     problem: &Problem,
     design: &Design<f64>,
     settings: &SimulationSettings,
     samples: Option<&mut Vec<Sample>>,
-    starts: &[State],
+    warmup: &Warmup,
 ) -> Result<(SimulationReport, Vec<State>), SimulationError> {
     let keep = samples.is_some();
     let mut worst: Option<CaseRun> = None;
@@ -139,7 +168,7 @@ pub fn simulate_from(
             problem,
             design,
             case,
-            starts.get(k),
+            (warmup.states.get(k), warmup.extrapolate),
             keep.then_some(&mut trace),
         )?;
         run.trace = trace;

@@ -195,13 +195,18 @@ pub fn optimize_near(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
-    // refine with the problem's own settings, to half the poll step; in a study (designs
-    // near given) each run starts warm, from the state the run from rest of the
-    // refinement's first design ends in
-    let warm = (near_count > 0)
+    // refine with the problem's own settings, to half the poll step; in a study each run
+    // starts warm, from the state the run from rest of the refinement's first design ends
+    // in, and is extrapolated toward its orbit
+    let warm = w
+        .extrapolate
         .then(|| exact.end_states(&x))
         .flatten()
-        .map(|states| Objective::warm_started(problem, bounds, *settings, states));
+        .map(|states| {
+            Objective::new(problem, bounds, *settings)
+                .warm_started(states)
+                .extrapolated()
+        });
     let refining = warm.as_ref().unwrap_or(&exact);
     let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
     // a warm-started search rates designs by other runs than from rest: keep its end only

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::constraints::ConstraintKind;
 use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
-use crate::simulate::report::{SimulationReport, simulate, simulate_from};
+use crate::simulate::report::{SimulationReport, Warmup, simulate, simulate_from};
 use crate::simulate::{SimulationSettings, State};
 use crate::verdict::SLIP_LIMIT;
 
@@ -57,8 +57,9 @@ pub struct Objective<'a> {
     pub settings: SimulationSettings,
     cache: Mutex<HashMap<Vec<u64>, Evaluated>>,
     simulations: AtomicUsize,
-    /// Each damping case's start state for [`value`](Self::value), from rest where empty.
-    warm: Vec<State>,
+    /// How the runs behind [`value`](Self::value) begin: from rest, as `simulate` runs,
+    /// unless [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated).
+    warmup: Warmup,
 }
 
 /// The program of the simulation model: every constraint of the problem, except the
@@ -81,25 +82,25 @@ impl<'a> Objective<'a> {
             settings,
             cache: Mutex::new(HashMap::new()),
             simulations: AtomicUsize::new(0),
-            warm: Vec::new(),
+            warmup: Warmup::default(),
         }
     }
 
-    /// The objective of `problem` under `settings` whose values are runs started from
-    /// `states` (each damping case's state at the end of a run of a design close by), not
-    /// from rest: a warm start settles in fewer periods, but can settle on another orbit, so
-    /// its values guide a search and are never reported ([`report`](Self::report) stays a
-    /// run from rest).
-    pub fn warm_started(
-        problem: &'a Problem,
-        bounds: &Bounds,
-        settings: SimulationSettings,
-        states: Vec<State>,
-    ) -> Self {
-        Objective {
-            warm: states,
-            ..Objective::new(problem, bounds, settings)
-        }
+    /// This objective with its values' runs started from `states` (each damping case's
+    /// state at the end of a run of a design close by), not from rest: a warm start settles
+    /// in fewer periods, but can settle on another orbit, so its values guide a search and
+    /// are never reported ([`report`](Self::report) stays a run from rest).
+    pub fn warm_started(mut self, states: Vec<State>) -> Self {
+        self.warmup.states = states;
+        self
+    }
+
+    /// This objective with its values' runs extrapolated toward their orbits
+    /// ([`Warmup::extrapolate`]): settled in fewer periods, a search's values, not a
+    /// report's.
+    pub fn extrapolated(mut self) -> Self {
+        self.warmup.extrapolate = true;
+        self
     }
 
     /// Each damping case's state at the end of the run from rest of `x`: the one
@@ -111,14 +112,20 @@ impl<'a> Objective<'a> {
             .lock()
             .ok()
             .and_then(|c| c.get(&key).map(|e| e.1.clone()));
-        if let Some(ends) = known.filter(|e| self.warm.is_empty() && !e.is_empty()) {
+        if let Some(ends) = known.filter(|e| self.warmup == Warmup::default() && !e.is_empty()) {
             return Some(ends);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
         let design = self.nlp.design(x);
-        simulate_from(self.nlp.problem, &design, &self.settings, None, &[])
-            .ok()
-            .map(|(_, ends)| ends)
+        simulate_from(
+            self.nlp.problem,
+            &design,
+            &self.settings,
+            None,
+            &Warmup::default(),
+        )
+        .ok()
+        .map(|(_, ends)| ends)
     }
 
     /// Whether `x` lies in the box and meets every constraint.
@@ -139,11 +146,18 @@ impl<'a> Objective<'a> {
         simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
     }
 
-    /// The run behind [`value`](Self::value), from the warm start where there is one, and
-    /// the states it ended in.
+    /// The run behind [`value`](Self::value), begun as [`Warmup`] says, and the states it
+    /// ended in.
     fn run(&self, x: &DVector<f64>) -> Option<(SimulationReport, Vec<State>)> {
         let design = self.nlp.design(x);
-        simulate_from(self.nlp.problem, &design, &self.settings, None, &self.warm).ok()
+        simulate_from(
+            self.nlp.problem,
+            &design,
+            &self.settings,
+            None,
+            &self.warmup,
+        )
+        .ok()
     }
 
     /// The worst simulated speed over the damping cases, m/s; minus infinity where the design

@@ -27,6 +27,10 @@ pub struct WalkSettings {
     /// Designs tried around the best candidate before the final refinement (basin hopping,
     /// within [`HOP_RADIUS`] in every log variable); 0 for none.
     pub hops: usize,
+    /// Whether the refinement's runs start warm and are extrapolated toward their orbits (a
+    /// study's lighter search, [`continuation`](crate::study::continuation)): fewer periods
+    /// a run; every figure reported stays a run from rest.
+    pub extrapolate: bool,
     /// The formula optimiser's settings for the ladder.
     pub formula: OptimizeSettings,
 }
@@ -43,6 +47,7 @@ impl Default for WalkSettings {
             max_iterations: 60,
             max_confirmations: 8,
             hops: 128,
+            extrapolate: false,
             formula: OptimizeSettings {
                 starts: 8,
                 ..OptimizeSettings::default()
