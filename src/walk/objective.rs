@@ -44,9 +44,14 @@ fn restore_into_box(nlp: &Nlp, x0: &DVector<f64>) -> DVector<f64> {
     x
 }
 
-/// A design's value and each damping case's state at the end of its run, kept by the bits
-/// of its log variables.
-type Evaluated = (f64, Vec<State>);
+/// A design's value, each damping case's state at the end of its run, and the run's report
+/// where it ran from rest; kept by the bits of its log variables.
+#[derive(Debug)]
+struct Evaluated {
+    value: f64,
+    ends: Vec<State>,
+    from_rest: Option<SimulationReport>,
+}
 
 /// The simulated-speed objective of a problem.
 #[derive(Debug)]
@@ -106,13 +111,8 @@ impl<'a> Objective<'a> {
     /// Each damping case's state at the end of the run from rest of `x`: the one
     /// [`value`](Self::value) ran, where it did.
     pub fn end_states(&self, x: &DVector<f64>) -> Option<Vec<State>> {
-        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        let known = self
-            .cache
-            .lock()
-            .ok()
-            .and_then(|c| c.get(&key).map(|e| e.1.clone()));
-        if let Some(ends) = known.filter(|e| self.warmup == Warmup::default() && !e.is_empty()) {
+        let known = self.known(x, |e| e.from_rest.as_ref().map(|_| e.ends.clone()));
+        if let Some(ends) = known.filter(|e| !e.is_empty()) {
             return Some(ends);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
@@ -140,8 +140,12 @@ impl<'a> Objective<'a> {
         self.feasible(&y).then_some(y)
     }
 
-    /// The simulation of the design at `x`, from rest (what `simulate` reports).
+    /// The simulation of the design at `x`, from rest (what `simulate` reports): the run
+    /// [`value`](Self::value) ran, where it ran from rest.
     pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
+        if let Some(r) = self.known(x, |e| e.from_rest.clone()) {
+            return Some(r);
+        }
         self.simulations.fetch_add(1, Ordering::Relaxed);
         simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
     }
@@ -168,29 +172,36 @@ impl<'a> Objective<'a> {
         if !self.feasible(x) {
             return f64::NEG_INFINITY;
         }
-        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        if let Some(v) = self.cached(&key) {
+        if let Some(v) = self.known(x, |e| Some(e.value)) {
             return v;
         }
-        let (v, ends) = match self.run(x) {
-            Some((r, ends)) if self.admits(&r) => (
-                r.cases
+        let (value, ends, report) = match self.run(x) {
+            Some((r, ends)) if self.admits(&r) => {
+                let worst = r
+                    .cases
                     .iter()
                     .map(|c| c.speed)
-                    .fold(f64::INFINITY, f64::min),
-                ends,
-            ),
-            Some((_, ends)) => (f64::NEG_INFINITY, ends),
-            None => (f64::NEG_INFINITY, Vec::new()),
+                    .fold(f64::INFINITY, f64::min);
+                (worst, ends, Some(r))
+            }
+            Some((r, ends)) => (f64::NEG_INFINITY, ends, Some(r)),
+            None => (f64::NEG_INFINITY, Vec::new(), None),
         };
+        let from_rest = report.filter(|_| self.warmup == Warmup::default());
+        let entry = Evaluated {
+            value,
+            ends,
+            from_rest,
+        };
+        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
         // Counted once per design: two threads may simulate the same design at once, and
         // the count must not depend on that.
         if let Ok(mut c) = self.cache.lock()
-            && c.insert(key, (v, ends)).is_none()
+            && c.insert(key, entry).is_none()
         {
             self.simulations.fetch_add(1, Ordering::Relaxed);
         }
-        v
+        value
     }
 
     /// Whether a run counts: the tip sticks in every damping case, and the motion settles
@@ -201,12 +212,14 @@ impl<'a> Objective<'a> {
             .all(|c| c.slip_fraction <= SLIP_LIMIT && (c.settled || !self.settings.require_settled))
     }
 
-    fn cached(&self, key: &[u64]) -> Option<f64> {
-        self.cache.lock().ok().and_then(|c| c.get(key).map(|e| e.0))
+    /// What `read` takes from the cache entry of `x`, if there is one.
+    fn known<T>(&self, x: &DVector<f64>, read: impl Fn(&Evaluated) -> Option<T>) -> Option<T> {
+        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
+        self.cache.lock().ok()?.get(&key).and_then(read)
     }
 
     /// Simulations run so far: each design [`Objective::value`] simulated once, plus every
-    /// [`Objective::report`].
+    /// [`Objective::report`] and [`Objective::end_states`] that found no such run.
     pub fn simulations(&self) -> usize {
         self.simulations.load(Ordering::Relaxed)
     }
