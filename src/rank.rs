@@ -87,63 +87,112 @@ pub fn rank(
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
+    rank_knowing(problem, &pairs(request)?, request, None, progress)
+}
+
+/// The pairs a request ranks: every listed piezo with every listed metal.
+fn pairs(request: &RankRequest) -> Result<Vec<(Piezo, Metal)>, RankError> {
+    let pick_p = pick(request.piezos, materials::piezos, materials::piezo, "piezo")?;
+    let pick_m = pick(request.metals, materials::metals, materials::metal, "metal")?;
+    Ok(pick_p
+        .iter()
+        .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))
+        .collect())
+}
+
+/// `problem` with the pair's materials, held to the piezo's own field limit from the
+/// library unless the file sets `max_field` itself.
+fn pair_problem(problem: &Problem, piezo: &Piezo, metal: &Metal) -> Problem {
+    let mut p = problem.clone();
+    if let (false, Some(own)) = (p.constraints.max_field_given, piezo.max_field) {
+        p.constraints.max_field = own;
+    }
+    p.model.piezo = piezo.clone();
+    p.model.metal = metal.clone();
+    p
+}
+
+/// Whether two problems pose the same optimisation: equal but for the names and sources
+/// of the problem and its materials.
+fn same_problem(a: &Problem, b: &Problem) -> bool {
+    let plain = |p: &Problem| {
+        let mut p = p.clone();
+        let m = &mut p.model;
+        for s in [
+            &mut p.name,
+            &mut m.piezo.name,
+            &mut m.piezo.source,
+            &mut m.metal.name,
+            &mut m.metal.source,
+        ] {
+            s.clear();
+        }
+        p
+    };
+    plain(a) == plain(b)
+}
+
+/// [`rank`], where a pair whose problem is the same as `known`'s problem takes `known`'s
+/// answer (a full search's) instead of being optimised again.
+fn rank_knowing(
+    problem: &Problem,
+    pairs: &[(Piezo, Metal)],
+    request: &RankRequest,
+    known: Option<(&Problem, &Answer)>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
     let RankRequest {
         optimiser,
         validate,
         ..
     } = *request;
-    let pick_p = pick(request.piezos, materials::piezos, materials::piezo, "piezo")?;
-    let pick_m = pick(request.metals, materials::metals, materials::metal, "metal")?;
-    let pairs: Vec<(Piezo, Metal)> = pick_p
-        .iter()
-        .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))
-        .collect();
-    let pair_problem = |piezo: &Piezo, metal: &Metal| {
-        let mut p = problem.clone();
-        if let (false, Some(own)) = (p.constraints.max_field_given, piezo.max_field) {
-            p.constraints.max_field = own;
-        }
-        p.model.piezo = piezo.clone();
-        p.model.metal = metal.clone();
-        p
-    };
     // The simulation model screens every pair with a continuation's search, then searches
     // the leading pairs in full: their rows are what `optimize` gives for them.
     let screening = match optimiser {
         Optimiser::Simulation(w) => Optimiser::Simulation(study::continuation(w)),
         formula => *formula,
     };
-    let mut out: Vec<Ranked> = pairs
-        .into_par_iter()
+    // each pair's answer, and whether it is a full search's
+    let mut out: Vec<(Ranked, bool)> = pairs
+        .par_iter()
         .map(|(piezo, metal)| {
-            let p = pair_problem(&piezo, &metal);
-            let mut answer = study::solve(&p, &screening, &[])?;
-            if validate {
-                study::validate_all(&mut [(&p, &mut answer)]);
-            }
+            let (piezo, metal) = (piezo.clone(), metal.clone());
+            let p = pair_problem(problem, &piezo, &metal);
+            let twin = known.filter(|(q, _)| same_problem(q, &p));
+            let (answer, full) = match twin {
+                Some((_, a)) => (a.clone(), true),
+                None => {
+                    let mut answer = study::solve(&p, &screening, &[])?;
+                    if validate {
+                        study::validate_all(&mut [(&p, &mut answer)]);
+                    }
+                    (answer, screening == *optimiser)
+                }
+            };
             progress();
-            Ok(Ranked {
+            let ranked = Ranked {
                 piezo,
                 metal,
                 answer,
-            })
+            };
+            Ok((ranked, full))
         })
         .collect::<Result<_, StudyError>>()
         .map_err(StudyError::into_error::<RankError>)?;
+    out.sort_by(|a, b| order(&a.0, &b.0));
+    let lead = out.len().min(FULL_SEARCHES);
+    out[..lead]
+        .par_iter_mut()
+        .filter(|(_, full)| !full)
+        .try_for_each(|(r, _)| -> Result<(), StudyError> {
+            let p = pair_problem(problem, &r.piezo, &r.metal);
+            r.answer = study::solve(&p, optimiser, &[])?;
+            Ok(())
+        })
+        .map_err(StudyError::into_error::<RankError>)?;
+    let mut out: Vec<Ranked> = out.into_iter().map(|(r, _)| r).collect();
     out.sort_by(order);
-    if let Optimiser::Simulation(_) = optimiser {
-        let lead = out.len().min(FULL_SEARCHES);
-        out[..lead]
-            .par_iter_mut()
-            .try_for_each(|r| -> Result<(), StudyError> {
-                let p = pair_problem(&r.piezo, &r.metal);
-                r.answer = study::solve(&p, optimiser, &[])?;
-                Ok(())
-            })
-            .map_err(StudyError::into_error::<RankError>)?;
-        out.sort_by(order);
-    }
     Ok(out)
 }
 
@@ -175,26 +224,26 @@ fn own_pair(
 }
 
 /// [`rank`] of the library pairs with the problem's own pair among them, fastest first (a
-/// stable sort: the own pair after an equally fast library pair); `progress` is called once
+/// stable sort: the own pair after an equally fast library pair). The own pair is optimised
+/// first, in full; a library pair that poses the same problem (the file names library
+/// materials, or gives their numbers inline) takes its answer. `progress` is called once
 /// more, as the own pair ends.
 pub fn rank_with_own(
     problem: &Problem,
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RankRow>, RankError> {
-    let (library, own) = rayon::join(
-        || rank(problem, request, progress),
-        || {
-            let own = own_pair(problem, request.optimiser, request.validate);
-            progress();
-            own
-        },
-    );
-    let mut rows: Vec<RankRow> = library?
+    problem.require_bounds()?;
+    let pairs = pairs(request)?;
+    let own = own_pair(problem, request.optimiser, request.validate)
+        .map_err(StudyError::into_error::<RankError>)?;
+    progress();
+    let known = Some((problem, &own.ranked.answer));
+    let mut rows: Vec<RankRow> = rank_knowing(problem, &pairs, request, known, progress)?
         .into_iter()
         .map(|ranked| RankRow { ranked, own: false })
         .collect();
-    rows.push(own.map_err(StudyError::into_error::<RankError>)?);
+    rows.push(own);
     rows.sort_by(|a, b| order(&a.ranked, &b.ranked));
     Ok(rows)
 }
@@ -211,5 +260,35 @@ pub fn order_key(r: &Ranked) -> f64 {
         f64::NEG_INFINITY
     } else {
         r.answer.speed()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped biped gives the library's PZT-4 numbers inline, on the library's
+    /// aluminium: the same problem as that library pair, and no longer so when one number
+    /// differs.
+    #[test]
+    fn a_library_pair_with_the_files_numbers_is_the_same_problem() {
+        let text = include_str!("../problems/pzt4_aluminium_biped.toml");
+        let own = Problem::from_toml(text, "biped").expect("valid");
+        let piezo = materials::piezo("PZT-4").expect("in the library");
+        let metal = materials::metal("aluminium").expect("in the library");
+        assert_ne!(own.model.piezo, piezo, "the names and sources differ");
+        assert!(same_problem(&own, &pair_problem(&own, &piezo, &metal)));
+        let denser = Metal {
+            density: metal.density * 1.01,
+            ..metal.clone()
+        };
+        assert!(!same_problem(&own, &pair_problem(&own, &piezo, &denser)));
+        let weaker = Piezo {
+            max_field: piezo.max_field.map(|e| e / 2.0),
+            ..piezo.clone()
+        };
+        assert!(!same_problem(&own, &pair_problem(&own, &weaker, &metal)));
+        let brass = materials::metal("brass").expect("in the library");
+        assert!(!same_problem(&own, &pair_problem(&own, &piezo, &brass)));
     }
 }
