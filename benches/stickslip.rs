@@ -147,9 +147,11 @@ fn simulation(c: &mut Criterion) {
     group.finish();
 }
 
-/// The simulation model's optimiser, and a 5-step optimising friction sweep beside it (the
-/// issue's target: a study at most 3 optimizes per 10 points).
+/// The simulation model's optimiser, and beside it a 5-step optimising friction sweep and a
+/// 10-point simulated front (the target: a study at most 3 optimizes per 10 points).
 fn simulation_model(c: &mut Criterion) {
+    use stickslip::pareto::{ParetoSettings, studied_front};
+    use stickslip::problem::SpeedModel;
     use stickslip::study::Optimiser;
     use stickslip::sweep::{SweepParameter, sweep, values};
     let p = problem("pzt4_aluminium_biped");
@@ -166,6 +168,15 @@ fn simulation_model(c: &mut Criterion) {
         "sweep --optimize, 5 friction steps (pzt4_aluminium_biped)",
         |b| b.iter(|| sweep(&p, param, &steps, Some(&optimiser), false, &|| {})),
     );
+    let front = ParetoSettings {
+        points: 10,
+        tolerance_range: None,
+        optimize: OptimizeSettings::default(),
+    };
+    let model = (SpeedModel::Simulation, &w, false);
+    group.bench_function("pareto, 10 points (pzt4_aluminium_biped)", |b| {
+        b.iter(|| studied_front(&p, &front, model, &|| {}))
+    });
     group.finish();
 }
 
