@@ -36,8 +36,9 @@ impl Optimiser {
 /// neighbour: a quarter of the spread starts (at least 4), screened as ever, and one local
 /// search from the best of them, the ladder and the neighbour's optimum, with a first step
 /// a quarter of the full search's (the neighbour's optimum is close; where it screens best
-/// it is not searched there, the refinement moves it), and a quarter of the basin-hopping
-/// designs.
+/// it is not searched there, the refinement moves it), a quarter of the basin-hopping
+/// designs, and a refinement whose runs start warm and are extrapolated toward their orbits
+/// ([`WalkSettings::extrapolate`]).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),

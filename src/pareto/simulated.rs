@@ -34,8 +34,8 @@ pub struct SimulatedPoint {
 /// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
 /// by the same epsilon-constraint targets as the formula's `front`: each point in order of
 /// `tau`, started from the formula's point there and from its neighbour's simulated optimum
-/// (continuation), with `w`'s spread starts besides, then a backward pass
-/// ([`study::backward_pass`]). Returns the non-dominated points and the number dropped.
+/// (continuation), with `w`'s spread starts besides. Returns the non-dominated points and
+/// the number dropped.
 pub fn simulated_front(
     problem: &Problem,
     front: &Front,

@@ -9,7 +9,8 @@
 //!    refinement below moves it.
 //! 3. **Confirmation**: the candidates re-simulated with the problem's own settings, the best
 //!    kept, refined by a compass search with those settings (in a study, each run started
-//!    from the state the best candidate's run ends in: it settles in fewer periods), then
+//!    from the state the best candidate's run ends in and extrapolated toward its orbit,
+//!    [`Warmup`](crate::simulate::Warmup): it settles in far fewer periods), then
 //!    polled at [`WalkSettings::poll_step`] with those settings, from rest, until no move
 //!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`.
 //!
