@@ -233,7 +233,6 @@ pub fn rank_with_own(
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<RankRow>, RankError> {
-    problem.require_bounds()?;
     let pairs = pairs(request)?;
     let own = own_pair(problem, request.optimiser, request.validate)
         .map_err(StudyError::into_error::<RankError>)?;

@@ -38,14 +38,14 @@ impl Optimiser {
 /// a quarter of the full search's (the neighbour's optimum is close; where it screens best
 /// it is not searched there, the refinement moves it), a quarter of the basin-hopping
 /// designs, and a refinement whose runs start warm and are extrapolated toward their orbits
-/// ([`WalkSettings::extrapolate`]).
+/// ([`WalkSettings::warm_refinement`]).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),
         local_searches: 1,
         initial_step: w.initial_step / 4.0,
         hops: w.hops / 4,
-        extrapolate: true,
+        warm_refinement: true,
         ..*w
     }
 }

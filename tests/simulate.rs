@@ -358,8 +358,8 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
 /// both land on the same orbit: each within 1e-5 of the orbit's speed, taken from a run from
 /// rest settled to 1e-10. Why 1e-5: the steady test stops a run once 24 successive steps
 /// agree to 1e-6 of their mean; a transient decaying by `rho` a period then leaves the
-/// mean off the orbit by at most `1e-6 rho^12 / (1 - rho^24)`, 2.7e-6 at this damping's
-/// `rho = 0.985`.
+/// mean off the orbit by at most `1e-6 rho^12 / (1 - rho^24)`: with `rho = exp(-2 pi xi f0 /
+/// f)`, 0.9875 at `5 f0` and 0.9896 at `6 f0`, that is 3.3e-6 and 4.0e-6.
 #[test]
 fn an_extrapolated_run_reaches_the_orbit_sooner() {
     use stickslip::simulate::{Warmup, simulate_from};

@@ -8,9 +8,12 @@
 //! the fixed point of that linear map, `-(A - I)^-1 b`, without forming `A`; a few rounds
 //! land on the orbit to rounding. The run then goes on as any run does, and its steady state
 //! is judged by the same test over periods run after the last jump. A round whose start
-//! states are not all in the same phase (stick, or slip one way) is not extrapolated, and
-//! the rounds stop when a jump makes the next round's first step larger than the last step
-//! before it: the run then simply goes on.
+//! states are not all in the same phase (stick, or slip one way) is not extrapolated, and a
+//! jump whose first period moves the state by more than the last period before it did (or
+//! that fails to run) is undone: the run goes on from where it
+//! jumped. RRE finds the fixed point whether it is stable or not; beside a stable period-2
+//! orbit it can land on the unstable period-1 one, whose steps then drift away again: the
+//! run's values only steer a search, and every figure reported is a run from rest.
 //!
 //! # References
 //! - K. Skelboe, "Computation of the periodic steady-state response of nonlinear networks by
@@ -28,8 +31,17 @@ pub const MAX_JUMPS: usize = 8;
 /// The largest share of a run's periods spent on jumps that were undone.
 pub const MAX_UNDONE: f64 = 0.125;
 
+/// The most a kept jump's first period may move the state, as a fraction of what the last
+/// period before the jump moved it: no more than that period did. A jump onto the orbit of
+/// a nearly linear map cuts it by orders of magnitude; asking for half instead cost the
+/// biped's 10-point front 4% more time for the same points.
+pub const KEEP: f64 = 1.0;
+
+/// The smallest scale of a component, as a fraction of the largest in its block.
+const FLOOR: f64 = 1e-6;
+
 /// Singular values below this fraction of the largest are dropped in the least squares: the
-/// directions that have decayed to rounding.
+/// directions the round's differences do not resolve (the stuck tip's velocity, always 0).
 const RANK_CUT: f64 = 1e-13;
 
 /// The continuous part of a state: `psi`, `psi_dot` and `p_dot`.
@@ -66,8 +78,25 @@ fn same_phase(a: Phase, b: Phase) -> bool {
     }
 }
 
-/// The largest change of a component between successive states, relative to that
-/// component's largest size over `xs`.
+/// The scale of each component over a round's states `xs`: its largest size over the round,
+/// but at least [`FLOOR`] of the largest in its block (the `n` modal coordinates, or their
+/// rates and the tip's velocity), so that rounding in a component near 0 does not count as
+/// change.
+fn scale_of(xs: &[DVector<f64>], n: usize) -> DVector<f64> {
+    let each = xs
+        .iter()
+        .fold(DVector::zeros(2 * n + 1), |m: DVector<f64>, x| {
+            m.sup(&x.abs())
+        });
+    let q = each.rows(0, n).max();
+    let v = each.rows(n, n + 1).max();
+    DVector::from_fn(2 * n + 1, |i, _| {
+        each[i].max(FLOOR * if i < n { q } else { v })
+    })
+}
+
+/// The largest change `u` of a component between successive states, relative to its
+/// `scale` (0 where the scale is 0).
 fn residual(u: &DVector<f64>, scale: &DVector<f64>) -> f64 {
     u.iter()
         .zip(scale.iter())
@@ -94,7 +123,7 @@ fn rre(xs: &[DVector<f64>], scale: &DVector<f64>) -> Option<DVector<f64>> {
     for (i, x) in xi.iter().enumerate() {
         step += &u[i] * *x;
     }
-    let x = &xs[0] + step.component_div(&inv.map(|v| if v > 0.0 { v } else { 1.0 }));
+    let x = &xs[0] + step.component_mul(scale);
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
@@ -144,9 +173,9 @@ impl Simulator {
     /// since the last jump), in rounds of `d + 1` periods, each ended by a jump to the RRE of
     /// its start states (see the module's doc) while the round's residual is above
     /// `on_orbit` and at least `judged` periods remain after it. A jump whose first period
-    /// changes the state more than the period before it did is undone: the run goes on
-    /// from where it jumped. At most [`MAX_JUMPS`] jumps stay, and the periods of undone
-    /// ones are at most [`MAX_UNDONE`] of the run.
+    /// fails or moves the state by more than [`KEEP`] of what the period before the jump
+    /// did is undone: the run goes on from where it jumped. At most [`MAX_JUMPS`] jumps
+    /// stay, and the periods of undone ones are at most [`MAX_UNDONE`] of the run.
     pub(super) fn run_extrapolated(
         &mut self,
         start: State,
@@ -154,22 +183,27 @@ impl Simulator {
         on_orbit: f64,
         done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
     ) -> Result<RunRecords, SimulationError> {
-        let d = 2 * self.dynamics.modes + 1;
+        let (n, d) = (self.dynamics.modes, 2 * self.dynamics.modes + 1);
         let mut records = Vec::with_capacity(cycles.min(4096));
         let (mut from, mut jumps, mut undone) = (0, 0, 0);
         let mut round = Round::at(&start);
         let mut trial: Option<Trial> = None;
         let mut x = start;
         while records.len() + undone < cycles {
-            let (end, run) = self.run(x, 1, v0, None)?;
+            let ran = self.run(x, 1, v0, None);
             if let Some(t) = trial.take() {
-                if residual(&(continuous(&end) - &round.xs[0]), &t.scale) > t.residual {
+                let moved = |end: &State| residual(&(continuous(end) - &round.xs[0]), &t.scale);
+                if !ran
+                    .as_ref()
+                    .is_ok_and(|(end, _)| moved(end) <= KEEP * t.residual)
+                {
                     (x, from, undone) = (t.from, t.judged_from, undone + 1);
                     round = Round::at(&x);
                     continue;
                 }
                 jumps += 1;
             }
+            let (end, run) = ran?;
             records.extend(run);
             round.push(&end);
             x = end;
@@ -179,15 +213,12 @@ impl Simulator {
             if round.xs.len() < d + 2 {
                 continue;
             }
-            let scale = round
-                .xs
-                .iter()
-                .fold(DVector::zeros(d), |m, v| m.sup(&v.abs()));
+            let scale = scale_of(&round.xs, n);
             let now = residual(&(&round.xs[d + 1] - &round.xs[d]), &scale);
             let room = records.len() + undone + judged <= cycles;
             let affordable = (undone + 1) as f64 <= MAX_UNDONE * records.len() as f64;
             let jump = round.same && room && affordable && now > on_orbit && jumps < MAX_JUMPS;
-            if let Some(target) = rre(&round.xs, &scale).filter(|_| jump) {
+            if let Some(target) = jump.then(|| rre(&round.xs, &scale)).flatten() {
                 let next = with_continuous(&x, &target);
                 trial = Some(Trial {
                     from: std::mem::replace(&mut x, next),
@@ -205,5 +236,38 @@ impl Simulator {
             judged_from: from,
             end: x,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On an exactly linear map `x' = A x + b` (here 3 components, contracting by 0.99,
+    /// 0.9 and -0.5 a step in a rotated basis) RRE of `d + 2 = 5` iterates is the fixed point
+    /// `(I - A)^-1 b`, to rounding (1e-9 of the map's size), though after 4 steps the slow
+    /// component has barely moved toward it.
+    #[test]
+    fn rre_of_a_linear_map_is_its_fixed_point() {
+        let r = DMatrix::from_row_slice(3, 3, &[0.6, -0.8, 0.0, 0.8, 0.6, 0.0, 0.0, 0.0, 1.0]);
+        let a =
+            &r * DMatrix::from_diagonal(&DVector::from_vec(vec![0.99, 0.9, -0.5])) * r.transpose();
+        let b = DVector::from_vec(vec![1.0, -2.0, 0.5]);
+        let fixed = (DMatrix::identity(3, 3) - &a)
+            .lu()
+            .solve(&b)
+            .expect("regular");
+        let mut xs = vec![DVector::zeros(3)];
+        for _ in 0..4 {
+            let next = &a * &xs[xs.len() - 1] + &b;
+            xs.push(next);
+        }
+        assert!(
+            (&xs[4] - &fixed).amax() > 0.5 * fixed.amax(),
+            "far from it still"
+        );
+        let scale = DVector::from_element(3, fixed.amax());
+        let x = rre(&xs, &scale).expect("finite");
+        assert!((&x - &fixed).amax() < 1e-9 * fixed.amax(), "{x} vs {fixed}");
     }
 }

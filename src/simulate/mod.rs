@@ -9,7 +9,8 @@
 //! run in `vertical_run.rs`, its contact events in `contact.rs`, the phases' conditions in
 //! `conditions.rs` and its slip phase in `slip.rs` (over `collocation.rs` and
 //! `hermite.rs`); the records of each period in `periods.rs`; a simulation from rest in
-//! `run.rs`, its report in `report.rs` and the steady state in `steady.rs`.
+//! `run.rs`, its report in `report.rs`, the steady state in `steady.rs`, and a run's jumps
+//! toward its orbit in `extrapolate.rs`.
 
 mod collocation;
 mod conditions;

@@ -10,7 +10,7 @@ use crate::model::Design;
 use crate::problem::Problem;
 
 /// How a run begins: from rest or from a state per damping case (a warm start), and whether
-/// it jumps toward its periodic orbit ([`extrapolate`](super::extrapolate)).
+/// it jumps toward its periodic orbit (reduced rank extrapolation, `extrapolate.rs`).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Warmup {
     /// Each damping case's start state, its time and tip position reset; from rest where

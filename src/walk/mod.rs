@@ -200,7 +200,7 @@ pub fn optimize_near(
     // starts warm, from the state the run from rest of the refinement's first design ends
     // in, and is extrapolated toward its orbit
     let warm = w
-        .extrapolate
+        .warm_refinement
         .then(|| exact.end_states(&x))
         .flatten()
         .map(|states| {

@@ -53,6 +53,11 @@ struct Evaluated {
     from_rest: Option<SimulationReport>,
 }
 
+/// The cache key of a point: the bits of its log variables.
+fn key(x: &DVector<f64>) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
 /// The simulated-speed objective of a problem.
 #[derive(Debug)]
 pub struct Objective<'a> {
@@ -193,11 +198,10 @@ impl<'a> Objective<'a> {
             ends,
             from_rest,
         };
-        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
         // Counted once per design: two threads may simulate the same design at once, and
         // the count must not depend on that.
         if let Ok(mut c) = self.cache.lock()
-            && c.insert(key, entry).is_none()
+            && c.insert(key(x), entry).is_none()
         {
             self.simulations.fetch_add(1, Ordering::Relaxed);
         }
@@ -214,8 +218,7 @@ impl<'a> Objective<'a> {
 
     /// What `read` takes from the cache entry of `x`, if there is one.
     fn known<T>(&self, x: &DVector<f64>, read: impl Fn(&Evaluated) -> Option<T>) -> Option<T> {
-        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        self.cache.lock().ok()?.get(&key).and_then(read)
+        self.cache.lock().ok()?.get(&key(x)).and_then(read)
     }
 
     /// Simulations run so far: each design [`Objective::value`] simulated once, plus every

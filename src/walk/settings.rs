@@ -30,7 +30,7 @@ pub struct WalkSettings {
     /// Whether the refinement's runs start warm and are extrapolated toward their orbits (a
     /// study's lighter search, [`continuation`](crate::study::continuation)): fewer periods
     /// a run; every figure reported stays a run from rest.
-    pub extrapolate: bool,
+    pub warm_refinement: bool,
     /// The formula optimiser's settings for the ladder.
     pub formula: OptimizeSettings,
 }
@@ -47,7 +47,7 @@ impl Default for WalkSettings {
             max_iterations: 60,
             max_confirmations: 8,
             hops: 128,
-            extrapolate: false,
+            warm_refinement: false,
             formula: OptimizeSettings {
                 starts: 8,
                 ..OptimizeSettings::default()
