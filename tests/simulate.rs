@@ -352,6 +352,14 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
     assert!(relative.abs() < 1e-5, "{relative:e}");
 }
 
+/// Runs from rest that jump toward their orbit.
+fn extrapolated_from_rest() -> stickslip::simulate::Warmup {
+    stickslip::simulate::Warmup {
+        states: Vec::new(),
+        extrapolate: true,
+    }
+}
+
 /// An extrapolated run (reduced rank extrapolation of the period map, `extrapolate.rs`)
 /// reaches the orbit of the run from rest in a fraction of its periods where the light
 /// damping makes that run slow (here 480 to 1020 periods at `f = 5 f0` and `6 f0`), and
@@ -362,11 +370,8 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
 /// f)`, 0.9875 at `5 f0` and 0.9896 at `6 f0`, that is 3.3e-6 and 4.0e-6.
 #[test]
 fn an_extrapolated_run_reaches_the_orbit_sooner() {
-    use stickslip::simulate::{Warmup, simulate_from};
-    let extrapolated = Warmup {
-        states: Vec::new(),
-        extrapolate: true,
-    };
+    use stickslip::simulate::simulate_from;
+    let extrapolated = extrapolated_from_rest();
     for (ratio, modes) in [(5.0, 1), (5.0, 3), (6.0, 1), (6.0, 3)] {
         let (p, d) = issue_problem(ratio);
         let s = SimulationSettings {
@@ -400,11 +405,8 @@ fn an_extrapolated_run_reaches_the_orbit_sooner() {
 /// last bit.
 #[test]
 fn only_runs_until_settled_are_extrapolated() {
-    use stickslip::simulate::{Warmup, simulate_from};
-    let extrapolated = Warmup {
-        states: Vec::new(),
-        extrapolate: true,
-    };
+    use stickslip::simulate::simulate_from;
+    let extrapolated = extrapolated_from_rest();
     let (p, d) = issue_problem(6.0);
     let until = SimulationSettings {
         cycles: None,
