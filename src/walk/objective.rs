@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::constraints::ConstraintKind;
 use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
-use crate::simulate::report::{SimulationReport, Warmup, simulate, simulate_from};
+use crate::simulate::report::{SimulationReport, Warmup, simulate_from};
 use crate::simulate::{SimulationSettings, State};
 use crate::verdict::SLIP_LIMIT;
 
@@ -121,16 +121,7 @@ impl<'a> Objective<'a> {
             return Some(ends);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        let design = self.nlp.design(x);
-        simulate_from(
-            self.nlp.problem,
-            &design,
-            &self.settings,
-            None,
-            &Warmup::default(),
-        )
-        .ok()
-        .map(|(_, ends)| ends)
+        self.run(x, &Warmup::default()).map(|(_, ends)| ends)
     }
 
     /// Whether `x` lies in the box and meets every constraint.
@@ -152,21 +143,13 @@ impl<'a> Objective<'a> {
             return Some(r);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        simulate(self.nlp.problem, &self.nlp.design(x), &self.settings, None).ok()
+        self.run(x, &Warmup::default()).map(|(r, _)| r)
     }
 
-    /// The run behind [`value`](Self::value), begun as [`Warmup`] says, and the states it
-    /// ended in.
-    fn run(&self, x: &DVector<f64>) -> Option<(SimulationReport, Vec<State>)> {
+    /// The run of the design at `x`, begun as `warmup` says, and the states it ended in.
+    fn run(&self, x: &DVector<f64>, warmup: &Warmup) -> Option<(SimulationReport, Vec<State>)> {
         let design = self.nlp.design(x);
-        simulate_from(
-            self.nlp.problem,
-            &design,
-            &self.settings,
-            None,
-            &self.warmup,
-        )
-        .ok()
+        simulate_from(self.nlp.problem, &design, &self.settings, None, warmup).ok()
     }
 
     /// The worst simulated speed over the damping cases, m/s; minus infinity where the design
@@ -180,7 +163,7 @@ impl<'a> Objective<'a> {
         if let Some(v) = self.known(x, |e| Some(e.value)) {
             return v;
         }
-        let (value, ends, report) = match self.run(x) {
+        let (value, ends, report) = match self.run(x, &self.warmup) {
             Some((r, ends)) if self.admits(&r) => {
                 let worst = r
                     .cases
