@@ -157,43 +157,56 @@ fn rank_knowing(
     let mut out: Vec<(Ranked, bool)> = pairs
         .par_iter()
         .map(|(piezo, metal)| {
-            let (piezo, metal) = (piezo.clone(), metal.clone());
-            let p = pair_problem(problem, &piezo, &metal);
-            let twin = known.filter(|(q, _)| same_problem(q, &p));
-            let (answer, full) = match twin {
+            let p = pair_problem(problem, piezo, metal);
+            let (answer, full) = match known.filter(|(q, _)| same_problem(q, &p)) {
                 Some((_, a)) => (a.clone(), true),
-                None => {
-                    let mut answer = study::solve(&p, &screening, &[])?;
-                    if validate {
-                        study::validate_all(&mut [(&p, &mut answer)]);
-                    }
-                    (answer, screening == *optimiser)
-                }
+                None => (answer(&p, &screening, validate)?, screening == *optimiser),
             };
             progress();
-            let ranked = Ranked {
-                piezo,
-                metal,
-                answer,
-            };
-            Ok((ranked, full))
+            let (piezo, metal) = (piezo.clone(), metal.clone());
+            Ok((
+                Ranked {
+                    piezo,
+                    metal,
+                    answer,
+                },
+                full,
+            ))
         })
         .collect::<Result<_, StudyError>>()
         .map_err(StudyError::into_error::<RankError>)?;
     out.sort_by(|a, b| order(&a.0, &b.0));
+    search_leaders(problem, &mut out, optimiser).map_err(StudyError::into_error::<RankError>)?;
+    let mut out: Vec<Ranked> = out.into_iter().map(|(r, _)| r).collect();
+    out.sort_by(order);
+    Ok(out)
+}
+
+/// `problem` optimised by `optimiser`, and with `validate` simulated for its verdict.
+fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<Answer, StudyError> {
+    let mut answer = study::solve(problem, optimiser, &[])?;
+    if validate {
+        study::validate_all(&mut [(problem, &mut answer)]);
+    }
+    Ok(answer)
+}
+
+/// The [`FULL_SEARCHES`] fastest of the sorted rows `out` searched again with `optimiser`,
+/// where their answer is not a full search's already.
+fn search_leaders(
+    problem: &Problem,
+    out: &mut [(Ranked, bool)],
+    optimiser: &Optimiser,
+) -> Result<(), StudyError> {
     let lead = out.len().min(FULL_SEARCHES);
     out[..lead]
         .par_iter_mut()
         .filter(|(_, full)| !full)
-        .try_for_each(|(r, _)| -> Result<(), StudyError> {
+        .try_for_each(|(r, _)| {
             let p = pair_problem(problem, &r.piezo, &r.metal);
             r.answer = study::solve(&p, optimiser, &[])?;
             Ok(())
         })
-        .map_err(StudyError::into_error::<RankError>)?;
-    let mut out: Vec<Ranked> = out.into_iter().map(|(r, _)| r).collect();
-    out.sort_by(order);
-    Ok(out)
 }
 
 /// One row of a ranking: a library pair, or the problem's own (marked, ranked with the rest).
@@ -211,14 +224,10 @@ fn own_pair(
     optimiser: &Optimiser,
     validate: bool,
 ) -> Result<RankRow, StudyError> {
-    let mut answer = study::solve(problem, optimiser, &[])?;
-    if validate {
-        study::validate_all(&mut [(problem, &mut answer)]);
-    }
     let ranked = Ranked {
         piezo: problem.model.piezo.clone(),
         metal: problem.model.metal.clone(),
-        answer,
+        answer: answer(problem, optimiser, validate)?,
     };
     Ok(RankRow { ranked, own: true })
 }
