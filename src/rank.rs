@@ -6,6 +6,7 @@ use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError, SettingsError};
 use crate::study::{self, Answer, Optimiser, StudyError};
+use crate::walk::Neighbourhood;
 
 /// Pairs that the simulation model searches in full after screening all of them.
 pub const FULL_SEARCHES: usize = 3;
@@ -184,7 +185,7 @@ fn rank_knowing(
 
 /// `problem` optimised by `optimiser`, and with `validate` simulated for its verdict.
 fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<Answer, StudyError> {
-    let mut answer = study::solve(problem, optimiser, &[])?;
+    let mut answer = study::solve(problem, optimiser, Neighbourhood::default())?;
     if validate {
         study::validate_all(&mut [(problem, &mut answer)]);
     }
@@ -204,7 +205,7 @@ fn search_leaders(
         .filter(|(_, full)| !full)
         .try_for_each(|(r, _)| {
             let p = pair_problem(problem, &r.piezo, &r.metal);
-            r.answer = study::solve(&p, optimiser, &[])?;
+            r.answer = study::solve(&p, optimiser, Neighbourhood::default())?;
             Ok(())
         })
 }

@@ -11,7 +11,7 @@ use crate::problem::{Problem, ProblemError, SettingsError, SpeedModel};
 use crate::simulate::report::{SimulationReport, simulate};
 use crate::verdict::Validation;
 use crate::walk::objective::Objective;
-use crate::walk::{self, WalkError, WalkOptimum, WalkSettings};
+use crate::walk::{self, Neighbourhood, WalkError, WalkOptimum, WalkSettings};
 
 /// How a study optimises each of its problems.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,18 +139,18 @@ impl StudyError {
     }
 }
 
-/// Optimises `problem` with `optimiser`; the simulation model also starts from `near`. A
-/// problem the simulation model finds infeasible answers with status `infeasible` and the
-/// formula's least-violating design.
+/// Optimises `problem` with `optimiser`; the simulation model also starts from the designs
+/// of `hood` and shares its runs. A problem the simulation model finds infeasible answers
+/// with status `infeasible` and the formula's least-violating design.
 pub fn solve(
     problem: &Problem,
     optimiser: &Optimiser,
-    near: &[Design<f64>],
+    hood: Neighbourhood,
 ) -> Result<Answer, StudyError> {
     match optimiser {
         Optimiser::Formula(s) => Ok(Answer::of_optimum(optimize::optimize(problem, s, &|| {})?)),
         Optimiser::Simulation(w) => {
-            match walk::optimize_near(problem, &problem.simulation, w, near, &|| {}) {
+            match walk::optimize_near(problem, &problem.simulation, w, hood, &|| {}) {
                 Ok(o) => Ok(Answer::of_walk(o)),
                 Err(WalkError::Problem(e)) => Err(e.into()),
                 Err(WalkError::Settings(e)) => Err(e.into()),
@@ -189,8 +189,14 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
         if here.solved() && carried_speed(&problems[i], &near[0]) <= here.speed() {
             continue;
         }
-        if let Ok(a) = solve(&problems[i], &again, &near)
-            && a.solved()
+        if let Ok(a) = solve(
+            &problems[i],
+            &again,
+            Neighbourhood {
+                near: &near,
+                runs: None,
+            },
+        ) && a.solved()
             && (!here.solved() || a.speed() > here.speed())
         {
             answers[i] = a;

@@ -8,6 +8,7 @@ use crate::problem::limits::{self, MAX_MODES, SettingsError};
 use crate::problem::{Damping, Problem, ProblemError, Range};
 use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::units::Dimension;
+use crate::walk::Neighbourhood;
 
 /// What a sweep moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -316,7 +317,17 @@ pub fn sweep(
                     .map(|a| a.evaluation.design.to_design())
                     .into_iter()
                     .collect();
-                out.push(study::solve(p, o, &near).map_err(StudyError::into_error::<SweepError>)?);
+                out.push(
+                    study::solve(
+                        p,
+                        o,
+                        Neighbourhood {
+                            near: &near,
+                            runs: None,
+                        },
+                    )
+                    .map_err(StudyError::into_error::<SweepError>)?,
+                );
                 progress();
             }
             study::backward_pass(&problems, &mut out, o);

@@ -8,7 +8,8 @@ use super::{Front, FrontPoint, ParetoError, ParetoSettings, pareto, with_toleran
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::report::simulate;
 use crate::study::{self, Answer, Optimiser, StudyError};
-use crate::walk::WalkSettings;
+use crate::walk::objective::SharedRuns;
+use crate::walk::{Neighbourhood, WalkSettings};
 
 /// Simulates every point and both anchors of a front (in parallel) for the simulation's
 /// verdict on each.
@@ -43,13 +44,19 @@ pub fn simulated_front(
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<SimulatedPoint>, usize), ParetoError> {
     let optimiser = Optimiser::Simulation(*w);
+    // the targets differ only in a constraint: a design runs alike under each
+    let runs = SharedRuns::default();
     let mut candidates: Vec<SimulatedPoint> = Vec::new();
     for fp in &front.points {
         let mut near = vec![fp.evaluation.design.to_design()];
         if let Some(prev) = candidates.last() {
             near.push(prev.answer.evaluation.design.to_design());
         }
-        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, &near)
+        let hood = Neighbourhood {
+            near: &near,
+            runs: Some(&runs),
+        };
+        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, hood)
             .map_err(StudyError::into_error::<ParetoError>)?;
         progress();
         if answer.solved() {

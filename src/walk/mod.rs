@@ -37,7 +37,7 @@ use crate::optimize::Status;
 use crate::problem::Problem;
 use crate::simulate::SimulationSettings;
 use crate::verdict::Validation;
-use objective::Objective;
+use objective::{Objective, SharedRuns};
 use search::{CompassSearch, poll};
 use starts::Start;
 
@@ -118,6 +118,15 @@ fn hop(
     }
 }
 
+/// What a study gives the search of one of its points.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Neighbourhood<'a> {
+    /// Designs close by (its neighbours' optima), as further starts.
+    pub near: &'a [Design<f64>],
+    /// The runs from rest the study's problems share, where they simulate alike.
+    pub runs: Option<&'a SharedRuns>,
+}
+
 /// Optimises the simulated speed of `problem` under `settings` (the report's simulation).
 pub fn optimize(
     problem: &Problem,
@@ -125,26 +134,31 @@ pub fn optimize(
     w: &WalkSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<WalkOptimum, WalkError> {
-    optimize_near(problem, settings, w, &[], progress)
+    optimize_near(problem, settings, w, Neighbourhood::default(), progress)
 }
 
-/// [`optimize`] with the designs `near` (a study's neighbouring optima) as further starts.
+/// [`optimize`] as a point of a study: with the designs near as further starts, and the
+/// study's shared runs.
 pub fn optimize_near(
     problem: &Problem,
     settings: &SimulationSettings,
     w: &WalkSettings,
-    near: &[Design<f64>],
+    hood: Neighbourhood,
     progress: &(dyn Fn() + Sync),
 ) -> Result<WalkOptimum, WalkError> {
     let clock = Instant::now();
     w.validate()?;
     settings.validate()?;
     let bounds = problem.require_bounds()?;
-    let search = Objective::new(problem, bounds, search_settings(settings));
-    let exact = Objective::new(problem, bounds, *settings);
+    let objective = |s: SimulationSettings| match hood.runs {
+        Some(runs) => Objective::new(problem, bounds, s).sharing(runs),
+        None => Objective::new(problem, bounds, s),
+    };
+    let search = objective(search_settings(settings));
+    let exact = objective(*settings);
     let mut all = starts::ladder(&search, &w.formula);
     let ladder_starts = all.len();
-    let near_starts = starts::near(&search, near);
+    let near_starts = starts::near(&search, hood.near);
     let near_count = near_starts.len();
     all.extend(near_starts);
     all.extend(starts::spread(&search, w.starts, w.seed));

@@ -1,10 +1,11 @@
 //! The simulated speed as an objective over the program's log variables: feasibility by the
 //! problem's constraints (cheap, from the formula's model), the value by simulation, each
-//! design simulated once (a cache shared by every search).
+//! design simulated once (a cache shared by every search, and by a study's problems that
+//! simulate alike: [`SharedRuns`]).
 
 use std::collections::HashMap;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use nalgebra::{DMatrix, DVector};
 
@@ -58,6 +59,34 @@ fn key(x: &DVector<f64>) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
+/// Runs kept by the key of their point.
+type Cache = Arc<Mutex<HashMap<Vec<u64>, Evaluated>>>;
+
+/// The runs from rest of a study whose problems simulate alike and differ only in their
+/// constraints (a front's points: the same design runs the same way under every tolerance
+/// target), one store for each simulation settings: their objectives
+/// ([`Objective::sharing`]) simulate each design once for the whole study. A run is a
+/// deterministic function of the design and the settings, so sharing changes no value.
+#[derive(Debug, Default)]
+pub struct SharedRuns {
+    stores: Mutex<Vec<(SimulationSettings, Cache)>>,
+}
+
+impl SharedRuns {
+    /// The store of the runs under `settings`.
+    fn store(&self, settings: &SimulationSettings) -> Cache {
+        let Ok(mut stores) = self.stores.lock() else {
+            return Cache::default();
+        };
+        if let Some((_, c)) = stores.iter().find(|(s, _)| s == settings) {
+            return Arc::clone(c);
+        }
+        let c = Cache::default();
+        stores.push((*settings, Arc::clone(&c)));
+        c
+    }
+}
+
 /// The simulated-speed objective of a problem.
 #[derive(Debug)]
 pub struct Objective<'a> {
@@ -65,7 +94,7 @@ pub struct Objective<'a> {
     pub nlp: Nlp<'a>,
     /// The settings every simulation runs with.
     pub settings: SimulationSettings,
-    cache: Mutex<HashMap<Vec<u64>, Evaluated>>,
+    cache: Cache,
     simulations: AtomicUsize,
     /// How the runs behind [`value`](Self::value) begin: from rest, as `simulate` runs,
     /// unless [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated).
@@ -90,7 +119,7 @@ impl<'a> Objective<'a> {
         Objective {
             nlp: program(problem, bounds),
             settings,
-            cache: Mutex::new(HashMap::new()),
+            cache: Cache::default(),
             simulations: AtomicUsize::new(0),
             warmup: Warmup::default(),
         }
@@ -102,6 +131,7 @@ impl<'a> Objective<'a> {
     /// are never reported ([`report`](Self::report) stays a run from rest).
     pub fn warm_started(mut self, states: Vec<State>) -> Self {
         self.warmup.states = states;
+        self.cache = Cache::default();
         self
     }
 
@@ -110,6 +140,18 @@ impl<'a> Objective<'a> {
     /// report's.
     pub fn extrapolated(mut self) -> Self {
         self.warmup.extrapolate = true;
+        self.cache = Cache::default();
+        self
+    }
+
+    /// This objective with its runs kept in `runs`' store for its settings, shared with the
+    /// other objectives of the study there. Only runs from rest are shared: a
+    /// [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated)
+    /// objective keeps its own.
+    pub fn sharing(mut self, runs: &SharedRuns) -> Self {
+        if self.warmup == Warmup::default() {
+            self.cache = runs.store(&self.settings);
+        }
         self
     }
 
