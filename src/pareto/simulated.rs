@@ -35,8 +35,9 @@ pub struct SimulatedPoint {
 /// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
 /// by the same epsilon-constraint targets as the formula's `front`: each point in order of
 /// `tau`, started from the formula's point there and from its neighbour's simulated optimum
-/// (continuation), with `w`'s spread starts besides. Returns the non-dominated points and
-/// the number dropped.
+/// (continuation), with `w`'s spread starts besides. The targets differ only in a
+/// constraint, so every point's objectives share their runs from rest ([`SharedRuns`]).
+/// Returns the non-dominated points and the number dropped.
 pub fn simulated_front(
     problem: &Problem,
     front: &Front,
@@ -137,7 +138,7 @@ pub fn studied_front(
     let mut formula = pareto(problem, settings)?;
     let (rows, dropped) = match model {
         SpeedModel::Simulation => {
-            let w = study::continuation(walk);
+            let w = study::shared_continuation(walk);
             let (points, dropped) = simulated_front(problem, &formula, &w, progress)?;
             let rows = points
                 .into_iter()
