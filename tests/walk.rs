@@ -232,3 +232,66 @@ fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
     let speeds: Vec<f64> = pts.iter().map(|s| s.answer.speed()).collect();
     assert!(speeds.windows(2).all(|w| w[0] == w[1]));
 }
+
+#[test]
+fn shared_runs_change_no_value_and_run_each_design_once() {
+    use stickslip::walk::objective::SharedRuns;
+    let p = common::biped();
+    let bounds = p.bounds.as_ref().expect("bounds");
+    let alone = Objective::new(&p, bounds, p.simulation);
+    let points: Vec<DVector<f64>> = starts::spread(&alone, 4, 3)
+        .into_iter()
+        .map(|s| s.point)
+        .collect();
+    let values: Vec<f64> = points.iter().map(|x| alone.value(x)).collect();
+    assert!(values.iter().any(|v| v.is_finite()), "{values:?}");
+    // two problems that differ only in a constraint the designs meet: the second objective
+    // finds every run in the store the first filled
+    let looser = common::with_min_mu_max(&p, 1e-3);
+    let runs = SharedRuns::default();
+    let first = Objective::new(&p, bounds, p.simulation).sharing(&runs);
+    let second = Objective::new(&looser, bounds, p.simulation).sharing(&runs);
+    for (x, &v) in points.iter().zip(&values) {
+        assert_eq!(first.value(x).to_bits(), v.to_bits());
+        assert_eq!(second.value(x).to_bits(), v.to_bits());
+    }
+    assert_eq!(first.simulations(), points.len());
+    assert_eq!(second.simulations(), 0);
+    // a warm-started objective keeps its own runs
+    let warm = Objective::new(&p, bounds, p.simulation)
+        .sharing(&runs)
+        .warm_started(Vec::new());
+    warm.value(&points[0]);
+    assert_eq!(warm.simulations(), 1);
+}
+
+#[test]
+fn a_simulated_front_point_equals_its_own_optimum() {
+    use stickslip::pareto::{ParetoSettings, studied_front};
+    use stickslip::problem::SpeedModel;
+    let p = common::biped();
+    let w = WalkSettings::default();
+    let settings = ParetoSettings {
+        points: 3,
+        tolerance_range: None,
+        optimize: Default::default(),
+    };
+    let front =
+        studied_front(&p, &settings, (SpeedModel::Simulation, &w, false), &|| {}).expect("front");
+    let row = front.rows.last().expect("a point");
+    let own = walk::optimize(
+        &common::with_min_mu_max(&p, row.tau),
+        &p.simulation,
+        &w,
+        &|| {},
+    )
+    .expect("feasible");
+    // both end on a poll that gains at most gain_tolerance (1e-3 of the speed) along any
+    // variable: on the same local optimum they agree to that
+    let (front_speed, own_speed) = (row.answer.speed(), own.simulation.simulated.speed);
+    assert!(
+        front_speed >= own_speed * (1.0 - w.gain_tolerance),
+        "front {front_speed} against its own optimum {own_speed} at tau {}",
+        row.tau
+    );
+}
