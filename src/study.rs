@@ -183,7 +183,8 @@ pub fn solve(
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
 /// problem, is faster than its own answer is searched again from that design (a compass
-/// search, no spread starts), and the better answer kept. A forward pass can lose a basin
+/// search, no spread starts, no basin hopping: on the shipped sweeps the hops moved no
+/// point), and the better answer kept. A forward pass can lose a basin
 /// that a later point finds; this carries it back.
 pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &Optimiser) {
     let Optimiser::Simulation(w) = optimiser else {
@@ -192,6 +193,7 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
     let again = Optimiser::Simulation(WalkSettings {
         starts: 0,
         local_searches: 1,
+        hops: 0,
         ..*w
     });
     for i in (0..answers.len().saturating_sub(1)).rev() {
