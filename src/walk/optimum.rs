@@ -24,7 +24,8 @@ pub struct WalkReport {
     pub local_searches: usize,
     /// Where the reported design's search started.
     pub best_origin: String,
-    /// Simulations run in all (search and confirmation).
+    /// Simulations run in all (search and confirmation); in a study whose points share
+    /// their runs, only those no earlier point had run.
     pub simulations: usize,
     /// The final poll's step, in log variables.
     pub poll_step: f64,
