@@ -205,14 +205,8 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
         if here.solved() && carried_speed(&problems[i], &near[0]) <= here.speed() {
             continue;
         }
-        if let Ok(a) = solve(
-            &problems[i],
-            &again,
-            Neighbourhood {
-                near: &near,
-                runs: None,
-            },
-        ) && a.solved()
+        if let Ok(a) = solve(&problems[i], &again, Neighbourhood::of(&near))
+            && a.solved()
             && (!here.solved() || a.speed() > here.speed())
         {
             answers[i] = a;

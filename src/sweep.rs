@@ -317,17 +317,8 @@ pub fn sweep(
                     .map(|a| a.evaluation.design.to_design())
                     .into_iter()
                     .collect();
-                out.push(
-                    study::solve(
-                        p,
-                        o,
-                        Neighbourhood {
-                            near: &near,
-                            runs: None,
-                        },
-                    )
-                    .map_err(StudyError::into_error::<SweepError>)?,
-                );
+                let answer = study::solve(p, o, Neighbourhood::of(&near));
+                out.push(answer.map_err(StudyError::into_error::<SweepError>)?);
                 progress();
             }
             study::backward_pass(&problems, &mut out, o);

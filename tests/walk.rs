@@ -239,34 +239,55 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
     let p = common::biped();
     let bounds = p.bounds.as_ref().expect("bounds");
     let alone = Objective::new(&p, bounds, p.simulation);
-    let points: Vec<DVector<f64>> = starts::spread(&alone, 4, 3)
+    let points: Vec<DVector<f64>> = starts::spread(&alone, 6, 3)
         .into_iter()
         .map(|s| s.point)
         .collect();
     let values: Vec<f64> = points.iter().map(|x| alone.value(x)).collect();
-    assert!(values.iter().any(|v| v.is_finite()), "{values:?}");
-    // two problems that differ only in a constraint the designs meet: the second objective
-    // finds every run in the store the first filled
-    let looser = common::with_min_mu_max(&p, 1e-3);
+    assert!(values.iter().filter(|v| v.is_finite()).count() >= 4, "{values:?}");
+    // a tolerance target between the points' mu_max: the tighter problem differs only in
+    // that constraint, so it finds every run in the store the first filled, and rejects
+    // the points that miss it before it looks there
+    let mu_max = |x: &DVector<f64>| p.model.evaluate(&alone.nlp.design(x), p.friction).mu_max;
+    let mut mu: Vec<f64> = points.iter().map(mu_max).collect();
+    mu.sort_by(f64::total_cmp);
+    let tau = 0.5 * (mu[2] + mu[3]);
+    let tighter = common::with_min_mu_max(&p, tau);
     let runs = SharedRuns::default();
-    let first = Objective::new(&p, bounds, p.simulation).sharing(&runs);
-    let second = Objective::new(&looser, bounds, p.simulation).sharing(&runs);
+    let first = Objective::new(&p, bounds, p.simulation).sharing(Some(&runs));
+    let second = Objective::new(&tighter, bounds, p.simulation).sharing(Some(&runs));
     for (x, &v) in points.iter().zip(&values) {
         assert_eq!(first.value(x).to_bits(), v.to_bits());
-        assert_eq!(second.value(x).to_bits(), v.to_bits());
+        let meets = mu_max(x) >= tau;
+        let expected = if meets { v } else { f64::NEG_INFINITY };
+        assert_eq!(second.value(x).to_bits(), expected.to_bits());
     }
     assert_eq!(first.simulations(), points.len());
     assert_eq!(second.simulations(), 0);
-    // a warm-started objective keeps its own runs
-    let warm = Objective::new(&p, bounds, p.simulation)
-        .sharing(&runs)
-        .warm_started(Vec::new());
-    warm.value(&points[0]);
-    assert_eq!(warm.simulations(), 1);
+    // another friction simulates differently: its own store
+    let mut rougher = p.clone();
+    rougher.friction *= 1.1;
+    let third = Objective::new(&rougher, bounds, p.simulation).sharing(Some(&runs));
+    third.value(&points[0]);
+    assert_eq!(third.simulations(), 1);
+    // a warm-started objective keeps its own runs, whichever builder comes first
+    let ends = alone.end_states(&points[0]).expect("it ran");
+    let builds = [
+        Objective::new(&p, bounds, p.simulation)
+            .sharing(Some(&runs))
+            .warm_started(ends.clone()),
+        Objective::new(&p, bounds, p.simulation)
+            .warm_started(ends.clone())
+            .sharing(Some(&runs)),
+    ];
+    for warm in builds {
+        warm.value(&points[1]);
+        assert_eq!(warm.simulations(), 1);
+    }
 }
 
 #[test]
-fn a_simulated_front_point_equals_its_own_optimum() {
+fn a_simulated_front_point_is_at_least_its_own_optimum() {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;
     let p = common::biped();
@@ -286,8 +307,12 @@ fn a_simulated_front_point_equals_its_own_optimum() {
         &|| {},
     )
     .expect("feasible");
-    // both end on a poll that gains at most gain_tolerance (1e-3 of the speed) along any
-    // variable: on the same local optimum they agree to that
+    assert_eq!(row.answer.status, Some(Status::Optimal));
+    assert_eq!(own.status, Status::Optimal);
+    // The front's point is a lighter search than `optimize` (one compass search, no basin
+    // hopping), so nothing forces the two onto one local optimum: on the biped they are
+    // (README records its fronts equal to their own optimize to 1e-6), and 1e-3, the
+    // polls' gain tolerance, is the least gap that says the front's search stopped short.
     let (front_speed, own_speed) = (row.answer.speed(), own.simulation.simulated.speed);
     assert!(
         front_speed >= own_speed * (1.0 - w.gain_tolerance),

@@ -96,6 +96,9 @@ fn hop(
     origin: String,
     w: &WalkSettings,
 ) -> (DVector<f64>, String) {
+    if w.hops == 0 {
+        return (x, origin);
+    }
     let around = starts::around(search, &x, w.hops, HOP_RADIUS, w.seed);
     let values: Vec<f64> = around.par_iter().map(|s| search.value(&s.point)).collect();
     let here = search.value(&x);
@@ -127,6 +130,13 @@ pub struct Neighbourhood<'a> {
     pub runs: Option<&'a SharedRuns>,
 }
 
+impl<'a> Neighbourhood<'a> {
+    /// The designs `near`, and no shared runs.
+    pub fn of(near: &'a [Design<f64>]) -> Self {
+        Neighbourhood { near, runs: None }
+    }
+}
+
 /// Optimises the simulated speed of `problem` under `settings` (the report's simulation).
 pub fn optimize(
     problem: &Problem,
@@ -150,12 +160,8 @@ pub fn optimize_near(
     w.validate()?;
     settings.validate()?;
     let bounds = problem.require_bounds()?;
-    let objective = |s: SimulationSettings| match hood.runs {
-        Some(runs) => Objective::new(problem, bounds, s).sharing(runs),
-        None => Objective::new(problem, bounds, s),
-    };
-    let search = objective(search_settings(settings));
-    let exact = objective(*settings);
+    let search = Objective::new(problem, bounds, search_settings(settings)).sharing(hood.runs);
+    let exact = Objective::new(problem, bounds, *settings).sharing(hood.runs);
     let mut all = starts::ladder(&search, &w.formula);
     let ladder_starts = all.len();
     let near_starts = starts::near(&search, hood.near);

@@ -10,6 +10,7 @@ use std::sync::{Arc, Mutex};
 use nalgebra::{DMatrix, DVector};
 
 use crate::constraints::ConstraintKind;
+use crate::model::LegModel;
 use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
 use crate::simulate::report::{SimulationReport, Warmup, simulate_from};
@@ -62,27 +63,38 @@ fn key(x: &DVector<f64>) -> Vec<u64> {
 /// Runs kept by the key of their point.
 type Cache = Arc<Mutex<HashMap<Vec<u64>, Evaluated>>>;
 
-/// The runs from rest of a study whose problems simulate alike and differ only in their
-/// constraints (a front's points: the same design runs the same way under every tolerance
-/// target), one store for each simulation settings: their objectives
-/// ([`Objective::sharing`]) simulate each design once for the whole study. A run is a
-/// deterministic function of the design and the settings, so sharing changes no value.
+/// What a run of a point depends on besides the point: the problem's model and friction,
+/// its bounds (which map the point to a design), and the simulation settings. Not its
+/// constraints: each objective checks its own before it looks for a run.
+#[derive(Debug, Clone, PartialEq)]
+struct RunsOf {
+    model: LegModel,
+    friction: f64,
+    bounds: Option<Bounds>,
+    settings: SimulationSettings,
+}
+
+/// The runs from rest of a study's objectives ([`Objective::sharing`]), one store for each
+/// [`RunsOf`]: problems that differ only in their constraints (a front's points, one
+/// tolerance target each) find each other's runs, and simulate each point once for the
+/// whole study; problems that simulate differently keep apart. A run is a deterministic
+/// function of the point and its `RunsOf`, so sharing changes no value.
 #[derive(Debug, Default)]
 pub struct SharedRuns {
-    stores: Mutex<Vec<(SimulationSettings, Cache)>>,
+    stores: Mutex<Vec<(RunsOf, Cache)>>,
 }
 
 impl SharedRuns {
-    /// The store of the runs under `settings`.
-    fn store(&self, settings: &SimulationSettings) -> Cache {
+    /// The store of the runs of `of`.
+    fn store(&self, of: RunsOf) -> Cache {
         let Ok(mut stores) = self.stores.lock() else {
             return Cache::default();
         };
-        if let Some((_, c)) = stores.iter().find(|(s, _)| s == settings) {
+        if let Some((_, c)) = stores.iter().find(|(s, _)| *s == of) {
             return Arc::clone(c);
         }
         let c = Cache::default();
-        stores.push((*settings, Arc::clone(&c)));
+        stores.push((of, Arc::clone(&c)));
         c
     }
 }
@@ -144,15 +156,26 @@ impl<'a> Objective<'a> {
         self
     }
 
-    /// This objective with its runs kept in `runs`' store for its settings, shared with the
-    /// other objectives of the study there. Only runs from rest are shared: a
-    /// [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated)
-    /// objective keeps its own.
-    pub fn sharing(mut self, runs: &SharedRuns) -> Self {
-        if self.warmup == Warmup::default() {
-            self.cache = runs.store(&self.settings);
+    /// This objective with its runs kept in `runs`' store for what they depend on, shared
+    /// with the other objectives of the study there (none: its own). Only runs from rest are
+    /// shared: a [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated)
+    /// objective keeps its own, whichever was called first.
+    pub fn sharing(mut self, runs: Option<&SharedRuns>) -> Self {
+        if let Some(runs) = runs.filter(|_| self.from_rest()) {
+            let p = self.nlp.problem;
+            self.cache = runs.store(RunsOf {
+                model: p.model.clone(),
+                friction: p.friction,
+                bounds: p.bounds.clone(),
+                settings: self.settings,
+            });
         }
         self
+    }
+
+    /// Whether its runs start from rest, as `simulate` runs.
+    fn from_rest(&self) -> bool {
+        self.warmup == Warmup::default()
     }
 
     /// Each damping case's state at the end of the run from rest of `x`: the one
@@ -217,7 +240,7 @@ impl<'a> Objective<'a> {
             Some((r, ends)) => (f64::NEG_INFINITY, ends, Some(r)),
             None => (f64::NEG_INFINITY, Vec::new(), None),
         };
-        let from_rest = report.filter(|_| self.warmup == Warmup::default());
+        let from_rest = report.filter(|_| self.from_rest());
         let entry = Evaluated {
             value,
             ends,
