@@ -244,7 +244,10 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
         .map(|s| s.point)
         .collect();
     let values: Vec<f64> = points.iter().map(|x| alone.value(x)).collect();
-    assert!(values.iter().filter(|v| v.is_finite()).count() >= 4, "{values:?}");
+    assert!(
+        values.iter().filter(|v| v.is_finite()).count() >= 4,
+        "{values:?}"
+    );
     // a tolerance target between the points' mu_max: the tighter problem differs only in
     // that constraint, so it finds every run in the store the first filled, and rejects
     // the points that miss it before it looks there

@@ -161,7 +161,7 @@ impl<'a> Objective<'a> {
     /// shared: a [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated)
     /// objective keeps its own, whichever was called first.
     pub fn sharing(mut self, runs: Option<&SharedRuns>) -> Self {
-        if let Some(runs) = runs.filter(|_| self.from_rest()) {
+        if let Some(runs) = runs.filter(|_| self.runs_from_rest()) {
             let p = self.nlp.problem;
             self.cache = runs.store(RunsOf {
                 model: p.model.clone(),
@@ -174,7 +174,7 @@ impl<'a> Objective<'a> {
     }
 
     /// Whether its runs start from rest, as `simulate` runs.
-    fn from_rest(&self) -> bool {
+    fn runs_from_rest(&self) -> bool {
         self.warmup == Warmup::default()
     }
 
@@ -240,7 +240,7 @@ impl<'a> Objective<'a> {
             Some((r, ends)) => (f64::NEG_INFINITY, ends, Some(r)),
             None => (f64::NEG_INFINITY, Vec::new(), None),
         };
-        let from_rest = report.filter(|_| self.from_rest());
+        let from_rest = report.filter(|_| self.runs_from_rest());
         let entry = Evaluated {
             value,
             ends,
