@@ -149,7 +149,7 @@ fn simulation(c: &mut Criterion) {
 
 /// The simulation model's optimiser, and beside it a 5-step optimising friction sweep and a
 /// 10-point simulated front (the target: a study at most 3 optimizes per 10 points).
-/// About 5, 6 and 15 s an iteration: the group takes about 5 minutes.
+/// About 5, 6 and 11 s an iteration: the group takes about 4 minutes.
 fn simulation_model(c: &mut Criterion) {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;

@@ -127,7 +127,7 @@ pub struct StudiedFront {
 
 /// The front of `model`'s speed against `mu_max`: the formula's front ([`pareto`]), then in
 /// the simulation model its simulated front ([`simulated_front`], with `walk`'s lighter
-/// continuation search), or with `validate` the formula front's points simulated for their
+/// search for studies that share their runs, [`study::shared_continuation`]), or with `validate` the formula front's points simulated for their
 /// verdicts. `progress` is called as each simulated point ends.
 pub fn studied_front(
     problem: &Problem,
