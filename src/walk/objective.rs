@@ -75,10 +75,11 @@ struct RunsOf {
 }
 
 /// The runs from rest of a study's objectives ([`Objective::sharing`]), one store for each
-/// `RunsOf` (model, friction, bounds, settings): problems that differ only in their constraints (a front's points, one
-/// tolerance target each) find each other's runs, and simulate each point once for the
-/// whole study; problems that simulate differently keep apart. A run is a deterministic
-/// function of the point and its `RunsOf`, so sharing changes no value.
+/// model, friction, bounds and simulation settings: problems that differ only in their
+/// constraints (a front's points, one tolerance target each) find each other's runs, and
+/// simulate each point once for the whole study; problems that simulate differently keep
+/// apart. A run is a deterministic function of the point and those, so sharing changes no
+/// value.
 #[derive(Debug, Default)]
 pub struct SharedRuns {
     stores: Mutex<Vec<(RunsOf, Cache)>>,
