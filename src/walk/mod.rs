@@ -34,11 +34,11 @@ use rayon::prelude::*;
 use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
 use crate::optimize::Status;
-use crate::problem::Problem;
+use crate::problem::{Bounds, Problem};
 use crate::simulate::SimulationSettings;
 use crate::verdict::Validation;
 use objective::{Objective, SharedRuns};
-use search::{CompassSearch, poll};
+use search::{CompassSearch, Poll, poll};
 use starts::Start;
 
 /// The start indices of the best `count` distinct finite values (ties to the lower index).
@@ -216,36 +216,7 @@ pub fn optimize_near(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
-    // refine with the problem's own settings, to half the poll step; in a study each run
-    // starts warm, from the state the run from rest of the refinement's first design ends
-    // in, and is extrapolated toward its orbit
-    let warm = w
-        .warm_refinement
-        .then(|| exact.end_states(&x))
-        .flatten()
-        .map(|states| {
-            Objective::new(problem, bounds, *settings)
-                .warm_started(states)
-                .extrapolated()
-        });
-    let refining = warm.as_ref().unwrap_or(&exact);
-    let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
-    // a warm-started search rates designs by other runs than from rest: keep its end only
-    // where the run from rest agrees that it is faster
-    let (mut x, mut fx) = match (exact.value(&refined), exact.value(&x)) {
-        (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
-        (_, f0) => (x, f0),
-    };
-    let mut last = poll(&exact, &x, fx, w.poll_step);
-    for _ in 0..w.max_confirmations {
-        match &last.best {
-            Some((y, fy)) if last.gain > w.gain_tolerance => {
-                (x, fx) = (y.clone(), *fy);
-                last = poll(&exact, &x, fx, w.poll_step);
-            }
-            _ => break,
-        }
-    }
+    let (x, last, warm_simulations) = refine(&exact, bounds, x, w);
     let status = if last.gain > w.gain_tolerance {
         Status::NotConverged
     } else {
@@ -267,15 +238,54 @@ pub fn optimize_near(
             ladder_starts,
             local_searches: picks.len(),
             best_origin: origin,
-            simulations: search.simulations()
-                + exact.simulations()
-                + warm.as_ref().map_or(0, Objective::simulations),
+            simulations: search.simulations() + exact.simulations() + warm_simulations,
             poll_step: w.poll_step,
             poll_gain: last.gain,
             gain_tolerance: w.gain_tolerance,
             wall_time: clock.elapsed().as_secs_f64(),
         },
     })
+}
+
+/// The best candidate `x` refined with the problem's own settings (`exact`'s), to half the
+/// poll step, then polled from rest until no move gains more than the gain tolerance (or
+/// [`WalkSettings::max_confirmations`] rounds). In a study each of the refinement's runs
+/// starts warm, from the state the run from rest of `x` ends in, and is extrapolated toward
+/// its orbit. Returns the end, its last poll, and the warm runs' count.
+fn refine(
+    exact: &Objective,
+    bounds: &Bounds,
+    x: DVector<f64>,
+    w: &WalkSettings,
+) -> (DVector<f64>, Poll, usize) {
+    let warm = w
+        .warm_refinement
+        .then(|| exact.end_states(&x))
+        .flatten()
+        .map(|states| {
+            Objective::new(exact.nlp.problem, bounds, exact.settings)
+                .warm_started(states)
+                .extrapolated()
+        });
+    let refining = warm.as_ref().unwrap_or(exact);
+    let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
+    // a warm-started search rates designs by other runs than from rest: keep its end only
+    // where the run from rest agrees that it is faster
+    let (mut x, mut fx) = match (exact.value(&refined), exact.value(&x)) {
+        (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
+        (_, f0) => (x, f0),
+    };
+    let mut last = poll(exact, &x, fx, w.poll_step);
+    for _ in 0..w.max_confirmations {
+        match &last.best {
+            Some((y, fy)) if last.gain > w.gain_tolerance => {
+                (x, fx) = (y.clone(), *fy);
+                last = poll(exact, &x, fx, w.poll_step);
+            }
+            _ => break,
+        }
+    }
+    (x, last, warm.as_ref().map_or(0, Objective::simulations))
 }
 
 /// The free variables and their bounds, for reports.
