@@ -173,12 +173,19 @@ fn anchor_labels(f: &StudiedFront) -> Vec<(f64, f64, String)> {
     ]
 }
 
-/// The floor's own mu as a vertical line: below it no design moves.
+/// The floor's own mu as a vertical line, as high as the points drawn: below it no design
+/// moves. (The formula's anchors are drawn only in the formula model: a simulated front's
+/// speeds can be a fraction of the formula's fastest, and a line up to it would squash them.)
 fn floor_line(problem: &Problem, f: &StudiedFront) -> plot::Series {
-    let top = f.rows.iter().map(|r| r.answer.speed() * 1e3).fold(
-        f.formula.fastest.evaluation.performance.speed * 1e3,
-        f64::max,
-    );
+    let anchor = match f.model {
+        SpeedModel::Formula => f.formula.fastest.evaluation.performance.speed * 1e3,
+        SpeedModel::Simulation => 0.0,
+    };
+    let top = f
+        .rows
+        .iter()
+        .map(|r| r.answer.speed() * 1e3)
+        .fold(anchor, f64::max);
     plot::Series {
         name: format!(
             "the floor's mu = {} (no motion at mu_max below it)",
