@@ -127,8 +127,9 @@ pub struct StudiedFront {
 
 /// The front of `model`'s speed against `mu_max`: the formula's front ([`pareto`]), then in
 /// the simulation model its simulated front ([`simulated_front`], with `walk`'s lighter
-/// search for studies that share their runs, [`study::shared_continuation`]), or with `validate` the formula front's points simulated for their
-/// verdicts. `progress` is called as each simulated point ends.
+/// search for studies that share their runs, [`study::shared_continuation`]), or with
+/// `validate` the formula front's points simulated for their verdicts. `progress` is called
+/// as each simulated point ends.
 pub fn studied_front(
     problem: &Problem,
     settings: &ParetoSettings,

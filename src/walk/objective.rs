@@ -182,12 +182,9 @@ impl<'a> Objective<'a> {
     /// Each damping case's state at the end of the run from rest of `x`: the one
     /// [`value`](Self::value) ran, where it did.
     pub fn end_states(&self, x: &DVector<f64>) -> Option<Vec<State>> {
-        let known = self.known(x, |e| e.from_rest.as_ref().map(|_| e.ends.clone()));
-        if let Some(ends) = known.filter(|e| !e.is_empty()) {
-            return Some(ends);
-        }
-        self.simulations.fetch_add(1, Ordering::Relaxed);
-        self.run(x, &Warmup::default()).map(|(_, ends)| ends)
+        let ends = |e: &Evaluated| e.from_rest.as_ref().map(|_| e.ends.clone());
+        self.read_run_from_rest(x, ends, |(_, ends)| ends)
+            .filter(|e| !e.is_empty())
     }
 
     /// Whether `x` lies in the box and meets every constraint.
@@ -205,11 +202,22 @@ impl<'a> Objective<'a> {
     /// The simulation of the design at `x`, from rest (what `simulate` reports): the run
     /// [`value`](Self::value) ran, where it ran from rest.
     pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
-        if let Some(r) = self.known(x, |e| e.from_rest.clone()) {
-            return Some(r);
+        self.read_run_from_rest(x, |e| e.from_rest.clone(), |(r, _)| r)
+    }
+
+    /// What `read` takes from the run from rest of `x` that [`value`](Self::value) ran, or
+    /// else what `take` takes from a new run from rest (counted, not kept).
+    fn read_run_from_rest<T>(
+        &self,
+        x: &DVector<f64>,
+        read: impl Fn(&Evaluated) -> Option<T>,
+        take: impl FnOnce((SimulationReport, Vec<State>)) -> T,
+    ) -> Option<T> {
+        if let Some(known) = self.known(x, read) {
+            return Some(known);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        self.run(x, &Warmup::default()).map(|(r, _)| r)
+        self.run(x, &Warmup::default()).map(take)
     }
 
     /// The run of the design at `x`, begun as `warmup` says, and the states it ended in.
