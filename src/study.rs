@@ -36,15 +36,17 @@ impl Optimiser {
 /// neighbour: a quarter of the spread starts (at least 4), screened as ever, and one local
 /// search from the best of them, the ladder and the neighbour's optimum, with a first step
 /// a quarter of the full search's (the neighbour's optimum is close; where it screens best
-/// it is not searched there, the refinement moves it), a quarter of the basin-hopping
-/// designs, and a refinement whose runs start warm and are extrapolated toward their orbits
-/// ([`WalkSettings::warm_refinement`]).
+/// it is not searched there, the refinement moves it), no basin hopping, and a refinement
+/// whose runs start warm and are extrapolated toward their orbits
+/// ([`WalkSettings::warm_refinement`]). Without the hops the shipped sweeps keep their
+/// points or find faster ones but for two of the biped's (0.2% and 0.1% slower), and a
+/// ranking's rows move by less than 0.6%, at 7 to 25% less time but for one sweep (README).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),
         local_searches: 1,
         initial_step: w.initial_step / 4.0,
-        hops: w.hops / 4,
+        hops: 0,
         warm_refinement: true,
         ..*w
     }
@@ -54,12 +56,10 @@ pub fn continuation(w: &WalkSettings) -> WalkSettings {
 /// ([`SharedRuns`](crate::walk::objective::SharedRuns): a front, whose targets differ only
 /// in a constraint): [`continuation`]'s, but with every spread start (the spread's points
 /// that need no restoring are the same design at every point, simulated once for the whole
-/// study) and no basin hopping (on the four shipped fronts the hops moved no point; the
-/// spread is what finds the basins a neighbour's optimum misses).
+/// study; the spread is what finds the basins a neighbour's optimum misses).
 pub fn shared_continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: w.starts,
-        hops: 0,
         ..continuation(w)
     }
 }
@@ -183,9 +183,8 @@ pub fn solve(
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
 /// problem, is faster than its own answer is searched again from that design (a compass
-/// search, no spread starts, no basin hopping: on the shipped sweeps the hops moved no
-/// point), and the better answer kept. A forward pass can lose a basin
-/// that a later point finds; this carries it back.
+/// search, no spread starts, no basin hopping), and the better answer kept. A forward pass
+/// can lose a basin that a later point finds; this carries it back.
 pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &Optimiser) {
     let Optimiser::Simulation(w) = optimiser else {
         return;
