@@ -6,10 +6,7 @@ use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError, SettingsError};
 use crate::study::{self, Answer, Optimiser, StudyError};
-use crate::walk::Neighbourhood;
-
-/// Pairs that the simulation model searches in full after screening all of them.
-pub const FULL_SEARCHES: usize = 3;
+use crate::walk::{Neighbourhood, WalkSettings};
 
 /// One pair's result.
 #[derive(Debug, Clone)]
@@ -79,9 +76,9 @@ fn pick<T>(
 /// first; infeasible pairs last. Each pair is held to its own piezo's field limit from the
 /// library, unless the problem file sets `max_field` itself. With `validate`, each pair's
 /// optimum is also simulated (the formula model's verdict; the simulation model's answers
-/// are simulated already). The simulation model screens every pair with
-/// [`study::continuation`]'s lighter search, then searches the [`FULL_SEARCHES`] fastest
-/// again in full (each then equals its own `optimize`), and sorts again. `progress` is
+/// are simulated already). The simulation model screens every pair by continuation from
+/// the piezo's last metal ([`screen`]), then searches the fastest again in full, until the
+/// fastest row is a full search's (the leader equals its own `optimize`). `progress` is
 /// called as each pair's screening ends.
 pub fn rank(
     problem: &Problem,
@@ -143,44 +140,73 @@ fn rank_knowing(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
-    let RankRequest {
-        optimiser,
-        validate,
-        ..
-    } = *request;
-    // The simulation model screens every pair with a continuation's search, then searches
-    // the leading pairs in full: their rows are what `optimize` gives for them.
-    let screening = match optimiser {
-        Optimiser::Simulation(w) => Optimiser::Simulation(study::continuation(w)),
-        formula => *formula,
+    let known = |p: &Problem| {
+        known
+            .filter(|(q, _)| same_problem(q, p))
+            .map(|(_, a)| a.clone())
     };
-    // each pair's answer, and whether it is a full search's
-    let mut out: Vec<(Ranked, bool)> = pairs
-        .par_iter()
-        .map(|(piezo, metal)| {
-            let p = pair_problem(problem, piezo, metal);
-            let (answer, full) = match known.filter(|(q, _)| same_problem(q, &p)) {
-                Some((_, a)) => (a.clone(), true),
-                None => (answer(&p, &screening, validate)?, screening == *optimiser),
-            };
-            progress();
-            let (piezo, metal) = (piezo.clone(), metal.clone());
-            Ok((
-                Ranked {
-                    piezo,
-                    metal,
-                    answer,
-                },
-                full,
-            ))
-        })
-        .collect::<Result<_, StudyError>>()
-        .map_err(StudyError::into_error::<RankError>)?;
+    let mut out = match request.optimiser {
+        Optimiser::Simulation(w) => screen(problem, pairs, w, &known, progress),
+        formula => pairs
+            .par_iter()
+            .map(|(piezo, metal)| {
+                let p = pair_problem(problem, piezo, metal);
+                let answer = match known(&p) {
+                    Some(a) => a,
+                    None => answer(&p, formula, request.validate)?,
+                };
+                progress();
+                Ok((ranked(piezo, metal, answer), true))
+            })
+            .collect::<Result<_, StudyError>>(),
+    }
+    .map_err(StudyError::into_error::<RankError>)?;
     out.sort_by(|a, b| order(&a.0, &b.0));
-    search_leaders(problem, &mut out, optimiser).map_err(StudyError::into_error::<RankError>)?;
-    let mut out: Vec<Ranked> = out.into_iter().map(|(r, _)| r).collect();
-    out.sort_by(order);
-    Ok(out)
+    search_leader(problem, &mut out, request.optimiser)
+        .map_err(StudyError::into_error::<RankError>)?;
+    Ok(out.into_iter().map(|(r, _)| r).collect())
+}
+
+/// The simulation model's screening: the pairs of each piezo in turn, continued from one
+/// metal's optimum to the next ([`study::continue_along`]: their optima differ little), the
+/// piezos in parallel. Each row says whether its answer is a full search's (`known`'s).
+fn screen(
+    problem: &Problem,
+    pairs: &[(Piezo, Metal)],
+    w: &WalkSettings,
+    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<(Ranked, bool)>, StudyError> {
+    let chains: Vec<&[(Piezo, Metal)]> = pairs.chunk_by(|a, b| a.0 == b.0).collect();
+    let rows = chains
+        .par_iter()
+        .map(|chain| {
+            let problems: Vec<Problem> = chain
+                .iter()
+                .map(|(piezo, metal)| pair_problem(problem, piezo, metal))
+                .collect();
+            let answers = study::continue_along(&problems, w, known, progress)?;
+            Ok(chain
+                .iter()
+                .zip(problems.iter().zip(answers))
+                .map(|((piezo, metal), (p, a))| match known(p) {
+                    // the backward pass may have moved it: the full search's answer stands
+                    Some(full) => (ranked(piezo, metal, full), true),
+                    None => (ranked(piezo, metal, a), false),
+                })
+                .collect::<Vec<_>>())
+        })
+        .collect::<Result<Vec<_>, StudyError>>()?;
+    Ok(rows.concat())
+}
+
+/// The row of a pair.
+fn ranked(piezo: &Piezo, metal: &Metal, answer: Answer) -> Ranked {
+    Ranked {
+        piezo: piezo.clone(),
+        metal: metal.clone(),
+        answer,
+    }
 }
 
 /// `problem` optimised by `optimiser`, and with `validate` simulated for its verdict.
@@ -192,22 +218,21 @@ fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<An
     Ok(answer)
 }
 
-/// The [`FULL_SEARCHES`] fastest of the sorted rows `out` searched again with `optimiser`,
-/// where their answer is not a full search's already.
-fn search_leaders(
+/// The fastest of the sorted rows `out` searched again with `optimiser` where its answer is
+/// not a full search's already, and the rows sorted again, until the fastest is a full
+/// search's: the ranking's leader is what `optimize` gives for it.
+fn search_leader(
     problem: &Problem,
     out: &mut [(Ranked, bool)],
     optimiser: &Optimiser,
 ) -> Result<(), StudyError> {
-    let lead = out.len().min(FULL_SEARCHES);
-    out[..lead]
-        .par_iter_mut()
-        .filter(|(_, full)| !full)
-        .try_for_each(|(r, _)| {
-            let p = pair_problem(problem, &r.piezo, &r.metal);
-            r.answer = study::solve(&p, optimiser, Neighbourhood::default())?;
-            Ok(())
-        })
+    while let Some((r, full)) = out.first_mut().filter(|(_, full)| !*full) {
+        let p = pair_problem(problem, &r.piezo, &r.metal);
+        r.answer = study::solve(&p, optimiser, Neighbourhood::default())?;
+        *full = true;
+        out.sort_by(|a, b| order(&a.0, &b.0));
+    }
+    Ok(())
 }
 
 /// One row of a ranking: a library pair, or the problem's own (marked, ranked with the rest).

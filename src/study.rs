@@ -180,6 +180,35 @@ pub fn solve(
     }
 }
 
+/// The simulation model's continuation along `problems` in order: each searched with
+/// [`continuation`]'s settings, also from its left neighbour's optimum, unless `known` has its
+/// answer already; then back ([`backward_pass`]). `progress` is called as each point ends.
+pub fn continue_along(
+    problems: &[Problem],
+    w: &WalkSettings,
+    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Answer>, StudyError> {
+    let o = Optimiser::Simulation(continuation(w));
+    let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
+    for p in problems {
+        let near: Vec<_> = out
+            .last()
+            .filter(|a| a.solved())
+            .map(|a| a.evaluation.design.to_design())
+            .into_iter()
+            .collect();
+        let answer = match known(p) {
+            Some(a) => a,
+            None => solve(p, &o, Neighbourhood::of(&near))?,
+        };
+        out.push(answer);
+        progress();
+    }
+    backward_pass(problems, &mut out, &o);
+    Ok(out)
+}
+
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
 /// problem, is faster than its own answer is searched again from that design (a compass

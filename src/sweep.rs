@@ -8,7 +8,6 @@ use crate::problem::limits::{self, MAX_MODES, SettingsError};
 use crate::problem::{Damping, Problem, ProblemError, Range};
 use crate::study::{self, Answer, Optimiser, StudyError};
 use crate::units::Dimension;
-use crate::walk::Neighbourhood;
 
 /// What a sweep moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -306,24 +305,8 @@ pub fn sweep(
                 .map(Answer::of_optimum)
                 .collect()
         }
-        Some(Optimiser::Simulation(w)) => {
-            // continuation: each step also starts from its neighbour, so fewer spread starts
-            let o = &Optimiser::Simulation(study::continuation(w));
-            let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
-            for p in &problems {
-                let near: Vec<_> = out
-                    .last()
-                    .filter(|a| a.solved())
-                    .map(|a| a.evaluation.design.to_design())
-                    .into_iter()
-                    .collect();
-                let answer = study::solve(p, o, Neighbourhood::of(&near));
-                out.push(answer.map_err(StudyError::into_error::<SweepError>)?);
-                progress();
-            }
-            study::backward_pass(&problems, &mut out, o);
-            out
-        }
+        Some(Optimiser::Simulation(w)) => study::continue_along(&problems, w, &|_| None, progress)
+            .map_err(StudyError::into_error::<SweepError>)?,
     };
     if validate {
         let mut pairs: Vec<(&Problem, &mut Answer)> =

@@ -191,24 +191,34 @@ fn quad_one_mode() -> Problem {
     p
 }
 
+/// A simulated ranking of two metals under one piezo: the second pair is screened from the
+/// first's optimum, and the leader is searched again in full, so its row is what
+/// `walk::optimize` gives for its pair, bit for bit (the same search on the same problem);
+/// the other row is a polled optimum of its own (`optimal`).
 #[test]
-fn a_simulation_model_ranking_equals_its_direct_optimum() {
+fn a_simulation_model_rankings_leader_equals_its_direct_optimum() {
     use stickslip::study::Optimiser;
     let p = quad_one_mode();
     let w = WalkSettings::default();
-    // the file's own pair, held to the file's own max_field: the same problem
+    // the file sets max_field, so every pair is held to it: the leader's problem is the file's
+    // with the leader's metal
     let optimiser = Optimiser::Simulation(w);
     let request = stickslip::rank::RankRequest {
         piezos: &["PZT-5A".into()],
-        metals: &["brass".into()],
+        metals: &["brass".into(), "copper".into()],
         optimiser: &optimiser,
         validate: true,
     };
     let ranked = stickslip::rank::rank(&p, &request, &|| {}).expect("rank");
-    let direct = walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
+    assert_eq!(ranked.len(), 2);
+    let mut leader = p.clone();
+    leader.model.metal = ranked[0].metal.clone();
+    let direct = walk::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
     let r = &ranked[0].answer;
     assert_eq!(r.speed(), direct.simulation.simulated.speed);
     assert_eq!(r.validation(), Some(direct.validation));
+    assert_eq!(ranked[1].answer.status, Some(Status::Optimal));
+    assert!(ranked[1].answer.speed() <= r.speed());
 }
 
 #[test]
