@@ -77,9 +77,9 @@ fn pick<T>(
 /// library, unless the problem file sets `max_field` itself. With `validate`, each pair's
 /// optimum is also simulated (the formula model's verdict; the simulation model's answers
 /// are simulated already). The simulation model screens every pair by continuation from
-/// the piezo's last metal ([`screen`]), then searches the fastest again in full, until the
-/// fastest row is a full search's (the leader equals its own `optimize`). `progress` is
-/// called as each pair's screening ends.
+/// the piezo's last metal ([`screen`]), then searches the fastest again in full and keeps
+/// the faster answer (the leader is at least its own `optimize`). `progress` is called as
+/// each pair's screening ends.
 pub fn rank(
     problem: &Problem,
     request: &RankRequest,
@@ -219,19 +219,28 @@ fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<An
 }
 
 /// The fastest of the sorted rows `out` searched again with `optimiser` where its answer is
-/// not a full search's already, and the rows sorted again, until the fastest is a full
-/// search's: the ranking's leader is what `optimize` gives for it.
+/// not a full search's already, the faster of the two answers kept, and the rows sorted
+/// again: the ranking's leader is at least what `optimize` gives for its pair (the
+/// continuation can find a faster basin than a search of the pair on its own).
 fn search_leader(
     problem: &Problem,
     out: &mut [(Ranked, bool)],
     optimiser: &Optimiser,
 ) -> Result<(), StudyError> {
-    while let Some((r, full)) = out.first_mut().filter(|(_, full)| !*full) {
-        let p = pair_problem(problem, &r.piezo, &r.metal);
-        r.answer = study::solve(&p, optimiser, Neighbourhood::default())?;
-        *full = true;
-        out.sort_by(|a, b| order(&a.0, &b.0));
+    let Some((r, full)) = out.first_mut().filter(|(_, full)| !*full) else {
+        return Ok(());
+    };
+    let p = pair_problem(problem, &r.piezo, &r.metal);
+    let searched = ranked(
+        &r.piezo,
+        &r.metal,
+        study::solve(&p, optimiser, Neighbourhood::default())?,
+    );
+    if order_key(&searched) >= order_key(r) {
+        *r = searched;
     }
+    *full = true;
+    out.sort_by(|a, b| order(&a.0, &b.0));
     Ok(())
 }
 

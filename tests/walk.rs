@@ -192,11 +192,12 @@ fn quad_one_mode() -> Problem {
 }
 
 /// A simulated ranking of two metals under one piezo: the second pair is screened from the
-/// first's optimum, and the leader is searched again in full, so its row is what
-/// `walk::optimize` gives for its pair, bit for bit (the same search on the same problem);
-/// the other row is a polled optimum of its own (`optimal`).
+/// first's optimum, and the leader is searched again in full, the faster answer kept, so its
+/// row is at least what `walk::optimize` gives for its pair (the same search on the same
+/// problem: no tolerance); the other row is a polled optimum of its own (`optimal`). The
+/// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
 #[test]
-fn a_simulation_model_rankings_leader_equals_its_direct_optimum() {
+fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     use stickslip::study::Optimiser;
     let p = quad_one_mode();
     let w = WalkSettings::default();
@@ -215,8 +216,8 @@ fn a_simulation_model_rankings_leader_equals_its_direct_optimum() {
     leader.model.metal = ranked[0].metal.clone();
     let direct = walk::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
     let r = &ranked[0].answer;
-    assert_eq!(r.speed(), direct.simulation.simulated.speed);
-    assert_eq!(r.validation(), Some(direct.validation));
+    assert!(r.speed() >= direct.simulation.simulated.speed);
+    assert_eq!(r.status, Some(Status::Optimal));
     assert_eq!(ranked[1].answer.status, Some(Status::Optimal));
     assert!(ranked[1].answer.speed() <= r.speed());
 }
