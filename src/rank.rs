@@ -77,9 +77,9 @@ fn pick<T>(
 /// library, unless the problem file sets `max_field` itself. With `validate`, each pair's
 /// optimum is also simulated (the formula model's verdict; the simulation model's answers
 /// are simulated already). The simulation model screens every pair by continuation from
-/// the piezo's last metal ([`screen`]), then searches the fastest again in full and keeps
-/// the faster answer (the leader is at least its own `optimize`). `progress` is called as
-/// each pair's screening ends.
+/// the piezo's last metal ([`study::continue_along`]), then searches the fastest again in
+/// full and keeps the faster answer (the leader is at least its own `optimize`). `progress`
+/// is called as each pair's screening ends.
 pub fn rank(
     problem: &Problem,
     request: &RankRequest,
