@@ -39,8 +39,8 @@ impl Optimiser {
 /// it is not searched there, the refinement moves it), no basin hopping, and a refinement
 /// whose runs start warm and are extrapolated toward their orbits
 /// ([`WalkSettings::warm_refinement`]). Without the hops the shipped sweeps keep their
-/// points or find faster ones but for two of the biped's (0.2% and 0.1% slower), and a
-/// ranking's rows move by less than 0.6%, at 7 to 25% less time but for one sweep (README).
+/// points or find faster ones, but for two of the biped's (0.2% and 0.1% slower), in 8 to
+/// 28% less time, but for the quad's finer sweep, whose faster points settle slowly (README).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),
