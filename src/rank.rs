@@ -51,8 +51,8 @@ pub struct RankRequest<'a> {
     pub validate: bool,
 }
 
-/// The library entries `names` asks for (all of `library` when it is empty).
-fn pick<T>(
+/// The library entries `names` asks for, each once (all of `library` when it is empty).
+fn pick<T: PartialEq>(
     names: &[String],
     library: fn() -> Vec<T>,
     find: fn(&str) -> Option<T>,
@@ -61,25 +61,28 @@ fn pick<T>(
     if names.is_empty() {
         return Ok(library());
     }
-    names
-        .iter()
-        .map(|n| {
-            find(n).ok_or_else(|| RankError::Unknown {
-                kind,
-                name: n.clone(),
-            })
-        })
-        .collect()
+    let mut out: Vec<T> = Vec::with_capacity(names.len());
+    for n in names {
+        let t = find(n).ok_or_else(|| RankError::Unknown {
+            kind,
+            name: n.clone(),
+        })?;
+        if !out.contains(&t) {
+            out.push(t);
+        }
+    }
+    Ok(out)
 }
 
 /// Optimises `problem` for each pair of the listed materials and returns them fastest
 /// first; infeasible pairs last. Each pair is held to its own piezo's field limit from the
 /// library, unless the problem file sets `max_field` itself. With `validate`, each pair's
 /// optimum is also simulated (the formula model's verdict; the simulation model's answers
-/// are simulated already). The simulation model screens every pair by continuation from
-/// the piezo's last metal ([`study::continue_along`]), then searches the fastest again in
-/// full and keeps the faster answer (the leader is at least its own `optimize`). `progress`
-/// is called as each pair's screening ends.
+/// are simulated already). The simulation model screens each piezo's pairs by continuation,
+/// each from the previous metal's optimum, then back ([`study::continue_along`]), so a row
+/// depends on the metals listed before and after it; then it searches the fastest pair
+/// again in full and keeps the faster answer (the leader is at least its own `optimize`).
+/// `progress` is called as each pair's screening ends.
 pub fn rank(
     problem: &Problem,
     request: &RankRequest,
@@ -140,25 +143,21 @@ fn rank_knowing(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
     problem.require_bounds()?;
-    let known = |p: &Problem| {
+    let known_answer = |p: &Problem| {
         known
             .filter(|(q, _)| same_problem(q, p))
             .map(|(_, a)| a.clone())
     };
     let mut out = match request.optimiser {
-        Optimiser::Simulation(w) => screen(problem, pairs, w, &known, progress),
-        formula => pairs
-            .par_iter()
-            .map(|(piezo, metal)| {
-                let p = pair_problem(problem, piezo, metal);
-                let answer = match known(&p) {
-                    Some(a) => a,
-                    None => answer(&p, formula, request.validate)?,
-                };
-                progress();
-                Ok((ranked(piezo, metal, answer), true))
-            })
-            .collect::<Result<_, StudyError>>(),
+        Optimiser::Simulation(w) => screen(problem, pairs, w, &known_answer, progress),
+        formula => optimise_each(
+            problem,
+            pairs,
+            formula,
+            request.validate,
+            &known_answer,
+            progress,
+        ),
     }
     .map_err(StudyError::into_error::<RankError>)?;
     out.sort_by(|a, b| order(&a.0, &b.0));
@@ -167,16 +166,44 @@ fn rank_knowing(
     Ok(out.into_iter().map(|(r, _)| r).collect())
 }
 
+/// A ranking's rows: each pair's answer, and whether it was searched in full (or is `known`'s
+/// full answer).
+type Rows = Vec<(Ranked, bool)>;
+
+/// Each pair optimised on its own by `optimiser` (a full search), in parallel, unless
+/// `known` has its answer.
+fn optimise_each(
+    problem: &Problem,
+    pairs: &[(Piezo, Metal)],
+    optimiser: &Optimiser,
+    validate: bool,
+    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Rows, StudyError> {
+    pairs
+        .par_iter()
+        .map(|(piezo, metal)| {
+            let p = pair_problem(problem, piezo, metal);
+            let answer = match known(&p) {
+                Some(a) => a,
+                None => answer(&p, optimiser, validate)?,
+            };
+            progress();
+            Ok((ranked(piezo, metal, answer), true))
+        })
+        .collect()
+}
+
 /// The simulation model's screening: the pairs of each piezo in turn, continued from one
 /// metal's optimum to the next ([`study::continue_along`]: their optima differ little), the
-/// piezos in parallel. Each row says whether its answer is a full search's (`known`'s).
+/// piezos in parallel; `known`'s answers stand.
 fn screen(
     problem: &Problem,
     pairs: &[(Piezo, Metal)],
     w: &WalkSettings,
     known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<(Ranked, bool)>, StudyError> {
+) -> Result<Rows, StudyError> {
     let chains: Vec<&[(Piezo, Metal)]> = pairs.chunk_by(|a, b| a.0 == b.0).collect();
     let rows = chains
         .par_iter()
@@ -189,11 +216,7 @@ fn screen(
             Ok(chain
                 .iter()
                 .zip(problems.iter().zip(answers))
-                .map(|((piezo, metal), (p, a))| match known(p) {
-                    // the backward pass may have moved it: the full search's answer stands
-                    Some(full) => (ranked(piezo, metal, full), true),
-                    None => (ranked(piezo, metal, a), false),
-                })
+                .map(|((piezo, metal), (p, a))| (ranked(piezo, metal, a), known(p).is_some()))
                 .collect::<Vec<_>>())
         })
         .collect::<Result<Vec<_>, StudyError>>()?;
@@ -218,9 +241,9 @@ fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<An
     Ok(answer)
 }
 
-/// The fastest of the sorted rows `out` searched again with `optimiser` where its answer is
-/// not a full search's already, the faster of the two answers kept, and the rows sorted
-/// again: the ranking's leader is at least what `optimize` gives for its pair (the
+/// The fastest of the sorted rows `out` searched again with `optimiser` where it was not
+/// searched in full already, and the faster of its two answers kept (so it stays the
+/// fastest): the ranking's leader is at least what `optimize` gives for its pair (the
 /// continuation can find a faster basin than a search of the pair on its own).
 fn search_leader(
     problem: &Problem,
@@ -240,7 +263,6 @@ fn search_leader(
         *r = searched;
     }
     *full = true;
-    out.sort_by(|a, b| order(&a.0, &b.0));
     Ok(())
 }
 

@@ -38,9 +38,8 @@ impl Optimiser {
 /// a quarter of the full search's (the neighbour's optimum is close; where it screens best
 /// it is not searched there, the refinement moves it), no basin hopping, and a refinement
 /// whose runs start warm and are extrapolated toward their orbits
-/// ([`WalkSettings::warm_refinement`]). Without the hops the shipped sweeps keep their
-/// points or find faster ones, but for two of the biped's (0.2% and 0.1% slower), in 8 to
-/// 28% less time, but for the quad's finer sweep, whose faster points settle slowly (README).
+/// ([`WalkSettings::warm_refinement`]). README's Benchmarks give what dropping the hops did
+/// to the shipped sweeps.
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),
@@ -182,7 +181,9 @@ pub fn solve(
 
 /// The simulation model's continuation along `problems` in order: each searched with
 /// [`continuation`]'s settings, also from its left neighbour's optimum, unless `known` has its
-/// answer already; then back ([`backward_pass`]). `progress` is called as each point ends.
+/// answer (which then stands); then back, each point searched again from its right
+/// neighbour's design where that is faster under its own problem. `progress` is called as
+/// each point ends.
 pub fn continue_along(
     problems: &[Problem],
     w: &WalkSettings,
@@ -191,6 +192,7 @@ pub fn continue_along(
 ) -> Result<Vec<Answer>, StudyError> {
     let o = Optimiser::Simulation(continuation(w));
     let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
+    let mut kept: Vec<bool> = Vec::with_capacity(problems.len());
     for p in problems {
         let near: Vec<_> = out
             .last()
@@ -198,23 +200,31 @@ pub fn continue_along(
             .map(|a| a.evaluation.design.to_design())
             .into_iter()
             .collect();
-        let answer = match known(p) {
+        let given = known(p);
+        kept.push(given.is_some());
+        let answer = match given {
             Some(a) => a,
             None => solve(p, &o, Neighbourhood::of(&near))?,
         };
         out.push(answer);
         progress();
     }
-    backward_pass(problems, &mut out, &o);
+    backward_pass(problems, &mut out, &kept, &o);
     Ok(out)
 }
 
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
 /// problem, is faster than its own answer is searched again from that design (a compass
-/// search, no spread starts, no basin hopping), and the better answer kept. A forward pass
-/// can lose a basin that a later point finds; this carries it back.
-pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &Optimiser) {
+/// search, no spread starts, no basin hopping), and the better answer kept; points `kept`
+/// are left as they are. A forward pass can lose a basin that a later point finds; this
+/// carries it back.
+fn backward_pass(
+    problems: &[Problem],
+    answers: &mut [Answer],
+    kept: &[bool],
+    optimiser: &Optimiser,
+) {
     let Optimiser::Simulation(w) = optimiser else {
         return;
     };
@@ -226,7 +236,7 @@ pub fn backward_pass(problems: &[Problem], answers: &mut [Answer], optimiser: &O
     });
     for i in (0..answers.len().saturating_sub(1)).rev() {
         let (here, next) = (&answers[i], &answers[i + 1]);
-        if !next.solved() || (here.solved() && here.speed() >= next.speed()) {
+        if kept[i] || !next.solved() || (here.solved() && here.speed() >= next.speed()) {
             continue;
         }
         let near = [next.evaluation.design.to_design()];

@@ -280,8 +280,8 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
 /// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
 /// value; with `validate` every answer is also simulated. The formula model's steps are
 /// solved by [`continuation::solve_sequence`]; the simulation model's in order, each also
-/// starting from its neighbour's optimum, then back ([`study::backward_pass`]). `progress` is called as
-/// each optimised step ends.
+/// starting from its neighbour's optimum, then back ([`study::continue_along`]). `progress`
+/// is called as each optimised step ends.
 pub fn sweep(
     problem: &Problem,
     param: SweepParameter,

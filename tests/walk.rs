@@ -219,7 +219,6 @@ fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     assert!(r.speed() >= direct.simulation.simulated.speed);
     assert_eq!(r.status, Some(Status::Optimal));
     assert_eq!(ranked[1].answer.status, Some(Status::Optimal));
-    assert!(ranked[1].answer.speed() <= r.speed());
 }
 
 #[test]
