@@ -82,13 +82,20 @@ fn pick<T: PartialEq>(
 /// each from the previous metal's optimum, then back ([`study::continue_along`]), so a row
 /// depends on the metals listed before and after it; then it searches the fastest pair
 /// again in full and keeps the faster answer (the leader is at least its own `optimize`).
-/// `progress` is called as each pair's screening ends.
+/// `progress` is called as each pair's screening ends, and once more as the leader is
+/// settled.
 pub fn rank(
     problem: &Problem,
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Ranked>, RankError> {
     rank_knowing(problem, &pairs(request)?, request, None, progress)
+}
+
+/// How many times [`rank_with_own`] calls its `progress`: once for each pair the request
+/// ranks, once for the own pair, once for the leader.
+pub fn progress_steps(request: &RankRequest) -> Result<usize, RankError> {
+    Ok(pairs(request)?.len() + 2)
 }
 
 /// The pairs a request ranks: every listed piezo with every listed metal.
@@ -163,6 +170,7 @@ fn rank_knowing(
     out.sort_by(|a, b| order(&a.0, &b.0));
     search_leader(problem, &mut out, request.optimiser)
         .map_err(StudyError::into_error::<RankError>)?;
+    progress();
     Ok(out.into_iter().map(|(r, _)| r).collect())
 }
 
@@ -331,6 +339,28 @@ pub fn order_key(r: &Ranked) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A name given twice counts once: PZT-4 with brass and copper are 2 pairs, and
+    /// `progress` is called once for each, once for the own pair and once for the leader.
+    #[test]
+    fn a_name_given_twice_counts_once() {
+        let optimiser = Optimiser::Formula(crate::optimize::OptimizeSettings::default());
+        let names = |n: &[&str]| n.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let (piezos, metals) = (
+            names(&["PZT-4", "PZT-4"]),
+            names(&["brass", "copper", "brass"]),
+        );
+        let request = RankRequest {
+            piezos: &piezos,
+            metals: &metals,
+            optimiser: &optimiser,
+            validate: false,
+        };
+        let p = pairs(&request).expect("library names");
+        let named: Vec<(&str, &str)> = p.iter().map(|(a, b)| (&*a.name, &*b.name)).collect();
+        assert_eq!(named, [("PZT-4", "brass"), ("PZT-4", "copper")]);
+        assert_eq!(progress_steps(&request), Ok(4));
+    }
 
     /// The shipped biped gives the library's PZT-4 numbers inline, on the library's
     /// aluminium: the same problem as that library pair, and no longer so when one number

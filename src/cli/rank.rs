@@ -13,18 +13,17 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
     let path = &a.problem;
     let problem = load_with(path, &a.sim)?;
     let optimiser = optimiser(&problem, &a.model, SpeedModel::Simulation, &a.run)?;
-    let count = |given: usize, library: usize| if given == 0 { library } else { given };
-    let pairs = count(a.piezo.len(), stickslip::materials::piezos().len())
-        * count(a.metal.len(), stickslip::materials::metals().len());
-    let bar = progress_bar(pairs as u64 + 1, a.run.quiet, 1);
+    let request = RankRequest {
+        piezos: &a.piezo,
+        metals: &a.metal,
+        optimiser: &optimiser,
+        validate: !a.model.no_validate,
+    };
+    // an unknown name has no steps: rank_with_own then says which it is
+    let steps = rank::progress_steps(&request).unwrap_or(0);
+    let bar = progress_bar(steps as u64, a.run.quiet, 1);
     let tick = || bar.inc(1);
     let rows = with_threads(a.run.threads, || {
-        let request = RankRequest {
-            piezos: &a.piezo,
-            metals: &a.metal,
-            optimiser: &optimiser,
-            validate: !a.model.no_validate,
-        };
         rank::rank_with_own(&problem, &request, &tick)
     })?
     .map_err(in_file(path))?;
