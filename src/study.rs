@@ -190,7 +190,8 @@ pub fn continue_along(
     known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Answer>, StudyError> {
-    let o = Optimiser::Simulation(continuation(w));
+    let w = continuation(w);
+    let o = Optimiser::Simulation(w);
     let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
     let mut kept: Vec<bool> = Vec::with_capacity(problems.len());
     for p in problems {
@@ -209,31 +210,18 @@ pub fn continue_along(
         out.push(answer);
         progress();
     }
-    backward_pass(problems, &mut out, &kept, &o);
+    backward_pass(problems, &mut out, &kept, &w);
     Ok(out)
 }
 
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
-/// problem, is faster than its own answer is searched again from that design (a compass
-/// search, no spread starts, no basin hopping), and the better answer kept; points `kept`
+/// problem, is faster than its own answer is searched again from that design (`w`'s search,
+/// [`continuation`]'s, without spread starts), and the better answer kept; points `kept`
 /// are left as they are. A forward pass can lose a basin that a later point finds; this
 /// carries it back.
-fn backward_pass(
-    problems: &[Problem],
-    answers: &mut [Answer],
-    kept: &[bool],
-    optimiser: &Optimiser,
-) {
-    let Optimiser::Simulation(w) = optimiser else {
-        return;
-    };
-    let again = Optimiser::Simulation(WalkSettings {
-        starts: 0,
-        local_searches: 1,
-        hops: 0,
-        ..*w
-    });
+fn backward_pass(problems: &[Problem], answers: &mut [Answer], kept: &[bool], w: &WalkSettings) {
+    let again = Optimiser::Simulation(WalkSettings { starts: 0, ..*w });
     for i in (0..answers.len().saturating_sub(1)).rev() {
         let (here, next) = (&answers[i], &answers[i + 1]);
         if kept[i] || !next.solved() || (here.solved() && here.speed() >= next.speed()) {
