@@ -10,8 +10,8 @@ use crate::optimize::{self, OptimizeSettings, Optimum, Status};
 use crate::problem::{Problem, ProblemError, SettingsError, SpeedModel};
 use crate::simulate::report::{SimulationReport, simulate};
 use crate::verdict::Validation;
-use crate::walk::objective::Objective;
-use crate::walk::{self, Neighbourhood, WalkError, WalkOptimum, WalkSettings};
+use crate::walk::objective::{Objective, SharedRuns};
+use crate::walk::{self, Neighbourhood, WalkError, WalkOptimum, WalkSettings, starts};
 
 /// How a study optimises each of its problems.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,22 +216,32 @@ pub fn continue_along(
 
 /// The second pass of a continuation in the simulation model: from the last point back to
 /// the first, each point where its right neighbour's design, simulated under this point's
-/// problem, is faster than its own answer is searched again from that design (`w`'s search,
-/// [`continuation`]'s, without spread starts), and the better answer kept; points `kept`
-/// are left as they are. A forward pass can lose a basin that a later point finds; this
-/// carries it back.
+/// problem, is faster than its own answer is searched again from that design alone (`w`'s
+/// search, [`continuation`]'s, without spread starts or the ladder, which the forward pass
+/// searched at this problem already), and the better answer kept; points `kept` are left as
+/// they are. A forward pass can lose a basin that a later point finds; this carries it back.
 fn backward_pass(problems: &[Problem], answers: &mut [Answer], kept: &[bool], w: &WalkSettings) {
-    let again = Optimiser::Simulation(WalkSettings { starts: 0, ..*w });
+    let again = Optimiser::Simulation(WalkSettings {
+        starts: 0,
+        ladder: false,
+        ..*w
+    });
     for i in (0..answers.len().saturating_sub(1)).rev() {
         let (here, next) = (&answers[i], &answers[i + 1]);
         if kept[i] || !next.solved() || (here.solved() && here.speed() >= next.speed()) {
             continue;
         }
         let near = [next.evaluation.design.to_design()];
-        if here.solved() && carried_speed(&problems[i], &near[0]) <= here.speed() {
+        // the carried design's run from rest, which the search confirms it by
+        let runs = SharedRuns::default();
+        if here.solved() && carried_speed(&problems[i], &near[0], &runs) <= here.speed() {
             continue;
         }
-        if let Ok(a) = solve(&problems[i], &again, Neighbourhood::of(&near))
+        let hood = Neighbourhood {
+            near: &near,
+            runs: Some(&runs),
+        };
+        if let Ok(a) = solve(&problems[i], &again, hood)
             && a.solved()
             && (!here.solved() || a.speed() > here.speed())
         {
@@ -240,16 +250,17 @@ fn backward_pass(problems: &[Problem], answers: &mut [Answer], kept: &[bool], w:
     }
 }
 
-/// The simulated speed (worst damping case) of `design` under `problem`'s own settings, moved
-/// into its box and onto its constraints; minus infinity where it cannot be.
-fn carried_speed(problem: &Problem, design: &Design<f64>) -> f64 {
+/// The simulated speed (worst damping case) of `design` under `problem`'s own settings, as
+/// the search's start near ([`starts::near`]: moved into its box and onto its constraints),
+/// its run kept in `runs`; minus infinity where it cannot be.
+fn carried_speed(problem: &Problem, design: &Design<f64>, runs: &SharedRuns) -> f64 {
     let Ok(bounds) = problem.require_bounds() else {
         return f64::NEG_INFINITY;
     };
-    let exact = Objective::new(problem, bounds, problem.simulation);
-    exact
-        .restore(&exact.nlp.point(design))
-        .map_or(f64::NEG_INFINITY, |x| exact.value(&x))
+    let exact = Objective::new(problem, bounds, problem.simulation).sharing(Some(runs));
+    starts::near(&exact, std::slice::from_ref(design))
+        .first()
+        .map_or(f64::NEG_INFINITY, |s| exact.value(&s.point))
 }
 
 /// Simulates, in parallel, each solved answer that has no run yet, under its own problem's

@@ -333,3 +333,25 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
         row.tau
     );
 }
+
+/// A continuation's backward pass searches from the carried design alone: without the ladder
+/// and the spread (`ladder: false`, `starts: 0`) the design near is the only start, no
+/// compass search runs from it (a neighbour's optimum goes straight to the refinement), and
+/// with no design near there is no start at all.
+#[test]
+fn without_ladder_or_spread_the_design_near_is_the_only_start() {
+    use stickslip::walk::{Neighbourhood, WalkError};
+    let p = common::biped();
+    let w = WalkSettings {
+        starts: 0,
+        ladder: false,
+        ..stickslip::study::continuation(&WalkSettings::default())
+    };
+    let none = walk::optimize_near(&p, &p.simulation, &w, Neighbourhood::default(), &|| {});
+    assert!(matches!(none, Err(WalkError::Infeasible(_))), "{none:?}");
+    let near = [p.design.expect("the file's design")];
+    let o = walk::optimize_near(&p, &p.simulation, &w, Neighbourhood::of(&near), &|| {})
+        .expect("the file's design walks");
+    assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
+    assert_eq!(o.solver.best_origin, "neighbouring optimum 0");
+}

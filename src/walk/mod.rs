@@ -162,7 +162,10 @@ pub fn optimize_near(
     let bounds = problem.require_bounds()?;
     let search = Objective::new(problem, bounds, search_settings(settings)).sharing(hood.runs);
     let exact = Objective::new(problem, bounds, *settings).sharing(hood.runs);
-    let mut all = starts::ladder(&search, &w.formula);
+    let mut all = match w.ladder {
+        true => starts::ladder(&search, &w.formula),
+        false => Vec::new(),
+    };
     let ladder_starts = all.len();
     let near_starts = starts::near(&search, hood.near);
     let near_count = near_starts.len();
@@ -170,7 +173,7 @@ pub fn optimize_near(
     all.extend(starts::spread(&search, w.starts, w.seed));
     if all.is_empty() {
         return Err(WalkError::Infeasible(
-            "no formula optimum and no spread start meets the constraints".into(),
+            "no formula optimum, design near or spread start meets the constraints".into(),
         ));
     }
     let values: Vec<f64> = all

@@ -16,7 +16,7 @@ use crate::verdict::Validation;
 /// What the optimiser did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WalkReport {
-    /// Starting points screened (ladder and spread).
+    /// Starting points screened (ladder, designs near and spread).
     pub starts: usize,
     /// Of which formula optima of the ladder.
     pub ladder_starts: usize,

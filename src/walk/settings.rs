@@ -10,6 +10,10 @@ use crate::simulate::SimulationSettings;
 pub struct WalkSettings {
     /// Designs spread over the feasible set, besides the ladder.
     pub starts: usize,
+    /// Whether the formula's optima under the ladder of frequency caps are starts (a
+    /// continuation's backward pass searches without them: its forward pass searched them
+    /// at the same problem already).
+    pub ladder: bool,
     /// Seed of the spread starts.
     pub seed: u64,
     /// Compass searches from the best distinct starts.
@@ -39,6 +43,7 @@ impl Default for WalkSettings {
     fn default() -> Self {
         WalkSettings {
             starts: 32,
+            ladder: true,
             seed: 0,
             local_searches: 4,
             initial_step: 0.2,
