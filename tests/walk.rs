@@ -355,3 +355,24 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
     assert_eq!(o.solver.best_origin, "neighbouring optimum 0");
 }
+
+/// The screening judges a design near (a study's neighbouring optimum) that the search's
+/// settings reject by its run with the problem's own settings: on the hexapod, a spread
+/// design whose motion takes longer than the search's 64 periods to settle is rejected by
+/// those settings (minus infinity) and walks with the file's own. As a spread start it keeps
+/// the search's verdict; as a design near it gets the run from rest's speed.
+#[test]
+fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
+    let p = hexapod();
+    let bounds = p.bounds.as_ref().expect("bounds");
+    let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
+    let exact = Objective::new(&p, bounds, p.simulation);
+    let slow = starts::spread(&search, 32, 0)
+        .into_iter()
+        .find(|s| search.value(&s.point) == f64::NEG_INFINITY && exact.value(&s.point) > 0.0)
+        .expect("a spread design that settles only in the file's own periods");
+    let all = [slow.clone(), slow];
+    let values = starts::screen(&search, &exact, &all, 1..2, &|| {});
+    assert_eq!(values[0], f64::NEG_INFINITY);
+    assert_eq!(values[1].to_bits(), exact.value(&all[1].point).to_bits());
+}

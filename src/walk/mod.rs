@@ -2,7 +2,9 @@
 //!
 //! 1. **Starts**: the formula's optima under a ladder of caps `f <= r f0` and designs spread
 //!    over the feasible set ([`starts`]), each simulated with the search settings (a looser
-//!    settling tolerance and fewer periods than a report).
+//!    settling tolerance and fewer periods than a report); in a study, a neighbouring
+//!    optimum that those settings reject is judged by its run with the problem's own
+//!    ([`starts::screen`]).
 //! 2. **Local searches**: a compass search ([`search`]) from the best few distinct starts, in
 //!    parallel, deterministic for any thread count. A study's neighbouring optimum among
 //!    them is not searched here: it is a local optimum of a problem close by, and the
@@ -176,18 +178,12 @@ pub fn optimize_near(
             "no formula optimum, design near or spread start meets the constraints".into(),
         ));
     }
-    let values: Vec<f64> = all
-        .par_iter()
-        .map(|s| {
-            let v = search.value(&s.point);
-            progress();
-            v
-        })
-        .collect();
+    let near_range = ladder_starts..ladder_starts + near_count;
+    let values = starts::screen(&search, &exact, &all, near_range.clone(), progress);
     let picks = best_distinct(&all, &values, w.local_searches);
     // A neighbour's optimum is a local optimum of a problem close to this one: the
     // refinement with the problem's own settings below takes it the rest of the way.
-    let is_near = |i: usize| (ladder_starts..ladder_starts + near_count).contains(&i);
+    let is_near = |i: usize| near_range.contains(&i);
     let found: Vec<DVector<f64>> = picks
         .par_iter()
         .map(|&i| match is_near(i) {
@@ -207,7 +203,7 @@ pub fn optimize_near(
     {
         candidates.push((all[i].point.clone(), all[i].origin.clone()));
     }
-    for s in &all[ladder_starts..ladder_starts + near_count] {
+    for s in &all[near_range.clone()] {
         candidates.push((s.point.clone(), s.origin.clone()));
     }
     let exact_values: Vec<f64> = candidates.par_iter().map(|(x, _)| exact.value(x)).collect();
@@ -239,7 +235,7 @@ pub fn optimize_near(
         solver: WalkReport {
             starts: all.len(),
             ladder_starts,
-            local_searches: picks.len(),
+            local_searches: picks.iter().filter(|&&i| !is_near(i)).count(),
             best_origin: origin,
             simulations: search.simulations() + exact.simulations() + warm_simulations,
             poll_step: w.poll_step,

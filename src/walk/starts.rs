@@ -3,6 +3,8 @@
 //! spread over the whole feasible set (the simulated speed has basins far from any formula
 //! optimum).
 
+use std::ops::Range;
+
 use nalgebra::DVector;
 use rayon::prelude::*;
 
@@ -138,6 +140,33 @@ pub fn around(
         .map(|(k, point)| Start {
             point,
             origin: format!("hop {k}"),
+        })
+        .collect()
+}
+
+/// The screening values of the starts `all`: each start's simulated speed with the search
+/// settings (`search`), except that a design near (the starts at `near`, a study's
+/// neighbouring optima) that those settings reject (its motion does not settle within their
+/// periods) is judged by its run with the problem's own settings (`exact`), which the
+/// confirmation runs anyway: a neighbour's optimum can take a thousand periods to settle,
+/// and the screening would otherwise pass it over for a slower basin. `progress` is called
+/// as each start is screened.
+pub fn screen(
+    search: &Objective,
+    exact: &Objective,
+    all: &[Start],
+    near: Range<usize>,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<f64> {
+    (0..all.len())
+        .into_par_iter()
+        .map(|i| {
+            let v = match search.value(&all[i].point) {
+                v if v == f64::NEG_INFINITY && near.contains(&i) => exact.value(&all[i].point),
+                v => v,
+            };
+            progress();
+            v
         })
         .collect()
 }
