@@ -52,7 +52,7 @@ pub fn continuation(w: &WalkSettings) -> WalkSettings {
 }
 
 /// The simulation model's settings for a point of a study whose points share their runs
-/// ([`SharedRuns`](crate::walk::objective::SharedRuns): a front, whose targets differ only
+/// ([`SharedRuns`]: a front, whose targets differ only
 /// in a constraint): [`continuation`]'s, but with every spread start (the spread's points
 /// that need no restoring are the same design at every point, simulated once for the whole
 /// study; the spread is what finds the basins a neighbour's optimum misses).
