@@ -52,10 +52,10 @@ pub fn continuation(w: &WalkSettings) -> WalkSettings {
 }
 
 /// The simulation model's settings for a point of a study whose points share their runs
-/// ([`SharedRuns`]: a front, whose targets differ only
-/// in a constraint): [`continuation`]'s, but with every spread start (the spread's points
-/// that need no restoring are the same design at every point, simulated once for the whole
-/// study; the spread is what finds the basins a neighbour's optimum misses).
+/// ([`SharedRuns`]: a front, whose targets differ only in a constraint): [`continuation`]'s,
+/// but with every spread start (the spread's points that need no restoring are the same
+/// design at every point, simulated once for the whole study; the spread is what finds the
+/// basins a neighbour's optimum misses).
 pub fn shared_continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: w.starts,
