@@ -93,9 +93,24 @@ pub fn rank(
 }
 
 /// How many times [`rank_with_own`] calls its `progress`: once for each pair the request
-/// ranks, once for the own pair, once for the leader.
+/// ranks (in the simulation model once more for each backward step of its piezo's chain,
+/// [`study::continuation_steps`]), once for the own pair, once for the leader.
 pub fn progress_steps(request: &RankRequest) -> Result<usize, RankError> {
-    Ok(pairs(request)?.len() + 2)
+    let pairs = pairs(request)?;
+    let each = match request.optimiser {
+        Optimiser::Simulation(_) => chains(&pairs)
+            .iter()
+            .map(|c| study::continuation_steps(c.len()))
+            .sum(),
+        _ => pairs.len(),
+    };
+    Ok(each + 2)
+}
+
+/// The pairs of each piezo (a ranking lists them piezo by piezo): the simulation model's
+/// chains of continuation.
+fn chains(pairs: &[(Piezo, Metal)]) -> Vec<&[(Piezo, Metal)]> {
+    pairs.chunk_by(|a, b| a.0 == b.0).collect()
 }
 
 /// The pairs a request ranks: every listed piezo with every listed metal.
@@ -212,8 +227,7 @@ fn screen(
     known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Rows, StudyError> {
-    let chains: Vec<&[(Piezo, Metal)]> = pairs.chunk_by(|a, b| a.0 == b.0).collect();
-    let rows = chains
+    let rows = chains(pairs)
         .par_iter()
         .map(|chain| {
             let problems: Vec<Problem> = chain

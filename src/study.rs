@@ -183,7 +183,7 @@ pub fn solve(
 /// [`continuation`]'s settings, also from its left neighbour's optimum, unless `known` has its
 /// answer (which then stands); then back, each point searched again from its right
 /// neighbour's design where that is faster under its own problem. `progress` is called as
-/// each point ends.
+/// each point of either pass ends ([`continuation_steps`] times).
 pub fn continue_along(
     problems: &[Problem],
     w: &WalkSettings,
@@ -210,44 +210,68 @@ pub fn continue_along(
         out.push(answer);
         progress();
     }
-    backward_pass(problems, &mut out, &kept, &w);
+    backward_pass(problems, &mut out, &kept, &w, progress);
     Ok(out)
 }
 
+/// How many times [`continue_along`] calls its `progress` for `points` problems: once as
+/// each point of the forward pass ends, and once for each step of the backward pass.
+pub fn continuation_steps(points: usize) -> usize {
+    (2 * points).saturating_sub(1)
+}
+
 /// The second pass of a continuation in the simulation model: from the last point back to
-/// the first, each point where its right neighbour's design, simulated under this point's
-/// problem, is faster than its own answer is searched again from that design alone (`w`'s
-/// search, [`continuation`]'s, without spread starts or the ladder, which the forward pass
-/// searched at this problem already), and the better answer kept; points `kept` are left as
-/// they are. A forward pass can lose a basin that a later point finds; this carries it back.
-fn backward_pass(problems: &[Problem], answers: &mut [Answer], kept: &[bool], w: &WalkSettings) {
+/// the first, each point's answer [`carried_back`] from its right neighbour's where that is
+/// faster, except at the points `kept`. A forward pass can lose a basin that a later point
+/// finds; this carries it back. `progress` is called as each step ends.
+fn backward_pass(
+    problems: &[Problem],
+    answers: &mut [Answer],
+    kept: &[bool],
+    w: &WalkSettings,
+    progress: &(dyn Fn() + Sync),
+) {
     let again = Optimiser::Simulation(WalkSettings {
         starts: 0,
         ladder: false,
         ..*w
     });
     for i in (0..answers.len().saturating_sub(1)).rev() {
-        let (here, next) = (&answers[i], &answers[i + 1]);
-        if kept[i] || !next.solved() || (here.solved() && here.speed() >= next.speed()) {
-            continue;
-        }
-        let near = [next.evaluation.design.to_design()];
-        // the carried design's run from rest, which the search confirms it by
-        let runs = SharedRuns::default();
-        if here.solved() && carried_speed(&problems[i], &near[0], &runs) <= here.speed() {
-            continue;
-        }
-        let hood = Neighbourhood {
-            near: &near,
-            runs: Some(&runs),
-        };
-        if let Ok(a) = solve(&problems[i], &again, hood)
-            && a.solved()
-            && (!here.solved() || a.speed() > here.speed())
+        if !kept[i]
+            && let Some(a) = carried_back(&problems[i], &answers[i], &answers[i + 1], &again)
         {
             answers[i] = a;
         }
+        progress();
     }
+}
+
+/// `problem`'s answer `here` searched again with `again` (a continuation's search without
+/// spread starts or the ladder, which the forward pass searched at this problem already)
+/// from the design of `next` alone, where that design, simulated under this problem, is
+/// faster than `here`; the new answer where it is faster still.
+fn carried_back(
+    problem: &Problem,
+    here: &Answer,
+    next: &Answer,
+    again: &Optimiser,
+) -> Option<Answer> {
+    if !next.solved() || (here.solved() && here.speed() >= next.speed()) {
+        return None;
+    }
+    let near = [next.evaluation.design.to_design()];
+    // the carried design's run from rest, which the search confirms it by
+    let runs = SharedRuns::default();
+    if here.solved() && carried_speed(problem, &near[0], &runs) <= here.speed() {
+        return None;
+    }
+    let hood = Neighbourhood {
+        near: &near,
+        runs: Some(&runs),
+    };
+    solve(problem, again, hood)
+        .ok()
+        .filter(|a| a.solved() && (!here.solved() || a.speed() > here.speed()))
 }
 
 /// The simulated speed (worst damping case) of `design` under `problem`'s own settings, as

@@ -277,11 +277,22 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
     v
 }
 
+/// How many times [`sweep`] calls its `progress` for `values` steps with `optimiser`: once a
+/// step, and in the simulation model once more for each step of the backward pass (none
+/// without an optimiser).
+pub fn progress_steps(values: usize, optimiser: Option<&Optimiser>) -> usize {
+    match optimiser {
+        None => 0,
+        Some(Optimiser::Formula(_)) => values,
+        Some(Optimiser::Simulation(_)) => study::continuation_steps(values),
+    }
+}
+
 /// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
 /// value; with `validate` every answer is also simulated. The formula model's steps are
 /// solved by [`continuation::solve_sequence`]; the simulation model's in order, each also
 /// starting from its neighbour's optimum, then back ([`study::continue_along`]). `progress`
-/// is called as each optimised step ends.
+/// is called as each optimised step ends ([`progress_steps`] times).
 pub fn sweep(
     problem: &Problem,
     param: SweepParameter,

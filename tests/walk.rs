@@ -196,6 +196,7 @@ fn quad_one_mode() -> Problem {
 /// row is at least what `walk::optimize` gives for its pair (the same search on the same
 /// problem: no tolerance); the other row is a polled optimum of its own (`optimal`). The
 /// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
+/// `progress` is called as often as `rank::progress_steps` says, less the own pair's step.
 #[test]
 fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     use stickslip::study::Optimiser;
@@ -210,8 +211,15 @@ fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
         optimiser: &optimiser,
         validate: true,
     };
-    let ranked = stickslip::rank::rank(&p, &request, &|| {}).expect("rank");
+    let calls = std::sync::atomic::AtomicUsize::new(0);
+    let tick = || {
+        calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    };
+    let ranked = stickslip::rank::rank(&p, &request, &tick).expect("rank");
     assert_eq!(ranked.len(), 2);
+    // the bar's length counts the own pair too, which `rank` does not search
+    let steps = stickslip::rank::progress_steps(&request).expect("library names");
+    assert_eq!(calls.into_inner() + 1, steps);
     let mut leader = p.clone();
     leader.model.metal = ranked[0].metal.clone();
     let direct = walk::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
@@ -375,4 +383,44 @@ fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
     let values = starts::screen(&search, &exact, &all, 1..2, &|| {});
     assert_eq!(values[0], f64::NEG_INFINITY);
     assert_eq!(values[1].to_bits(), exact.value(&all[1].point).to_bits());
+}
+
+/// A simulated sweep's backward pass leaves no step slower than its right neighbour's
+/// design as the simulation model rates it under the step's own problem (the objective:
+/// minus infinity where a design slips or does not settle). On the quad from friction 0.3 to
+/// 0.35 the forward pass gives 48.80 mm/s at 0.3, and the design found at 0.35 walks there at
+/// 56.82: without the backward pass this fails. `progress` is called as often as
+/// `sweep::progress_steps` says: once a step, once for each backward step.
+#[test]
+fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use stickslip::study::Optimiser;
+    use stickslip::sweep::{SweepParameter, progress_steps, sweep, values};
+    let p = quad();
+    let optimiser = Optimiser::Simulation(WalkSettings::default());
+    let param = SweepParameter::from_name("friction").expect("param");
+    let vs = values(param, 0.3, 0.35, 2);
+    let calls = AtomicUsize::new(0);
+    let tick = || {
+        calls.fetch_add(1, Ordering::Relaxed);
+    };
+    let pts = sweep(&p, param, &vs, Some(&optimiser), false, &tick).expect("sweep");
+    assert_eq!(
+        calls.into_inner(),
+        progress_steps(vs.len(), Some(&optimiser))
+    );
+    let here = param.apply(&p, vs[0], true).expect("applies");
+    let exact = Objective::new(
+        &here,
+        here.bounds.as_ref().expect("bounds"),
+        here.simulation,
+    );
+    let x = exact
+        .nlp
+        .point(&pts[1].answer.evaluation.design.to_design());
+    // a lower friction loosens the friction margin: the neighbour's design is feasible here
+    assert!(exact.feasible(&x));
+    let carried = exact.value(&x);
+    assert!(carried.is_finite(), "it walks here");
+    assert!(pts[0].answer.speed() >= carried);
 }

@@ -23,10 +23,11 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
         eprintln!("{note}");
     }
     let optimiser = optimiser(&problem, &a.model, SpeedModel::Simulation, &a.run)?;
-    let bar = progress_bar(values.len() as u64, a.run.quiet, 1);
+    let optimising = a.optimize.then_some(&optimiser);
+    let steps = sweep::progress_steps(values.len(), optimising);
+    let bar = progress_bar(steps as u64, a.run.quiet, 1);
     let tick = || bar.inc(1);
     let points = with_threads(a.run.threads, || {
-        let optimising = a.optimize.then_some(&optimiser);
         sweep::sweep(
             &problem,
             param,
