@@ -157,7 +157,7 @@ fn axis(param: SweepParameter) -> (&'static str, &'static str, f64) {
 }
 
 /// `sweep --plot`: the speed at each step (and the formula answers' simulated speed), with
-/// active-set changes and violations ringed.
+/// active-set changes, violations and steps whose simulation does not settle ringed.
 pub fn sweep_chart(
     name: &str,
     param: SweepParameter,
@@ -202,6 +202,11 @@ pub fn sweep_chart(
         (
             "violates a constraint",
             marked(&|r| !violated(&r.point.answer).is_empty()),
+            plot::Style::Rings,
+        ),
+        (
+            "its run from rest does not settle",
+            marked(&|r| r.point.answer.validation().is_some_and(|v| !v.settled)),
             plot::Style::Rings,
         ),
     ];
