@@ -82,8 +82,8 @@ fn pick<T: PartialEq>(
 /// each from the previous metal's optimum, then back ([`study::continue_along`]), so a row
 /// depends on the metals listed before and after it; then it searches the fastest pair
 /// again in full and keeps the faster answer (the leader is at least its own `optimize`).
-/// `progress` is called as each pair's screening ends, and once more as the leader is
-/// settled.
+/// `progress` is called as each pair's screening ends (in the simulation model also as each
+/// backward step of a piezo's chain ends), and once more as the leader is settled.
 pub fn rank(
     problem: &Problem,
     request: &RankRequest,

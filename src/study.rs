@@ -247,7 +247,7 @@ fn backward_pass(
 }
 
 /// `problem`'s answer `here` searched again with `again` (a continuation's search without
-/// spread starts or the ladder, which the forward pass searched at this problem already)
+/// spread starts or the ladder, which the forward pass screened at this problem already)
 /// from the design of `next` alone, where that design, simulated under this problem, is
 /// faster than `here`; the new answer where it is faster still.
 fn carried_back(
@@ -260,9 +260,11 @@ fn carried_back(
         return None;
     }
     let near = [next.evaluation.design.to_design()];
-    // the carried design's run from rest, which the search confirms it by
+    // the carried design's run from rest, which the search confirms it by: a design that
+    // does not walk here leaves the search no start
     let runs = SharedRuns::default();
-    if here.solved() && carried_speed(problem, &near[0], &runs) <= here.speed() {
+    let carried = carried_speed(problem, &near[0], &runs);
+    if carried == f64::NEG_INFINITY || (here.solved() && carried <= here.speed()) {
         return None;
     }
     let hood = Neighbourhood {

@@ -361,6 +361,7 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
     let o = walk::optimize_near(&p, &p.simulation, &w, Neighbourhood::of(&near), &|| {})
         .expect("the file's design walks");
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
+    assert_eq!(o.solver.local_searches, 0);
     assert_eq!(o.solver.best_origin, "neighbouring optimum 0");
 }
 

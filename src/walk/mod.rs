@@ -164,9 +164,10 @@ pub fn optimize_near(
     let bounds = problem.require_bounds()?;
     let search = Objective::new(problem, bounds, search_settings(settings)).sharing(hood.runs);
     let exact = Objective::new(problem, bounds, *settings).sharing(hood.runs);
-    let mut all = match w.ladder {
-        true => starts::ladder(&search, &w.formula),
-        false => Vec::new(),
+    let mut all = if w.ladder {
+        starts::ladder(&search, &w.formula)
+    } else {
+        Vec::new()
     };
     let ladder_starts = all.len();
     let near_starts = starts::near(&search, hood.near);

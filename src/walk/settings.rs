@@ -11,7 +11,7 @@ pub struct WalkSettings {
     /// Designs spread over the feasible set, besides the ladder.
     pub starts: usize,
     /// Whether the formula's optima under the ladder of frequency caps are starts (a
-    /// continuation's backward pass searches without them: its forward pass searched them
+    /// continuation's backward pass searches without them: its forward pass screened them
     /// at the same problem already).
     pub ladder: bool,
     /// Seed of the spread starts.
@@ -67,8 +67,9 @@ impl Default for WalkSettings {
 pub const HOP_RADIUS: f64 = 0.15;
 
 impl WalkSettings {
-    /// Checks every setting against its range (no spread starts is allowed: the ladder and
-    /// the designs near are then the only starts), and the ladder's formula settings.
+    /// Checks every setting against its range (no spread starts is allowed: the ladder, where
+    /// it is on, and the designs near are then the only starts), and the ladder's formula
+    /// settings.
     pub fn validate(&self) -> Result<(), SettingsError> {
         limits::whole("starts", self.starts, 0, MAX_STARTS)?;
         limits::whole("local_searches", self.local_searches, 1, MAX_STARTS)?;

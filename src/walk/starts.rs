@@ -147,10 +147,10 @@ pub fn around(
 /// The screening values of the starts `all`: each start's simulated speed with the search
 /// settings (`search`), except that a design near (the starts at `near`, a study's
 /// neighbouring optima) that those settings reject (its motion does not settle, or its tip
-/// does not stick, within their periods) is judged by its run with the problem's own settings (`exact`), which the
-/// confirmation runs anyway: a neighbour's optimum can take a thousand periods to settle,
-/// and the screening would otherwise pass it over for a slower basin. `progress` is called
-/// as each start is screened.
+/// does not stick, within their periods) is judged by its run with the problem's own
+/// settings (`exact`), which the confirmation runs anyway: a neighbour's optimum can take a
+/// thousand periods to settle, and the screening would otherwise pass it over for a slower
+/// basin. `progress` is called as each start is screened.
 pub fn screen(
     search: &Objective,
     exact: &Objective,
