@@ -234,11 +234,13 @@ fn screen(
                 .iter()
                 .map(|(piezo, metal)| pair_problem(problem, piezo, metal))
                 .collect();
-            let answers = study::continue_along(&problems, w, known, progress)?;
+            let given: Vec<Option<Answer>> = problems.iter().map(known).collect();
+            let full: Vec<bool> = given.iter().map(Option::is_some).collect();
+            let answers = study::continue_along(&problems, w, given, progress)?;
             Ok(chain
                 .iter()
-                .zip(problems.iter().zip(answers))
-                .map(|((piezo, metal), (p, a))| (ranked(piezo, metal, a), known(p).is_some()))
+                .zip(answers.into_iter().zip(full))
+                .map(|((piezo, metal), (a, full))| (ranked(piezo, metal, a), full))
                 .collect::<Vec<_>>())
         })
         .collect::<Result<Vec<_>, StudyError>>()?;

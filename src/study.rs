@@ -180,29 +180,27 @@ pub fn solve(
 }
 
 /// The simulation model's continuation along `problems` in order: each searched with
-/// [`continuation`]'s settings, also from its left neighbour's optimum, unless `known` has its
-/// answer (which then stands); then back, each point searched again from its right
+/// [`continuation`]'s settings, also from its left neighbour's optimum, unless `given` has its
+/// answer (which then stands; one entry a problem); then back, each point searched again from its right
 /// neighbour's design where that is faster under its own problem. `progress` is called as
 /// each point of either pass ends ([`continuation_steps`] times).
 pub fn continue_along(
     problems: &[Problem],
     w: &WalkSettings,
-    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    given: Vec<Option<Answer>>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Answer>, StudyError> {
     let w = continuation(w);
     let o = Optimiser::Simulation(w);
+    let kept: Vec<bool> = given.iter().map(Option::is_some).collect();
     let mut out: Vec<Answer> = Vec::with_capacity(problems.len());
-    let mut kept: Vec<bool> = Vec::with_capacity(problems.len());
-    for p in problems {
+    for (p, given) in problems.iter().zip(given) {
         let near: Vec<_> = out
             .last()
             .filter(|a| a.solved())
             .map(|a| a.evaluation.design.to_design())
             .into_iter()
             .collect();
-        let given = known(p);
-        kept.push(given.is_some());
         let answer = match given {
             Some(a) => a,
             None => solve(p, &o, Neighbourhood::of(&near))?,

@@ -316,8 +316,10 @@ pub fn sweep(
                 .map(Answer::of_optimum)
                 .collect()
         }
-        Some(Optimiser::Simulation(w)) => study::continue_along(&problems, w, &|_| None, progress)
-            .map_err(StudyError::into_error::<SweepError>)?,
+        Some(Optimiser::Simulation(w)) => {
+            study::continue_along(&problems, w, vec![None; problems.len()], progress)
+                .map_err(StudyError::into_error::<SweepError>)?
+        }
     };
     if validate {
         let mut pairs: Vec<(&Problem, &mut Answer)> =
