@@ -41,7 +41,7 @@ fn main() {
         let mut fixed = p.simulation;
         fixed.cycles = Some(200);
         let objective = Objective::new(&p, p.bounds.as_ref().expect("bounds"), search);
-        let designs: Vec<_> = starts::spread(&objective, 32, 0)
+        let designs: Vec<_> = starts::spread(&objective, 32, 0, true)
             .iter()
             .map(|s| objective.nlp.design(&s.point))
             .collect();

@@ -63,6 +63,18 @@ pub fn shared_continuation(w: &WalkSettings) -> WalkSettings {
     }
 }
 
+/// The design a continuation predicts for its next point from its last two optima `a` and
+/// `b`, `ratio` times their step on (the next step of the study parameter over theirs): each
+/// variable moved geometrically, as the optimiser's log variables move linearly (a secant
+/// predictor; a variable that cannot be, such as a zero, stays at `b`'s value).
+pub fn secant(a: &Design<f64>, b: &Design<f64>, ratio: f64) -> Design<f64> {
+    let (a, b) = (a.to_array(), b.to_array());
+    Design::from_array(std::array::from_fn(|i| {
+        let x = b[i] * (b[i] / a[i]).powf(ratio);
+        if x.is_finite() && x > 0.0 { x } else { b[i] }
+    }))
+}
+
 /// One answer of a study.
 #[derive(Debug, Clone)]
 pub struct Answer {

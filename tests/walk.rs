@@ -257,7 +257,7 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
     let p = common::biped();
     let bounds = p.bounds.as_ref().expect("bounds");
     let alone = Objective::new(&p, bounds, p.simulation);
-    let points: Vec<DVector<f64>> = starts::spread(&alone, 6, 3)
+    let points: Vec<DVector<f64>> = starts::spread(&alone, 6, 3, true)
         .into_iter()
         .map(|s| s.point)
         .collect();
@@ -362,7 +362,7 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
         .expect("the file's design walks");
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
     assert_eq!(o.solver.local_searches, 0);
-    assert_eq!(o.solver.best_origin, "neighbouring optimum 0");
+    assert_eq!(o.solver.best_origin, "design near 0");
 }
 
 /// The screening judges a design near (a study's neighbouring optimum) that the search's
@@ -376,7 +376,7 @@ fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
     let bounds = p.bounds.as_ref().expect("bounds");
     let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
     let exact = Objective::new(&p, bounds, p.simulation);
-    let slow = starts::spread(&search, 32, 0)
+    let slow = starts::spread(&search, 32, 0, true)
         .into_iter()
         .find(|s| search.value(&s.point) == f64::NEG_INFINITY && exact.value(&s.point) > 0.0)
         .expect("a spread design that settles only in the file's own periods");
@@ -424,4 +424,51 @@ fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
     let carried = exact.value(&x);
     assert!(carried.is_finite(), "it walks here");
     assert!(pts[0].answer.speed() >= carried);
+}
+
+/// The secant predictor moves each variable geometrically: a step from 10 to 11 mm carried
+/// one step on gives 11 * 1.1 = 12.1 mm, half a step 11 * sqrt(1.1); a variable both designs
+/// share stays, and one that cannot be moved geometrically (a zero) keeps the last value.
+#[test]
+fn the_secant_prediction_moves_each_variable_geometrically() {
+    use stickslip::model::Design;
+    use stickslip::study::secant;
+    let a = Design::from_array([100e-6, 0.0, 10e-3, 2e-3, 40.0, 400.0, 2e-3]);
+    let b = Design::from_array([100e-6, 1e-6, 11e-3, 2e-3, 40.0, 500.0, 2e-3]);
+    let one = secant(&a, &b, 1.0);
+    // relative to rounding of three products: 1e-14
+    let close = |x: f64, want: f64| (x - want).abs() <= 1e-14 * want;
+    assert!(close(one.leg_length, 12.1e-3), "{}", one.leg_length);
+    assert!(close(one.frequency, 625.0), "{}", one.frequency);
+    assert_eq!(one.piezo_thickness, 100e-6);
+    assert_eq!(
+        (one.leg_width, one.voltage, one.body_mass),
+        (2e-3, 40.0, 2e-3)
+    );
+    assert_eq!(one.metal_thickness, 1e-6);
+    let half = secant(&a, &b, 0.5);
+    assert!(close(half.leg_length, 11e-3 * 1.1f64.sqrt()));
+}
+
+/// Without restoring, the spread keeps only its designs that meet the constraints as they
+/// are: the same points under the same names as the full spread's, which a front's later
+/// points share with its first. At the hexapod's tolerance target 15 (its front begins at
+/// 14.8) one of the 32 meets the target as it is, and 31 are restored onto it.
+#[test]
+fn a_spread_without_restoring_is_the_full_spreads_designs_that_need_none() {
+    let p = common::with_min_mu_max(&hexapod(), 15.0);
+    let bounds = p.bounds.as_ref().expect("bounds");
+    let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
+    let full = starts::spread(&search, 32, 0, true);
+    let kept = starts::spread(&search, 32, 0, false);
+    assert_eq!(full.len(), 32);
+    assert!(
+        !kept.is_empty() && kept.len() < full.len(),
+        "{}",
+        kept.len()
+    );
+    for s in &kept {
+        assert!(full.contains(s), "{} is not in the full spread", s.origin);
+        assert!(search.feasible(&s.point));
+    }
 }

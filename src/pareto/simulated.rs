@@ -5,6 +5,7 @@
 use rayon::prelude::*;
 
 use super::{Front, FrontPoint, ParetoError, ParetoSettings, pareto, with_tolerance};
+use crate::model::Design;
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::report::simulate;
 use crate::study::{self, Answer, Optimiser, StudyError};
@@ -34,9 +35,13 @@ pub struct SimulatedPoint {
 
 /// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
 /// by the same epsilon-constraint targets as the formula's `front`: each point in order of
-/// `tau`, started from the formula's point there and from its neighbour's simulated optimum
-/// (continuation), with `w`'s spread starts besides. The targets differ only in a
-/// constraint, so every point's objectives share their runs from rest ([`SharedRuns`]).
+/// `tau`, started from the formula's point there, from its neighbour's simulated optimum
+/// and from the [`secant`](study::secant) prediction of the last two (continuation), with
+/// the ladder and `w`'s spread starts besides. The targets differ only in a constraint, so
+/// every point's objectives share their runs from rest ([`SharedRuns`]). The first point
+/// restores every spread start onto its target; the others keep only the spread's designs
+/// that meet their target as they are (the same designs at every point, simulated once for
+/// the whole front): README's Benchmarks give what restoring them again cost and found.
 /// Returns the non-dominated points and the number dropped.
 pub fn simulated_front(
     problem: &Problem,
@@ -44,19 +49,19 @@ pub fn simulated_front(
     w: &WalkSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<SimulatedPoint>, usize), ParetoError> {
-    let optimiser = Optimiser::Simulation(*w);
     // the targets differ only in a constraint: a design runs alike under each
     let runs = SharedRuns::default();
     let mut candidates: Vec<SimulatedPoint> = Vec::new();
     for fp in &front.points {
-        let mut near = vec![fp.evaluation.design.to_design()];
-        if let Some(prev) = candidates.last() {
-            near.push(prev.answer.evaluation.design.to_design());
-        }
+        let near = designs_near(fp, &candidates);
         let hood = Neighbourhood {
             near: &near,
             runs: Some(&runs),
         };
+        let optimiser = Optimiser::Simulation(WalkSettings {
+            restore_spread: candidates.is_empty(),
+            ..*w
+        });
         let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, hood)
             .map_err(StudyError::into_error::<ParetoError>)?;
         progress();
@@ -81,6 +86,23 @@ pub fn simulated_front(
         .collect();
     let dropped = front.points.len() - kept.len();
     Ok((kept, dropped))
+}
+
+/// The designs a simulated front's point at `fp` starts from besides the spread: the
+/// formula's point there, the last point's optimum, and the secant prediction from the last
+/// two.
+fn designs_near(fp: &FrontPoint, before: &[SimulatedPoint]) -> Vec<Design<f64>> {
+    let design = |p: &SimulatedPoint| p.answer.evaluation.design.to_design();
+    let mut near = vec![fp.evaluation.design.to_design()];
+    near.extend(before.last().map(design));
+    if let [.., a, b] = before {
+        near.push(study::secant(
+            &design(a),
+            &design(b),
+            (fp.tau - b.tau) / (b.tau - a.tau),
+        ));
+    }
+    near
 }
 
 /// One point of a front as a study reports it, in either model.

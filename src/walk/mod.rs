@@ -173,7 +173,7 @@ pub fn optimize_near(
     let near_starts = starts::near(&search, hood.near);
     let near_count = near_starts.len();
     all.extend(near_starts);
-    all.extend(starts::spread(&search, w.starts, w.seed));
+    all.extend(starts::spread(&search, w.starts, w.seed, w.restore_spread));
     if all.is_empty() {
         return Err(WalkError::Infeasible(
             "no formula optimum, design near or spread start meets the constraints".into(),

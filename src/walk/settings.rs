@@ -14,6 +14,10 @@ pub struct WalkSettings {
     /// continuation's backward pass searches without them: its forward pass screened them
     /// at the same problem already).
     pub ladder: bool,
+    /// Whether a spread start that misses the constraints is restored onto them (else
+    /// dropped: a front's points after the first keep only the spread's designs that meet
+    /// their target as they are, which every point shares and simulates once).
+    pub restore_spread: bool,
     /// Seed of the spread starts.
     pub seed: u64,
     /// Compass searches from the best distinct starts.
@@ -44,6 +48,7 @@ impl Default for WalkSettings {
         WalkSettings {
             starts: 32,
             ladder: true,
+            restore_spread: true,
             seed: 0,
             local_searches: 4,
             initial_step: 0.2,

@@ -77,38 +77,45 @@ pub fn near(objective: &Objective, designs: &[Design<f64>]) -> Vec<Start> {
             };
             x.map(|point| Start {
                 point,
-                origin: format!("neighbouring optimum {i}"),
+                origin: format!("design near {i}"),
             })
         })
         .collect()
 }
 
 /// Up to `count` feasible points spread over the box: Latin hypercubes (seeded), each point
-/// restored onto the feasible set where it misses it, in order.
-pub fn spread(objective: &Objective, count: usize, seed: u64) -> Vec<Start> {
+/// restored onto the feasible set where it misses it, in order. Without `restore`, only
+/// those of them that needed no restoring (the same designs, under the same names).
+pub fn spread(objective: &Objective, count: usize, seed: u64, restore: bool) -> Vec<Start> {
     let mut out = Vec::new();
     // each round a fresh hypercube; a small feasible set needs several
     for round in 0..4u64 {
         let cube =
             multistart::latin_hypercube(&objective.nlp, count.max(1), seed.wrapping_add(round));
         for x in cube {
-            let x = if objective.feasible(&x) {
-                Some(x)
+            let (x, restored) = if objective.feasible(&x) {
+                (Some(x), false)
             } else {
-                objective.restore(&x)
+                (objective.restore(&x), true)
             };
             if let Some(x) = x.filter(|_| out.len() < count) {
-                out.push(Start {
-                    point: x,
-                    origin: format!("spread start {}", out.len()),
-                });
+                out.push((
+                    Start {
+                        point: x,
+                        origin: format!("spread start {}", out.len()),
+                    },
+                    restored,
+                ));
             }
         }
         if out.len() >= count {
             break;
         }
     }
-    out
+    out.into_iter()
+        .filter(|(_, restored)| restore || !restored)
+        .map(|(s, _)| s)
+        .collect()
 }
 
 /// Up to `count` feasible points around `centre`: each log variable moved uniformly within
