@@ -8,9 +8,9 @@ use super::{Front, FrontPoint, ParetoError, ParetoSettings, pareto, with_toleran
 use crate::model::Design;
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::report::simulate;
-use crate::study::{self, Answer, Optimiser, StudyError};
+use crate::study::{self, Answer};
 use crate::walk::objective::SharedRuns;
-use crate::walk::{Neighbourhood, WalkSettings};
+use crate::walk::{self, Neighbourhood, Searched, WalkError, WalkSettings};
 
 /// Simulates every point and both anchors of a front (in parallel) for the simulation's
 /// verdict on each.
@@ -35,10 +35,13 @@ pub struct SimulatedPoint {
 
 /// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
 /// by the same epsilon-constraint targets as the formula's `front`: each point in order of
-/// `tau`, started from the formula's point there, from its neighbour's simulated optimum
-/// and from the [`secant`](study::secant) prediction of the last two (continuation), with
-/// the ladder and `w`'s spread starts besides. The targets differ only in a constraint, so
-/// every point's objectives share their runs from rest ([`SharedRuns`]). The first point
+/// `tau`, started from the formula's point there, from its neighbour's refined design and
+/// from the [`secant`](study::secant) prediction of the last two (continuation), with the
+/// ladder and `w`'s spread starts besides. A point's certificate (its polls from rest,
+/// [`Searched::certify`]) runs beside the next point's search, which starts from the design
+/// before those polls (they rarely move it): the two fill each other's idle thread, and
+/// the answer depends on no timing. The targets differ only in a constraint, so every
+/// point's objectives share their runs from rest ([`SharedRuns`]). The first point
 /// restores every spread start onto its target; the others keep only the spread's designs
 /// that meet their target as they are (the same designs at every point, simulated once for
 /// the whole front): README's Benchmarks give what restoring them again cost and found.
@@ -49,28 +52,52 @@ pub fn simulated_front(
     w: &WalkSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<SimulatedPoint>, usize), ParetoError> {
+    let problems: Vec<Problem> = front
+        .points
+        .iter()
+        .map(|fp| with_tolerance(problem, fp.tau))
+        .collect();
     // the targets differ only in a constraint: a design runs alike under each
     let runs = SharedRuns::default();
     let mut candidates: Vec<SimulatedPoint> = Vec::new();
-    for fp in &front.points {
-        let near = designs_near(fp, &candidates);
-        let hood = Neighbourhood {
-            near: &near,
-            runs: Some(&runs),
-        };
-        let optimiser = Optimiser::Simulation(WalkSettings {
-            restore_spread: candidates.is_empty(),
-            ..*w
-        });
-        let answer = study::solve(&with_tolerance(problem, fp.tau), &optimiser, hood)
-            .map_err(StudyError::into_error::<ParetoError>)?;
-        progress();
-        if answer.solved() {
-            candidates.push(SimulatedPoint {
-                tau: fp.tau,
-                answer,
-            });
+    // the last point's search, whose certificate runs beside the next point's search
+    let mut pending: Option<(f64, Searched)> = None;
+    let points = problems.iter().zip(&front.points).map(Some);
+    for next in points.chain(std::iter::once(None)) {
+        let mut before: Vec<(f64, Design<f64>)> = candidates
+            .iter()
+            .map(|c| (c.tau, c.answer.evaluation.design.to_design()))
+            .collect();
+        before.extend(pending.as_ref().map(|(tau, s)| (*tau, s.design())));
+        let next = next.map(|(p, fp)| (p, fp.tau, designs_near(fp, &before)));
+        let restore = before.is_empty();
+        let last = pending.take();
+        let (certified, searched) = rayon::join(
+            || last.map(|(tau, s)| (tau, s.certify())),
+            || {
+                next.map(|(p, tau, near)| {
+                    search_point(p, w, restore, &near, &runs).map(|s| (tau, s))
+                })
+            },
+        );
+        if let Some((tau, certified)) = certified {
+            progress();
+            match certified {
+                Ok(o) => candidates.push(SimulatedPoint {
+                    tau,
+                    answer: Answer::of_walk(o),
+                }),
+                Err(e) => unsolved(e)?,
+            }
         }
+        pending = match searched.transpose()? {
+            Some((tau, Some(s))) => Some((tau, s)),
+            Some((_, None)) => {
+                progress();
+                None
+            }
+            None => None,
+        };
     }
     let key = |p: &SimulatedPoint| (p.answer.speed(), p.answer.evaluation.performance.mu_max);
     let kept: Vec<SimulatedPoint> = candidates
@@ -89,20 +116,48 @@ pub fn simulated_front(
 }
 
 /// The designs a simulated front's point at `fp` starts from besides the spread: the
-/// formula's point there, the last point's optimum, and the secant prediction from the last
-/// two.
-fn designs_near(fp: &FrontPoint, before: &[SimulatedPoint]) -> Vec<Design<f64>> {
-    let design = |p: &SimulatedPoint| p.answer.evaluation.design.to_design();
+/// formula's point there, the last point's design, and the secant prediction from the last
+/// two (`before`: each point's target and design, in order).
+fn designs_near(fp: &FrontPoint, before: &[(f64, Design<f64>)]) -> Vec<Design<f64>> {
     let mut near = vec![fp.evaluation.design.to_design()];
-    near.extend(before.last().map(design));
-    if let [.., a, b] = before {
-        near.push(study::secant(
-            &design(a),
-            &design(b),
-            (fp.tau - b.tau) / (b.tau - a.tau),
-        ));
+    near.extend(before.last().map(|(_, d)| *d));
+    if let [.., (ta, a), (tb, b)] = before {
+        near.push(study::secant(a, b, (fp.tau - tb) / (tb - ta)));
     }
     near
+}
+
+/// The search of a front's point up to its certificate, with `w`'s settings (restoring every
+/// spread start or not) from the designs `near`; `None` where no design meets its target.
+fn search_point<'a>(
+    problem: &'a Problem,
+    w: &WalkSettings,
+    restore: bool,
+    near: &[Design<f64>],
+    runs: &SharedRuns,
+) -> Result<Option<Searched<'a>>, ParetoError> {
+    let w = WalkSettings {
+        restore_spread: restore,
+        ..*w
+    };
+    let hood = Neighbourhood {
+        near,
+        runs: Some(runs),
+    };
+    match walk::search_near(problem, &problem.simulation, &w, hood, &|| {}) {
+        Ok(s) => Ok(Some(s)),
+        Err(e) => unsolved(e).map(|()| None),
+    }
+}
+
+/// A point without an answer: none where no design met its target (the front drops it),
+/// else the error.
+fn unsolved(e: WalkError) -> Result<(), ParetoError> {
+    match e {
+        WalkError::Infeasible(_) => Ok(()),
+        WalkError::Problem(e) => Err(e.into()),
+        WalkError::Settings(e) => Err(e.into()),
+    }
 }
 
 /// One point of a front as a study reports it, in either model.

@@ -14,16 +14,19 @@
 //!    from the state the best candidate's run ends in and extrapolated toward its orbit,
 //!    [`Warmup`](crate::simulate::Warmup): it settles in far fewer periods), then
 //!    polled at [`WalkSettings::poll_step`] with those settings, from rest, until no move
-//!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`.
+//!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`
+//!    ([`Searched::certify`], apart so that a study can run it beside its next search).
 //!
 //! Every figure reported is that of a run from rest identical to `simulate` of the design.
 
+mod certify;
 pub mod objective;
 mod optimum;
 pub mod search;
 mod settings;
 pub mod starts;
 
+pub use certify::Searched;
 pub use optimum::{WalkError, WalkOptimum, WalkReport, end_name};
 pub use settings::{HOP_RADIUS, WalkSettings, search_settings};
 
@@ -33,14 +36,11 @@ use argmin::core::{Executor, State};
 use nalgebra::DVector;
 use rayon::prelude::*;
 
-use crate::evaluate::Evaluation;
-use crate::model::{Design, Variable};
-use crate::optimize::Status;
+use crate::model::Design;
 use crate::problem::{Bounds, Problem};
 use crate::simulate::SimulationSettings;
-use crate::verdict::Validation;
 use objective::{Objective, SharedRuns};
-use search::{CompassSearch, Poll, poll};
+use search::CompassSearch;
 use starts::Start;
 
 /// The start indices of the best `count` distinct finite values (ties to the lower index).
@@ -158,6 +158,18 @@ pub fn optimize_near(
     hood: Neighbourhood,
     progress: &(dyn Fn() + Sync),
 ) -> Result<WalkOptimum, WalkError> {
+    search_near(problem, settings, w, hood, progress)?.certify()
+}
+
+/// [`optimize_near`] up to its certificate: steps 1 to 3 of the module's method, up to the
+/// polls from rest ([`Searched::certify`] runs those).
+pub fn search_near<'a>(
+    problem: &'a Problem,
+    settings: &SimulationSettings,
+    w: &WalkSettings,
+    hood: Neighbourhood,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Searched<'a>, WalkError> {
     let clock = Instant::now();
     w.validate()?;
     settings.validate()?;
@@ -216,48 +228,32 @@ pub fn optimize_near(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
-    let (x, last, warm_simulations) = refine(&exact, bounds, x, w);
-    let status = if last.gain > w.gain_tolerance {
-        Status::NotConverged
-    } else {
-        Status::Optimal
-    };
-    let design = exact.nlp.design(&x);
-    let simulation = exact
-        .report(&x)
-        .ok_or_else(|| WalkError::Infeasible("the optimum could not be simulated".into()))?;
-    Ok(WalkOptimum {
-        status,
-        evaluation: Evaluation::new(problem, &design),
-        validation: Validation::of_report(&simulation),
-        simulation,
-        bounds: free_bounds(problem),
-        kinds: exact.nlp.constraints.iter().map(|c| c.kind).collect(),
-        solver: WalkReport {
-            starts: all.len(),
-            ladder_starts,
-            local_searches: picks.iter().filter(|&&i| !is_near(i)).count(),
-            best_origin: origin,
-            simulations: search.simulations() + exact.simulations() + warm_simulations,
-            poll_step: w.poll_step,
-            poll_gain: last.gain,
-            gain_tolerance: w.gain_tolerance,
-            wall_time: clock.elapsed().as_secs_f64(),
-        },
+    let (x, fx, warm_simulations) = refine(&exact, bounds, x, w);
+    Ok(Searched {
+        search,
+        exact,
+        x,
+        fx,
+        starts: all.len(),
+        ladder_starts,
+        local_searches: picks.iter().filter(|&&i| !is_near(i)).count(),
+        origin,
+        warm_simulations,
+        w: *w,
+        clock,
     })
 }
 
 /// The best candidate `x` refined with the problem's own settings (`exact`'s), to half the
-/// poll step, then polled from rest until no move gains more than the gain tolerance (or
-/// [`WalkSettings::max_confirmations`] rounds). In a study each of the refinement's runs
-/// starts warm, from the state the run from rest of `x` ends in, and is extrapolated toward
-/// its orbit. Returns the end, its last poll, and the warm runs' count.
+/// poll step. In a study each of the refinement's runs starts warm, from the state the run
+/// from rest of `x` ends in, and is extrapolated toward its orbit. Returns the end, its
+/// speed from rest, and the warm runs' count.
 fn refine(
     exact: &Objective,
     bounds: &Bounds,
     x: DVector<f64>,
     w: &WalkSettings,
-) -> (DVector<f64>, Poll, usize) {
+) -> (DVector<f64>, f64, usize) {
     let warm = w
         .warm_refinement
         .then(|| exact.end_states(&x))
@@ -271,30 +267,9 @@ fn refine(
     let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
     // a warm-started search rates designs by other runs than from rest: keep its end only
     // where the run from rest agrees that it is faster
-    let (mut x, mut fx) = match (exact.value(&refined), exact.value(&x)) {
+    let (x, fx) = match (exact.value(&refined), exact.value(&x)) {
         (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
         (_, f0) => (x, f0),
     };
-    let mut last = poll(exact, &x, fx, w.poll_step);
-    for _ in 0..w.max_confirmations {
-        match &last.best {
-            Some((y, fy)) if last.gain > w.gain_tolerance => {
-                (x, fx) = (y.clone(), *fy);
-                last = poll(exact, &x, fx, w.poll_step);
-            }
-            _ => break,
-        }
-    }
-    (x, last, warm.as_ref().map_or(0, Objective::simulations))
-}
-
-/// The free variables and their bounds, for reports.
-fn free_bounds(problem: &Problem) -> Vec<(Variable, f64, f64)> {
-    let Some(b) = &problem.bounds else {
-        return Vec::new();
-    };
-    b.free_variables()
-        .into_iter()
-        .filter_map(|v| b.get(v).map(|r| (v, r.low, r.high)))
-        .collect()
+    (x, fx, warm.as_ref().map_or(0, Objective::simulations))
 }
