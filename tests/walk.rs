@@ -307,6 +307,7 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
     }
 }
 
+/// (And the front is the same on one thread as on several.)
 #[test]
 fn a_simulated_front_point_is_at_least_its_own_optimum() {
     use stickslip::pareto::{ParetoSettings, studied_front};
@@ -318,8 +319,29 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
         tolerance_range: None,
         optimize: Default::default(),
     };
-    let front =
-        studied_front(&p, &settings, (SpeedModel::Simulation, &w, false), &|| {}).expect("front");
+    let run = || {
+        studied_front(&p, &settings, (SpeedModel::Simulation, &w, false), &|| {}).expect("front")
+    };
+    let front = run();
+    // each point's certificate runs beside the next point's search: on one thread, in turn,
+    // the same front to the bit
+    let alone = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool")
+        .install(run);
+    let bits = |f: &stickslip::pareto::StudiedFront| -> Vec<(u64, u64)> {
+        f.rows
+            .iter()
+            .map(|r| {
+                (
+                    r.answer.speed().to_bits(),
+                    r.answer.evaluation.design.leg_length.to_bits(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(bits(&front), bits(&alone));
     let row = front.rows.last().expect("a point");
     let own = walk::optimize(
         &common::with_min_mu_max(&p, row.tau),

@@ -128,7 +128,8 @@ fn designs_near(fp: &FrontPoint, before: &[(f64, Design<f64>)]) -> Vec<Design<f6
 }
 
 /// The search of a front's point up to its certificate, with `w`'s settings (restoring every
-/// spread start or not) from the designs `near`; `None` where no design meets its target.
+/// spread start or not) from the designs `near`; where no start walks without restoring the
+/// spread, searched again with it; `None` where no design meets its target.
 fn search_point<'a>(
     problem: &'a Problem,
     w: &WalkSettings,
@@ -146,6 +147,7 @@ fn search_point<'a>(
     };
     match walk::search_near(problem, &problem.simulation, &w, hood, &|| {}) {
         Ok(s) => Ok(Some(s)),
+        Err(WalkError::Infeasible(_)) if !restore => search_point(problem, &w, true, near, runs),
         Err(e) => unsolved(e).map(|()| None),
     }
 }
