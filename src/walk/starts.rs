@@ -88,6 +88,8 @@ pub fn near(objective: &Objective, designs: &[Design<f64>]) -> Vec<Start> {
 /// those of them that needed no restoring (the same designs, under the same names).
 pub fn spread(objective: &Objective, count: usize, seed: u64, restore: bool) -> Vec<Start> {
     let mut out = Vec::new();
+    // the full spread's points, counted (and named) whether kept or not
+    let mut taken = 0;
     // each round a fresh hypercube; a small feasible set needs several
     for round in 0..4u64 {
         let cube =
@@ -98,24 +100,21 @@ pub fn spread(objective: &Objective, count: usize, seed: u64, restore: bool) -> 
             } else {
                 (objective.restore(&x), true)
             };
-            if let Some(x) = x.filter(|_| out.len() < count) {
-                out.push((
-                    Start {
+            if let Some(x) = x.filter(|_| taken < count) {
+                if restore || !restored {
+                    out.push(Start {
                         point: x,
-                        origin: format!("spread start {}", out.len()),
-                    },
-                    restored,
-                ));
+                        origin: format!("spread start {taken}"),
+                    });
+                }
+                taken += 1;
             }
         }
-        if out.len() >= count {
+        if taken >= count {
             break;
         }
     }
-    out.into_iter()
-        .filter(|(_, restored)| restore || !restored)
-        .map(|(s, _)| s)
-        .collect()
+    out
 }
 
 /// Up to `count` feasible points around `centre`: each log variable moved uniformly within
