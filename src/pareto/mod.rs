@@ -186,14 +186,10 @@ fn target_range(
     Ok((l, h))
 }
 
-/// The points no other point beats in both speed and `mu_max`.
-fn non_dominated(candidates: &[FrontPoint]) -> Vec<FrontPoint> {
-    let key = |p: &FrontPoint| {
-        (
-            p.evaluation.performance.speed,
-            p.evaluation.performance.mu_max,
-        )
-    };
+/// The candidates no other beats in both speed and `mu_max` (`key` gives the pair), in
+/// order: one beats another where it is at least as good in both (to 1e-12 relative) and
+/// better in one by more than 1e-9 relative.
+fn non_dominated<T: Clone>(candidates: &[T], key: impl Fn(&T) -> (f64, f64)) -> Vec<T> {
     candidates
         .iter()
         .enumerate()
@@ -242,7 +238,10 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
         .filter(|(_, o)| usable(o))
         .map(|(&t, o)| point(t, o))
         .collect();
-    let points = non_dominated(&candidates);
+    let points = non_dominated(&candidates, |p| {
+        let q = &p.evaluation.performance;
+        (q.speed, q.mu_max)
+    });
     Ok(Front {
         dropped: n - points.len(),
         points,

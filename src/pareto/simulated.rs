@@ -4,7 +4,9 @@
 
 use rayon::prelude::*;
 
-use super::{Front, FrontPoint, ParetoError, ParetoSettings, pareto, with_tolerance};
+use super::{
+    Front, FrontPoint, ParetoError, ParetoSettings, non_dominated, pareto, with_tolerance,
+};
 use crate::model::Design;
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::report::simulate;
@@ -99,18 +101,9 @@ pub fn simulated_front(
             None => None,
         };
     }
-    let key = |p: &SimulatedPoint| (p.answer.speed(), p.answer.evaluation.performance.mu_max);
-    let kept: Vec<SimulatedPoint> = candidates
-        .iter()
-        .filter(|c| {
-            let (v, m) = key(c);
-            !candidates.iter().any(|o| {
-                let (vo, mo) = key(o);
-                vo >= v && mo >= m && (vo > v * (1.0 + 1e-9) || mo > m * (1.0 + 1e-9))
-            })
-        })
-        .cloned()
-        .collect();
+    let kept = non_dominated(&candidates, |p| {
+        (p.answer.speed(), p.answer.evaluation.performance.mu_max)
+    });
     let dropped = front.points.len() - kept.len();
     Ok((kept, dropped))
 }
