@@ -182,8 +182,8 @@ pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
     let w = &o.solver;
     s.push_str(&format!(
         "\nsolver: {} starts ({} formula optima under frequency caps), {} compass searches, best from {}\n\
-         {} simulations, final poll at step {} (log) gained {:.2e} (tolerance {:.0e}), wall time {:.2} s\n",
-        w.starts, w.ladder_starts, w.local_searches, w.best_origin, w.simulations, w.poll_step,
+         {} simulations ({} periods), final poll at step {} (log) gained {:.2e} (tolerance {:.0e}), wall time {:.2} s\n",
+        w.starts, w.ladder_starts, w.local_searches, w.best_origin, w.simulations, w.periods, w.poll_step,
         w.poll_gain, w.gain_tolerance, w.wall_time
     ));
     s

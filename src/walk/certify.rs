@@ -29,6 +29,7 @@ pub struct Searched<'a> {
     pub(super) local_searches: usize,
     pub(super) origin: String,
     pub(super) warm_simulations: usize,
+    pub(super) warm_periods: usize,
     pub(super) w: WalkSettings,
     pub(super) clock: Instant,
 }
@@ -58,6 +59,7 @@ impl Searched<'_> {
             .ok_or_else(|| WalkError::Infeasible("the optimum could not be simulated".into()))?;
         let simulations =
             self.search.simulations() + self.exact.simulations() + self.warm_simulations;
+        let periods = self.search.periods() + self.exact.periods() + self.warm_periods;
         Ok(WalkOptimum {
             status,
             evaluation: Evaluation::new(problem, &design),
@@ -71,6 +73,7 @@ impl Searched<'_> {
                 local_searches: self.local_searches,
                 best_origin: self.origin,
                 simulations,
+                periods,
                 poll_step: w.poll_step,
                 poll_gain: last.gain,
                 gain_tolerance: w.gain_tolerance,

@@ -228,7 +228,7 @@ pub fn search_near<'a>(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop(&search, &exact, x, origin, w);
-    let (x, fx, warm_simulations) = refine(&exact, bounds, x, w);
+    let (x, fx, (warm_simulations, warm_periods)) = refine(&exact, bounds, x, w);
     Ok(Searched {
         search,
         exact,
@@ -239,6 +239,7 @@ pub fn search_near<'a>(
         local_searches: picks.iter().filter(|&&i| !is_near(i)).count(),
         origin,
         warm_simulations,
+        warm_periods,
         w: *w,
         clock,
     })
@@ -247,13 +248,13 @@ pub fn search_near<'a>(
 /// The best candidate `x` refined with the problem's own settings (`exact`'s), to half the
 /// poll step. In a study each of the refinement's runs starts warm, from the state the run
 /// from rest of `x` ends in, and is extrapolated toward its orbit. Returns the end, its
-/// speed from rest, and the warm runs' count.
+/// speed from rest, and the warm runs' count and periods.
 fn refine(
     exact: &Objective,
     bounds: &Bounds,
     x: DVector<f64>,
     w: &WalkSettings,
-) -> (DVector<f64>, f64, usize) {
+) -> (DVector<f64>, f64, (usize, usize)) {
     let warm = w
         .warm_refinement
         .then(|| exact.end_states(&x))
@@ -271,5 +272,8 @@ fn refine(
         (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
         (_, f0) => (x, f0),
     };
-    (x, fx, warm.as_ref().map_or(0, Objective::simulations))
+    let cost = warm
+        .as_ref()
+        .map_or((0, 0), |o| (o.simulations(), o.periods()));
+    (x, fx, cost)
 }

@@ -55,6 +55,11 @@ struct Evaluated {
     from_rest: Option<SimulationReport>,
 }
 
+/// The periods a run simulated, over its damping cases.
+fn periods_of(r: &SimulationReport) -> usize {
+    r.cases.iter().map(|c| c.periods).sum()
+}
+
 /// The cache key of a point: the bits of its log variables.
 fn key(x: &DVector<f64>) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
@@ -109,6 +114,7 @@ pub struct Objective<'a> {
     pub settings: SimulationSettings,
     cache: Cache,
     simulations: AtomicUsize,
+    periods: AtomicUsize,
     /// How the runs behind [`value`](Self::value) begin: from rest, as `simulate` runs,
     /// unless [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated).
     warmup: Warmup,
@@ -134,6 +140,7 @@ impl<'a> Objective<'a> {
             settings,
             cache: Cache::default(),
             simulations: AtomicUsize::new(0),
+            periods: AtomicUsize::new(0),
             warmup: Warmup::default(),
         }
     }
@@ -217,7 +224,11 @@ impl<'a> Objective<'a> {
             return Some(known);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        self.run(x, &Warmup::default()).map(take)
+        let run = self.run(x, &Warmup::default());
+        if let Some((r, _)) = &run {
+            self.periods.fetch_add(periods_of(r), Ordering::Relaxed);
+        }
+        run.map(take)
     }
 
     /// The run of the design at `x`, begun as `warmup` says, and the states it ended in.
@@ -249,6 +260,7 @@ impl<'a> Objective<'a> {
             Some((r, ends)) => (f64::NEG_INFINITY, ends, Some(r)),
             None => (f64::NEG_INFINITY, Vec::new(), None),
         };
+        let periods = report.as_ref().map_or(0, periods_of);
         let from_rest = report.filter(|_| self.runs_from_rest());
         let entry = Evaluated {
             value,
@@ -261,6 +273,7 @@ impl<'a> Objective<'a> {
             && c.insert(key(x), entry).is_none()
         {
             self.simulations.fetch_add(1, Ordering::Relaxed);
+            self.periods.fetch_add(periods, Ordering::Relaxed);
         }
         value
     }
@@ -282,5 +295,10 @@ impl<'a> Objective<'a> {
     /// [`Objective::report`] and [`Objective::end_states`] that found no such run.
     pub fn simulations(&self) -> usize {
         self.simulations.load(Ordering::Relaxed)
+    }
+
+    /// Periods simulated by the runs [`simulations`](Self::simulations) counts.
+    pub fn periods(&self) -> usize {
+        self.periods.load(Ordering::Relaxed)
     }
 }

@@ -27,6 +27,9 @@ pub struct WalkReport {
     /// Simulations run in all (search and confirmation); in a study whose points share
     /// their runs, only those no earlier point had run.
     pub simulations: usize,
+    /// Periods simulated in all by those simulations: the search's cost in a figure that
+    /// does not depend on the machine's load.
+    pub periods: usize,
     /// The final poll's step, in log variables.
     pub poll_step: f64,
     /// The largest relative gain any feasible move of the final poll found.
