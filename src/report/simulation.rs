@@ -4,7 +4,7 @@
 use super::columns::Column;
 use super::si;
 use crate::simulate::Sample;
-use crate::simulate::report::{FrequencyScan, ScanPoint, SimulationReport};
+use crate::simulate::report::{FrequencyScan, GaitFigures, ScanPoint, SimulationReport};
 
 /// `simulate`'s table: how the run ended, its damping cases, and the simulated figures beside
 /// the formula's.
@@ -90,7 +90,54 @@ pub fn simulation_table(r: &SimulationReport) -> String {
         None => t.push_str("  the formula predicts no net motion (speed 0)\n"),
     }
     t.push_str(&format!("  vertical: {vertical}\n"));
+    let frequency = 1.0 / (s.step_length / s.speed);
+    let gait = gait_line(s.gait.as_ref(), frequency, s.vertical.simulated);
+    t.push_str(&format!("  gait: {gait}\n"));
     t
+}
+
+/// The steady gait in words, beside a run from rest at drive frequency `frequency`.
+pub fn gait_line(g: Option<&GaitFigures>, frequency: f64, vertical: bool) -> String {
+    let Some(g) = g else {
+        return if vertical {
+            "not solved for with the vertical model (flight makes the period map less smooth): \
+             the run's figures stand"
+                .to_string()
+        } else {
+            "the solver found no periodic orbit from the run's end".to_string()
+        };
+    };
+    let largest = g.floquet_multipliers.first().copied().unwrap_or(0.0);
+    let orbit = match g.orbit_period {
+        1 => String::new(),
+        k => format!("period-{k} "),
+    };
+    if !g.stable {
+        return format!(
+            "the solver finds an unstable {orbit}gait at {} from the run's end (largest Floquet \
+             multiplier {largest:.4}): the run from rest does not stay on it",
+            si(g.speed, "m/s")
+        );
+    }
+    if !g.reached_from_rest {
+        return format!(
+            "the solver finds a stable {orbit}gait at {} from the run's end (largest Floquet \
+             multiplier {largest:.4}) that the run from rest has not reached: the figures above \
+             are the run's",
+            si(g.speed, "m/s")
+        );
+    }
+    let estimate = g.startup_estimate.map_or(String::new(), |e| {
+        format!(" (the multiplier alone predicts {e:.0})")
+    });
+    match g.startup_periods {
+        Some(n) => format!(
+            "stable {orbit}gait (largest Floquet multiplier {largest:.4}); from rest it reaches \
+             99% of its speed in {n} periods, {}{estimate}",
+            si(n as f64 / frequency, "s")
+        ),
+        None => format!("stable {orbit}gait (largest Floquet multiplier {largest:.4})"),
+    }
 }
 
 /// `simulate --csv`: each sample of the trajectory, SI, in the shortest round-trip form.

@@ -88,11 +88,13 @@ pub fn simulated_json(r: &SimulationReport) -> Value {
         "orbit_period": s.orbit_period,
         "periods": r.periods,
         "vertical": vertical_json(&s.vertical),
+        "gait": s.gait,
         "cases": r.cases.iter().map(|c| json!({
             "damping_ratio": c.damping_ratio,
             "speed": c.speed,
             "settled": c.settled,
             "slip_fraction": c.slip_fraction,
+            "gait": c.gait,
         })).collect::<Vec<_>>(),
     })
 }
@@ -152,11 +154,16 @@ pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
         _ => "NOT settled (mean of the last periods)".to_string(),
     };
     s.push_str(&format!(
-        "{} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n{}\n",
+        "{} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n{}\ngait: {}\n",
         r.modes,
         r.periods,
         r.simulated.slip_fraction,
-        vertical_line(&r.simulated.vertical)
+        vertical_line(&r.simulated.vertical),
+        super::simulation::gait_line(
+            r.simulated.gait.as_ref(),
+            o.evaluation.design.frequency,
+            r.simulated.vertical.simulated
+        )
     ));
     if r.cases.len() > 1 {
         for c in &r.cases {

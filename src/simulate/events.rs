@@ -7,7 +7,9 @@
 //! interior minimum of each event function (where its rate `l A w`, a row on `w` too, turns
 //! from negative to positive) and tests the function there.
 
-use nalgebra::{DMatrix, DVector};
+use std::sync::OnceLock;
+
+use nalgebra::{DMatrix, DVector, Dim, Matrix, Storage};
 
 /// Halvings of the exact step used to locate an event: to `h/2^52`, rounding level.
 const BISECTIONS: usize = 52;
@@ -17,6 +19,8 @@ const BISECTIONS: usize = 52;
 pub(super) struct PhaseSolution {
     /// The full exact step `h`, s.
     pub step: f64,
+    /// The phase's `A`.
+    pub a: DMatrix<f64>,
     /// `exp(A h/2^k)` for `k = 0..=52`: any sub-step is a product of these (the binary
     /// digits of `dt/h`), and bisection for an event is one product a halving.
     e: Vec<DMatrix<f64>>,
@@ -24,7 +28,13 @@ pub(super) struct PhaseSolution {
     events: Vec<DVector<f64>>,
     /// Their rates `l_j A`.
     rates: Vec<DVector<f64>>,
+    /// `exp(A h)^(2^k)` for `k = 0..`[`POWERS`], built when a sensitivity first needs them.
+    powers: OnceLock<Vec<DMatrix<f64>>>,
 }
+
+/// The powers of the full step's exponential kept: `2^18` steps, more than a half-period
+/// ever takes.
+const POWERS: usize = 19;
 
 impl PhaseSolution {
     /// The solution of `w' = a w` with exact step `step` and the given event functionals.
@@ -36,18 +46,32 @@ impl PhaseSolution {
         let rates = events.iter().map(|l| a.tr_mul(l)).collect();
         PhaseSolution {
             step,
+            a: a.clone(),
             e,
             events,
             rates,
+            powers: OnceLock::new(),
         }
     }
 
     /// `w` advanced by `dt <= h`.
     pub fn propagate(&self, w: &DVector<f64>, dt: f64) -> DVector<f64> {
+        self.propagate_columns(w, dt)
+    }
+
+    /// Each column of `w` advanced by `dt <= h`: a state, or the sensitivities of one.
+    pub fn propagate_columns<C: Dim, S: Storage<f64, nalgebra::Dyn, C>>(
+        &self,
+        w: &Matrix<f64, nalgebra::Dyn, C, S>,
+        dt: f64,
+    ) -> Matrix<f64, nalgebra::Dyn, C, nalgebra::Owned<f64, nalgebra::Dyn, C>>
+    where
+        nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<nalgebra::Dyn, C>,
+    {
         if dt == self.step {
             return &self.e[0] * w;
         }
-        let mut out = w.clone();
+        let mut out = w.clone_owned();
         let mut remaining = dt;
         let mut piece = self.step;
         for ek in &self.e {
@@ -58,6 +82,39 @@ impl PhaseSolution {
             piece *= 0.5;
         }
         out
+    }
+
+    /// `m` advanced by `count` full steps, `exp(A h)^count m`, by the binary digits of
+    /// `count` over the powers built once (a sensitivity's many steps in a few products).
+    pub fn full_steps(&self, m: &DMatrix<f64>, count: usize) -> DMatrix<f64> {
+        let powers = self.powers.get_or_init(|| {
+            let mut p = vec![self.e[0].clone()];
+            for k in 1..POWERS {
+                let last = &p[k - 1];
+                p.push(last * last);
+            }
+            p
+        });
+        let mut out = m.clone();
+        let top = 1usize << (POWERS - 1);
+        let mut rest = count;
+        while rest >= 2 * top {
+            out = &powers[POWERS - 1] * out;
+            rest -= top;
+        }
+        for (k, power) in powers.iter().enumerate() {
+            if rest >> k & 1 == 1 {
+                out = power * out;
+            }
+        }
+        out
+    }
+
+    /// The event functional that is nearest zero at `w`: the one an event there crossed.
+    pub fn crossed(&self, w: &DVector<f64>) -> Option<&DVector<f64>> {
+        self.events
+            .iter()
+            .min_by(|a, b| a.dot(w).abs().total_cmp(&b.dot(w).abs()))
     }
 
     /// The smallest event function at `w` (infinite when the phase has no events).

@@ -45,7 +45,7 @@ const FLOOR: f64 = 1e-6;
 const RANK_CUT: f64 = 1e-13;
 
 /// The continuous part of a state: `psi`, `psi_dot` and `p_dot`.
-fn continuous(s: &State) -> DVector<f64> {
+pub(super) fn continuous(s: &State) -> DVector<f64> {
     let n = s.psi.len();
     DVector::from_fn(2 * n + 1, |i, _| match i {
         i if i < n => s.psi[i],
@@ -55,7 +55,7 @@ fn continuous(s: &State) -> DVector<f64> {
 }
 
 /// `s` with its continuous part set to `x` (its tip position, time and phase kept).
-fn with_continuous(s: &State, x: &DVector<f64>) -> State {
+pub(super) fn with_continuous(s: &State, x: &DVector<f64>) -> State {
     let n = s.psi.len();
     State {
         psi: x.rows(0, n).into_owned(),

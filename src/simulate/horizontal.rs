@@ -9,6 +9,7 @@ use nalgebra::DVector;
 
 use super::drive::HalfPeriods;
 use super::events::PhaseSolution;
+use super::shooting::Sensitivity;
 use super::{Phase, SimulationError, Simulator, State};
 
 /// The cache key of a phase's solution: the half-period's parity and the friction's sign.
@@ -67,6 +68,18 @@ impl Simulator {
         until: f64,
         observe: &mut dyn FnMut(&Simulator, &State),
     ) -> Result<f64, SimulationError> {
+        self.advance_tracked(state, until, observe, None)
+    }
+
+    /// [`advance`](Self::advance), carrying the sensitivity of the state to where it began
+    /// through each step and event, when one is given.
+    pub(super) fn advance_tracked(
+        &mut self,
+        state: &mut State,
+        until: f64,
+        observe: &mut dyn FnMut(&Simulator, &State),
+        mut sensitivity: Option<&mut Sensitivity>,
+    ) -> Result<f64, SimulationError> {
         let mut slip_time = 0.0;
         let mut halves = HalfPeriods::new();
         while Self::before(state.time, until) {
@@ -84,12 +97,22 @@ impl Simulator {
             let w1 = solution.propagate(&w0, step);
             let (dt, next) = match solution.first_event(&w0, &w1, step) {
                 None => {
+                    if let Some(s) = sensitivity.as_deref_mut() {
+                        s.step(&solution, step);
+                    }
                     let t1 = Self::step_end(state.time, step, seg_end);
                     (step, self.unpack(&w1, t1.min(half_end), phase))
                 }
                 Some((dt, w)) => {
                     halves.event()?;
-                    (dt, self.after_event(phase, &w, state.time + dt))
+                    let next = self.after_event(phase, &w, state.time + dt);
+                    if let Some(s) = sensitivity.as_deref_mut() {
+                        s.step(&solution, dt);
+                        let after = self.solution(next.phase, half);
+                        let w_after = self.pack(&next, tau + dt);
+                        s.event(&solution, &w, &after, &w_after);
+                    }
+                    (dt, next)
                 }
             };
             if matches!(phase, Phase::Slip(_)) {

@@ -10,22 +10,27 @@
 //! `conditions.rs` and its slip phase in `slip.rs` (over `collocation.rs` and
 //! `hermite.rs`); the records of each period in `periods.rs`; a simulation from rest in
 //! `run.rs`, its report in `report.rs`, the steady state in `steady.rs`, and a run's jumps
-//! toward its orbit in `extrapolate.rs`.
+//! toward its orbit in `extrapolate.rs`; the period map and its monodromy matrix in
+//! `shooting.rs`, the steady gait solved for on it in `gait.rs`, and the gait a design
+//! reaches from rest, by continuation in damping, in `damping_path.rs`.
 
 mod collocation;
 mod conditions;
 pub mod contact;
 mod coulomb;
+pub mod damping_path;
 mod drive;
 pub mod dynamics;
 mod events;
 mod extrapolate;
+pub mod gait;
 mod hermite;
 mod horizontal;
 mod normal;
 mod periods;
 pub mod report;
 mod run;
+pub mod shooting;
 mod slip;
 pub mod steady;
 pub mod vertical;

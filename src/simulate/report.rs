@@ -51,8 +51,30 @@ impl VerticalFigures {
     }
 }
 
+/// The steady gait the solver finds from a run's end ([`super::gait`]), beside the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GaitFigures {
+    /// Moduli of the orbit's Floquet multipliers, largest first.
+    pub floquet_multipliers: Vec<f64>,
+    /// Whether every multiplier lies inside the unit circle.
+    pub stable: bool,
+    /// Periods of the orbit.
+    pub orbit_period: usize,
+    /// The gait's speed, m/s.
+    pub speed: f64,
+    /// Whether the run from rest reached this gait (its mean step within 1e-4 of the
+    /// gait's, or of the run's settling tolerance if looser).
+    pub reached_from_rest: bool,
+    /// Periods the run from rest took to come within 1% of the gait's speed and stay there
+    /// (each orbit's mean step); `None` if it did not.
+    pub startup_periods: Option<usize>,
+    /// The same estimated from the largest multiplier alone, `k ln 0.01 / ln |lambda|`
+    /// (a disturbance of the orbit's own size shrunk to 1%); `None` for an unstable gait.
+    pub startup_estimate: Option<f64>,
+}
+
 /// The simulated figures (means over the last periods).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Simulated {
     /// Average speed, m/s.
     pub speed: f64,
@@ -72,6 +94,9 @@ pub struct Simulated {
     pub orbit_period: usize,
     /// The vertical motion.
     pub vertical: VerticalFigures,
+    /// The steady gait solved for from the run's end; `None` where the solver found none
+    /// or does not apply (the vertical model, a gait a search rated).
+    pub gait: Option<GaitFigures>,
 }
 
 /// The formula's figures of the same design.
@@ -86,7 +111,7 @@ pub struct Analytic {
 }
 
 /// One damping ratio's run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Case {
     /// The modal damping ratio.
     pub damping_ratio: f64,
@@ -102,6 +127,8 @@ pub struct Case {
     pub periods: usize,
     /// The vertical motion.
     pub vertical: VerticalFigures,
+    /// The steady gait solved for from the run's end.
+    pub gait: Option<GaitFigures>,
 }
 
 /// A simulation report: `simulate --json`.

@@ -3,7 +3,8 @@
 
 use super::extrapolate::RunRecords;
 use super::report::{
-    Analytic, Case, FrequencyScan, ScanPoint, Simulated, SimulationReport, VerticalFigures,
+    Analytic, Case, FrequencyScan, GaitFigures, ScanPoint, Simulated, SimulationReport,
+    VerticalFigures,
 };
 use super::{Sample, SimulationError, SimulationSettings, Simulator, State, steady};
 use crate::model::Design;
@@ -83,6 +84,7 @@ fn run_case(
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
+    let from_rest = start.0.is_none() && !start.1;
     let (run, window) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
     let records = &run.records;
     let steps: Vec<f64> = records[run.judged_from..].iter().map(|r| r.step).collect();
@@ -95,6 +97,16 @@ fn run_case(
     let lambda = super::vertical::lambda(&problem.model, design);
     let weight = sim.dynamics.weight;
     let vertical = VerticalFigures::of(last, lambda, settings.vertical, weight, period);
+    let gait = (from_rest && !settings.vertical)
+        .then(|| {
+            gait_figures(
+                &mut sim,
+                &run,
+                (st.mean_step, settings.settle),
+                design.frequency,
+            )
+        })
+        .flatten();
     let xi = sim.damping_ratio(xi);
     let simulated = Simulated {
         speed,
@@ -106,6 +118,7 @@ fn run_case(
         settled: st.settled,
         orbit_period: st.orbit_period,
         vertical,
+        gait: gait.clone(),
     };
     let case = Case {
         damping_ratio: xi,
@@ -115,6 +128,7 @@ fn run_case(
         orbit_period: st.orbit_period,
         periods: run.periods,
         vertical,
+        gait,
     };
     Ok(CaseRun {
         simulated,
@@ -124,6 +138,53 @@ fn run_case(
         trace: Vec::new(),
         end: run.end,
     })
+}
+
+/// The gait the solver finds from the end of `run` (whose mean step is `mean_step`,
+/// settled to `settle`), beside the run: `None` where it finds none.
+fn gait_figures(
+    sim: &mut Simulator,
+    run: &RunRecords,
+    (mean_step, settle): (f64, f64),
+    frequency: f64,
+) -> Option<GaitFigures> {
+    let start = State {
+        time: 0.0,
+        p: 0.0,
+        ..run.end.clone()
+    };
+    let orbit = sim.steady_gait(&start).0.ok()?;
+    let step = orbit.mean_step();
+    let reached = (mean_step - step).abs() <= settle.max(1e-4) * step.abs();
+    let steps: Vec<f64> = run.records.iter().map(|r| r.step).collect();
+    Some(GaitFigures {
+        floquet_multipliers: orbit.multipliers.clone(),
+        stable: orbit.stable(),
+        orbit_period: orbit.period,
+        speed: step * frequency,
+        reached_from_rest: reached,
+        startup_periods: reached
+            .then(|| startup(&steps, step, orbit.period))
+            .flatten(),
+        startup_estimate: orbit.startup_estimate(),
+    })
+}
+
+/// The periods `steps` took to come within 1% of `step` and stay there, each judged by
+/// the mean of the `k` periods up to it (one orbit of a period-`k` gait).
+fn startup(steps: &[f64], step: f64, k: usize) -> Option<usize> {
+    if steps.len() < k {
+        return None;
+    }
+    let far = |i: usize| {
+        let mean = steps[i + 1 - k..=i].iter().sum::<f64>() / k as f64;
+        (mean - step).abs() > 0.01 * step.abs()
+    };
+    match (k - 1..steps.len()).rev().find(|&i| far(i)) {
+        Some(i) if i + 1 == steps.len() => None,
+        Some(i) => Some(i + 1),
+        None => Some(k),
+    }
 }
 
 /// One case's run and what the report needs of it.
@@ -172,7 +233,7 @@ pub fn simulate_from(
             keep.then_some(&mut trace),
         )?;
         run.trace = trace;
-        cases.push(run.case);
+        cases.push(run.case.clone());
         ends.push(run.end.clone());
         if worst
             .as_ref()
@@ -197,6 +258,8 @@ pub fn simulate_from(
     }
     let perf = problem.model.evaluate(design, problem.friction);
     let analytic_speed = perf.speed();
+    let relative_difference =
+        (analytic_speed != 0.0).then(|| (simulated.speed - analytic_speed) / analytic_speed);
     let report = SimulationReport {
         settled: simulated.settled,
         periods: case.periods,
@@ -210,8 +273,7 @@ pub fn simulate_from(
             step_length: perf.step_length(),
             natural_frequency: perf.natural_frequency,
         },
-        relative_difference: (analytic_speed != 0.0)
-            .then(|| (simulated.speed - analytic_speed) / analytic_speed),
+        relative_difference,
         cases,
     };
     Ok((report, ends))
