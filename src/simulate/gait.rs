@@ -1,6 +1,6 @@
 //! The steady gait: a periodic orbit of the period map (`shooting.rs`), solved for by
 //! Newton's method on `P^k(x) - x = 0` with the exact monodromy matrix, for `k = 1` to
-//! [`MAX_ORBIT`](super::steady::MAX_ORBIT) periods, and its Floquet multipliers (the
+//! [`MAX_ORBIT`] periods, and its Floquet multipliers (the
 //! monodromy's eigenvalues at the orbit: all inside the unit circle, a stable gait).
 //!
 //! Globalisation: each Newton step is damped (halved until the residual falls); where no

@@ -133,7 +133,7 @@ pub struct PeriodMap {
     pub slip_time: f64,
     /// The monodromy matrix `dx_end/dx_start`, when asked for.
     pub monodromy: Option<DMatrix<f64>>,
-    /// The smallest transversality of the period's events (see [`Sensitivity`]).
+    /// The smallest `|l' f-| / (|l| |f-|)` of the period's events (near 0, an event grazed).
     pub transversality: f64,
 }
 
