@@ -997,3 +997,113 @@ fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
         "--json",
     ]);
 }
+
+/// Every kind of bad output path fails at once with exit 2 and one message naming it, before
+/// the work (a simulation-model optimum takes seconds), and writes nothing.
+#[test]
+fn bad_output_paths_fail_before_the_work() {
+    let dir = temp_dir();
+    let root = dir.path();
+    let file = write(root, "plain.txt", b"not a folder");
+    let checked = root.join("checked");
+    std::fs::create_dir(&checked).expect("dir");
+    write(&checked, "p.toml", GOOD.as_bytes());
+    write(&checked, "expected", b"a file, not a folder");
+    let path = |p: &Path| p.to_str().expect("path").to_string();
+    let (under_file, missing) = (
+        |n: &str| path(&file.join(n)),
+        |n: &str| path(&root.join("missing").join(n)),
+    );
+    let quad = "problems/pzt5a_brass_quad.toml";
+    let sweep = "sweep QUAD --param legs --from 2 --to 6 --plot";
+    // (command line, QUAD for the problem and PATH for the bad path; the path; the reason)
+    let cases = [
+        (
+            "optimize QUAD --out PATH",
+            "o.txt".to_string(),
+            "must end in .toml or .json",
+        ),
+        ("optimize QUAD --out PATH", missing("o.toml"), "no folder"),
+        ("optimize QUAD --csv PATH", under_file("o.csv"), "no folder"),
+        (
+            "pareto QUAD --plot PATH",
+            "f.pdf".into(),
+            "must end in .svg or .png",
+        ),
+        ("pareto QUAD --plot PATH", missing("f.png"), "no folder"),
+        ("rank QUAD --csv PATH", missing("r.csv"), "no folder"),
+        (
+            &format!("{sweep} PATH"),
+            "s.jpg".into(),
+            "must end in .svg or .png",
+        ),
+        ("simulate QUAD --csv PATH", path(&checked), "is a folder"),
+        ("evaluate QUAD --csv PATH", missing("e.csv"), "no folder"),
+        (
+            "paper --out PATH",
+            "figures.pdf".into(),
+            "must end in .svg or .png",
+        ),
+        ("paper --out PATH", under_file("figs"), "is not a folder"),
+        (
+            "check PATH --bless",
+            path(&checked),
+            "/expected: not a folder",
+        ),
+    ];
+    for (line, named, why) in cases {
+        let args: Vec<String> = line
+            .split(' ')
+            .map(|a| a.replace("QUAD", quad).replace("PATH", &named))
+            .collect();
+        let before = std::fs::read_dir(root).expect("dir").count();
+        let started = std::time::Instant::now();
+        let o = bin().args(&args).arg("--quiet").output().expect("run");
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{line}: {message}");
+        let took = started.elapsed().as_secs_f64();
+        assert!(took < 3.0, "{line} took {took} s");
+        assert_eq!(
+            message.matches(named.as_str()).count(),
+            1,
+            "{line}: {message}"
+        );
+        assert!(message.contains(why), "{line}: {message}");
+        assert!(
+            message.matches("os error").count() <= 1,
+            "{line}: {message}"
+        );
+        assert_eq!(message.lines().count(), 1, "{line}: {message}");
+        assert_eq!(
+            std::fs::read_dir(root).expect("dir").count(),
+            before,
+            "{line}"
+        );
+        assert_eq!(
+            std::fs::read_dir(&checked).expect("dir").count(),
+            2,
+            "{line}"
+        );
+        assert!(
+            !Path::new(&named).exists() || named == path(&checked),
+            "{named}"
+        );
+    }
+}
+
+/// A plot that cannot be written says what the system said once, not twice.
+#[test]
+fn a_failed_plot_write_says_the_reason_once() {
+    let o = run(&[
+        "pareto",
+        "problems/pzt5a_brass_quad.toml",
+        "--plot",
+        "/nonexistent/f.png",
+    ]);
+    let message = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert_eq!(
+        message.trim(),
+        "stickslip: --plot /nonexistent/f.png: no folder /nonexistent"
+    );
+}

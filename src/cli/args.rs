@@ -124,8 +124,8 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write the answer to this file (atomically): FILE.toml is the input problem
-    /// with [design] set to the optimum (for `evaluate` and `simulate`); any other name
-    /// gets the JSON.
+    /// with [design] set to the optimum (for `evaluate` and `simulate`); FILE.json gets
+    /// the JSON.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write the optimum, its figures and constraints as one CSV row (SI, units in the

@@ -6,11 +6,15 @@ use stickslip::problem::SpeedModel;
 
 use super::args::CheckArgs;
 use super::common::*;
+use super::paths;
 use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
 
 pub fn check(a: &CheckArgs) -> Result<u8, Failure> {
     let (dir, run) = (&a.dir, &a.run);
     let bless = a.bless.as_ref();
+    if bless.is_some() && dir.is_dir() {
+        paths::folder("--bless", &dir.join("expected"))?;
+    }
     let settings = check::CheckSettings {
         rtol: a.rtol,
         models: match a.model {

@@ -11,6 +11,7 @@ use stickslip::report::{self, plot};
 
 use super::args::{EvaluateArgs, MaterialsArgs, PaperArgs, PlotFormat};
 use super::common::*;
+use super::paths::{self, Ending};
 use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
 
 pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
@@ -24,6 +25,9 @@ pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
 
 pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     let path = &a.problem;
+    if let Some(csv) = a.csv.as_deref() {
+        paths::output("--csv", csv, Ending::Any)?;
+    }
     let problem = load(path)?;
     let design = &chosen_design(&problem, path, a.design.as_deref())?;
     let e = Evaluation::new(&problem, design);
@@ -86,7 +90,23 @@ fn paper_files(out: &Path, format: PlotFormat) -> (std::path::PathBuf, String, S
     }
 }
 
+/// `paper --out` checked before the work: a plot file as any plot, else a folder that can
+/// be written into or created; a name with another extension is neither.
+fn check_paper_out(out: &Path) -> Result<(), Failure> {
+    if Ending::Plot.allows(out) {
+        paths::output("--out", out, Ending::Plot)
+    } else if out.extension().is_some() && !out.is_dir() {
+        Err(Failure::input(anyhow::anyhow!(
+            "--out {}: a plot file must end in .svg or .png; a folder to create takes no extension",
+            out.display()
+        )))
+    } else {
+        paths::folder("--out", out)
+    }
+}
+
 pub fn paper(a: &PaperArgs) -> Result<u8, Failure> {
+    check_paper_out(&a.out)?;
     let (dir, prefix, format) = paper_files(&a.out, a.format);
     let points = a.points as usize;
     let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));

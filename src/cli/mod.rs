@@ -7,6 +7,7 @@ mod evaluate;
 mod init;
 mod optimize;
 mod pareto;
+mod paths;
 mod rank;
 mod simulate;
 mod sweep;

@@ -15,6 +15,7 @@ use stickslip::{verdict, walk};
 
 use super::args::OptimizeArgs;
 use super::common::*;
+use super::paths::{self, Ending};
 use super::{
     EXIT_CHECK_FAILED, EXIT_INFEASIBLE, EXIT_NOT_CONVERGED, EXIT_OK, Failure, ModelArgs, RunArgs,
     emit,
@@ -34,6 +35,12 @@ struct Answered {
 
 pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
     let (path, run, model) = (&args.problem, &args.run, &args.model);
+    if let Some(out) = args.out.as_deref() {
+        paths::output("--out", out, Ending::Answer)?;
+    }
+    if let Some(csv) = args.csv.as_deref() {
+        paths::output("--csv", csv, Ending::Any)?;
+    }
     let problem = load(path)?;
     let settings = simulation_settings(&problem, &args.sim)?;
     let title = format!("{} ({})", problem.name, path.display());

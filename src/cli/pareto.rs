@@ -6,10 +6,12 @@ use stickslip::report::{front, plot};
 
 use super::args::ParetoArgs;
 use super::common::*;
+use super::paths;
 use super::{EXIT_INFEASIBLE, Failure, emit};
 
 pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
     let path = &a.problem;
+    paths::outputs(&a.out)?;
     let problem = load_with(path, &a.sim)?;
     let settings = ParetoSettings {
         points: a.points as usize,

@@ -7,10 +7,12 @@ use stickslip::report::{plot, rank as report};
 
 use super::args::RankArgs;
 use super::common::*;
+use super::paths;
 use super::{Failure, emit};
 
 pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
     let path = &a.problem;
+    paths::outputs(&a.out)?;
     let problem = load_with(path, &a.sim)?;
     let optimiser = optimiser(&problem, &a.model, SpeedModel::Simulation, &a.run)?;
     let request = RankRequest {

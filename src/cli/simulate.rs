@@ -11,12 +11,14 @@ use stickslip::units::{Dimension, parse_value};
 
 use super::args::SimulateArgs;
 use super::common::*;
+use super::paths;
 use super::{EXIT_OK, Failure, emit};
 
 /// The most frequencies one scan takes.
 const MAX_SCAN_POINTS: usize = 10_000;
 
 pub fn simulate(a: &SimulateArgs, quiet: bool) -> Result<u8, Failure> {
+    paths::outputs(&a.out)?;
     let problem = load(&a.problem)?;
     let design = chosen_design(&problem, &a.problem, a.design.as_deref())?;
     let settings = simulation_settings(&problem, &a.sim)?;

@@ -7,10 +7,12 @@ use stickslip::units::parse_value;
 
 use super::args::SweepArgs;
 use super::common::*;
+use super::paths;
 use super::{Failure, emit};
 
 pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
     let (path, param) = (&a.problem, a.param);
+    paths::outputs(&a.out)?;
     let problem = load_with(path, &a.sim)?;
     let parse = |flag: &str, s: &str| {
         parse_value(s, param.dimension())

@@ -18,6 +18,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     staged.commit(path)
 }
 
+/// Whether `path` could be written by [`write_atomic`]: a temporary file can be made beside
+/// it (and is removed at once), and `path` is no folder. For checking an output path before
+/// the work that fills it.
+pub fn check_writable(path: &Path) -> io::Result<()> {
+    if path.is_dir() {
+        return Err(io::Error::new(io::ErrorKind::IsADirectory, "is a folder"));
+    }
+    Staged::beside(path).map(drop)
+}
+
 /// A temporary file beside a target, to be renamed over it by [`Staged::commit`]; removed
 /// when dropped uncommitted.
 pub(crate) struct Staged {

@@ -18,6 +18,6 @@ pub mod sweep;
 pub mod walk;
 
 pub(crate) use atomic::Staged;
-pub use atomic::write_atomic;
+pub use atomic::{check_writable, write_atomic};
 pub use evaluation::{constraint_json, evaluation_json, evaluation_table};
 pub use numbers::{si, si_digits};

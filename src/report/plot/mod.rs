@@ -131,8 +131,9 @@ pub enum PlotError {
     /// plotters failed.
     #[error("drawing failed: {0}")]
     Draw(String),
-    /// The file could not be written.
-    #[error("cannot write {path}: {source}")]
+    /// The file could not be written. The message names the path; what the system said is
+    /// the source, as an error chain (`{:#}` of anyhow) shows it.
+    #[error("cannot write {path}")]
     Io {
         /// the path
         path: String,
@@ -211,5 +212,27 @@ mod tests {
         };
         assert_eq!(dark(false), 0);
         assert!(dark(true) > 50, "{} dark pixels", dark(true));
+    }
+
+    /// A failed write names the path once and what the system said once, as a chain.
+    #[test]
+    fn a_failed_write_says_the_reason_once() {
+        let chart = Chart {
+            series: vec![Series {
+                name: "line".into(),
+                points: vec![(0.0, 0.0), (1.0, 1.0)],
+                style: Style::Line,
+            }],
+            ..Chart::default()
+        };
+        for name in ["f.svg", "f.png"] {
+            let path = Path::new("/nonexistent-folder").join(name);
+            let e = anyhow::Error::from(
+                save(&path, std::slice::from_ref(&chart)).expect_err("no folder"),
+            );
+            let shown = format!("{e:#}");
+            assert!(shown.starts_with(&format!("cannot write {}: ", path.display())));
+            assert_eq!(shown.matches("os error 2").count(), 1, "{shown}");
+        }
     }
 }
