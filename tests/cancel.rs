@@ -87,3 +87,41 @@ fn raising_the_flag_mid_run_stops_the_simulation_model_within_a_second() {
         "stopped {lag:?} after the flag"
     );
 }
+
+/// The binary stops a long run at Ctrl-C (SIGINT): exit 130, a message saying nothing was
+/// written, and no file, temporary or not, where the answer would have gone.
+#[cfg(unix)]
+#[test]
+fn sigint_stops_the_binary_and_writes_nothing() {
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("X.toml");
+    let child = Command::new(env!("CARGO_BIN_EXE_stickslip"))
+        .args([
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    std::thread::sleep(Duration::from_secs(1));
+    let sent = Instant::now();
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(kill.success());
+    let o = child.wait_with_output().expect("wait");
+    let stopped = sent.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{stderr}");
+    assert_eq!(stderr.trim(), "stickslip: interrupted; nothing was written");
+    assert!(o.stdout.is_empty());
+    assert!(stopped < 5.0, "stopped {stopped} s after SIGINT");
+    assert!(!out.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 0);
+}

@@ -9,7 +9,7 @@ use stickslip::sweep::SweepParameter;
 /// Designs the piezoelectric legs of stick-slip microrobots (Kamali Eigoli & Vossoughi 2010).
 ///
 /// Exit codes: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible problem,
-/// 4 no start converged.
+/// 4 no start converged, 130 interrupted (Ctrl-C).
 #[derive(Parser)]
 #[command(name = "stickslip", version, about, long_about)]
 pub struct Cli {

@@ -49,7 +49,7 @@ pub fn with_threads<T: Send>(
     threads: Option<u64>,
     job: impl FnOnce() -> T + Send,
 ) -> Result<T, Failure> {
-    let mut builder = rayon::ThreadPoolBuilder::new();
+    let mut builder = rayon::ThreadPoolBuilder::new().start_handler(|_| super::interrupt::watch());
     if let Some(t) = threads {
         builder = builder.num_threads(t as usize);
     }

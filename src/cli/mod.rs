@@ -5,6 +5,7 @@ mod check;
 mod common;
 mod evaluate;
 mod init;
+mod interrupt;
 mod optimize;
 mod pareto;
 mod paths;
@@ -30,6 +31,8 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 pub const EXIT_INFEASIBLE: u8 = 3;
 /// Exit code: no start converged.
 pub const EXIT_NOT_CONVERGED: u8 = 4;
+/// Exit code: interrupted by Ctrl-C (SIGINT), as shells report a process it ended.
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// What went wrong, with its exit code.
 pub struct Failure {
@@ -89,7 +92,20 @@ pub fn main() -> ExitCode {
     if let Some(run) = cli.command.run_args() {
         run.quiet = cli.quiet;
     }
-    let result = match &cli.command {
+    interrupt::install();
+    let result = interrupt::run(|| run(&cli));
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(f) => {
+            eprintln!("stickslip: {:#}", f.error);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+/// Runs the command `cli` names.
+fn run(cli: &Cli) -> Result<u8, Failure> {
+    match &cli.command {
         Command::Init(a) => init::init(a),
         Command::Materials(a) => evaluate::materials(a),
         Command::Evaluate(a) => evaluate::evaluate(a),
@@ -100,12 +116,5 @@ pub fn main() -> ExitCode {
         Command::Sweep(a) => sweep::sweep(a),
         Command::Check(a) => check::check(a),
         Command::Paper(a) => evaluate::paper(a),
-    };
-    match result {
-        Ok(code) => ExitCode::from(code),
-        Err(f) => {
-            eprintln!("stickslip: {:#}", f.error);
-            ExitCode::from(f.code)
-        }
     }
 }
