@@ -1107,3 +1107,52 @@ fn a_failed_plot_write_says_the_reason_once() {
         "stickslip: --plot /nonexistent/f.png: no folder /nonexistent"
     );
 }
+
+/// An unknown key is named by its parsed path, whatever comment its table's header carries:
+/// `init`'s template with a misspelt bound, and a key misspelt under every commented header.
+#[test]
+fn unknown_keys_under_commented_headers_are_named_by_path() {
+    let dir = temp_dir();
+    let template = dir.path().join("t.toml");
+    let o = run(&["init", template.to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let source = std::fs::read_to_string(&template).expect("template");
+    let (head, tail) = source.split_once("\n[bounds]").expect("[bounds]");
+    let (header, rest) = tail.split_once('\n').expect("header line");
+    assert!(header.contains('#'), "{header}");
+    let edited = format!("{head}\n[bounds]{header}\nleg_lenght = \"5 mm\"\n{rest}");
+    let p = write(dir.path(), "t.toml", edited.as_bytes());
+    let message = text(&run(&["evaluate", p.to_str().expect("path")]));
+    assert!(message.contains("key `bounds.leg_lenght`"), "{message}");
+    assert!(!message.contains("what optimize"), "{message}");
+    for table in [
+        "materials",
+        "robot",
+        "substrate",
+        "bounds",
+        "constraints",
+        "design",
+    ] {
+        let commented: String = GOOD
+            .lines()
+            .map(|l| match l.strip_prefix('[') {
+                Some(_) => format!("{l}    # a comment [with] brackets = and equals\n"),
+                None => format!("{l}\n"),
+            })
+            .collect();
+        let header = format!("[{table}]    # a comment [with] brackets = and equals\n");
+        let source = commented.replacen(&header, &format!("{header}zzz_{table} = 1\n"), 1);
+        assert_ne!(source, commented, "{table}");
+        let p = write(dir.path(), "c.toml", source.as_bytes());
+        let message = text(&run(&[
+            "evaluate",
+            p.to_str().expect("path"),
+            "--no-validate",
+        ]));
+        assert!(
+            message.contains(&format!("key `{table}.zzz_{table}`")),
+            "{message}"
+        );
+        assert!(!message.contains("a comment"), "{message}");
+    }
+}

@@ -3,10 +3,13 @@
 //! `scalars`, the layers in `materials`, `[constraints]`, `[bounds]` and `[design]` in
 //! `sections`, `[simulation]` and `[optimize]` in `simulation`; this file assembles them.
 
+mod key_path;
 mod materials;
 mod scalars;
 mod sections;
 mod simulation;
+
+pub(super) use key_path::key_at;
 
 use super::limits;
 use super::raw::{Item, RawMaterials, RawProblem, RawRobot, RawSubstrate, RawVariables};
@@ -14,33 +17,6 @@ use super::{Location, Problem, ProblemError};
 use crate::materials::{Metal, Piezo};
 use crate::model::{LegModel, ThicknessRule};
 use crate::units::Dimension;
-
-/// The key whose line holds `offset`, for parse errors that carry only a span.
-pub(super) fn key_at(source: &str, offset: usize) -> String {
-    let before = source.get(..offset.min(source.len())).unwrap_or("");
-    let table = before
-        .lines()
-        .rev()
-        .find_map(|l| {
-            let t = l.trim();
-            (t.starts_with('[') && t.contains(']'))
-                .then(|| t.trim_matches(|c| c == '[' || c == ']').trim().to_string())
-        })
-        .unwrap_or_default();
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = source[line_start..].lines().next().unwrap_or("");
-    let key = line
-        .split_once('=')
-        .map(|(k, _)| k.trim().to_string())
-        .filter(|k| !k.starts_with('['))
-        .unwrap_or_default();
-    match (table.is_empty(), key.is_empty()) {
-        (true, true) => super::error::WHOLE_FILE.to_string(),
-        (true, false) => key,
-        (false, true) => table,
-        (false, false) => format!("{table}.{key}"),
-    }
-}
 
 /// Interprets raw items against the source text, for errors with line and column.
 pub(super) struct Reader<'a> {
