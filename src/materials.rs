@@ -117,14 +117,35 @@ pub fn metals() -> Vec<Metal> {
         .collect()
 }
 
+/// A name as lookups compare it: letters and digits only, lowercase.
+fn normal(s: &str) -> String {
+    s.chars()
+        .filter(|c| c.is_alphanumeric())
+        .collect::<String>()
+        .to_lowercase()
+}
+
 fn same(a: &str, b: &str) -> bool {
-    let norm = |s: &str| {
-        s.chars()
-            .filter(|c| c.is_alphanumeric())
-            .collect::<String>()
-            .to_lowercase()
-    };
-    norm(a) == norm(b)
+    normal(a) == normal(b)
+}
+
+/// The name of `known` nearest to the unknown `name` by edit distance (ignoring case, spaces
+/// and dashes, as lookups do), if near enough to be a slip: at most two edits, or a third
+/// of the name's length.
+pub fn nearest<'a>(name: &str, known: &'a [String]) -> Option<&'a str> {
+    let wanted = normal(name);
+    let most = 2.max(wanted.chars().count() / 3);
+    known
+        .iter()
+        .map(|k| (strsim::levenshtein(&wanted, &normal(k)), k))
+        .filter(|(d, _)| *d <= most)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k.as_str())
+}
+
+/// `, did you mean `X`?` for an unknown `name` near one of `known`; empty otherwise.
+pub fn did_you_mean(name: &str, known: &[String]) -> String {
+    nearest(name, known).map_or_else(String::new, |k| format!("; did you mean `{k}`?"))
 }
 
 /// A built-in piezo by name (case, spaces and dashes do not matter: `pzt5a` is `PZT-5A`).
@@ -166,6 +187,19 @@ mod tests {
             Some("stainless-steel".into())
         );
         assert!(piezo("PZT-9").is_none());
+        assert!(metal("unobtainium").is_none());
+    }
+
+    #[test]
+    fn a_near_name_is_suggested_and_a_far_one_is_not() {
+        let metals: Vec<String> = metals().into_iter().map(|m| m.name).collect();
+        assert_eq!(nearest("bras", &metals), Some("brass"));
+        assert_eq!(nearest("Titanum", &metals), Some("titanium"));
+        assert_eq!(nearest("unobtainium", &metals), None);
+        let piezos: Vec<String> = piezos().into_iter().map(|p| p.name).collect();
+        assert_eq!(nearest("pzt 5aa", &piezos), Some("PZT-5A"));
+        assert_eq!(did_you_mean("bras", &metals), "; did you mean `brass`?");
+        assert_eq!(did_you_mean("wood", &metals), "");
         assert!(metal("unobtainium").is_none());
     }
 

@@ -26,12 +26,14 @@ pub enum RankError {
     #[error(transparent)]
     Problem(#[from] ProblemError),
     /// A name given with `--piezo` or `--metal` is not in the library.
-    #[error("unknown {kind} `{name}` (not in the material library)")]
+    #[error("unknown {kind} `{name}` (not in the material library){hint}")]
     Unknown {
         /// piezo or metal
         kind: &'static str,
         /// the name
         name: String,
+        /// `; did you mean `X`?` for a name near a library one, else empty
+        hint: String,
     },
     /// A setting is out of its range.
     #[error(transparent)]
@@ -51,11 +53,14 @@ pub struct RankRequest<'a> {
     pub validate: bool,
 }
 
-/// The library entries `names` asks for, each once (all of `library` when it is empty).
+/// A kind of library entry: all of them, one by name, and an entry's name.
+type Library<T> = (fn() -> Vec<T>, fn(&str) -> Option<T>, fn(T) -> String);
+
+/// The library entries `names` asks for, each once (all of `library` when it is empty);
+/// `name_of` names an entry, for the suggestion when a name is unknown.
 fn pick<T: PartialEq>(
     names: &[String],
-    library: fn() -> Vec<T>,
-    find: fn(&str) -> Option<T>,
+    (library, find, name_of): Library<T>,
     kind: &'static str,
 ) -> Result<Vec<T>, RankError> {
     if names.is_empty() {
@@ -63,9 +68,13 @@ fn pick<T: PartialEq>(
     }
     let mut out: Vec<T> = Vec::with_capacity(names.len());
     for n in names {
-        let t = find(n).ok_or_else(|| RankError::Unknown {
-            kind,
-            name: n.clone(),
+        let t = find(n).ok_or_else(|| {
+            let known: Vec<String> = library().into_iter().map(name_of).collect();
+            RankError::Unknown {
+                kind,
+                name: n.clone(),
+                hint: materials::did_you_mean(n, &known),
+            }
         })?;
         if !out.contains(&t) {
             out.push(t);
@@ -115,8 +124,10 @@ fn chains(pairs: &[(Piezo, Metal)]) -> Vec<&[(Piezo, Metal)]> {
 
 /// The pairs a request ranks: every listed piezo with every listed metal.
 fn pairs(request: &RankRequest) -> Result<Vec<(Piezo, Metal)>, RankError> {
-    let pick_p = pick(request.piezos, materials::piezos, materials::piezo, "piezo")?;
-    let pick_m = pick(request.metals, materials::metals, materials::metal, "metal")?;
+    let piezos: Library<Piezo> = (materials::piezos, materials::piezo, |p: Piezo| p.name);
+    let metals: Library<Metal> = (materials::metals, materials::metal, |m: Metal| m.name);
+    let pick_p = pick(request.piezos, piezos, "piezo")?;
+    let pick_m = pick(request.metals, metals, "metal")?;
     Ok(pick_p
         .iter()
         .flat_map(|p| pick_m.iter().map(move |m| (p.clone(), m.clone())))

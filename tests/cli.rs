@@ -1108,6 +1108,57 @@ fn a_failed_plot_write_says_the_reason_once() {
     );
 }
 
+/// A misspelt material is answered with the library's names and the nearest of them.
+#[test]
+fn a_misspelt_material_suggests_the_nearest_name() {
+    let dir = temp_dir();
+    let cases = [
+        (
+            replace("metal = \"brass\"", "metal = \"bras\""),
+            "unknown metal `bras`",
+            "did you mean `brass`?",
+        ),
+        (
+            replace("\"PZT-5A\"", "\"PZT-5AA\""),
+            "unknown piezo `PZT-5AA`",
+            "did you mean `PZT-5A`?",
+        ),
+    ];
+    for (source, unknown, hint) in cases {
+        let p = write(dir.path(), "p.toml", source.as_bytes());
+        let o = run(&["evaluate", p.to_str().expect("path"), "--no-validate"]);
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{message}");
+        assert!(
+            message.contains(unknown) && message.contains("(known: "),
+            "{message}"
+        );
+        assert!(message.contains(hint), "{message}");
+    }
+    let far = write(
+        dir.path(),
+        "far.toml",
+        replace("\"brass\"", "\"wood\"").as_bytes(),
+    );
+    let message = text(&run(&["evaluate", far.to_str().expect("path")]));
+    assert!(
+        message.contains("unknown metal `wood`") && !message.contains("did you mean"),
+        "{message}"
+    );
+    let o = run(&[
+        "rank",
+        "problems/pzt5a_brass_quad.toml",
+        "--metal",
+        "titanum",
+        "--model",
+        "formula",
+    ]);
+    let message = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains("unknown metal `titanum`"), "{message}");
+    assert!(message.contains("did you mean `titanium`?"), "{message}");
+}
+
 /// An unknown key is named by its parsed path, whatever comment its table's header carries:
 /// `init`'s template with a misspelt bound, and a key misspelt under every commented header.
 #[test]

@@ -25,12 +25,13 @@ impl Reader<'_> {
         let key = M::KEY;
         match item.get_ref() {
             Value::String(name) => M::lookup(name).ok_or_else(|| {
-                let known = M::library().join(", ");
-                let kind = M::KIND;
+                let library = M::library();
+                let (kind, known) = (M::KIND, library.join(", "));
+                let hint = materials::did_you_mean(name, &library);
                 self.err(
                     item,
                     key,
-                    format!("unknown {kind} `{name}` (known: {known})"),
+                    format!("unknown {kind} `{name}` (known: {known}){hint}"),
                 )
             }),
             Value::Table(t) => {
