@@ -1108,6 +1108,36 @@ fn a_failed_plot_write_says_the_reason_once() {
     );
 }
 
+/// `evaluate --model` says that evaluate reports both models and which commands take the
+/// flag, instead of clap's suggestion of `--modes`.
+#[test]
+fn evaluate_model_says_which_commands_take_it() {
+    for args in [
+        &[
+            "evaluate",
+            "problems/pzt5a_brass_quad.toml",
+            "--model",
+            "formula",
+        ][..],
+        &[
+            "evaluate",
+            "--model",
+            "simulation",
+            "problems/pzt5a_brass_quad.toml",
+        ],
+        &["evaluate", "problems/pzt5a_brass_quad.toml", "--model"],
+    ] {
+        let o = run(args);
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(
+            message.trim(),
+            "stickslip: evaluate has no --model: it reports both models; \
+             --model is taken by optimize, pareto, rank, sweep, check"
+        );
+    }
+}
+
 /// A misspelt material is answered with the library's names and the nearest of them.
 #[test]
 fn a_misspelt_material_suggests_the_nearest_name() {

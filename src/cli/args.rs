@@ -111,6 +111,9 @@ pub struct EvaluateArgs {
     pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Taken only to say that `evaluate` has no `--model` (it reports both models).
+    #[arg(long, hide = true, num_args = 0..=1, value_name = "MODEL")]
+    pub model: Option<Option<String>>,
 }
 
 /// The options of `optimize`.

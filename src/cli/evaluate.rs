@@ -25,6 +25,12 @@ pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
 
 pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     let path = &a.problem;
+    if a.model.is_some() {
+        return Err(Failure::input(anyhow::anyhow!(
+            "evaluate has no --model: it reports both models; \
+             --model is taken by optimize, pareto, rank, sweep, check"
+        )));
+    }
     if let Some(csv) = a.csv.as_deref() {
         paths::output("--csv", csv, Ending::Any)?;
     }
