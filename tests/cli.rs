@@ -1091,6 +1091,23 @@ fn bad_output_paths_fail_before_the_work() {
     }
 }
 
+/// `paper --out DIR/NAME.png` creates a missing DIR, as a folder for --out is created.
+#[test]
+fn paper_creates_the_missing_folder_of_its_plot_file() {
+    let dir = temp_dir();
+    let plot = dir.path().join("new").join("deeper").join("p.png");
+    let o = run(&[
+        "paper",
+        "--out",
+        plot.to_str().expect("path"),
+        "--points",
+        "5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(dir.path().join("new/deeper/p-fig3.png").is_file());
+    assert!(dir.path().join("new/deeper/p-fig4.csv").is_file());
+}
+
 /// A plot that cannot be written says what the system said once, not twice.
 #[test]
 fn a_failed_plot_write_says_the_reason_once() {

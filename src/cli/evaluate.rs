@@ -96,23 +96,20 @@ fn paper_files(out: &Path, format: PlotFormat) -> (std::path::PathBuf, String, S
     }
 }
 
-/// `paper --out` checked before the work: a plot file as any plot, else a folder that can
-/// be written into or created; a name with another extension is neither.
-fn check_paper_out(out: &Path) -> Result<(), Failure> {
-    if Ending::Plot.allows(out) {
-        paths::output("--out", out, Ending::Plot)
-    } else if out.extension().is_some() && !out.is_dir() {
-        Err(Failure::input(anyhow::anyhow!(
+/// `paper --out` checked before the work: a plot file's folder, or the folder itself, can
+/// be written into or created; a name with an extension other than a plot's is neither.
+fn check_paper_out(out: &Path, format: PlotFormat) -> Result<(), Failure> {
+    if !Ending::Plot.allows(out) && out.extension().is_some() && !out.is_dir() {
+        return Err(Failure::input(anyhow::anyhow!(
             "--out {}: a plot file must end in .svg or .png; a folder to create takes no extension",
             out.display()
-        )))
-    } else {
-        paths::folder("--out", out)
+        )));
     }
+    paths::folder("--out", &paper_files(out, format).0)
 }
 
 pub fn paper(a: &PaperArgs) -> Result<u8, Failure> {
-    check_paper_out(&a.out)?;
+    check_paper_out(&a.out, a.format)?;
     let (dir, prefix, format) = paper_files(&a.out, a.format);
     let points = a.points as usize;
     let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));
