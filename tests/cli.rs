@@ -997,3 +997,260 @@ fn formula_sweep_and_rank_json_are_identical_across_thread_counts() {
         "--json",
     ]);
 }
+
+/// Every kind of bad output path fails at once with exit 2 and one message naming it, before
+/// the work (a simulation-model optimum takes seconds), and writes nothing.
+#[test]
+fn bad_output_paths_fail_before_the_work() {
+    let dir = temp_dir();
+    let root = dir.path();
+    let file = write(root, "plain.txt", b"not a folder");
+    let checked = root.join("checked");
+    std::fs::create_dir(&checked).expect("dir");
+    write(&checked, "p.toml", GOOD.as_bytes());
+    write(&checked, "expected", b"a file, not a folder");
+    let path = |p: &Path| p.to_str().expect("path").to_string();
+    let (under_file, missing) = (
+        |n: &str| path(&file.join(n)),
+        |n: &str| path(&root.join("missing").join(n)),
+    );
+    let quad = "problems/pzt5a_brass_quad.toml";
+    let sweep = "sweep QUAD --param legs --from 2 --to 6 --plot";
+    // (command line, QUAD for the problem and PATH for the bad path; the path; the reason)
+    let cases = [
+        (
+            "optimize QUAD --out PATH",
+            "o.txt".to_string(),
+            "must end in .toml or .json",
+        ),
+        ("optimize QUAD --out PATH", missing("o.toml"), "no folder"),
+        ("optimize QUAD --csv PATH", under_file("o.csv"), "no folder"),
+        (
+            "pareto QUAD --plot PATH",
+            "f.pdf".into(),
+            "must end in .svg or .png",
+        ),
+        ("pareto QUAD --plot PATH", missing("f.png"), "no folder"),
+        ("rank QUAD --csv PATH", missing("r.csv"), "no folder"),
+        (
+            &format!("{sweep} PATH"),
+            "s.jpg".into(),
+            "must end in .svg or .png",
+        ),
+        ("simulate QUAD --csv PATH", path(&checked), "is a folder"),
+        ("evaluate QUAD --csv PATH", missing("e.csv"), "no folder"),
+        (
+            "paper --out PATH",
+            "figures.pdf".into(),
+            "must end in .svg or .png",
+        ),
+        ("paper --out PATH", under_file("figs"), "is not a folder"),
+        (
+            "check PATH --bless",
+            path(&checked),
+            "/expected: not a folder",
+        ),
+    ];
+    for (line, named, why) in cases {
+        let args: Vec<String> = line
+            .split(' ')
+            .map(|a| a.replace("QUAD", quad).replace("PATH", &named))
+            .collect();
+        let before = std::fs::read_dir(root).expect("dir").count();
+        let started = std::time::Instant::now();
+        let o = bin().args(&args).arg("--quiet").output().expect("run");
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{line}: {message}");
+        let took = started.elapsed().as_secs_f64();
+        assert!(took < 3.0, "{line} took {took} s");
+        assert_eq!(
+            message.matches(named.as_str()).count(),
+            1,
+            "{line}: {message}"
+        );
+        assert!(message.contains(why), "{line}: {message}");
+        assert!(
+            message.matches("os error").count() <= 1,
+            "{line}: {message}"
+        );
+        assert_eq!(message.lines().count(), 1, "{line}: {message}");
+        assert_eq!(
+            std::fs::read_dir(root).expect("dir").count(),
+            before,
+            "{line}"
+        );
+        assert_eq!(
+            std::fs::read_dir(&checked).expect("dir").count(),
+            2,
+            "{line}"
+        );
+        assert!(
+            !Path::new(&named).exists() || named == path(&checked),
+            "{named}"
+        );
+    }
+}
+
+/// `paper --out DIR/NAME.png` creates a missing DIR, as a folder for --out is created.
+#[test]
+fn paper_creates_the_missing_folder_of_its_plot_file() {
+    let dir = temp_dir();
+    let plot = dir.path().join("new").join("deeper").join("p.png");
+    let o = run(&[
+        "paper",
+        "--out",
+        plot.to_str().expect("path"),
+        "--points",
+        "5",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(dir.path().join("new/deeper/p-fig3.png").is_file());
+    assert!(dir.path().join("new/deeper/p-fig4.csv").is_file());
+}
+
+/// A plot that cannot be written says what the system said once, not twice.
+#[test]
+fn a_failed_plot_write_says_the_reason_once() {
+    let o = run(&[
+        "pareto",
+        "problems/pzt5a_brass_quad.toml",
+        "--plot",
+        "/nonexistent/f.png",
+    ]);
+    let message = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert_eq!(
+        message.trim(),
+        "stickslip: --plot /nonexistent/f.png: no folder /nonexistent"
+    );
+}
+
+/// `evaluate --model` says that evaluate reports both models and which commands take the
+/// flag, instead of clap's suggestion of `--modes`.
+#[test]
+fn evaluate_model_says_which_commands_take_it() {
+    for args in [
+        &[
+            "evaluate",
+            "problems/pzt5a_brass_quad.toml",
+            "--model",
+            "formula",
+        ][..],
+        &[
+            "evaluate",
+            "--model",
+            "simulation",
+            "problems/pzt5a_brass_quad.toml",
+        ],
+        &["evaluate", "problems/pzt5a_brass_quad.toml", "--model"],
+    ] {
+        let o = run(args);
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {message}");
+        assert_eq!(
+            message.trim(),
+            "stickslip: evaluate has no --model: it reports both models; \
+             --model is taken by optimize, pareto, rank, sweep, check"
+        );
+    }
+}
+
+/// A misspelt material is answered with the library's names and the nearest of them.
+#[test]
+fn a_misspelt_material_suggests_the_nearest_name() {
+    let dir = temp_dir();
+    let cases = [
+        (
+            replace("metal = \"brass\"", "metal = \"bras\""),
+            "unknown metal `bras`",
+            "did you mean `brass`?",
+        ),
+        (
+            replace("\"PZT-5A\"", "\"PZT-5AA\""),
+            "unknown piezo `PZT-5AA`",
+            "did you mean `PZT-5A`?",
+        ),
+    ];
+    for (source, unknown, hint) in cases {
+        let p = write(dir.path(), "p.toml", source.as_bytes());
+        let o = run(&["evaluate", p.to_str().expect("path"), "--no-validate"]);
+        let message = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{message}");
+        assert!(
+            message.contains(unknown) && message.contains("(known: "),
+            "{message}"
+        );
+        assert!(message.contains(hint), "{message}");
+    }
+    let far = write(
+        dir.path(),
+        "far.toml",
+        replace("\"brass\"", "\"wood\"").as_bytes(),
+    );
+    let message = text(&run(&["evaluate", far.to_str().expect("path")]));
+    assert!(
+        message.contains("unknown metal `wood`") && !message.contains("did you mean"),
+        "{message}"
+    );
+    let o = run(&[
+        "rank",
+        "problems/pzt5a_brass_quad.toml",
+        "--metal",
+        "titanum",
+        "--model",
+        "formula",
+    ]);
+    let message = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{message}");
+    assert!(message.contains("unknown metal `titanum`"), "{message}");
+    assert!(message.contains("did you mean `titanium`?"), "{message}");
+}
+
+/// An unknown key is named by its parsed path, whatever comment its table's header carries:
+/// `init`'s template with a misspelt bound, and a key misspelt under every commented header.
+#[test]
+fn unknown_keys_under_commented_headers_are_named_by_path() {
+    let dir = temp_dir();
+    let template = dir.path().join("t.toml");
+    let o = run(&["init", template.to_str().expect("path")]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let source = std::fs::read_to_string(&template).expect("template");
+    let (head, tail) = source.split_once("\n[bounds]").expect("[bounds]");
+    let (header, rest) = tail.split_once('\n').expect("header line");
+    assert!(header.contains('#'), "{header}");
+    let edited = format!("{head}\n[bounds]{header}\nleg_lenght = \"5 mm\"\n{rest}");
+    let p = write(dir.path(), "t.toml", edited.as_bytes());
+    let message = text(&run(&["evaluate", p.to_str().expect("path")]));
+    assert!(message.contains("key `bounds.leg_lenght`"), "{message}");
+    assert!(!message.contains("what optimize"), "{message}");
+    for table in [
+        "materials",
+        "robot",
+        "substrate",
+        "bounds",
+        "constraints",
+        "design",
+    ] {
+        let commented: String = GOOD
+            .lines()
+            .map(|l| match l.strip_prefix('[') {
+                Some(_) => format!("{l}    # a comment [with] brackets = and equals\n"),
+                None => format!("{l}\n"),
+            })
+            .collect();
+        let header = format!("[{table}]    # a comment [with] brackets = and equals\n");
+        let source = commented.replacen(&header, &format!("{header}zzz_{table} = 1\n"), 1);
+        assert_ne!(source, commented, "{table}");
+        let p = write(dir.path(), "c.toml", source.as_bytes());
+        let message = text(&run(&[
+            "evaluate",
+            p.to_str().expect("path"),
+            "--no-validate",
+        ]));
+        assert!(
+            message.contains(&format!("key `{table}.zzz_{table}`")),
+            "{message}"
+        );
+        assert!(!message.contains("a comment"), "{message}");
+    }
+}

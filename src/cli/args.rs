@@ -9,7 +9,7 @@ use stickslip::sweep::SweepParameter;
 /// Designs the piezoelectric legs of stick-slip microrobots (Kamali Eigoli & Vossoughi 2010).
 ///
 /// Exit codes: 0 ok, 1 a check failed, 2 bad input or usage, 3 infeasible problem,
-/// 4 no start converged.
+/// 4 no start converged, 130 interrupted (Ctrl-C).
 #[derive(Parser)]
 #[command(name = "stickslip", version, about, long_about)]
 pub struct Cli {
@@ -111,6 +111,9 @@ pub struct EvaluateArgs {
     pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub sim: SimArgs,
+    /// Taken only to say that `evaluate` has no `--model` (it reports both models).
+    #[arg(long, hide = true, num_args = 0..=1, value_name = "MODEL")]
+    pub model: Option<Option<String>>,
 }
 
 /// The options of `optimize`.
@@ -124,8 +127,8 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write the answer to this file (atomically): FILE.toml is the input problem
-    /// with [design] set to the optimum (for `evaluate` and `simulate`); any other name
-    /// gets the JSON.
+    /// with [design] set to the optimum (for `evaluate` and `simulate`); FILE.json gets
+    /// the JSON.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write the optimum, its figures and constraints as one CSV row (SI, units in the

@@ -11,6 +11,7 @@ use stickslip::report::{self, plot};
 
 use super::args::{EvaluateArgs, MaterialsArgs, PaperArgs, PlotFormat};
 use super::common::*;
+use super::paths::{self, Ending};
 use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
 
 pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
@@ -24,6 +25,15 @@ pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
 
 pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     let path = &a.problem;
+    if a.model.is_some() {
+        return Err(Failure::input(anyhow::anyhow!(
+            "evaluate has no --model: it reports both models; \
+             --model is taken by optimize, pareto, rank, sweep, check"
+        )));
+    }
+    if let Some(csv) = a.csv.as_deref() {
+        paths::output("--csv", csv, Ending::Any)?;
+    }
     let problem = load(path)?;
     let design = &chosen_design(&problem, path, a.design.as_deref())?;
     let e = Evaluation::new(&problem, design);
@@ -86,7 +96,20 @@ fn paper_files(out: &Path, format: PlotFormat) -> (std::path::PathBuf, String, S
     }
 }
 
+/// `paper --out` checked before the work: a plot file's folder, or the folder itself, can
+/// be written into or created; a name with an extension other than a plot's is neither.
+fn check_paper_out(out: &Path, format: PlotFormat) -> Result<(), Failure> {
+    if !Ending::Plot.allows(out) && out.extension().is_some() && !out.is_dir() {
+        return Err(Failure::input(anyhow::anyhow!(
+            "--out {}: a plot file must end in .svg or .png; a folder to create takes no extension",
+            out.display()
+        )));
+    }
+    paths::folder("--out", &paper_files(out, format).0)
+}
+
 pub fn paper(a: &PaperArgs) -> Result<u8, Failure> {
+    check_paper_out(&a.out, a.format)?;
     let (dir, prefix, format) = paper_files(&a.out, a.format);
     let points = a.points as usize;
     let file = |name: &str, ext: &str| dir.join(format!("{prefix}{name}.{ext}"));
