@@ -342,7 +342,7 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
         None,
         &Warmup {
             states: ends,
-            extrapolate: false,
+            ..Warmup::default()
         },
     )
     .expect("simulates");
@@ -355,8 +355,8 @@ fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
 /// Runs from rest that jump toward their orbit.
 fn extrapolated_from_rest() -> stickslip::simulate::Warmup {
     stickslip::simulate::Warmup {
-        states: Vec::new(),
         extrapolate: true,
+        ..Default::default()
     }
 }
 

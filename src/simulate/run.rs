@@ -21,6 +21,9 @@ pub struct Warmup {
     /// Whether a run until settled extrapolates toward its orbit (horizontal runs without
     /// samples); its steady state is then judged over the periods after its last jump.
     pub extrapolate: bool,
+    /// Whether the run rates a design in a search: its report leaves out the steady gait
+    /// ([`Simulated::gait`], solved for only in a report).
+    pub search: bool,
 }
 
 /// The residual of an extrapolation round (a period's largest change of a state component,
@@ -80,11 +83,10 @@ fn run_case(
     problem: &Problem,
     design: &Design<f64>,
     (settings, xi): (&SimulationSettings, f64),
-    start: (Option<&State>, bool),
+    (start, search): ((Option<&State>, bool), bool),
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
-    let from_rest = start.0.is_none() && !start.1;
     let (run, window) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
     let records = &run.records;
     let steps: Vec<f64> = records[run.judged_from..].iter().map(|r| r.step).collect();
@@ -97,7 +99,9 @@ fn run_case(
     let lambda = super::vertical::lambda(&problem.model, design);
     let weight = sim.dynamics.weight;
     let vertical = VerticalFigures::of(last, lambda, settings.vertical, weight, period);
-    let gait = (from_rest && !settings.vertical)
+    // a run from rest, as it ran (no jump toward its orbit)
+    let from_rest = start.0.is_none() && run.judged_from == 0 && run.periods == records.len();
+    let gait = (from_rest && !search && !settings.vertical)
         .then(|| {
             gait_figures(
                 &mut sim,
@@ -229,7 +233,7 @@ pub fn simulate_from(
             problem,
             design,
             case,
-            (warmup.states.get(k), warmup.extrapolate),
+            ((warmup.states.get(k), warmup.extrapolate), warmup.search),
             keep.then_some(&mut trace),
         )?;
         run.trace = trace;

@@ -141,7 +141,10 @@ impl<'a> Objective<'a> {
             cache: Cache::default(),
             simulations: AtomicUsize::new(0),
             periods: AtomicUsize::new(0),
-            warmup: Warmup::default(),
+            warmup: Warmup {
+                search: true,
+                ..Warmup::default()
+            },
         }
     }
 
@@ -183,7 +186,7 @@ impl<'a> Objective<'a> {
 
     /// Whether its runs start from rest, as `simulate` runs.
     fn runs_from_rest(&self) -> bool {
-        self.warmup == Warmup::default()
+        self.warmup.states.is_empty() && !self.warmup.extrapolate
     }
 
     /// Each damping case's state at the end of the run from rest of `x`: the one
@@ -206,10 +209,16 @@ impl<'a> Objective<'a> {
         self.feasible(&y).then_some(y)
     }
 
-    /// The simulation of the design at `x`, from rest (what `simulate` reports): the run
-    /// [`value`](Self::value) ran, where it ran from rest.
+    /// The simulation of the design at `x`, from rest, as `simulate` reports it (with its
+    /// steady gait, which the runs of [`value`](Self::value) leave out): a run of its own,
+    /// counted.
     pub fn report(&self, x: &DVector<f64>) -> Option<SimulationReport> {
-        self.read_run_from_rest(x, |e| e.from_rest.clone(), |(r, _)| r)
+        self.simulations.fetch_add(1, Ordering::Relaxed);
+        let run = self.run(x, &Warmup::default());
+        if let Some((r, _)) = &run {
+            self.periods.fetch_add(periods_of(r), Ordering::Relaxed);
+        }
+        run.map(|(r, _)| r)
     }
 
     /// What `read` takes from the run from rest of `x` that [`value`](Self::value) ran, or
@@ -224,11 +233,19 @@ impl<'a> Objective<'a> {
             return Some(known);
         }
         self.simulations.fetch_add(1, Ordering::Relaxed);
-        let run = self.run(x, &Warmup::default());
+        let run = self.run(x, &self.warmup_from_rest());
         if let Some((r, _)) = &run {
             self.periods.fetch_add(periods_of(r), Ordering::Relaxed);
         }
         run.map(take)
+    }
+
+    /// A search's run from rest.
+    fn warmup_from_rest(&self) -> Warmup {
+        Warmup {
+            search: true,
+            ..Warmup::default()
+        }
     }
 
     /// The run of the design at `x`, begun as `warmup` says, and the states it ended in.
@@ -292,7 +309,7 @@ impl<'a> Objective<'a> {
     }
 
     /// Simulations run so far: each design [`Objective::value`] simulated once, plus every
-    /// [`Objective::report`] and [`Objective::end_states`] that found no such run.
+    /// [`Objective::report`], and every [`Objective::end_states`] that found no such run.
     pub fn simulations(&self) -> usize {
         self.simulations.load(Ordering::Relaxed)
     }
