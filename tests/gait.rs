@@ -161,7 +161,8 @@ fn outcome(p: &Problem, d: &Design<f64>) -> Outcome {
         return Outcome::RunUnsettled;
     }
     let xi = long.damping_cases()[0];
-    let (orbit, _) = gait_from_rest(&p.model, d, &p.simulation, xi);
+    let mut sim = Simulator::new(&p.model, d, &p.simulation, xi).expect("simulates");
+    let (orbit, _) = gait_from_rest(&mut sim, &p.model, d, xi);
     let step = run.simulated.step_length;
     match orbit {
         Ok(o) if !o.stable() => Outcome::Unstable(o.largest_multiplier()),
@@ -226,9 +227,9 @@ fn the_largest_multiplier_is_the_decay_of_a_long_runs_tail() {
     let designs = [quad_short_leg(), quad_today()];
     for design in designs {
         let xi = q.simulation.damping_cases()[0];
-        let (orbit, _) = gait_from_rest(&q.model, &design, &q.simulation, xi);
-        let orbit = orbit.expect("a gait");
         let mut sim = Simulator::new(&q.model, &design, &q.simulation, xi).expect("simulates");
+        let (orbit, _) = gait_from_rest(&mut sim, &q.model, &design, xi);
+        let orbit = orbit.expect("a gait");
         let mut s = sim.rest();
         let mut tail: Vec<f64> = Vec::new();
         for _ in 0..20_000 {

@@ -108,6 +108,7 @@ struct Periods {
 /// A solve's count of periods simulated against its budget.
 struct Budget {
     used: usize,
+    limit: usize,
     best: f64,
 }
 
@@ -116,8 +117,18 @@ impl Simulator {
     /// 1 to 4 that Newton reaches from it; an unstable one where no stable one is found.
     /// Returns the orbit, or why there is none, and the periods simulated.
     pub fn steady_gait(&mut self, start: &State) -> (Result<Orbit, GaitError>, usize) {
+        self.steady_gait_within(start, BUDGET)
+    }
+
+    /// [`steady_gait`](Self::steady_gait) within `limit` periods.
+    pub fn steady_gait_within(
+        &mut self,
+        start: &State,
+        limit: usize,
+    ) -> (Result<Orbit, GaitError>, usize) {
         let mut budget = Budget {
             used: 0,
+            limit,
             best: f64::INFINITY,
         };
         let mut unstable = None;
@@ -130,7 +141,7 @@ impl Simulator {
                 Err(GaitError::Simulation(e)) => return (Err(e.into()), budget.used),
                 Err(_) => {}
             }
-            if budget.used >= BUDGET {
+            if budget.used >= budget.limit {
                 break;
             }
         }
@@ -153,7 +164,7 @@ impl Simulator {
             if norm <= TOLERANCE {
                 return Ok(self.orbit(s, here, k, norm));
             }
-            if budget.used + k > BUDGET {
+            if budget.used + k > budget.limit {
                 break;
             }
             match self.damped_step(&s, &here, (&r, norm), k, budget)? {
@@ -161,16 +172,17 @@ impl Simulator {
                 None if norm <= FLOOR => return Ok(self.orbit(s, here, k, norm)),
                 None => {
                     // no damped step helps: run on, and start again where the run ends
-                    if budget.used + RELAX + k > BUDGET {
+                    if budget.used + RELAX + k > budget.limit {
                         break;
                     }
-                    let (end, _) = self.run(here.end.clone(), RELAX, 0.0, None)?;
+                    // (each period's events capped, as a Newton trial's: a chattering
+                    // motion is no gait to converge to)
+                    let mut end = here.end.clone();
+                    for _ in 0..RELAX {
+                        end = self.period_map(&end, true)?.end;
+                    }
                     budget.used += RELAX;
-                    s = State {
-                        time: 0.0,
-                        p: 0.0,
-                        ..end
-                    };
+                    s = end;
                     here = self.periods_map(&s, k, budget)?;
                 }
             }
@@ -198,13 +210,22 @@ impl Simulator {
         };
         let scale = self.orbit_scale();
         let x = Self::continuous_part(s);
-        let mut lambda = 1.0;
+        // a trust region: no step moves the state by more than its scale
+        let mut lambda = (1.0 / scaled(&delta, &scale)).min(1.0);
         for _ in 0..=MAX_HALVINGS {
-            if budget.used + k > BUDGET {
+            if budget.used + k > budget.limit {
                 return Ok(None);
             }
             let trial = self.state_at(s, &(&x + &delta * lambda));
-            let map = self.periods_map(&trial, k, budget)?;
+            // a trial that chatters or fails is a step too long
+            let map = match self.periods_map(&trial, k, budget) {
+                Ok(map) => map,
+                Err(SimulationError::Chatter(_)) => {
+                    lambda *= 0.5;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             let r1 = Self::continuous_part(&map.end) - Self::continuous_part(&trial);
             if scaled(&r1, &scale) < norm {
                 return Ok(Some((trial, map)));

@@ -110,7 +110,7 @@ impl Simulator {
                         s.step(&solution, dt);
                         let after = self.solution(next.phase, half);
                         let w_after = self.pack(&next, tau + dt);
-                        s.event(&solution, &w, &after, &w_after);
+                        s.event(&solution, &w, &after, &w_after)?;
                     }
                     (dt, next)
                 }

@@ -240,6 +240,11 @@ impl Simulator {
         }
     }
 
+    /// The settings it simulates with.
+    pub fn settings(&self) -> &SimulationSettings {
+        &self.settings
+    }
+
     /// The vertical equations, when the vertical motion is simulated.
     pub fn vertical_dynamics(&self) -> Option<&VerticalDynamics> {
         self.vertical.as_ref()

@@ -1,7 +1,9 @@
 //! A simulation from rest: one run per damping case until settled (or a fixed count of
 //! periods), the worst case beside the formula, and a scan over drive frequencies.
 
+use super::damping_path::gait_near;
 use super::extrapolate::RunRecords;
+use super::gait::Orbit;
 use super::report::{
     Analytic, Case, FrequencyScan, GaitFigures, ScanPoint, Simulated, SimulationReport,
     VerticalFigures,
@@ -24,6 +26,12 @@ pub struct Warmup {
     /// Whether the run rates a design in a search: its report leaves out the steady gait
     /// ([`Simulated::gait`], solved for only in a report).
     pub search: bool,
+    /// Whether each case is the steady gait solved for instead of a run (horizontal runs
+    /// without samples): by Newton from the case's state in `states` (a neighbouring
+    /// design's orbit), or along the path of dampings from rest
+    /// ([`damping_path`](super::damping_path)); a case with no stable gait runs from rest
+    /// as without it. A search's values, never a report's.
+    pub gait: bool,
 }
 
 /// The residual of an extrapolation round (a period's largest change of a state component,
@@ -83,10 +91,18 @@ fn run_case(
     problem: &Problem,
     design: &Design<f64>,
     (settings, xi): (&SimulationSettings, f64),
-    (start, search): ((Option<&State>, bool), bool),
+    (start, search, gait): ((Option<&State>, bool), bool, bool),
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
+    let mut start = start;
+    if gait && !settings.vertical && samples.is_none() {
+        let (orbit, periods) = gait_near(&mut sim, &problem.model, design, xi, start.0);
+        if let Some(orbit) = orbit.ok().filter(Orbit::stable) {
+            return Ok(gait_case(problem, design, &sim, (xi, orbit, periods)));
+        }
+        start = (None, false);
+    }
     let (run, window) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
     let records = &run.records;
     let steps: Vec<f64> = records[run.judged_from..].iter().map(|r| r.step).collect();
@@ -191,6 +207,54 @@ fn startup(steps: &[f64], step: f64, k: usize) -> Option<usize> {
     }
 }
 
+/// The case of the stable gait `orbit` at damping `xi`, found in `periods` periods: its
+/// figures are the orbit's, its end the orbit's start.
+fn gait_case(
+    problem: &Problem,
+    design: &Design<f64>,
+    sim: &Simulator,
+    (xi, orbit, periods): (f64, Orbit, usize),
+) -> CaseRun {
+    let period = 1.0 / design.frequency;
+    let k = orbit.period;
+    let step = orbit.mean_step();
+    let high = orbit.steps.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+    let low = orbit.steps.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    let slip_fraction = orbit.slip_time / (k as f64 * period);
+    let lambda = super::vertical::lambda(&problem.model, design);
+    let vertical = VerticalFigures::of(&[], lambda, false, sim.dynamics.weight, period);
+    let xi = sim.damping_ratio(xi);
+    let speed = step * design.frequency;
+    CaseRun {
+        simulated: Simulated {
+            speed,
+            step_length: step,
+            step_spread: high - low,
+            slip_fraction,
+            peak_friction: f64::NAN,
+            stick_fundamental: sim.dynamics.stick_fundamental(),
+            settled: true,
+            orbit_period: k,
+            vertical,
+            gait: None,
+        },
+        case: Case {
+            damping_ratio: xi,
+            speed,
+            settled: true,
+            slip_fraction,
+            orbit_period: k,
+            periods,
+            vertical,
+            gait: None,
+        },
+        modes: sim.dynamics.modes,
+        averaged: k,
+        trace: Vec::new(),
+        end: orbit.start,
+    }
+}
+
 /// One case's run and what the report needs of it.
 struct CaseRun {
     simulated: Simulated,
@@ -233,7 +297,11 @@ pub fn simulate_from(
             problem,
             design,
             case,
-            ((warmup.states.get(k), warmup.extrapolate), warmup.search),
+            (
+                (warmup.states.get(k), warmup.extrapolate),
+                warmup.search,
+                warmup.gait,
+            ),
             keep.then_some(&mut trace),
         )?;
         run.trace = trace;

@@ -28,6 +28,10 @@ use super::events::PhaseSolution;
 use super::extrapolate::{continuous, with_continuous};
 use super::{SimulationError, Simulator, State};
 
+/// The most events a tracked run passes: a gait has a few a period, and a Newton trial
+/// whose state chatters is a failed trial, not a run to follow to the end.
+pub const MAX_EVENTS: usize = 24;
+
 /// The sensitivity of the augmented state to the continuous part of the state a period
 /// began in, carried through a run: full steps are gathered and applied by powers.
 #[derive(Debug, Clone)]
@@ -90,11 +94,14 @@ impl Sensitivity {
         w: &DVector<f64>,
         after: &PhaseSolution,
         w_after: &DVector<f64>,
-    ) {
+    ) -> Result<(), SimulationError> {
         self.flush();
         self.events += 1;
+        if self.events > MAX_EVENTS {
+            return Err(SimulationError::Chatter(MAX_EVENTS));
+        }
         let Some(l) = before.crossed(w) else {
-            return;
+            return Ok(());
         };
         let pdot = w.len() - 3;
         let f_minus = &before.a * w;
@@ -108,6 +115,7 @@ impl Sensitivity {
         let l_phi = l.transpose() * &self.phi;
         self.phi.row_mut(pdot).fill(0.0);
         self.phi += (f_plus - g_f_minus) * (l_phi / rate);
+        Ok(())
     }
 
     /// The sensitivity of the continuous part (rows `psi`, `psi_dot`, `p_dot`).

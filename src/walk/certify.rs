@@ -14,6 +14,7 @@ use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
 use crate::optimize::Status;
 use crate::problem::Problem;
+use crate::simulate::State;
 use crate::verdict::Validation;
 
 /// A point's search up to its certificate ([`search_near`](super::search_near)): the
@@ -23,6 +24,7 @@ pub struct Searched<'a> {
     pub(super) search: Objective<'a>,
     pub(super) exact: Objective<'a>,
     pub(super) x: DVector<f64>,
+    pub(super) states: Vec<State>,
     pub(super) fx: f64,
     pub(super) starts: usize,
     pub(super) ladder_starts: usize,
@@ -45,7 +47,12 @@ impl Searched<'_> {
     /// [`WalkSettings::max_confirmations`] rounds, `not_converged`), and its report.
     pub fn certify(self) -> Result<WalkOptimum, WalkError> {
         let w = &self.w;
-        let (x, last) = polled(&self.exact, self.x.clone(), self.fx, w);
+        let (x, last) = polled(
+            &self.exact,
+            (self.x.clone(), self.states.clone()),
+            self.fx,
+            w,
+        );
         let status = if last.gain > w.gain_tolerance {
             Status::NotConverged
         } else {
@@ -87,16 +94,16 @@ impl Searched<'_> {
 /// than the gain tolerance, for at most the confirmation rounds; the end and its last poll.
 fn polled(
     exact: &Objective,
-    mut x: DVector<f64>,
+    (mut x, mut states): (DVector<f64>, Vec<State>),
     mut fx: f64,
     w: &WalkSettings,
 ) -> (DVector<f64>, Poll) {
-    let mut last = poll(exact, &x, fx, w.poll_step);
+    let mut last = poll(exact, &x, fx, w.poll_step, &states);
     for _ in 0..w.max_confirmations {
         match &last.best {
             Some((y, fy)) if last.gain > w.gain_tolerance => {
-                (x, fx) = (y.clone(), *fy);
-                last = poll(exact, &x, fx, w.poll_step);
+                (x, fx, states) = (y.clone(), *fy, last.states.clone());
+                last = poll(exact, &x, fx, w.poll_step, &states);
             }
             _ => break,
         }

@@ -38,7 +38,7 @@ use rayon::prelude::*;
 
 use crate::model::Design;
 use crate::problem::{Bounds, Problem};
-use crate::simulate::SimulationSettings;
+use crate::simulate::{SimulationSettings, State as SimState};
 use objective::{Objective, SharedRuns};
 use search::CompassSearch;
 use starts::Start;
@@ -61,30 +61,34 @@ fn best_distinct(starts: &[Start], values: &[f64], count: usize) -> Vec<usize> {
     picked
 }
 
-/// A compass search from `x0` with steps from `first` down to `last`.
+/// A point and the states of its rating ([`Objective::rate`]).
+type Rated = (DVector<f64>, Vec<SimState>);
+
+/// A compass search from `x0` (rated from `near`) with steps from `first` down to `last`:
+/// its end and the states of its rating.
 fn local_search(
     objective: &Objective,
-    x0: &DVector<f64>,
+    (x0, near): (&DVector<f64>, &[SimState]),
     w: &WalkSettings,
     (first, last): (f64, f64),
-) -> DVector<f64> {
+) -> Rated {
     let solver = CompassSearch {
         step: first,
         min_step: last,
         max_step: 1.0,
         gain_tolerance: w.gain_tolerance * 0.1,
+        centre: near.to_vec(),
     };
     let run = Executor::new(objective, solver)
         .configure(|s| s.param(x0.clone()).max_iters(w.max_iterations))
         .timer(false)
         .run();
     match run {
-        Ok(r) => r
-            .state()
-            .get_best_param()
-            .cloned()
-            .unwrap_or_else(|| x0.clone()),
-        Err(_) => x0.clone(),
+        Ok(r) => match r.state().get_param() {
+            Some(x) => (x.clone(), r.solver.centre),
+            None => (x0.clone(), near.to_vec()),
+        },
+        Err(_) => (x0.clone(), near.to_vec()),
     }
 }
 
@@ -92,34 +96,39 @@ fn local_search(
 /// screened with the search settings; from the best of them, if it beats `x` there, a
 /// compass search; its end replaces `x` if it is faster with the problem's own settings.
 fn hop(
-    search: &Objective,
-    exact: &Objective,
-    x: DVector<f64>,
+    (search, exact): (&Objective, &Objective),
+    (x, states): Rated,
     origin: String,
     w: &WalkSettings,
-) -> (DVector<f64>, String) {
+) -> (Rated, String) {
     if w.hops == 0 {
-        return (x, origin);
+        return ((x, states), origin);
     }
     let around = starts::around(search, &x, w.hops, HOP_RADIUS, w.seed);
-    let values: Vec<f64> = around.par_iter().map(|s| search.value(&s.point)).collect();
-    let here = search.value(&x);
+    let values: Vec<f64> = around
+        .par_iter()
+        .map(|s| search.rate(&s.point, &states).0)
+        .collect();
+    let here = search.rate(&x, &states).0;
     let Some(i) = (0..around.len())
         .filter(|&i| values[i] > here)
         .max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
     else {
-        return (x, origin);
+        return ((x, states), origin);
     };
-    let y = local_search(
+    let (y, y_states) = local_search(
         search,
-        &around[i].point,
+        (&around[i].point, &states),
         w,
         (w.initial_step / 4.0, w.poll_step),
     );
-    if exact.value(&y) > exact.value(&x) {
-        (y, format!("{origin}, then {}", around[i].origin))
+    if exact.rate(&y, &y_states).0 > exact.rate(&x, &states).0 {
+        (
+            (y, y_states),
+            format!("{origin}, then {}", around[i].origin),
+        )
     } else {
-        (x, origin)
+        ((x, states), origin)
     }
 }
 
@@ -174,8 +183,12 @@ pub fn search_near<'a>(
     w.validate()?;
     settings.validate()?;
     let bounds = problem.require_bounds()?;
-    let search = Objective::new(problem, bounds, search_settings(settings)).sharing(hood.runs);
-    let exact = Objective::new(problem, bounds, *settings).sharing(hood.runs);
+    let search = Objective::new(problem, bounds, search_settings(settings))
+        .rated_by_gait()
+        .sharing(hood.runs);
+    let exact = Objective::new(problem, bounds, *settings)
+        .rated_by_gait()
+        .sharing(hood.runs);
     let mut all = if w.ladder {
         starts::ladder(&search, &w.formula)
     } else {
@@ -197,16 +210,21 @@ pub fn search_near<'a>(
     // A neighbour's optimum is a local optimum of a problem close to this one: the
     // refinement with the problem's own settings below takes it the rest of the way.
     let is_near = |i: usize| near_range.contains(&i);
-    let found: Vec<DVector<f64>> = picks
+    let found: Vec<Rated> = picks
         .par_iter()
         .map(|&i| match is_near(i) {
-            true => all[i].point.clone(),
-            false => local_search(&search, &all[i].point, w, (w.initial_step, w.poll_step)),
+            true => (all[i].point.clone(), Vec::new()),
+            false => local_search(
+                &search,
+                (&all[i].point, &[]),
+                w,
+                (w.initial_step, w.poll_step),
+            ),
         })
         .collect();
     // confirm with the problem's own settings: the searches' ends, the best ladder start and
     // every neighbouring optimum (so that a study never falls below its neighbour's design)
-    let mut candidates: Vec<(DVector<f64>, String)> = found
+    let mut candidates: Vec<(Rated, String)> = found
         .into_iter()
         .zip(&picks)
         .map(|(x, &i)| (x, all[i].origin.clone()))
@@ -214,12 +232,15 @@ pub fn search_near<'a>(
     if let Some(i) =
         (0..ladder_starts).max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
     {
-        candidates.push((all[i].point.clone(), all[i].origin.clone()));
+        candidates.push(((all[i].point.clone(), Vec::new()), all[i].origin.clone()));
     }
     for s in &all[near_range.clone()] {
-        candidates.push((s.point.clone(), s.origin.clone()));
+        candidates.push(((s.point.clone(), Vec::new()), s.origin.clone()));
     }
-    let exact_values: Vec<f64> = candidates.par_iter().map(|(x, _)| exact.value(x)).collect();
+    let exact_values: Vec<f64> = candidates
+        .par_iter()
+        .map(|((x, states), _)| exact.rate(x, states).0)
+        .collect();
     let best = (0..candidates.len())
         .filter(|&i| exact_values[i].is_finite())
         .max_by(|&a, &b| exact_values[a].total_cmp(&exact_values[b]).then(b.cmp(&a)))
@@ -227,12 +248,13 @@ pub fn search_near<'a>(
             WalkError::Infeasible("no candidate design could be simulated (or settled)".into())
         })?;
     let (x, origin) = candidates.swap_remove(best);
-    let (x, origin) = hop(&search, &exact, x, origin, w);
-    let (x, fx, (warm_simulations, warm_periods)) = refine(&exact, bounds, x, w);
+    let (x, origin) = hop((&search, &exact), x, origin, w);
+    let ((x, states), fx, (warm_simulations, warm_periods)) = refine(&exact, bounds, x, w);
     Ok(Searched {
         search,
         exact,
         x,
+        states,
         fx,
         starts: all.len(),
         ladder_starts,
@@ -246,15 +268,16 @@ pub fn search_near<'a>(
 }
 
 /// The best candidate `x` refined with the problem's own settings (`exact`'s), to half the
-/// poll step. In a study each of the refinement's runs starts warm, from the state the run
-/// from rest of `x` ends in, and is extrapolated toward its orbit. Returns the end, its
-/// speed from rest, and the warm runs' count and periods.
+/// poll step. In a study whose objective is not gait-rated each of the refinement's runs
+/// starts warm, from the state the run from rest of `x` ends in, and is extrapolated toward
+/// its orbit. Returns the end with its rating's states, its speed, and the warm runs'
+/// count and periods.
 fn refine(
     exact: &Objective,
     bounds: &Bounds,
-    x: DVector<f64>,
+    (x, states): Rated,
     w: &WalkSettings,
-) -> (DVector<f64>, f64, (usize, usize)) {
+) -> (Rated, f64, (usize, usize)) {
     let warm = w
         .warm_refinement
         .then(|| exact.end_states(&x))
@@ -265,15 +288,23 @@ fn refine(
                 .extrapolated()
         });
     let refining = warm.as_ref().unwrap_or(exact);
-    let refined = local_search(refining, &x, w, (2.0 * w.poll_step, 0.5 * w.poll_step));
+    let (refined, refined_states) = local_search(
+        refining,
+        (&x, &states),
+        w,
+        (2.0 * w.poll_step, 0.5 * w.poll_step),
+    );
     // a warm-started search rates designs by other runs than from rest: keep its end only
-    // where the run from rest agrees that it is faster
-    let (x, fx) = match (exact.value(&refined), exact.value(&x)) {
-        (fr, f0) if fr >= f0 || warm.is_none() => (refined, fr),
-        (_, f0) => (x, f0),
+    // where the objective agrees that it is faster
+    let fr = exact.rate(&refined, &refined_states);
+    let f0 = exact.rate(&x, &states);
+    let (end, fx) = if fr.0 >= f0.0 || warm.is_none() {
+        ((refined, fr.1), fr.0)
+    } else {
+        ((x, f0.1), f0.0)
     };
     let cost = warm
         .as_ref()
         .map_or((0, 0), |o| (o.simulations(), o.periods()));
-    (x, fx, cost)
+    (end, fx, cost)
 }

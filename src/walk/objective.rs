@@ -65,6 +65,17 @@ fn key(x: &DVector<f64>) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
+/// The cache key of a point rated from the states `near`: the point's bits, then each
+/// state's continuous part's.
+fn key_near(x: &DVector<f64>, near: &[State]) -> Vec<u64> {
+    let mut k = key(x);
+    for s in near {
+        let c = crate::simulate::Simulator::continuous_part(s);
+        k.extend(c.iter().map(|v| v.to_bits()));
+    }
+    k
+}
+
 /// Runs kept by the key of their point.
 type Cache = Arc<Mutex<HashMap<Vec<u64>, Evaluated>>>;
 
@@ -77,6 +88,7 @@ struct RunsOf {
     friction: f64,
     bounds: Option<Bounds>,
     settings: SimulationSettings,
+    gait: bool,
 }
 
 /// The runs from rest of a study's objectives ([`Objective::sharing`]), one store for each
@@ -172,13 +184,15 @@ impl<'a> Objective<'a> {
     /// shared: a [`warm_started`](Self::warm_started) or [`extrapolated`](Self::extrapolated)
     /// objective keeps its own, whichever was called first.
     pub fn sharing(mut self, runs: Option<&SharedRuns>) -> Self {
-        if let Some(runs) = runs.filter(|_| self.runs_from_rest()) {
+        let alone = self.warmup.states.is_empty() && !self.warmup.extrapolate;
+        if let Some(runs) = runs.filter(|_| alone) {
             let p = self.nlp.problem;
             self.cache = runs.store(RunsOf {
                 model: p.model.clone(),
                 friction: p.friction,
                 bounds: p.bounds.clone(),
                 settings: self.settings,
+                gait: self.warmup.gait,
             });
         }
         self
@@ -186,7 +200,16 @@ impl<'a> Objective<'a> {
 
     /// Whether its runs start from rest, as `simulate` runs.
     fn runs_from_rest(&self) -> bool {
-        self.warmup.states.is_empty() && !self.warmup.extrapolate
+        self.warmup.states.is_empty() && !self.warmup.extrapolate && !self.warmup.gait
+    }
+
+    /// This objective with each design rated by its steady gait ([`Warmup::gait`]): solved
+    /// for from a neighbouring design's orbit where [`rate`](Self::rate) is given one, along
+    /// the path of dampings from rest where not. A search's values, not a report's.
+    pub fn rated_by_gait(mut self) -> Self {
+        self.warmup.gait = true;
+        self.cache = Cache::default();
+        self
     }
 
     /// Each damping case's state at the end of the run from rest of `x`: the one
@@ -259,13 +282,32 @@ impl<'a> Objective<'a> {
     /// slips for more than [`SLIP_LIMIT`] of the period: the verdict `slips`), or does not
     /// settle when settling is required.
     pub fn value(&self, x: &DVector<f64>) -> f64 {
+        self.rate(x, &[]).0
+    }
+
+    /// [`value`](Self::value), a gait-rated objective's gaits solved for from `near` (each
+    /// damping case's orbit of a design close by, as [`rate`](Self::rate) returns it; from
+    /// rest where empty), and each case's state at the end: the orbit's start, or the run's
+    /// end. Kept by the point and `near`, so that a value never depends on which search
+    /// asked first.
+    pub fn rate(&self, x: &DVector<f64>, near: &[State]) -> (f64, Vec<State>) {
         if !self.feasible(x) {
-            return f64::NEG_INFINITY;
+            return (f64::NEG_INFINITY, Vec::new());
         }
-        if let Some(v) = self.known(x, |e| Some(e.value)) {
-            return v;
+        let near = if self.warmup.gait { near } else { &[] };
+        let k = key_near(x, near);
+        if let Some(known) = self.known_key(&k, |e| Some((e.value, e.ends.clone()))) {
+            return known;
         }
-        let (value, ends, report) = match self.run(x, &self.warmup) {
+        let warmup = Warmup {
+            states: if near.is_empty() {
+                self.warmup.states.clone()
+            } else {
+                near.to_vec()
+            },
+            ..self.warmup.clone()
+        };
+        let (value, ends, report) = match self.run(x, &warmup) {
             Some((r, ends)) if self.admits(&r) => {
                 let worst = r
                     .cases
@@ -281,18 +323,18 @@ impl<'a> Objective<'a> {
         let from_rest = report.filter(|_| self.runs_from_rest());
         let entry = Evaluated {
             value,
-            ends,
+            ends: ends.clone(),
             from_rest,
         };
         // Counted once per design: two threads may simulate the same design at once, and
         // the count must not depend on that.
         if let Ok(mut c) = self.cache.lock()
-            && c.insert(key(x), entry).is_none()
+            && c.insert(k, entry).is_none()
         {
             self.simulations.fetch_add(1, Ordering::Relaxed);
             self.periods.fetch_add(periods, Ordering::Relaxed);
         }
-        value
+        (value, ends)
     }
 
     /// Whether a run counts: the tip sticks in every damping case, and the motion settles
@@ -303,9 +345,14 @@ impl<'a> Objective<'a> {
             .all(|c| c.slip_fraction <= SLIP_LIMIT && (c.settled || !self.settings.require_settled))
     }
 
-    /// What `read` takes from the cache entry of `x`, if there is one.
+    /// What `read` takes from the cache entry of `x` (rated from rest), if there is one.
     fn known<T>(&self, x: &DVector<f64>, read: impl Fn(&Evaluated) -> Option<T>) -> Option<T> {
-        self.cache.lock().ok()?.get(&key(x)).and_then(read)
+        self.known_key(&key(x), read)
+    }
+
+    /// What `read` takes from the cache entry of key `k`, if there is one.
+    fn known_key<T>(&self, k: &[u64], read: impl Fn(&Evaluated) -> Option<T>) -> Option<T> {
+        self.cache.lock().ok()?.get(k).and_then(read)
     }
 
     /// Simulations run so far: each design [`Objective::value`] simulated once, plus every

@@ -17,6 +17,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::objective::Objective;
+use crate::simulate::State as Motion;
 
 /// The argmin state: the point in log variables, the cost minus the simulated speed.
 pub type SearchState = IterState<DVector<f64>, (), (), (), (), f64>;
@@ -30,6 +31,9 @@ pub struct Poll {
     pub best: Option<(DVector<f64>, f64)>,
     /// Its gain relative to the centre's speed (0 when nothing improved).
     pub gain: f64,
+    /// Each damping case's state at the end of the best polled point's rating (its orbit,
+    /// for a gait-rated objective).
+    pub states: Vec<Motion>,
 }
 
 /// An orthonormal basis of `n` directions drawn from `seed` (QR of a Gaussian matrix): the
@@ -77,41 +81,55 @@ fn compass(
     out
 }
 
-/// Polls `x` (simulated speed `fx`) at step `s` along each variable, the points in parallel.
-pub fn poll(objective: &Objective, x: &DVector<f64>, fx: f64, s: f64) -> Poll {
-    poll_along(objective, x, fx, s, &DMatrix::identity(x.len(), x.len()))
+/// A polled point, its speed and its rating's states.
+type PolledPoint = (DVector<f64>, (f64, Vec<Motion>));
+
+/// Polls `x` (simulated speed `fx`, its rating's states `near`) at step `s` along each
+/// variable, the points in parallel, each rated from `near`.
+pub fn poll(objective: &Objective, x: &DVector<f64>, fx: f64, s: f64, near: &[Motion]) -> Poll {
+    poll_along(
+        objective,
+        (x, fx, near),
+        s,
+        &DMatrix::identity(x.len(), x.len()),
+    )
 }
 
 /// Polls `x` at step `s` along the columns of `basis`.
 fn poll_along(
     objective: &Objective,
-    x: &DVector<f64>,
-    fx: f64,
+    (x, fx, near): (&DVector<f64>, f64, &[Motion]),
     s: f64,
     basis: &DMatrix<f64>,
 ) -> Poll {
     let points = compass(objective, x, s, basis);
-    let values: Vec<f64> = points.par_iter().map(|y| objective.value(y)).collect();
+    let rated: Vec<(f64, Vec<Motion>)> =
+        points.par_iter().map(|y| objective.rate(y, near)).collect();
     let best = points
         .into_iter()
-        .zip(values)
-        .filter(|(_, v)| v.is_finite())
-        .fold(None, |b: Option<(DVector<f64>, f64)>, (y, v)| match b {
-            Some((_, bv)) if bv >= v => b,
-            _ => Some((y, v)),
+        .zip(rated)
+        .filter(|(_, (v, _))| v.is_finite())
+        .fold(None, |b: Option<PolledPoint>, (y, r)| match b {
+            Some((_, (bv, _))) if bv >= r.0 => b,
+            _ => Some((y, r)),
         });
-    let gain = best
-        .as_ref()
-        .map_or(0.0, |(_, v)| ((v - fx) / fx.abs().max(1e-300)).max(0.0));
+    let gain = best.as_ref().map_or(0.0, |(_, (v, _))| {
+        ((v - fx) / fx.abs().max(1e-300)).max(0.0)
+    });
+    let (best, states) = match best {
+        Some((y, (v, states))) => (Some((y, v)), states),
+        None => (None, Vec::new()),
+    };
     Poll {
         step: s,
         best,
         gain,
+        states,
     }
 }
 
 /// The compass search's settings and step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CompassSearch {
     /// The current step, in log variables.
     pub step: f64,
@@ -121,6 +139,9 @@ pub struct CompassSearch {
     pub max_step: f64,
     /// A poll must gain at least this fraction of the speed to count as an improvement.
     pub gain_tolerance: f64,
+    /// The states of the current point's rating, which its polls are rated from (given for
+    /// the start; empty: the start is rated from rest).
+    pub centre: Vec<Motion>,
 }
 
 /// The objective argmin holds for the solver.
@@ -145,8 +166,9 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
             .get_param()
             .ok_or_else(|| Error::msg("the search needs a starting point"))?
             .clone();
-        let cost = -objective.value(&x);
-        Ok((state.param(x).cost(cost), None))
+        let (value, states) = objective.rate(&x, &self.centre);
+        self.centre = states;
+        Ok((state.param(x).cost(-value), None))
     }
 
     fn next_iter(
@@ -166,12 +188,13 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
         } else {
             rotated_basis(x.len(), k)
         };
-        let p = poll_along(objective, &x, fx, self.step, &basis);
+        let p = poll_along(objective, (&x, fx, &self.centre), self.step, &basis);
         match p.best {
             Some((y, fy))
                 if p.gain > self.gain_tolerance || (!fx.is_finite() && fy.is_finite()) =>
             {
                 self.step = (2.0 * self.step).min(self.max_step);
+                self.centre = p.states;
                 Ok((state.param(y).cost(-fy), None))
             }
             _ => {
