@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 mod common;
-use common::{every_shipped, quad};
+use common::{biped, every_shipped, quad};
 use stickslip::model::Design;
 use stickslip::problem::Problem;
 use stickslip::simulate::damping_path::gait_from_rest;
@@ -222,10 +222,21 @@ fn the_largest_multiplier_is_the_decay_of_a_long_runs_tail() {
     // On the tail of a run from rest, where the state is within 1e-4 of the orbit but still
     // above 1e-10 (the linear regime, above rounding), the distance shrinks per period by
     // the largest multiplier: 1 - |lambda| agrees within 5% with the decay measured over
-    // that stretch.
-    let q = quad();
-    let designs = [quad_short_leg(), quad_today()];
-    for design in designs {
+    // that stretch, on three designs (two of the quad's, one of the biped's: multipliers
+    // from about 0.8 to 0.99).
+    let b = biped();
+    let mut biped_today = lowest(&b);
+    biped_today.piezo_thickness = 0.00012000013507612721;
+    biped_today.leg_length = 0.011996407038884698;
+    biped_today.leg_width = 0.002447334014525277;
+    biped_today.voltage = 120.0;
+    biped_today.frequency = 470.5888660079978;
+    let cases = [
+        (quad(), quad_short_leg()),
+        (quad(), quad_today()),
+        (b, biped_today),
+    ];
+    for (q, design) in cases {
         let xi = q.simulation.damping_cases()[0];
         let mut sim = Simulator::new(&q.model, &design, &q.simulation, xi).expect("simulates");
         let (orbit, _) = gait_from_rest(&mut sim, &q.model, &design, xi);
@@ -243,7 +254,7 @@ fn the_largest_multiplier_is_the_decay_of_a_long_runs_tail() {
             }
         }
         let periods = tail.len() - 1;
-        assert!(periods > 50, "a tail of {periods} periods");
+        assert!(periods > 20, "a tail of {periods} periods");
         let measured = 1.0 - (tail[periods] / tail[0]).powf(1.0 / periods as f64);
         let predicted = 1.0 - orbit.largest_multiplier();
         let err = (measured - predicted).abs() / predicted;

@@ -170,7 +170,7 @@ impl Default for SimulationSettings {
             static_friction: 0.3,
             kinetic_friction: 0.3,
             cycles: None,
-            max_cycles: 2000,
+            max_cycles: 8000,
             settle: 1e-6,
             require_settled: false,
             steps_per_half: 64,
