@@ -16,28 +16,36 @@ use stickslip::simulate::gait::GaitError;
 use stickslip::simulate::{Simulator, State, simulate};
 use stickslip::walk::objective::Objective;
 
+/// `problem`'s design with `h_p`, `L`, `b`, `V0` and `f` (SI), the rest at the lower bounds.
+fn design_of(problem: &Problem, [hp, l, b, v, f]: [f64; 5]) -> Design<f64> {
+    let mut d = lowest(problem);
+    (d.piezo_thickness, d.leg_length, d.leg_width) = (hp, l, b);
+    (d.voltage, d.frequency) = (v, f);
+    d
+}
+
 /// The quad's short-leg design that an independent global search found (57.56 mm/s, settled
 /// after about 1900 periods from rest).
 fn quad_short_leg() -> Design<f64> {
-    let mut d = lowest(&quad());
-    d.piezo_thickness = 7.758313190898293e-05;
-    d.leg_length = 0.00579235448380062;
-    d.leg_width = 0.0014183963797971034;
-    d.voltage = 38.78639396829377;
-    d.frequency = 1999.9999999999998;
-    d
+    let values = [
+        7.758313190898293e-05,
+        0.00579235448380062,
+        0.0014183963797971034,
+    ];
+    design_of(
+        &quad(),
+        [values[0], values[1], values[2], 38.78639396829377, 2e3],
+    )
 }
 
 /// The quad's simulated optimum before its search rated designs by their gaits (50.47
 /// mm/s): a long leg whose tip slips 99.6% of the period.
 fn quad_today() -> Design<f64> {
-    let mut d = lowest(&quad());
-    d.piezo_thickness = 9.236883765083938e-05;
-    d.leg_length = 0.013100681323292543;
-    d.leg_width = 0.003;
-    d.voltage = 40.0;
-    d.frequency = 465.1845294107864;
-    d
+    let values = [9.236883765083938e-05, 0.013100681323292543, 0.003];
+    design_of(
+        &quad(),
+        [values[0], values[1], values[2], 40.0, 465.1845294107864],
+    )
 }
 
 /// The design at every lower bound of `problem`.
@@ -225,12 +233,16 @@ fn the_largest_multiplier_is_the_decay_of_a_long_runs_tail() {
     // that stretch, on three designs (two of the quad's, one of the biped's: multipliers
     // from about 0.8 to 0.99).
     let b = biped();
-    let mut biped_today = lowest(&b);
-    biped_today.piezo_thickness = 0.00012000013507612721;
-    biped_today.leg_length = 0.011996407038884698;
-    biped_today.leg_width = 0.002447334014525277;
-    biped_today.voltage = 120.0;
-    biped_today.frequency = 470.5888660079978;
+    // the biped's simulated optimum, 54.05 mm/s
+    let values = [
+        0.00012000013507612721,
+        0.011996407038884698,
+        0.002447334014525277,
+    ];
+    let biped_today = design_of(
+        &b,
+        [values[0], values[1], values[2], 120.0, 470.5888660079978],
+    );
     let cases = [
         (quad(), quad_short_leg()),
         (quad(), quad_today()),
