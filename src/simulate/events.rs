@@ -32,8 +32,8 @@ pub(super) struct PhaseSolution {
     powers: OnceLock<Vec<DMatrix<f64>>>,
 }
 
-/// The powers of the full step's exponential kept: `2^18` steps, more than a half-period
-/// ever takes.
+/// The powers of the full step's exponential kept: up to `2^18` steps, more than a
+/// half-period ever takes (a larger count is applied in chunks of the largest).
 const POWERS: usize = 19;
 
 impl PhaseSolution {

@@ -138,6 +138,8 @@ impl Simulator {
                 Ok(orbit) => {
                     unstable.get_or_insert(orbit);
                 }
+                // a motion that chatters is no gait of this period; another may be
+                Err(GaitError::Simulation(SimulationError::Chatter(_))) => {}
                 Err(GaitError::Simulation(e)) => return (Err(e.into()), budget.used),
                 Err(_) => {}
             }
@@ -205,7 +207,11 @@ impl Simulator {
     ) -> Result<Option<(State, Periods)>, SimulationError> {
         let d = r.len();
         let jacobian = &here.monodromy - DMatrix::identity(d, d);
-        let Some(delta) = jacobian.lu().solve(&(-r)) else {
+        let Some(delta) = jacobian
+            .lu()
+            .solve(&(-r))
+            .filter(|d| d.iter().all(|v| v.is_finite()))
+        else {
             return Ok(None);
         };
         let scale = self.orbit_scale();
@@ -292,12 +298,17 @@ impl Simulator {
     }
 }
 
-/// The largest component of `r` relative to its scale.
+/// The largest component of `r` relative to its scale; infinite where any component is not
+/// finite (a grazing event's saltation can blow up), so that it never passes as small.
 fn scaled(r: &DVector<f64>, scale: &DVector<f64>) -> f64 {
-    r.iter()
-        .zip(scale.iter())
-        .map(|(a, s)| a.abs() / s)
-        .fold(0.0, f64::max)
+    r.iter().zip(scale.iter()).fold(0.0, |m, (a, s)| {
+        let x = a.abs() / s;
+        if x.is_finite() {
+            m.max(x)
+        } else {
+            f64::INFINITY
+        }
+    })
 }
 
 /// The moduli of a matrix's eigenvalues, largest first (infinite where the Schur

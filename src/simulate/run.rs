@@ -29,8 +29,9 @@ pub struct Warmup {
     /// Whether each case is the steady gait solved for instead of a run (horizontal runs
     /// without samples): by Newton from the case's state in `states` (a neighbouring
     /// design's orbit), or along the path of dampings from rest
-    /// ([`damping_path`](super::damping_path)); a case with no stable gait runs from rest
-    /// as without it. A search's values, never a report's.
+    /// ([`damping_path`](super::damping_path)); such a case is settled whatever `cycles`
+    /// says, and a case with no stable gait runs from rest as without it (its periods
+    /// count the solver's too). A search's values, never a report's.
     pub gait: bool,
 }
 
@@ -96,12 +97,13 @@ fn run_case(
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
     let mut start = start;
+    let mut solved = 0;
     if gait && !settings.vertical && samples.is_none() {
         let (orbit, periods) = gait_near(&mut sim, &problem.model, design, xi, start.0);
         if let Some(orbit) = orbit.ok().filter(Orbit::stable) {
             return Ok(gait_case(problem, design, &sim, (xi, orbit, periods)));
         }
-        start = (None, false);
+        (start, solved) = ((None, false), periods);
     }
     let (run, window) = periods_from(&mut sim, start, design.voltage, settings, samples)?;
     let records = &run.records;
@@ -146,7 +148,7 @@ fn run_case(
         settled: st.settled,
         slip_fraction,
         orbit_period: st.orbit_period,
-        periods: run.periods,
+        periods: run.periods + solved,
         vertical,
         gait,
     };
@@ -202,7 +204,8 @@ fn startup(steps: &[f64], step: f64, k: usize) -> Option<usize> {
     };
     match (k - 1..steps.len()).rev().find(|&i| far(i)) {
         Some(i) if i + 1 == steps.len() => None,
-        Some(i) => Some(i + 1),
+        // the window ending at i + 1 is the first within, after i + 2 periods
+        Some(i) => Some(i + 2),
         None => Some(k),
     }
 }

@@ -38,8 +38,6 @@ pub const MAX_EVENTS: usize = 24;
 pub(super) struct Sensitivity {
     phi: DMatrix<f64>,
     pending: Option<(Arc<PhaseSolution>, usize)>,
-    /// The smallest `|l' f-| / (|l| |f-|)` of the events passed: near 0, an event grazed.
-    pub transversality: f64,
     /// Events passed.
     pub events: usize,
 }
@@ -59,7 +57,6 @@ impl Sensitivity {
         Sensitivity {
             phi,
             pending: None,
-            transversality: f64::INFINITY,
             events: 0,
         }
     }
@@ -109,9 +106,6 @@ impl Sensitivity {
         g_f_minus[pdot] = 0.0;
         let f_plus = &after.a * w_after;
         let rate = l.dot(&f_minus);
-        self.transversality = self
-            .transversality
-            .min(rate.abs() / (l.norm() * f_minus.norm()).max(f64::MIN_POSITIVE));
         let l_phi = l.transpose() * &self.phi;
         self.phi.row_mut(pdot).fill(0.0);
         self.phi += (f_plus - g_f_minus) * (l_phi / rate);
@@ -141,8 +135,6 @@ pub struct PeriodMap {
     pub slip_time: f64,
     /// The monodromy matrix `dx_end/dx_start`, when asked for.
     pub monodromy: Option<DMatrix<f64>>,
-    /// The smallest `|l' f-| / (|l| |f-|)` of the period's events (near 0, an event grazed).
-    pub transversality: f64,
 }
 
 impl Simulator {
@@ -167,9 +159,6 @@ impl Simulator {
         let slip_time =
             self.advance_tracked(&mut s, period, &mut |_, _| {}, sensitivity.as_mut())?;
         let step = self.body(&s) - body0;
-        let transversality = sensitivity
-            .as_ref()
-            .map_or(f64::INFINITY, |t| t.transversality);
         let end = State {
             time: 0.0,
             p: 0.0,
@@ -180,7 +169,6 @@ impl Simulator {
             step,
             slip_time,
             monodromy: sensitivity.map(Sensitivity::monodromy),
-            transversality,
         })
     }
 

@@ -278,8 +278,7 @@ fn refine(
     (x, states): Rated,
     w: &WalkSettings,
 ) -> (Rated, f64, (usize, usize)) {
-    let warm = w
-        .warm_refinement
+    let warm = (w.warm_refinement && !exact.gait_rated())
         .then(|| exact.end_states(&x))
         .flatten()
         .map(|states| {

@@ -66,12 +66,16 @@ fn key(x: &DVector<f64>) -> Vec<u64> {
 }
 
 /// The cache key of a point rated from the states `near`: the point's bits, then each
-/// state's continuous part's.
+/// state's continuous part's and its phase's.
 fn key_near(x: &DVector<f64>, near: &[State]) -> Vec<u64> {
     let mut k = key(x);
     for s in near {
         let c = crate::simulate::Simulator::continuous_part(s);
         k.extend(c.iter().map(|v| v.to_bits()));
+        k.push(match s.phase {
+            crate::simulate::Phase::Stick => 0,
+            crate::simulate::Phase::Slip(f) => f.to_bits(),
+        });
     }
     k
 }
@@ -196,6 +200,11 @@ impl<'a> Objective<'a> {
             });
         }
         self
+    }
+
+    /// Whether it rates designs by their gaits ([`rated_by_gait`](Self::rated_by_gait)).
+    pub fn gait_rated(&self) -> bool {
+        self.warmup.gait
     }
 
     /// Whether its runs start from rest, as `simulate` runs.
@@ -355,8 +364,9 @@ impl<'a> Objective<'a> {
         self.cache.lock().ok()?.get(k).and_then(read)
     }
 
-    /// Simulations run so far: each design [`Objective::value`] simulated once, plus every
-    /// [`Objective::report`], and every [`Objective::end_states`] that found no such run.
+    /// Simulations run so far: each design [`Objective::rate`] simulated once from each
+    /// set of states it was rated from, plus every [`Objective::report`], and every
+    /// [`Objective::end_states`] that found no such run.
     pub fn simulations(&self) -> usize {
         self.simulations.load(Ordering::Relaxed)
     }
