@@ -89,8 +89,10 @@ pub enum TrajectoryError {
     TooLong(f64),
 }
 
-/// Refuses a trajectory that would not fit in memory: the run's periods (fixed, else the
-/// most) times two half-periods of the finer phase's exact steps.
+/// Refuses a trajectory that would not fit in memory: the run's periods times two
+/// half-periods of the finer phase's exact steps. The periods are the fixed count, else the
+/// most a run until settled may take, else (where those would not fit) the periods the run
+/// takes: a run without samples first, which a run with them repeats to the last bit.
 pub fn trajectory_fits(
     problem: &Problem,
     design: &Design<f64>,
@@ -99,8 +101,18 @@ pub fn trajectory_fits(
     let xi = settings.damping_ratio.cases()[0];
     let sim = Simulator::new(&problem.model, design, settings, xi)?;
     let (stick, slip) = sim.steps_per_half();
-    let cycles = settings.cycles.unwrap_or(settings.max_cycles);
-    let estimate = cycles as f64 * 2.0 * stick.max(slip);
+    let per_period = 2.0 * stick.max(slip);
+    let cycles = match settings.cycles {
+        Some(c) => c,
+        None if settings.max_cycles as f64 * per_period <= MAX_TRAJECTORY_SAMPLES => {
+            settings.max_cycles
+        }
+        None => {
+            let run = crate::simulate::simulate(problem, design, settings, None)?;
+            run.cases.iter().map(|c| c.periods).max().unwrap_or(0)
+        }
+    };
+    let estimate = cycles as f64 * per_period;
     if estimate > MAX_TRAJECTORY_SAMPLES {
         return Err(TrajectoryError::TooLong(estimate));
     }
