@@ -34,10 +34,10 @@ pub(in crate::problem) fn key_at(source: &str, offset: usize) -> String {
     if !(key.table || same_line || key.value.contains(&offset)) {
         key.path.pop();
     }
-    if key.path.is_empty() {
-        crate::problem::error::WHOLE_FILE.to_string()
-    } else {
-        key.path.join(".")
+    // a recovered parse can hold a key of no name (a line that starts with `=`)
+    match key.path.join(".") {
+        name if name.is_empty() => crate::problem::error::WHOLE_FILE.to_string(),
+        name => name,
     }
 }
 
@@ -98,5 +98,16 @@ mod tests {
             key_at("# only a comment\n", 3),
             crate::problem::error::WHOLE_FILE
         );
+    }
+
+    /// The fuzzer's find: a line that starts with `=` parses, with recovery, to a key of no
+    /// name; the error names the whole file instead of an empty key.
+    #[test]
+    fn a_key_of_no_name_names_the_whole_file() {
+        let s = "# a comment\n=\0\0 \"wan\n[bg\"oun";
+        let name = key_at(s, s.find('=').expect("="));
+        assert!(!name.is_empty());
+        let e = crate::problem::Problem::from_toml(s, "fuzz").expect_err("not TOML");
+        assert!(!e.key.is_empty(), "{e}");
     }
 }
