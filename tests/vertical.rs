@@ -1,5 +1,5 @@
 //! The vertical model of the simulation (docs/MODEL.md, "Vertical motion"): the figures an
-//! independent implementation measured (../shared/VERTICAL.md), convergence under the slip
+//! independent implementation measured (docs/VERTICAL.md), convergence under the slip
 //! integrator's tolerance, a design of small `Lambda`, a ballistic flight, the energy left
 //! unbalanced by the leading-order terms, and Rayleigh damping.
 
