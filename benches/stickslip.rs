@@ -148,7 +148,7 @@ fn simulation(c: &mut Criterion) {
 }
 
 /// The simulation model's optimiser, and beside it a 5-step optimising friction sweep and a
-/// 10-point simulated front (the target: a study at most 3 optimizes per 10 points).
+/// 10-point simulated front (the target: a study at most 3 optimizes per 10 points).
 /// About 5, 6 and 11 s an iteration: the group takes about 4 minutes.
 fn simulation_model(c: &mut Criterion) {
     use stickslip::pareto::{ParetoSettings, studied_front};
@@ -182,7 +182,7 @@ fn simulation_model(c: &mut Criterion) {
 }
 
 /// The vertical model against the horizontal one: 3 modes, 200 periods, at each shipped
-/// problem's simulation-model optimum (the target: at most twice the cost).
+/// problem's simulation-model optimum (the target: at most twice the cost).
 fn vertical(c: &mut Criterion) {
     use stickslip::simulate::report::simulate;
     let mut group = c.benchmark_group("vertical");

@@ -44,7 +44,7 @@ struct PiezoRow(&'static str, f64, f64, f64, f64, &'static str);
 
 /// The piezo ceramics. Field limits: the sawtooth is bipolar (-V0 to +V0), so the reverse
 /// field must stay at a third to a half of the coercive field (0.8-1.2 kV/mm for soft PZT,
-/// about twice that for hard PZT) or the ceramic depoles; docs/REFERENCES.md, "Drive field".
+/// about twice that for hard PZT) or the ceramic depoles; docs/src/references.md, "Drive field".
 const PIEZOS: [PiezoRow; 4] = [
     // s11E = 16.4 pm^2/N -> 61.0 GPa; d31 = -171 pm/V; 7750 kg/m^3 (Erturk & Inman).
     // 0.5 V/um: about half of a soft ceramic's ~1 kV/mm coercive field.
@@ -205,7 +205,7 @@ mod tests {
 
     #[test]
     fn wang_thickness_ratios_match_references() {
-        // docs/REFERENCES.md: h_p/h_m = sqrt(E_m/E_p) on PZT-5A is about 1.07 on aluminium,
+        // docs/src/references.md: h_p/h_m = sqrt(E_m/E_p) on PZT-5A is about 1.07 on aluminium,
         // 1.28 on brass, 1.47 on beryllium copper, 1.78 on stainless steel.
         let p = piezo("PZT-5A").expect("PZT-5A");
         for (m, ratio) in [
@@ -216,7 +216,7 @@ mod tests {
         ] {
             let e_m = metal(m).expect("metal").youngs_modulus;
             let r = (e_m / p.youngs_modulus).sqrt();
-            // "about": docs/REFERENCES.md rounds with 70 GPa aluminium; the library takes 69.
+            // "about": docs/src/references.md rounds with 70 GPa aluminium; the library takes 69.
             assert!((r - ratio).abs() < 0.01, "{m}: {r}");
         }
     }

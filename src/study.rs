@@ -38,8 +38,8 @@ impl Optimiser {
 /// a quarter of the full search's (the neighbour's optimum is close; where it screens best
 /// it is not searched there, the refinement moves it), no basin hopping, and a refinement
 /// whose runs start warm and are extrapolated toward their orbits
-/// ([`WalkSettings::warm_refinement`]). the user guide's Benchmarks (docs/GUIDE.md) give what dropping the hops did
-/// to the shipped sweeps.
+/// ([`WalkSettings::warm_refinement`]). The user guide's design decisions
+/// (docs/src/decisions.md) give what dropping the hops did to the shipped sweeps.
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
         starts: (w.starts / 4).max(4),

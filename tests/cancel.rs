@@ -65,7 +65,8 @@ fn raising_the_flag_mid_run_stops_the_simulation_model_within_a_second() {
             Instant::now()
         })
     };
-    // the whole optimum takes about 9 s on 2 cores (docs/GUIDE.md); cancelled it must end soon
+    // the whole optimum takes about 9 s on 2 cores
+    // (benches/results/2026-12-21-2core-simulation-optimize.md); cancelled it must end soon
     // after the flag: a checkpoint each simulated period, each period well under a second
     let run = catch_unwind(AssertUnwindSafe(|| {
         pool.install(|| {

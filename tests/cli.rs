@@ -1,4 +1,4 @@
-//! The real binary (issues 2, 3, 6): every bad input gets exit 2 and a message naming what
+//! The real binary: every bad input gets exit 2 and a message naming what
 //! is wrong, never a panic; shipped problems evaluate and optimise; results do not depend
 //! on the thread count; a closed pipe is not a panic.
 
@@ -464,7 +464,7 @@ fn optimize_json_is_identical_across_thread_counts() {
 
 #[test]
 fn optimize_with_every_variable_fixed_is_an_evaluation() {
-    // regression (issue 3): no free variable used to panic in the SQP's eigen-decomposition
+    // regression: no free variable used to panic in the SQP's eigen-decomposition
     let dir = temp_dir();
     let body = GOOD
         .replace("[\"50 um\", \"300 um\"]", "\"127 um\"")
@@ -570,7 +570,7 @@ fn paper_figures_are_written() {
 
 #[test]
 fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
-    // issue 6: the shipped expected files hold.
+    // the shipped expected files hold.
     let o = run(&["check", "problems", "--quiet", "--model", "formula"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     // A temp copy with the PZT-4 modulus changed from 80 to 82 GPa must fail, naming the
@@ -866,7 +866,7 @@ fn optimize_out_with_umask(umask: &str, out: &Path) {
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
 }
 
-/// Written files respect the umask (issue 11): 0644 under 022, as a plain create gives.
+/// Written files respect the umask: 0644 under 022, as a plain create gives.
 #[cfg(unix)]
 #[test]
 fn written_files_are_0644_under_umask_022() {
@@ -900,7 +900,7 @@ fn written_files_are_0644_under_umask_022() {
     assert_eq!(std::fs::read_dir(dir.path()).expect("dir").count(), 3);
 }
 
-/// ... and 0600 under 077 (issue 11).
+/// ... and 0600 under 077.
 #[cfg(unix)]
 #[test]
 fn written_files_are_0600_under_umask_077() {
@@ -910,7 +910,7 @@ fn written_files_are_0600_under_umask_077() {
     assert_eq!(mode(&json), 0o600, "{:o}", mode(&json));
 }
 
-/// A failed write names the file the user asked for, not a temporary one (issue 11).
+/// A failed write names the file the user asked for, not a temporary one.
 #[test]
 fn a_write_into_a_missing_folder_names_the_users_path() {
     let dir = temp_dir();

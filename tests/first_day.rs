@@ -1,4 +1,4 @@
-//! A newcomer's first day (issue 11): one command's answer taken into the next, a template
+//! A newcomer's first day: one command's answer taken into the next, a template
 //! to start from, the command line accepting what files accept, errors that say what to do.
 
 mod support;
@@ -155,7 +155,7 @@ fn init_writes_a_template_that_evaluates_and_optimises() {
 }
 
 /// An infeasible problem's table shows the violation in enough digits to see it, and no
-/// shadow prices (issue 11): a voltage of at least 50.0001 V on a fixed 100 um piezo
+/// shadow prices: a voltage of at least 50.0001 V on a fixed 100 um piezo
 /// exceeds 0.5 V/um by 2e-6 of the limit.
 #[test]
 fn an_infeasible_table_shows_the_violation_and_no_prices() {
@@ -209,7 +209,7 @@ max_field = "0.5 V/um"
     assert!(j["constraints"][0]["shadow_price"].is_null(), "{j}");
 }
 
-/// The command line accepts what files accept (issue 11): plain SI numbers, parameters and
+/// The command line accepts what files accept: plain SI numbers, parameters and
 /// models in any case, a table's prefix on a parameter; and a thickness rule in any case.
 #[test]
 fn the_command_line_takes_plain_si_numbers() {
@@ -317,7 +317,7 @@ fn sweep_errors_name_the_flag_and_the_way_out() {
     assert!(text(&o).contains("--optimize"), "{}", text(&o));
 }
 
-/// `rank` ranks the file's own pair with the library's, marked (issue 11): an inline
+/// `rank` ranks the file's own pair with the library's, marked: an inline
 /// PMN-PT-like piezo on an Invar-like metal is not in the library, and its row must be the
 /// file's own optimum (the same as `optimize`'s, to 1e-12: the same solver on the same
 /// problem); a shipped problem's own pair equals its library pair and is listed twice.
@@ -415,7 +415,7 @@ fn optimize_and_evaluate_write_csv_and_paper_takes_the_extension() {
     assert!(fig3.starts_with("zeta [1],alpha_f_mu_max [1]\n"), "{fig3}");
 }
 
-/// A file that is not TOML says so, with line and column (issue 11): a JSON file (with a
+/// A file that is not TOML says so, with line and column: a JSON file (with a
 /// hint where its design goes) and the README.
 #[test]
 fn a_file_that_is_not_toml_says_so() {
@@ -438,7 +438,7 @@ fn a_file_that_is_not_toml_says_so() {
 
 /// `check --bless` rewrites only what changed and says so, `--bless NAME` only that problem;
 /// a missing expected file suggests the exact command; `check --json` gives old and new
-/// values as numbers (issue 11).
+/// values as numbers.
 #[test]
 fn check_bless_rewrites_only_what_changed() {
     let dir = temp_dir();
@@ -494,7 +494,7 @@ fn check_bless_rewrites_only_what_changed() {
     assert_eq!(number(change, "/new"), speed);
 }
 
-/// What a command changes it says on stderr (issue 11): a tolerance range below the
+/// What a command changes it says on stderr: a tolerance range below the
 /// fastest design's `mu_max` (1.05 for `pzt5a_brass_quad`, its friction margin 3.5 times
 /// mu 0.3), and whole-number steps of a legs sweep (1 to 8 in 5 steps: 1, 2.75, 4.5, 6.25,
 /// 8 round to 1, 3, 5, 6, 8, half away from zero).
@@ -537,7 +537,7 @@ fn changed_requests_are_named_on_stderr() {
 
 /// Magnitudes no microrobot has are warned about (a bare `leg_length = 10` is 10 m), and
 /// `evaluate` reports the design against `[bounds]`: the shipped PZT-5A design's 60 V lies
-/// above its 40 V bound (issue 11).
+/// above its 40 V bound.
 #[test]
 fn implausible_magnitudes_and_out_of_bounds_designs_are_named() {
     let p = "problems/pzt5a_brass_quad.toml";
@@ -571,7 +571,7 @@ fn implausible_magnitudes_and_out_of_bounds_designs_are_named() {
     assert!(err.contains("warning: design.leg_length = 10 m"), "{err}");
 }
 
-/// A fixed-design sweep flags the constraints each step violates (issue 11): on the
+/// A fixed-design sweep flags the constraints each step violates: on the
 /// shipped 127 um piezo, 80 V is 630 kV/m against the 500 kV/m `max_field`, 40 V is 315;
 /// an optimising sweep of `max_voltage` marks where the active set changes.
 #[test]

@@ -1,5 +1,5 @@
 //! The model against the paper's printed numbers, a design worked by hand, and invariants
-//! on random designs (issue 2).
+//! on random designs.
 
 use proptest::prelude::*;
 use stickslip::materials;
@@ -21,7 +21,7 @@ fn pzt5a_brass(legs: u32, rule: ThicknessRule) -> LegModel {
 
 #[test]
 fn paper_fig3_end_points() {
-    // docs/MODEL.md / the paper's Fig. 3: alpha_F*mu_max = a1/a3 = 0.5 at zeta = 0 and
+    // docs/src/model.md / the paper's Fig. 3: alpha_F*mu_max = a1/a3 = 0.5 at zeta = 0 and
     // a2/a4 = 0.6515 at zeta = 1, to four digits.
     assert!((normalised_mu_max(0.0) - 0.5).abs() < 5e-5);
     assert!(
@@ -101,7 +101,7 @@ fn design_worked_by_hand() {
     for (i, (got, want)) in expect.iter().enumerate() {
         assert!(rel(*got, *want) < 1e-9, "quantity {i}: {got} vs {want}");
     }
-    // psi(T/2) of docs/MODEL.md: the deflection at T/2 is (Q/K)(1 - mu/mu_max).
+    // psi(T/2) of docs/src/model.md: the deflection at T/2 is (Q/K)(1 - mu/mu_max).
     assert!(
         rel(
             p.tip_deflection_half_period,

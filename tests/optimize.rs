@@ -1,4 +1,4 @@
-//! The optimiser (issue 3): feasibility and KKT on every shipped problem, exact gradients,
+//! The optimiser: feasibility and KKT on every shipped problem, exact gradients,
 //! a closed-form optimum, a grid search for globality, the free rule against Wang's, and
 //! shadow prices checked by re-optimising.
 
@@ -275,10 +275,10 @@ fn shadow_prices_predict_the_change_of_speed() {
     }
 }
 
-/// The table's and JSON's price per unit of the key as written (issue 11): lowering
+/// The table's and JSON's price per unit of the key as written: lowering
 /// `friction_margin` of `pzt5a_brass_quad` from 3.5 gains `shadow_price_per_key_unit` per
 /// unit of margin, i.e. `mu` times the price per unit of `mu_max`. Checked by re-optimising
-/// at 3.499 (a step small enough for the first-order prediction: 1%) and at the issue's
+/// at 3.499 (a step small enough for the first-order prediction: 1%) and at
 /// 3.4 (curvature over a 0.1 step: 5%).
 #[test]
 fn the_friction_margin_price_is_per_unit_of_the_margin() {

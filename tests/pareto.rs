@@ -1,4 +1,4 @@
-//! Pareto fronts (issue 4): monotone, feasible, each point the optimum of its own
+//! Pareto fronts: monotone, feasible, each point the optimum of its own
 //! epsilon-constrained problem, and not beaten by a grid.
 
 mod common;

@@ -1,6 +1,6 @@
-//! The time-domain simulation (issue 5): the paper's single-mode solution, energy and
-//! momentum balances, convergence in modes and in step size, and the figures the issue
-//! measured with an independent implementation.
+//! The time-domain simulation: the paper's single-mode solution, energy and momentum
+//! balances, convergence in modes and in step size, and the figures an independent
+//! implementation measured.
 
 mod common;
 use common::{biped, quad};
@@ -11,8 +11,9 @@ use stickslip::simulate::report::simulate;
 use stickslip::simulate::{Damping, Phase, SimulationSettings, Simulator, State};
 
 /// PZT-5A (61 GPa, -171 pm/V, 7750 kg/m^3) on brass (100 GPa, 8500 kg/m^3), Wang rule,
-/// h_p 127 um, L 10 mm, b 2 mm, one leg, 1 g body, 100 V, mu 0.2: the issue's design.
-const ISSUE: &str = r#"
+/// h_p 127 um, L 10 mm, b 2 mm, one leg, 1 g body, 100 V, mu 0.2: design A
+/// (docs/src/vertical-derivation.md), the hand-worked design of tests/model.rs.
+const DESIGN_A: &str = r#"
 [materials]
 piezo = { youngs_modulus = "61 GPa", density = "7750 kg/m^3", d31 = "-171 pm/V", max_field = "1 V/um" }
 metal = { youngs_modulus = "100 GPa", density = "8500 kg/m^3" }
@@ -29,8 +30,8 @@ voltage = "100 V"
 frequency = "1 kHz"
 "#;
 
-fn issue_problem(ratio: f64) -> (Problem, Design<f64>) {
-    let p = Problem::from_toml(ISSUE, "issue").expect("valid");
+fn design_a(ratio: f64) -> (Problem, Design<f64>) {
+    let p = Problem::from_toml(DESIGN_A, "design A").expect("valid");
     let mut d = p.design.expect("design");
     d.frequency = ratio * p.model.evaluate(&d, 0.2).natural_frequency;
     (p, d)
@@ -50,7 +51,7 @@ fn settings(modes: usize, xi: f64, mu_s: f64, mu_k: f64) -> SimulationSettings {
 #[test]
 fn one_mode_is_the_papers_model() {
     // N = 1: D_1 = m(a1(1 - zeta) + a2 zeta), M_11 = M of eq. 28, K_1 = K of eq. 29.
-    let (p, d) = issue_problem(2.0);
+    let (p, d) = design_a(2.0);
     let perf = p.model.evaluate(&d, 0.2);
     let c = constants();
     let sim = Simulator::new(&p.model, &d, &settings(1, 0.0, 0.2, 0.2), 0.0).expect("sim");
@@ -72,9 +73,9 @@ fn one_mode_is_the_papers_model() {
 fn first_half_period_from_the_papers_initial_state() {
     // eqs. 31-34: psi = -(Q/(K T)) t + b sin(w t) with b = mu m g/(D w^2 sin(w T/2)) makes the
     // friction mu m g sin(w t)/sin(w T/2), reaching mu m g exactly at T/2, where
-    // psi(T/2) = mu g M/(K c1) - Q/(2K) (docs/MODEL.md).
+    // psi(T/2) = mu g M/(K c1) - Q/(2K) (docs/src/model.md).
     let mu = 0.2;
-    let (p, d) = issue_problem(2.5);
+    let (p, d) = design_a(2.5);
     let perf = p.model.evaluate(&d, mu);
     let mut sim =
         Simulator::new(&p.model, &d, &settings(1, 0.0, mu * (1.0 + 1e-9), mu), 0.0).expect("sim");
@@ -116,7 +117,7 @@ fn first_half_period_from_the_papers_initial_state() {
 #[test]
 fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
     // Tip pinned (infinite static friction), no damping: E(t) - E(0) = Int f(t)' psi_dot dt.
-    let (p, d) = issue_problem(2.0);
+    let (p, d) = design_a(2.0);
     let mut sim =
         Simulator::new(&p.model, &d, &settings(3, 0.0, f64::INFINITY, 0.2), 0.0).expect("sim");
     let period = 1.0 / d.frequency;
@@ -150,7 +151,7 @@ fn pinned_undamped_leg_gains_exactly_the_piezo_work() {
 
 #[test]
 fn momentum_changes_only_by_the_friction_impulse() {
-    let (p, d) = issue_problem(2.0);
+    let (p, d) = design_a(2.0);
     let mut sim = Simulator::new(&p.model, &d, &settings(3, 0.01, 0.2, 0.15), 0.01).expect("sim");
     let period = 1.0 / d.frequency;
     let mut states: Vec<State> = vec![sim.rest()];
@@ -225,10 +226,10 @@ fn speed_converges_in_modes_and_step_size() {
 }
 
 #[test]
-fn modes_matter_as_the_issue_measured() {
-    // The issue's independent measurement at f = 2 f0, damping 0.01: one mode gives a step
+fn modes_matter_as_measured_independently() {
+    // The independent measurement at f = 2 f0, damping 0.01: one mode gives a step
     // about 7% above the formula, three modes about 20% above.
-    let (p, d) = issue_problem(2.0);
+    let (p, d) = design_a(2.0);
     let ratio = |modes| {
         let r = simulate(&p, &d, &settings(modes, 0.01, 0.2, 0.2), None).expect("simulate");
         r.simulated.step_length / r.analytic.step_length
@@ -240,7 +241,7 @@ fn modes_matter_as_the_issue_measured() {
 
 #[test]
 fn friction_never_exceeds_the_static_limit() {
-    let (p, d) = issue_problem(3.0);
+    let (p, d) = design_a(3.0);
     let mut samples = Vec::new();
     let r = simulate(&p, &d, &settings(3, 0.01, 0.25, 0.2), Some(&mut samples)).expect("simulate");
     let weight = p.model.evaluate(&d, 0.2).total_mass * GRAVITY;
@@ -266,7 +267,7 @@ mod random_designs {
             hp in 50e-6f64..400e-6, l in 3e-3f64..20e-3, b in 0.5e-3f64..4e-3, body in 0.1e-3f64..50e-3,
             v in 10.0f64..200.0, ratio in 1.0f64..8.0, mu in 0.05f64..1.5, modes in 1usize..5, xi in 0.0f64..0.1,
         ) {
-            let p = Problem::from_toml(ISSUE, "issue").expect("valid");
+            let p = Problem::from_toml(DESIGN_A, "design A").expect("valid");
             let mut d = p.design.expect("design");
             d.piezo_thickness = hp;
             d.leg_length = l;
@@ -324,7 +325,7 @@ fn coarse_event_sampling_misses_no_excursion() {
 fn a_warm_start_on_the_settled_orbit_is_settled_at_once() {
     use stickslip::simulate::steady::{MAX_ORBIT, WINDOW};
     use stickslip::simulate::{Warmup, simulate_from};
-    let (p, d) = issue_problem(4.0);
+    let (p, d) = design_a(4.0);
     let s = SimulationSettings {
         cycles: None,
         ..settings(3, 0.01, 0.2, 0.2)
@@ -373,7 +374,7 @@ fn an_extrapolated_run_reaches_the_orbit_sooner() {
     use stickslip::simulate::simulate_from;
     let extrapolated = extrapolated_from_rest();
     for (ratio, modes) in [(5.0, 1), (5.0, 3), (6.0, 1), (6.0, 3)] {
-        let (p, d) = issue_problem(ratio);
+        let (p, d) = design_a(ratio);
         let s = SimulationSettings {
             cycles: None,
             ..settings(modes, 0.01, 0.2, 0.2)
@@ -407,7 +408,7 @@ fn an_extrapolated_run_reaches_the_orbit_sooner() {
 fn only_runs_until_settled_are_extrapolated() {
     use stickslip::simulate::simulate_from;
     let extrapolated = extrapolated_from_rest();
-    let (p, d) = issue_problem(6.0);
+    let (p, d) = design_a(6.0);
     let until = SimulationSettings {
         cycles: None,
         ..settings(2, 0.01, 0.2, 0.2)

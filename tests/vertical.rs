@@ -1,5 +1,5 @@
-//! The vertical model of the simulation (docs/MODEL.md, "Vertical motion"): the figures an
-//! independent implementation measured (docs/VERTICAL.md), convergence under the slip
+//! The vertical model of the simulation (docs/src/model.md, "Vertical motion"): the figures an
+//! independent implementation measured (docs/src/vertical-derivation.md), convergence under the slip
 //! integrator's tolerance, a design of small `Lambda`, a ballistic flight, the energy left
 //! unbalanced by the leading-order terms, and Rayleigh damping.
 
@@ -12,7 +12,7 @@ use stickslip::simulate::{
     Damping, Flight, Phase, SimulationSettings, Simulator, State, VerticalState, vertical,
 };
 
-/// VERTICAL.md's design A: PZT-5A on brass, Wang rule, h_p 127 um, L 10 mm, b 2 mm, one leg,
+/// vertical-derivation.md's design A: PZT-5A on brass, Wang rule, h_p 127 um, L 10 mm, b 2 mm, one leg,
 /// 1 g body, 100 V, mu 0.2 (f0 = 106.86 Hz).
 const DESIGN_A: &str = include_str!("fixtures/design_a.toml");
 
@@ -41,7 +41,7 @@ fn run(p: &Problem, d: &Design<f64>, s: &SimulationSettings) -> SimulationReport
 
 #[test]
 fn lambda_and_kernels_are_vertical_md_s() {
-    // VERTICAL.md: G11 = 4.6478, E11 = 3.0769; three modes G22 = 32.417, G33 = 77.299,
+    // vertical-derivation.md: G11 = 4.6478, E11 = 3.0769; three modes G22 = 32.417, G33 = 77.299,
     // G12 = -7.380 (|Phi_n(1)| = 2); Lambda = 0.94 for A.
     let (g, e) = vertical::foreshortening_kernels(3);
     assert!((g[(0, 0)] - 4.6478).abs() < 1e-4, "{}", g[(0, 0)]);
@@ -53,7 +53,7 @@ fn lambda_and_kernels_are_vertical_md_s() {
     assert!((lambda - 0.94).abs() < 0.005, "{lambda}");
 }
 
-/// VERTICAL.md's table (leading-order model, 200 periods from rest, steps in um given to
+/// vertical-derivation.md's table (leading-order model, 200 periods from rest, steps in um given to
 /// 0.01 um; the motion is periodic in each of these rows, the means over 20 or 24
 /// periods the same): step, least N/(m g), lift-offs
 /// and flight fraction per period (two decimals).
@@ -98,7 +98,7 @@ fn agrees_with_the_independent_implementation() {
 }
 
 /// Halving the slip integrator's tolerance moves the settled step by less than 1e-8 (the
-/// issue's criterion), with lift-offs (xi = 0.01) and without (xi = 0.05, one mode).
+/// criterion of convergence), with lift-offs (xi = 0.01) and without (xi = 0.05, one mode).
 #[test]
 fn converges_under_tolerance_halving() {
     for (modes, ratio, xi) in [(1, 2.0, 0.01), (1, 5.0, 0.05), (3, 4.0, 0.05)] {
@@ -117,7 +117,7 @@ fn converges_under_tolerance_halving() {
 }
 
 /// With `Lambda` below 0.05 (design A at 20 V: Lambda scales with V0^2, 0.94 * 0.04 =
-/// 0.038) and damping 0.05 the vertical terms move the step by less than 0.5% (VERTICAL.md
+/// 0.038) and damping 0.05 the vertical terms move the step by less than 0.5% (vertical-derivation.md
 /// measured +0.1 to +0.2% at 25 V).
 #[test]
 fn small_lambda_changes_little() {
@@ -147,7 +147,7 @@ fn vertical_off_is_horizontal() {
     let off = run(&p, &d, &settings(1, 0.01, false)).simulated;
     assert!(!off.vertical.simulated && off.vertical.min_normal_force_ratio.is_none());
     assert!((off.vertical.lambda - vertical::lambda(&p.model, &d)).abs() == 0.0);
-    // VERTICAL.md's horizontal step at f/f0 = 2, xi = 0.01, one mode: 74.93 um.
+    // vertical-derivation.md's horizontal step at f/f0 = 2, xi = 0.01, one mode: 74.93 um.
     assert!(
         (off.step_length * 1e6 - 74.93).abs() <= 0.006,
         "{}",
@@ -212,7 +212,7 @@ fn flight_time_follows_the_ballistic_equation() {
     assert!((landed - lo).abs() < 1e-9 * lo, "{landed} vs {lo}");
 }
 
-/// The energy of the terms of VERTICAL.md's Lagrangian that the leading-order model drops,
+/// The energy of the terms of vertical-derivation.md's Lagrangian that the leading-order model drops,
 /// in contact, one mode: `-(g/(2L)) H psi^2 + Hv (psi psi')^2/(2 L^2)`, `Hv = m_b G11^2 +
 /// m_leg J`; and `G11`.
 fn dropped_energy(
@@ -224,7 +224,7 @@ fn dropped_energy(
     let perf = p.model.evaluate(d, 0.2);
     let mode = CantileverMode::new(1);
     let g11 = integrate(|x| mode.slope(x).powi(2));
-    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (VERTICAL.md: 11.596)
+    // J = Int_0^1 G11(X)^2 dX with G11(X) = Int_X^1 Phi'^2 (vertical-derivation.md: 11.596)
     let j = integrate(|x| {
         let tail = (1.0 - x) * integrate(|t| mode.slope(x + (1.0 - x) * t).powi(2));
         tail * tail
@@ -241,10 +241,10 @@ fn dropped_energy(
 
 /// The tip pinned (infinite static friction), no damping, one mode, 10 periods: the
 /// leading-order model keeps the horizontal equations, whose energy balances the piezo
-/// work to 1e-9 (tests/simulate.rs), so the full Lagrangian's energy (VERTICAL.md: plus
+/// work to 1e-9 (tests/simulate.rs), so the full Lagrangian's energy (vertical-derivation.md: plus
 /// `-(g/(2L)) psi' H psi` and `Hv (psi psi')^2 / (2 L^2)`, `Hv = m_b G11^2 + m_leg J`) is
 /// left unbalanced by exactly the change of those terms: of the order of
-/// `gamma = m g G11/(K L)` (2.6e-3 for A) times the work, a few 1e-4 (VERTICAL.md measured
+/// `gamma = m g G11/(K L)` (2.6e-3 for A) times the work, a few 1e-4 (vertical-derivation.md measured
 /// 2.9e-4), not 0.
 #[test]
 fn pinned_energy_leaves_the_documented_residual() {
@@ -325,7 +325,7 @@ fn rayleigh_keys_are_read_and_checked() {
 /// The modal convention per phase: one mode, `C = 2 xi sqrt(K M)` damps the stuck leg at
 /// `xi` and the free-tip leg (slip, flight), of mass `M_s = M - D^2/m`, at
 /// `C/(2 sqrt(K M_s)) = xi sqrt(M/M_s)`, about `2 xi/sqrt(zeta)`: 0.11 for A at 0.01
-/// (VERTICAL.md).
+/// (vertical-derivation.md).
 #[test]
 fn modal_damping_per_phase() {
     let (p, d) = design_a(3.0);
@@ -379,7 +379,7 @@ fn sliding_run(voltage: f64) -> SlidingRun {
     let (vertical_energy, g11) = dropped_energy(&sim, &p, &d);
     let h = sim.vertical_dynamics().expect("vertical").h[(0, 0)];
     let (l, k) = (d.leg_length, perf.modal_stiffness);
-    // T_h + V_h of MODEL.md: m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2
+    // T_h + V_h of docs/src/model.md: m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2
     let horizontal_energy = |sim: &Simulator, st: &State| {
         let dy = &sim.dynamics;
         sim.leg_energy(st) + 0.5 * dy.mass * st.p_dot * st.p_dot
@@ -422,20 +422,20 @@ fn sliding_run(voltage: f64) -> SlidingRun {
     }
 }
 
-/// The frictionless floor (mu = 0), no damping: the tip slides throughout (VERTICAL.md's
+/// The frictionless floor (mu = 0), no damping: the tip slides throughout (vertical-derivation.md's
 /// energy check (b), "frictionless sliding tip").
 ///
 /// * The leading-order model keeps the horizontal equations, and without friction neither
 ///   a lift-off nor a touchdown exerts a horizontal impulse: the horizontal energy
 ///   `E_h = m p'^2/2 - p' D psi' + M psi'^2/2 + K psi^2/2` gains exactly the piezo work
 ///   `Int Q(t) psi' dt` (8-point Gauss on 800 panels a period of the run's own solution,
-///   as tests/simulate.rs for the pinned leg: 1e-9), at VERTICAL.md's 100 V, where the tip
+///   as tests/simulate.rs for the pinned leg: 1e-9), at vertical-derivation.md's 100 V, where the tip
 ///   lifts off (mu = 0 removes the friction that keeps `Lambda (1 - mu/mu_max)` below
 ///   1/2). A friction leaking into the frictionless slip, a touchdown that stopped the tip
 ///   (tried: 0.93 of the work), or slip and flight equations not the free leg's would break it.
 /// * The full Lagrangian's energy adds `E_v = -(g/(2L)) H psi^2 + Hv (psi psi')^2/(2 L^2)`
 ///   in contact, which the leading-order model drops: its change is the residual, of order
-///   `gamma = m g G11/(K L)` (VERTICAL.md: "the O(gamma) terms it drops"). At 20 V
+///   `gamma = m g G11/(K L)` (vertical-derivation.md: "the O(gamma) terms it drops"). At 20 V
 ///   (`Lambda` 0.038) the tip stays on the floor for the 10 periods. The weight term's
 ///   change is `g H/(K L)` of the elastic energy (`gamma H/(m G11)`, 0.99 gamma); the
 ///   inertial term's peaks where `psi psi'` does, not at the leg's turning points

@@ -354,7 +354,7 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
     assert_eq!(own.status, Status::Optimal);
     // The front's point is a lighter search than `optimize` (one compass search, no basin
     // hopping), so nothing forces the two onto one local optimum: on the biped they are
-    // (docs/GUIDE.md records its fronts equal to their own optimize to 1e-6), and 1e-3, the
+    // (docs/src/limits.md records its fronts equal to their own optimize to 1e-6), and 1e-3, the
     // polls' gain tolerance, is the least gap that says the front's search stopped short.
     let (front_speed, own_speed) = (row.answer.speed(), own.simulation.simulated.speed);
     assert!(

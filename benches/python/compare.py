@@ -1,4 +1,4 @@
-"""The same problem by general-purpose optimisers, for README's speed table (issue 10).
+"""The same problem by general-purpose optimisers (benches/results/2026-12-15-python-compare.md).
 
     python benches/python/compare.py PROBLEM.toml
 

@@ -169,7 +169,7 @@ def _options(given: Dict[str, Any]) -> Dict[str, Any]:
 
 class Problem:
     """A checked problem: the TOML file's materials, robot, floor, bounds, constraints,
-    design and simulation settings (see docs/GUIDE.md, "Problem files", for the format)."""
+    design and simulation settings (see docs/src/problem-files.md for the format)."""
 
     def __init__(self, native: "_native.Problem") -> None:
         self._native = native

@@ -330,7 +330,7 @@ pub struct SimArgs {
     /// A fixed number of periods (default: until settled, at most --max-cycles).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_CYCLES as u64))]
     pub cycles: Option<u64>,
-    /// The most periods of a run until settled (default 2000).
+    /// The most periods of a run until settled (default 8000).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_CYCLES as u64))]
     pub max_cycles: Option<u64>,
     /// Relative spread of the last steps below which the motion counts as settled.

@@ -1,5 +1,5 @@
 //! Clamped-free cantilever modes: the roots of `cos(b)cosh(b) = -1` and the shape integrals
-//! the model needs (docs/MODEL.md, "One mode"; the paper's eq. 43 constants).
+//! the model needs (docs/src/model.md, "One mode"; the paper's eq. 43 constants).
 
 use std::sync::OnceLock;
 
@@ -160,7 +160,7 @@ mod tests {
 
     #[test]
     fn first_mode_matches_model_md() {
-        // docs/MODEL.md: beta_1 = 1.8751040687, s = 0.7340955138, Phi(1) = 2,
+        // docs/src/model.md: beta_1 = 1.8751040687, s = 0.7340955138, Phi(1) = 2,
         // Int Phi^2 = 1, Phi'(1) = 2.7530109693, beta_1^4 = 12.3623633683.
         let m = CantileverMode::new(1);
         assert!((m.beta - 1.875_104_068_7).abs() < 1e-10);
@@ -173,7 +173,7 @@ mod tests {
 
     #[test]
     fn eq43_constants_match_their_closed_forms() {
-        // a2 = 2 - 2s/k, a4 = 5 - 8s/k (docs/MODEL.md), from the closed-form integral
+        // a2 = 2 - 2s/k, a4 = 5 - 8s/k (docs/src/model.md), from the closed-form integral
         // Int_0^1 Phi = 2s/k, against the quadrature.
         let m = CantileverMode::new(1);
         let c = constants();

@@ -4,7 +4,7 @@
 //! # Reference
 //! A. Kamali Eigoli, G. Vossoughi, "Dynamic Modeling of Stick-Slip Motion in a Legged,
 //! Piezoelectric Driven Microrobot", Int. J. Adv. Robotic Systems 7(3), 2010, pp. 201-208.
-//! Equation numbers are the paper's; `docs/MODEL.md` gives the reading used here.
+//! Equation numbers are the paper's; `docs/src/model.md` gives the reading used here.
 
 use num_dual::DualNum;
 use serde::Serialize;
@@ -36,7 +36,7 @@ pub struct Performance<T> {
     pub metal_thickness: T,
     /// Neutral axis, measured from the interface into the piezo layer, m (0 under Wang).
     pub neutral_axis: T,
-    /// `(rhoA)_eq` of all legs together, kg/m (eq. 11 as corrected in docs/MODEL.md).
+    /// `(rhoA)_eq` of all legs together, kg/m (eq. 11 as corrected in docs/src/model.md).
     pub mass_per_length: T,
     /// `(EI)_eq` of all legs together, N m^2 (eq. 17; general neutral axis for `free`).
     pub bending_stiffness: T,

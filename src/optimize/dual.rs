@@ -21,9 +21,9 @@ use nalgebra::{DMatrix, DVector};
 /// outside their span (`z'n_p`) is below this fraction of its own (`n_p' G^-1 n_p`), a
 /// relative size below 1e-5. A violated row that is dependent, with no multiplier to trade,
 /// proves the rows inconsistent; in a barely independent case the primal step would be huge
-/// and leave the step limits. Of 2000 random QPs (`the_dual_method_rarely_falls_back`), 65
-/// were declared inconsistent with a remainder between rounding and this bound, and
-/// Clarabel finds each of them infeasible too.
+/// and leave the step limits. On the random QPs of `the_dual_method_rarely_falls_back`, the
+/// rows declared inconsistent with a remainder between rounding and this bound are
+/// infeasible for Clarabel as well (measured once; the test checks only how rarely it falls back).
 const DEPENDENT: f64 = 1e-10;
 
 /// Relative violation above which a row counts as violated.

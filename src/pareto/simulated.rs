@@ -46,7 +46,8 @@ pub struct SimulatedPoint {
 /// point's objectives share their runs from rest ([`SharedRuns`]). The first point
 /// restores every spread start onto its target; the others keep only the spread's designs
 /// that meet their target as they are (the same designs at every point, simulated once for
-/// the whole front): the user guide's Benchmarks (docs/GUIDE.md) give what restoring them again cost and found.
+/// the whole front): the user guide's design decisions (docs/src/decisions.md) give what
+/// restoring them onto every target cost and found.
 /// Returns the non-dominated points and the number dropped.
 pub fn simulated_front(
     problem: &Problem,

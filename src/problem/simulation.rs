@@ -151,7 +151,7 @@ pub struct SimulationSettings {
     /// sampled for sign changes (the solution itself is exact at any step).
     pub samples_per_cycle: f64,
     /// Whether the tip's vertical motion is simulated: the normal force `N(t)` of the
-    /// leg's foreshortening, lift-off, flight and touchdown (docs/MODEL.md, "Vertical motion").
+    /// leg's foreshortening, lift-off, flight and touchdown (docs/src/model.md, "Vertical motion").
     pub vertical: bool,
     /// The damping convention.
     pub damping_model: DampingModel,

@@ -1,4 +1,4 @@
-//! The tip's contact with the floor in the vertical model (docs/MODEL.md, "Vertical
+//! The tip's contact with the floor in the vertical model (docs/src/model.md, "Vertical
 //! motion"): the states of contact and flight, the normal force and friction of a state,
 //! and what happens at each event: a tip at rest sticks or slips, a pulled tip lifts off,
 //! a landing tip takes the inelastic impact and its Coulomb impulse.

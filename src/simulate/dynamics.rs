@@ -1,4 +1,4 @@
-//! The leg as `N` clamped-free modes and the tip coordinate (docs/MODEL.md, "Beyond one mode"),
+//! The leg as `N` clamped-free modes and the tip coordinate (docs/src/model.md, "Beyond one mode"),
 //! and the exact solution of each stick or slip phase: between events the equations are
 //! linear with piecewise-linear forcing, so the augmented state
 //! `w = (psi, psi_dot, p, p_dot, 1, tau)` obeys `w' = A w` and `w(t + h) = exp(A h) w(t)`.

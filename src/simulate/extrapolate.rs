@@ -33,8 +33,8 @@ pub const MAX_UNDONE: f64 = 0.125;
 
 /// The most a kept jump's first period may move the state, as a fraction of what the last
 /// period before the jump moved it: no more than that period did. A jump onto the orbit of
-/// a nearly linear map cuts it by orders of magnitude; asking for half instead cost the
-/// biped's 10-point front 4% more time for the same points.
+/// a nearly linear map cuts it by orders of magnitude (a stricter test is in the user
+/// guide's design decisions, docs/src/decisions.md).
 pub const KEEP: f64 = 1.0;
 
 /// The smallest scale of a component, as a fraction of the largest in its block.

@@ -1,4 +1,4 @@
-//! The normal force of one contact phase as a quadratic form on the state (docs/MODEL.md,
+//! The normal force of one contact phase as a quadratic form on the state (docs/src/model.md,
 //! "Vertical motion"). In contact (V1) `N = m g - (psi_dot' H psi_dot + psi' H a0)/L`
 //! with the accelerations `a0 = R x + r0 + r1 tau` linear in `x = (psi, psi_dot)` and the
 //! drive's time `tau`, so `q = psi_dot' H psi_dot + psi' H a0 = x' Q x + (b0 + tau b1)' x`

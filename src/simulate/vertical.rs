@@ -1,4 +1,4 @@
-//! The vertical motion of the tip, to leading order (docs/MODEL.md, "Vertical motion"): an
+//! The vertical motion of the tip, to leading order (docs/src/model.md, "Vertical motion"): an
 //! inextensible leg shortens by `delta = psi' G psi / (2L)` as it bends, so in contact the
 //! floor pushes with `N = m g - (psi_dot' H psi_dot + psi' H psi_ddot)/L` (V1) instead of
 //! `m g`, `H = m_b G + m_leg E`. The horizontal equations stay those of [`LegDynamics`].

@@ -1,4 +1,4 @@
-//! The event-driven run of the vertical model (docs/MODEL.md, "Vertical motion"): stick and
+//! The event-driven run of the vertical model (docs/src/model.md, "Vertical motion"): stick and
 //! flight are linear and advanced exactly ([`PhaseSolution`]); slip, whose friction
 //! `mu_k N(t)` depends on the state, by collocation steps (`slip.rs`). Each step ends at
 //! the first failure of its phase's conditions (`conditions.rs`), where the contact's
