@@ -3,20 +3,40 @@
 //! Designs the piezoelectric unimorph legs of stick-slip microrobots with the model of
 //! Kamali Eigoli and Vossoughi (2010).
 //!
-//! By task:
-//! - **Evaluate a design**: read a [`problem::Problem`], then [`evaluate::Evaluation::new`];
-//!   the model itself is [`model::LegModel::evaluate`], generic in its number type so that
-//!   dual numbers differentiate it exactly.
-//! - **Constraints** of a design: [`constraints`].
-//! - **The paper's figures**: [`paper`].
-//! - **Reports** (tables, JSON, plots, atomic files): [`report`].
-//! - **Optimise**: [`optimize::optimize`] returns the design, its status and its KKT
-//!   [`optimize::Certificate`] with shadow prices.
-//! - **Pareto fronts, ranking and sweeps**: [`pareto`], [`rank`], [`sweep`].
-//! - **Simulate** in the time domain: [`simulate`]; the simulation's verdict on a formula
-//!   answer: [`verdict`]; the fastest leg that walks in simulation: [`walk::optimize`].
-//! - **Regression checks** of optimal designs: [`check`].
-//! - **Units** of problem files: [`units`]; **materials**: [`materials`].
+//! The user guide (getting started, problem files, the commands, the models and when to
+//! trust which, the damping to give, the methods and the limits) is an mdBook in the
+//! repository's `docs/` folder: read it at
+//! <https://github.com/stickslip/stickslip/tree/main/docs/src>, or build it with
+//! `mdbook build docs` and open `docs/book/index.html`. This page is the library's API.
+//!
+//! By task, every public module:
+//! - **Read a problem** file or text: [`problem::Problem::from_file`],
+//!   [`problem::Problem::from_toml`]; the ranges of every setting in [`problem::limits`],
+//!   errors with key, line and column in [`problem::ProblemError`]. **Units** of problem
+//!   files: [`units`]; the **material library** with sources: [`materials`].
+//! - **Evaluate a design**: [`evaluate::Evaluation::new`]; the model itself is
+//!   [`model::LegModel::evaluate`], generic in its number type so that dual numbers
+//!   differentiate it exactly, over the design variables of [`model::Design`] and the
+//!   cantilever modes of [`model::modes`]. Its **constraints** (values, slacks, which are
+//!   imposed): [`constraints`].
+//! - **Optimise the formula's speed**: [`optimize::optimize`] returns the design, its status
+//!   and its KKT [`optimize::Certificate`] with shadow prices.
+//! - **Simulate** in the time domain: [`simulate::simulate`] from rest, or
+//!   [`simulate::frequency_scan`]; the steady gait and its Floquet multipliers in
+//!   [`simulate::gait`] and [`simulate::damping_path`]; the vertical model in
+//!   [`simulate::vertical`].
+//! - **The simulation's verdict** on a formula answer: [`verdict::validate`].
+//! - **Optimise the simulated speed**, the fastest leg that walks: [`walk::optimize`].
+//! - **Studies**: one optimiser in either model, [`study::Optimiser`], and the continuation
+//!   of a study's points, [`study::continue_along`]; the formula model's continuation over
+//!   branches, [`continuation`]; **Pareto fronts** [`pareto::pareto`] (and
+//!   [`pareto::simulated_front`]); **sweeps** [`sweep::sweep`]; **rankings** of material
+//!   pairs [`rank::rank`].
+//! - **Reports** (tables, JSON, CSV columns, plots, atomic files): [`report`]; the rules the
+//!   command line and the Python module share (simulation overrides, trajectory limits,
+//!   stamped JSON): [`front_end`].
+//! - **Regression checks** of optimal designs against expected files: [`check::check`].
+//! - **The paper's figures** (Fig. 3 and Fig. 4): [`paper`].
 //! - **Stopping a long run** from another thread (Ctrl-C in a notebook): [`cancel`].
 //!
 //! ```
