@@ -33,19 +33,12 @@ impl Optimiser {
 }
 
 /// The simulation model's settings for a point of a study that continues from its
-/// neighbour: a quarter of the spread starts (at least 4), screened as ever, and one local
-/// search from the best of them, the ladder and the neighbour's optimum, with a first step
-/// a quarter of the full search's (the neighbour's optimum is close; where it screens best
-/// it is not searched there, the refinement moves it), no basin hopping, and a refinement
-/// whose runs start warm and are extrapolated toward their orbits
-/// ([`WalkSettings::warm_refinement`]). The user guide's design decisions
-/// (docs/src/decisions.md) give what dropping the hops did to the shipped sweeps.
+/// neighbour: the full search of `optimize` (every start, every local search, the basin
+/// hopping), with the neighbour's optimum as one more candidate, so that no point of a study
+/// falls below its own `optimize` for the start the neighbour adds; the refinement's runs
+/// start warm where the search is not rated by gaits ([`WalkSettings::warm_refinement`]).
 pub fn continuation(w: &WalkSettings) -> WalkSettings {
     WalkSettings {
-        starts: (w.starts / 4).max(4),
-        local_searches: 1,
-        initial_step: w.initial_step / 4.0,
-        hops: 0,
         warm_refinement: true,
         ..*w
     }

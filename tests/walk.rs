@@ -384,17 +384,23 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
         .expect("the file's design walks");
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
     assert_eq!(o.solver.local_searches, 0);
-    assert_eq!(o.solver.best_origin, "design near 0");
+    // the design near, or a basin hop from it
+    assert!(
+        o.solver.best_origin.starts_with("design near 0"),
+        "{}",
+        o.solver.best_origin
+    );
 }
 
 /// The screening judges a design near (a study's neighbouring optimum) that the search's
-/// settings reject by its run with the problem's own settings: on the hexapod, a spread
-/// design whose motion takes longer than the search's 64 periods to settle is rejected by
-/// those settings (minus infinity) and walks with the file's own. As a spread start it keeps
-/// the search's verdict; as a design near it gets the run from rest's speed.
+/// settings reject by its run with the problem's own settings: on the hexapod at the
+/// tolerance target 30, a restored spread design whose motion takes longer than the search's
+/// 64 periods to settle is rejected by those settings (minus infinity) and walks with the
+/// file's own. As a spread start it keeps the search's verdict; as a design near it gets the
+/// run from rest's speed.
 #[test]
 fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
-    let p = hexapod();
+    let p = common::with_min_mu_max(&hexapod(), 30.0);
     let bounds = p.bounds.as_ref().expect("bounds");
     let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
     let exact = Objective::new(&p, bounds, p.simulation);
@@ -411,9 +417,9 @@ fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
 /// A simulated sweep's backward pass leaves no step slower than its right neighbour's
 /// design as the simulation model rates it under the step's own problem (the objective:
 /// minus infinity where a design slips or does not settle). On the quad from friction 0.3 to
-/// 0.35 the forward pass gives 48.80 mm/s at 0.3, and the design found at 0.35 walks there at
-/// 56.82: without the backward pass this fails. `progress` is called as often as
-/// `sweep::progress_steps` says: once a step, once for each backward step.
+/// 0.35 the step at 0.3 gives 57.40 mm/s, and the design found at 0.35 walks there at 56.71.
+/// `progress` is called as often as `sweep::progress_steps` says: once a step, once for each
+/// backward step.
 #[test]
 fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
     use std::sync::atomic::{AtomicUsize, Ordering};
@@ -474,11 +480,12 @@ fn the_secant_prediction_moves_each_variable_geometrically() {
 
 /// Without restoring, the spread keeps only its designs that meet the constraints as they
 /// are: the same points under the same names as the full spread's, which a front's later
-/// points share with its first. At the hexapod's tolerance target 15 (its front begins at
-/// 14.8) one of the 32 meets the target as it is, and 31 are restored onto it.
+/// points share with its first: the full spread's first designs, the rest of it restored.
+/// At the hexapod's tolerance target 30 (twice its front's first point's) fewer than 32 of
+/// the hypercubes' 2048 points meet it as they are.
 #[test]
 fn a_spread_without_restoring_is_the_full_spreads_designs_that_need_none() {
-    let p = common::with_min_mu_max(&hexapod(), 15.0);
+    let p = common::with_min_mu_max(&hexapod(), 30.0);
     let bounds = p.bounds.as_ref().expect("bounds");
     let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
     let full = starts::spread(&search, 32, 0, true);
@@ -489,6 +496,7 @@ fn a_spread_without_restoring_is_the_full_spreads_designs_that_need_none() {
         "{}",
         kept.len()
     );
+    assert_eq!(&full[..kept.len()], &kept[..]);
     for s in &kept {
         assert!(full.contains(s), "{} is not in the full spread", s.origin);
         assert!(search.feasible(&s.point));

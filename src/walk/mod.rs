@@ -5,10 +5,11 @@
 //!    settling tolerance and fewer periods than a report); in a study, a neighbouring
 //!    optimum that those settings reject is judged by its run with the problem's own
 //!    ([`starts::screen`]).
-//! 2. **Local searches**: a compass search ([`search`]) from the best few distinct starts, in
-//!    parallel, deterministic for any thread count. A study's neighbouring optimum among
-//!    them is not searched here: it is a local optimum of a problem close by, and the
-//!    refinement below moves it.
+//! 2. **Local searches**: compass searches ([`search`]) from the best few distinct starts,
+//!    raced by successive halving (the better half of them polls on at each rung, one is
+//!    left to finish), in parallel, deterministic for any thread count, each down to a step
+//!    of 0.04. A study's neighbouring optimum is not searched here: it is a local optimum of
+//!    a problem close by, and the refinement below moves it.
 //! 3. **Confirmation**: the candidates re-simulated with the problem's own settings, the best
 //!    kept, refined by a compass search with those settings (in a study, each run started
 //!    from the state the best candidate's run ends in and extrapolated toward its orbit,
@@ -22,6 +23,7 @@
 mod certify;
 pub mod objective;
 mod optimum;
+mod race;
 pub mod search;
 mod settings;
 pub mod starts;
@@ -32,7 +34,6 @@ pub use settings::{HOP_RADIUS, WalkSettings, search_settings};
 
 use std::time::Instant;
 
-use argmin::core::{Executor, State};
 use nalgebra::DVector;
 use rayon::prelude::*;
 
@@ -40,7 +41,7 @@ use crate::model::Design;
 use crate::problem::{Bounds, Problem};
 use crate::simulate::{SimulationSettings, State as SimState};
 use objective::{Objective, SharedRuns};
-use search::CompassSearch;
+
 use starts::Start;
 
 /// The start indices of the best `count` distinct finite values (ties to the lower index).
@@ -61,6 +62,10 @@ fn best_distinct(starts: &[Start], values: &[f64], count: usize) -> Vec<usize> {
     picked
 }
 
+/// The smallest step of the local searches from the starts: the refinement of the best
+/// candidate, with the problem's own settings, takes its steps on from twice the poll step.
+const LOCAL_MIN_STEP: f64 = 0.04;
+
 /// A point and the states of its rating ([`Objective::rate`]).
 type Rated = (DVector<f64>, Vec<SimState>);
 
@@ -72,24 +77,9 @@ fn local_search(
     w: &WalkSettings,
     (first, last): (f64, f64),
 ) -> Rated {
-    let solver = CompassSearch {
-        step: first,
-        min_step: last,
-        max_step: 1.0,
-        gain_tolerance: w.gain_tolerance * 0.1,
-        centre: near.to_vec(),
-    };
-    let run = Executor::new(objective, solver)
-        .configure(|s| s.param(x0.clone()).max_iters(w.max_iterations))
-        .timer(false)
-        .run();
-    match run {
-        Ok(r) => match r.state().get_param() {
-            Some(x) => (x.clone(), r.solver.centre),
-            None => (x0.clone(), near.to_vec()),
-        },
-        Err(_) => (x0.clone(), near.to_vec()),
-    }
+    let leg = race::Leg::new(x0, near, w, (first, last));
+    let leg = leg.advance(objective, w.max_iterations);
+    (leg.x, leg.solver.centre)
 }
 
 /// Basin hopping from the best candidate `x`: [`WalkSettings::hops`] designs around it,
@@ -206,28 +196,26 @@ pub fn search_near<'a>(
     }
     let near_range = ladder_starts..ladder_starts + near_count;
     let values = starts::screen(&search, &exact, &all, near_range.clone(), progress);
-    let picks = best_distinct(&all, &values, w.local_searches);
-    // A neighbour's optimum is a local optimum of a problem close to this one: the
-    // refinement with the problem's own settings below takes it the rest of the way.
-    let is_near = |i: usize| near_range.contains(&i);
-    let found: Vec<Rated> = picks
-        .par_iter()
-        .map(|&i| match is_near(i) {
-            true => (all[i].point.clone(), Vec::new()),
-            false => local_search(
-                &search,
-                (&all[i].point, &[]),
-                w,
-                (w.initial_step, w.poll_step),
-            ),
+    // a design near is a candidate as it is, and takes no local search's place
+    let spread_values: Vec<f64> = (0..all.len())
+        .map(|i| match near_range.contains(&i) {
+            true => f64::NEG_INFINITY,
+            false => values[i],
         })
         .collect();
+    let picks = best_distinct(&all, &spread_values, w.local_searches);
+    let legs: Vec<race::Leg> = picks
+        .iter()
+        .map(|&i| race::Leg::new(&all[i].point, &[], w, (w.initial_step, LOCAL_MIN_STEP)))
+        .collect();
+    let ends = race::race(&search, legs, w.max_iterations);
     // confirm with the problem's own settings: the searches' ends, the best ladder start and
-    // every neighbouring optimum (so that a study never falls below its neighbour's design)
-    let mut candidates: Vec<(Rated, String)> = found
+    // every neighbouring optimum (a local optimum of a problem close to this one, which the
+    // refinement takes the rest of the way: a study never falls below its neighbour's design)
+    let mut candidates: Vec<(Rated, String)> = ends
         .into_iter()
         .zip(&picks)
-        .map(|(x, &i)| (x, all[i].origin.clone()))
+        .map(|(leg, &i)| ((leg.x, leg.solver.centre), all[i].origin.clone()))
         .collect();
     if let Some(i) =
         (0..ladder_starts).max_by(|&a, &b| values[a].total_cmp(&values[b]).then(b.cmp(&a)))
@@ -258,7 +246,7 @@ pub fn search_near<'a>(
         fx,
         starts: all.len(),
         ladder_starts,
-        local_searches: picks.iter().filter(|&&i| !is_near(i)).count(),
+        local_searches: picks.len(),
         origin,
         warm_simulations,
         warm_periods,

@@ -142,6 +142,9 @@ pub struct CompassSearch {
     /// The states of the current point's rating, which its polls are rated from (given for
     /// the start; empty: the start is rated from rest).
     pub centre: Vec<Motion>,
+    /// Polls made so far (every other one along a rotated basis): a search resumed where it
+    /// stopped polls as the whole search would have.
+    pub polls: u64,
 }
 
 /// The objective argmin holds for the solver.
@@ -182,7 +185,8 @@ impl<'o, 'a> Solver<&'o Objective<'a>, SearchState> for CompassSearch {
             .ok_or_else(|| Error::msg("the search lost its point"))?;
         let fx = -state.get_cost();
         // every other poll along a seeded rotation of the coordinate directions
-        let k = state.get_iter();
+        let k = self.polls;
+        self.polls += 1;
         let basis = if k.is_multiple_of(2) {
             DMatrix::identity(x.len(), x.len())
         } else {

@@ -83,35 +83,47 @@ pub fn near(objective: &Objective, designs: &[Design<f64>]) -> Vec<Start> {
         .collect()
 }
 
-/// Up to `count` feasible points spread over the box: Latin hypercubes (seeded), each point
-/// restored onto the feasible set where it misses it, in order. Without `restore`, only
-/// those of them that needed no restoring (the same designs, under the same names).
+/// Hypercubes drawn for the spread before any point is restored: the feasible set can be a
+/// small corner of the box, and points restored onto it crowd onto a few of its vertices.
+const SPREAD_ROUNDS: u64 = 64;
+
+/// Up to `count` feasible points spread over the box, in order: the feasible points of
+/// seeded Latin hypercubes (up to [`SPREAD_ROUNDS`] of them); where these are fewer than
+/// `count` and `restore` is on, the first hypercube's infeasible points restored onto the
+/// feasible set make up the rest. Without `restore`, a subset of the same designs under the
+/// same names: those that needed no restoring.
 pub fn spread(objective: &Objective, count: usize, seed: u64, restore: bool) -> Vec<Start> {
-    let mut out = Vec::new();
-    // the full spread's points, counted (and named) whether kept or not
-    let mut taken = 0;
-    // each round a fresh hypercube; a small feasible set needs several
-    for round in 0..4u64 {
-        let cube =
-            multistart::latin_hypercube(&objective.nlp, count.max(1), seed.wrapping_add(round));
-        for x in cube {
-            let (x, restored) = if objective.feasible(&x) {
-                (Some(x), false)
-            } else {
-                (objective.restore(&x), true)
-            };
-            if let Some(x) = x.filter(|_| taken < count) {
-                if restore || !restored {
-                    out.push(Start {
-                        point: x,
-                        origin: format!("spread start {taken}"),
-                    });
-                }
-                taken += 1;
+    let cube = |round: u64| {
+        multistart::latin_hypercube(&objective.nlp, count.max(1), seed.wrapping_add(round))
+    };
+    let mut out: Vec<Start> = Vec::new();
+    let name = |k: usize| format!("spread start {k}");
+    for round in 0..SPREAD_ROUNDS {
+        for x in cube(round).into_iter().filter(|x| objective.feasible(x)) {
+            if out.len() < count {
+                out.push(Start {
+                    point: x,
+                    origin: name(out.len()),
+                });
             }
         }
-        if taken >= count {
-            break;
+        if out.len() >= count {
+            return out;
+        }
+    }
+    if restore {
+        let restored: Vec<DVector<f64>> = cube(0)
+            .into_iter()
+            .filter(|x| !objective.feasible(x))
+            .filter_map(|x| objective.restore(&x))
+            .collect();
+        for x in restored {
+            if out.len() < count {
+                out.push(Start {
+                    point: x,
+                    origin: name(out.len()),
+                });
+            }
         }
     }
     out
