@@ -15,6 +15,8 @@
 //! - **Pareto fronts, ranking and sweeps**: [`pareto`], [`rank`], [`sweep`].
 //! - **Simulate** in the time domain: [`simulate`]; the simulation's verdict on a formula
 //!   answer: [`verdict`]; the fastest leg that walks in simulation: [`walk::optimize`].
+//! - **How far an answer holds**: its fragility and the spread of a batch of legs built
+//!   to tolerances: [`robust`].
 //! - **Regression checks** of optimal designs: [`check`].
 //! - **Units** of problem files: [`units`]; **materials**: [`materials`].
 //! - **Stopping a long run** from another thread (Ctrl-C in a notebook): [`cancel`].
@@ -75,6 +77,7 @@ pub mod pareto;
 pub mod problem;
 pub mod rank;
 pub mod report;
+pub mod robust;
 pub mod simulate;
 pub mod study;
 pub mod sweep;

@@ -11,7 +11,7 @@ use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self};
 use stickslip::verdict::Validation;
-use stickslip::{verdict, walk};
+use stickslip::{robust, verdict, walk};
 
 use super::args::OptimizeArgs;
 use super::common::*;
@@ -163,9 +163,26 @@ fn simulated(
     if let Some(w) = report::walk::validation_warning(&o.validation, "the simulated optimum") {
         eprintln!("{w}");
     }
+    let mut text = report::walk::walk_table(&o, title);
+    let mut json = report::walk::walk_json(&o);
+    let design = o.evaluation.design.to_design();
+    let speed = o.simulation.simulated.speed;
+    let s = with_threads(run.threads, || {
+        robust::sensitivity(problem, &design, settings, speed)
+    })?
+    .map_err(|e| {
+        Failure::input(anyhow::anyhow!(
+            "simulation of the optimum's variations: {e}"
+        ))
+    })?;
+    if let Some(w) = report::sensitivity::sensitivity_warning(&s, "the simulated optimum") {
+        eprintln!("{w}");
+    }
+    text.push_str(&report::sensitivity::sensitivity_table(&s));
+    json["sensitivity"] = report::sensitivity::sensitivity_json(&s);
     Ok(Answered {
-        text: report::walk::walk_table(&o, title),
-        json: report::walk::walk_json(&o),
+        text,
+        json,
         code: exit_code(o.status),
         status: o.status.name(),
         design: Some(o.evaluation),
