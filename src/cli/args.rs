@@ -109,6 +109,12 @@ pub struct EvaluateArgs {
     /// header).
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Samples of the problem's [tolerances] (default: its `samples`, else 64).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=stickslip::robust::tolerances::MAX_SAMPLES as u64))]
+    pub samples: Option<u64>,
+    /// Worker threads for the [tolerances] samples (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
     #[command(flatten)]
     pub sim: SimArgs,
     /// Taken only to say that `evaluate` has no `--model` (it reports both models).
@@ -137,6 +143,9 @@ pub struct OptimizeArgs {
     pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
+    /// Samples of the problem's [tolerances] (default: its `samples`, else 64).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=stickslip::robust::tolerances::MAX_SAMPLES as u64))]
+    pub samples: Option<u64>,
     #[command(flatten)]
     pub sim: SimArgs,
 }

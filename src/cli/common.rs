@@ -6,7 +6,9 @@ use anyhow::Context;
 
 use stickslip::front_end::{self, SimulationOverrides};
 use stickslip::optimize::OptimizeSettings;
-use stickslip::problem::{Damping, Problem, SettingsError, SimulationSettings, SpeedModel};
+use stickslip::problem::{
+    Damping, Problem, SettingsError, SimulationSettings, SpeedModel, Tolerances,
+};
 use stickslip::report::columns::{Column, csv_bytes};
 use stickslip::report::{self};
 use stickslip::units::{Dimension, parse_value};
@@ -243,4 +245,33 @@ pub fn chosen_design(
         );
     }
     Ok(d)
+}
+
+/// The problem's `[tolerances]` with `--samples` applied; `--samples` without them is an
+/// error.
+pub fn tolerances(problem: &Problem, samples: Option<u64>) -> Result<Option<Tolerances>, Failure> {
+    match (&problem.tolerances, samples) {
+        (None, Some(n)) => Err(Failure::input(anyhow::anyhow!(
+            "--samples {n}: the problem file has no [tolerances] table to sample"
+        ))),
+        (t, n) => Ok(t.clone().map(|mut t| {
+            t.samples = n.map_or(t.samples, |n| n as usize);
+            t
+        })),
+    }
+}
+
+/// The robustness of `design` over `tol` in the pool of `threads`, its error naming the
+/// problem file.
+pub fn robustness_of(
+    path: &Path,
+    problem: &Problem,
+    design: &stickslip::model::Design<f64>,
+    settings: &SimulationSettings,
+    (tol, threads): (&Tolerances, Option<u64>),
+) -> Result<stickslip::robust::Robustness, Failure> {
+    with_threads(threads, || {
+        stickslip::robust::robustness(problem, design, settings, tol)
+    })?
+    .map_err(in_file(path))
 }

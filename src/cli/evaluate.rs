@@ -59,6 +59,11 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
             walks = false;
         }
         validation = Some(v);
+        if let Some(tol) = tolerances(&problem, a.samples)? {
+            let r = robustness_of(path, &problem, design, &settings, (&tol, a.threads))?;
+            json["robustness"] = report::robustness::robustness_json(&r);
+            text.push_str(&report::robustness::robustness_table(&r));
+        }
     }
     let strict_fail = a.strict && (!e.feasible() || !walks);
     if let Some(csv) = a.csv.as_deref() {

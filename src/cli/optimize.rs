@@ -6,7 +6,7 @@ use anyhow::Context;
 
 use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
-use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
+use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self};
@@ -46,7 +46,10 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
     let title = format!("{} ({})", problem.name, path.display());
     let chosen = speed_model(&problem, model, SpeedModel::Simulation);
     let mut a = match chosen {
-        SpeedModel::Simulation => simulated(path, &problem, &settings, run, &title)?,
+        SpeedModel::Simulation => {
+            let tol = tolerances(&problem, args.samples)?;
+            simulated(path, &problem, (&settings, tol.as_ref()), run, &title)?
+        }
         SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
     };
     a.json = stamped(&problem, path, a.json);
@@ -130,7 +133,7 @@ fn hand_off(
 fn simulated(
     path: &Path,
     problem: &Problem,
-    settings: &SimulationSettings,
+    (settings, tol): (&SimulationSettings, Option<&Tolerances>),
     run: &RunArgs,
     title: &str,
 ) -> Result<Answered, Failure> {
@@ -165,7 +168,35 @@ fn simulated(
     }
     let mut text = report::walk::walk_table(&o, title);
     let mut json = report::walk::walk_json(&o);
+    let (key, value, block) = how_far_it_holds(path, problem, (settings, tol), run, &o)?;
+    text.push_str(&block);
+    json[key] = value;
+    Ok(Answered {
+        text,
+        json,
+        code: exit_code(o.status),
+        status: o.status.name(),
+        design: Some(o.evaluation),
+        validation: Some(o.validation),
+    })
+}
+
+/// How far the simulated optimum `o` holds: its robustness over `tol` where the problem
+/// has `[tolerances]`, else its fragility (warned about on stderr); the JSON key, its value
+/// and the table's block.
+fn how_far_it_holds(
+    path: &Path,
+    problem: &Problem,
+    (settings, tol): (&SimulationSettings, Option<&Tolerances>),
+    run: &RunArgs,
+    o: &walk::WalkOptimum,
+) -> Result<(&'static str, serde_json::Value, String), Failure> {
     let design = o.evaluation.design.to_design();
+    if let Some(tol) = tol {
+        let r = robustness_of(path, problem, &design, settings, (tol, run.threads))?;
+        let block = report::robustness::robustness_table(&r);
+        return Ok(("robustness", report::robustness::robustness_json(&r), block));
+    }
     let speed = o.simulation.simulated.speed;
     let s = with_threads(run.threads, || {
         robust::sensitivity(problem, &design, settings, speed)
@@ -178,16 +209,12 @@ fn simulated(
     if let Some(w) = report::sensitivity::sensitivity_warning(&s, "the simulated optimum") {
         eprintln!("{w}");
     }
-    text.push_str(&report::sensitivity::sensitivity_table(&s));
-    json["sensitivity"] = report::sensitivity::sensitivity_json(&s);
-    Ok(Answered {
-        text,
-        json,
-        code: exit_code(o.status),
-        status: o.status.name(),
-        design: Some(o.evaluation),
-        validation: Some(o.validation),
-    })
+    let block = report::sensitivity::sensitivity_table(&s);
+    Ok((
+        "sensitivity",
+        report::sensitivity::sensitivity_json(&s),
+        block,
+    ))
 }
 
 /// The formula model's optimum with the simulation's verdict on it.

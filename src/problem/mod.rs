@@ -16,6 +16,8 @@ pub use limits::SettingsError;
 use raw::RawProblem;
 pub use simulation::{Damping, DampingModel, SimulationSettings};
 
+pub use crate::robust::tolerances::Tolerances;
+
 use crate::model::{Design, LegModel, Variable};
 
 /// The closed interval a design variable may take; `low == high` fixes it.
@@ -105,6 +107,8 @@ pub struct Problem {
     pub simulation: SimulationSettings,
     /// `[optimize] model`, when the file chooses one.
     pub speed_model: Option<SpeedModel>,
+    /// `[tolerances]`, when the file has them.
+    pub tolerances: Option<Tolerances>,
 }
 
 /// Which speed an optimisation maximises.

@@ -19,6 +19,7 @@ pub struct RawProblem {
     pub design: Option<Spanned<RawVariables>>,
     pub simulation: Option<Spanned<RawSimulation>>,
     pub optimize: Option<Spanned<RawOptimize>>,
+    pub tolerances: Option<Spanned<RawTolerances>>,
 }
 
 /// `[materials]`: each a library name or an inline table.
@@ -127,4 +128,38 @@ pub struct RawSimulation {
 #[serde(deny_unknown_fields)]
 pub struct RawOptimize {
     pub model: Option<Item>,
+}
+
+/// `[tolerances]`: a half-width for any design variable, the floor's friction, the damping
+/// ratio's range, and the sample.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTolerances {
+    pub piezo_thickness: Option<Item>,
+    pub metal_thickness: Option<Item>,
+    pub leg_length: Option<Item>,
+    pub leg_width: Option<Item>,
+    pub voltage: Option<Item>,
+    pub frequency: Option<Item>,
+    pub body_mass: Option<Item>,
+    pub friction: Option<Item>,
+    pub damping_ratio: Option<Item>,
+    pub min_speed: Option<Item>,
+    pub samples: Option<Item>,
+    pub seed: Option<Item>,
+}
+
+impl RawTolerances {
+    /// The design variables' entries in the order of `Variable::ALL`.
+    pub fn variables(&self) -> [&Option<Item>; 7] {
+        [
+            &self.piezo_thickness,
+            &self.metal_thickness,
+            &self.leg_length,
+            &self.leg_width,
+            &self.voltage,
+            &self.frequency,
+            &self.body_mass,
+        ]
+    }
 }

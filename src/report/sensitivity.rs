@@ -1,4 +1,4 @@
-//! The fragility of a simulated answer in words ([`crate::robust::sensitivity`]).
+//! The fragility of a simulated answer in words ([`crate::robust::sensitivity()`]).
 
 use serde_json::Value;
 

@@ -1,13 +1,14 @@
 //! Reading the raw TOML items into a checked [`Problem`]: units, ranges, defaults, and errors
 //! that name the key, the value and its line and column. Single values are read in
 //! `scalars`, the layers in `materials`, `[constraints]`, `[bounds]` and `[design]` in
-//! `sections`, `[simulation]` and `[optimize]` in `simulation`; this file assembles them.
+//! `sections`, `[simulation]` and `[optimize]` in `simulation`, `[tolerances]` in `tolerances`; this file assembles them.
 
 mod key_path;
 mod materials;
 mod scalars;
 mod sections;
 mod simulation;
+mod tolerances;
 
 pub(super) use key_path::key_at;
 
@@ -69,7 +70,7 @@ impl Reader<'_> {
             Some(d) => Some(self.design(d, thickness_rule, body_mass, bounds.as_ref())?),
             None => None,
         };
-        Ok(Problem {
+        let mut problem = Problem {
             name,
             model: LegModel {
                 piezo,
@@ -84,7 +85,10 @@ impl Reader<'_> {
             design,
             simulation,
             speed_model,
-        })
+            tolerances: None,
+        };
+        problem.tolerances = self.tolerances(raw.tolerances.as_ref(), &problem)?;
+        Ok(problem)
     }
 
     /// `[materials]`: the piezo, then the metal.
