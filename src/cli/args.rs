@@ -143,6 +143,11 @@ pub struct OptimizeArgs {
     pub csv: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
+    /// What the simulation model maximises: the nominal speed, or over [tolerances] the
+    /// tenth-percentile speed or the yield (default: the file's `[optimize] objective`,
+    /// else nominal).
+    #[arg(long, value_enum, ignore_case = true)]
+    pub objective: Option<ObjectiveName>,
     /// Samples of the problem's [tolerances] (default: its `samples`, else 64).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=stickslip::robust::tolerances::MAX_SAMPLES as u64))]
     pub samples: Option<u64>,
@@ -369,6 +374,28 @@ pub struct Outputs {
     /// The plot's size in pixels, WIDTHxHEIGHT (default 900x560 a panel).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
+}
+
+/// An objective's name on the command line.
+#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ObjectiveName {
+    /// The nominal design's simulated speed.
+    Nominal,
+    /// The tenth-percentile speed over [tolerances].
+    P10,
+    /// The share of [tolerances]' samples walking at min_speed or faster.
+    Yield,
+}
+
+impl From<ObjectiveName> for stickslip::robust::Goal {
+    fn from(o: ObjectiveName) -> Self {
+        use stickslip::robust::Goal;
+        match o {
+            ObjectiveName::Nominal => Goal::Nominal,
+            ObjectiveName::P10 => Goal::P10,
+            ObjectiveName::Yield => Goal::Yield,
+        }
+    }
 }
 
 /// A model's name on the command line.

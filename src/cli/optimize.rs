@@ -10,6 +10,7 @@ use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self};
+use stickslip::robust::Goal;
 use stickslip::verdict::Validation;
 use stickslip::{robust, verdict, walk};
 
@@ -48,9 +49,16 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
     let mut a = match chosen {
         SpeedModel::Simulation => {
             let tol = tolerances(&problem, args.samples)?;
-            simulated(path, &problem, (&settings, tol.as_ref()), run, &title)?
+            match (goal(&problem, args, chosen)?, tol.as_ref()) {
+                (Goal::Nominal, tol) => simulated(path, &problem, (&settings, tol), run, &title)?,
+                (g, Some(tol)) => robust_answer(path, &problem, (&settings, tol, g), run, &title)?,
+                (g, None) => return Err(no_tolerances(g)),
+            }
         }
-        SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
+        SpeedModel::Formula => {
+            goal(&problem, args, chosen)?;
+            formula(path, &problem, &settings, run, model, &title)?
+        }
     };
     a.json = stamped(&problem, path, a.json);
     if let Some(out) = args.out.as_deref() {
@@ -69,6 +77,87 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
         a.text
     });
     Ok(a.code)
+}
+
+/// The objective: the flag's, else the file's, else nominal; a robust one only in the
+/// simulation model.
+fn goal(problem: &Problem, args: &OptimizeArgs, model: SpeedModel) -> Result<Goal, Failure> {
+    let g = args
+        .objective
+        .map(Goal::from)
+        .or(problem.objective)
+        .unwrap_or_default();
+    if g != Goal::Nominal && model == SpeedModel::Formula {
+        return Err(Failure::input(anyhow::anyhow!(
+            "objective \"{}\" is the simulation model's: leave out --model formula",
+            g.name()
+        )));
+    }
+    Ok(g)
+}
+
+/// A robust objective asked for a problem without `[tolerances]`.
+fn no_tolerances(g: Goal) -> Failure {
+    Failure::input(anyhow::anyhow!(
+        "--objective {}: a spread over [tolerances], which the problem file has not",
+        g.name()
+    ))
+}
+
+/// The optimum of a robust goal: its table, JSON and exit code.
+fn robust_answer(
+    path: &Path,
+    problem: &Problem,
+    (settings, tol, g): (&SimulationSettings, &Tolerances, Goal),
+    run: &RunArgs,
+    title: &str,
+) -> Result<Answered, Failure> {
+    let w = walk_settings(run)?;
+    let bar = progress_bar(
+        (w.starts + walk::starts::LADDER.len() + 1) as u64,
+        run.quiet,
+        1,
+    );
+    let tick = || bar.inc(1);
+    let result = with_threads(run.threads, || {
+        robust::optimize_robust(problem, settings, (&w, tol, g), &tick)
+    })?;
+    bar.finish_and_clear();
+    let o = match result {
+        Ok(o) => o,
+        Err(robust::RobustOptimizeError::Walk(walk::WalkError::Settings(e))) => {
+            return Err(flag_error(e));
+        }
+        Err(robust::RobustOptimizeError::Walk(e @ walk::WalkError::Infeasible(_))) => {
+            eprintln!("stickslip: {}: {e}", path.display());
+            return Ok(infeasible(e.to_string()));
+        }
+        Err(e) => return Err(in_file(path)(e)),
+    };
+    if let Some(w) = report::walk::validation_warning(&o.optimum.validation, "the robust optimum") {
+        eprintln!("{w}");
+    }
+    Ok(Answered {
+        text: report::robust_optimum::robust_table(&o, title),
+        json: report::robust_optimum::robust_json(&o),
+        code: exit_code(o.optimum.status),
+        status: o.optimum.status.name(),
+        design: Some(o.optimum.evaluation),
+        validation: Some(o.optimum.validation),
+    })
+}
+
+/// The answer of a problem with no feasible design.
+fn infeasible(reason: String) -> Answered {
+    let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": reason});
+    Answered {
+        text: format!("status: infeasible\n{reason}\n"),
+        json,
+        code: EXIT_INFEASIBLE,
+        status: "infeasible",
+        design: None,
+        validation: None,
+    }
 }
 
 /// `optimize --csv`: the model, the status, the design with its figures and constraints,

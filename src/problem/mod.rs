@@ -16,6 +16,7 @@ pub use limits::SettingsError;
 use raw::RawProblem;
 pub use simulation::{Damping, DampingModel, SimulationSettings};
 
+pub use crate::robust::goal::Goal;
 pub use crate::robust::tolerances::Tolerances;
 
 use crate::model::{Design, LegModel, Variable};
@@ -109,6 +110,9 @@ pub struct Problem {
     pub speed_model: Option<SpeedModel>,
     /// `[tolerances]`, when the file has them.
     pub tolerances: Option<Tolerances>,
+    /// `[optimize] objective`, when the file chooses one (a robust one needs
+    /// `[tolerances]`).
+    pub objective: Option<Goal>,
 }
 
 /// Which speed an optimisation maximises.

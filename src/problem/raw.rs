@@ -128,6 +128,7 @@ pub struct RawSimulation {
 #[serde(deny_unknown_fields)]
 pub struct RawOptimize {
     pub model: Option<Item>,
+    pub objective: Option<Item>,
 }
 
 /// `[tolerances]`: a half-width for any design variable, the floor's friction, the damping

@@ -11,6 +11,7 @@ mod numbers;
 pub mod optimum;
 pub mod plot;
 pub mod rank;
+pub mod robust_optimum;
 pub mod robustness;
 pub mod sensitivity;
 pub mod simulation;

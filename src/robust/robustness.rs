@@ -82,7 +82,7 @@ pub fn percentile(sorted: &[f64], k: usize) -> f64 {
 
 /// The hard limits of `problem` the design breaks: every constraint the simulation model
 /// applies but the roughness rules.
-fn broken(problem: &Problem, design: &Design<f64>) -> Vec<String> {
+pub(crate) fn broken(problem: &Problem, design: &Design<f64>) -> Vec<String> {
     let perf = problem.model.evaluate(design, problem.friction);
     constraints::evaluate(problem, design, &perf)
         .into_iter()

@@ -86,8 +86,10 @@ impl Reader<'_> {
             simulation,
             speed_model,
             tolerances: None,
+            objective: None,
         };
         problem.tolerances = self.tolerances(raw.tolerances.as_ref(), &problem)?;
+        problem.objective = self.objective(raw.optimize.as_ref(), problem.tolerances.is_some())?;
         Ok(problem)
     }
 

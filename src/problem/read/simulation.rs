@@ -6,7 +6,7 @@ use toml::{Spanned, Value};
 use super::Reader;
 use crate::problem::raw::{Item, RawOptimize, RawSimulation};
 use crate::problem::{
-    Damping, DampingModel, ProblemError, SettingsError, SimulationSettings, SpeedModel,
+    Damping, DampingModel, Goal, ProblemError, SettingsError, SimulationSettings, SpeedModel,
 };
 use crate::units::Dimension;
 
@@ -172,5 +172,30 @@ impl Reader<'_> {
                 format!("expected \"simulation\" or \"formula\", got \"{name}\""),
             )
         })
+    }
+
+    /// `[optimize] objective`: a robust goal needs `[tolerances]`.
+    pub(super) fn objective(
+        &self,
+        raw: Option<&Spanned<RawOptimize>>,
+        has_tolerances: bool,
+    ) -> Result<Option<Goal>, ProblemError> {
+        let Some(item) = raw.and_then(|r| r.get_ref().objective.as_ref()) else {
+            return Ok(None);
+        };
+        let key = "optimize.objective";
+        let name = self.string(item, key)?;
+        let goal = Goal::from_name(name).ok_or_else(|| {
+            self.err(
+                item,
+                key,
+                format!("expected \"nominal\", \"p10\" or \"yield\", got \"{name}\""),
+            )
+        })?;
+        if goal != Goal::Nominal && !has_tolerances {
+            let message = format!("\"{name}\" is a spread over [tolerances]: add the table");
+            return Err(self.err(item, key, message));
+        }
+        Ok(Some(goal))
     }
 }
