@@ -307,3 +307,39 @@ fn samples_without_tolerances_is_bad_input() {
         "{err}"
     );
 }
+
+#[test]
+fn a_robust_objective_needs_tolerances_and_a_known_name() {
+    let text = common::shipped_text("pzt5a_brass_quad");
+    let line = text.lines().count() + 3;
+    let e = Problem::from_toml(&format!("{text}\n[optimize]\nobjective = \"p10\"\n"), "t")
+        .expect_err("no [tolerances]");
+    assert_eq!(e.key, "optimize.objective");
+    assert!(e.message.contains("[tolerances]"), "{}", e.message);
+    assert_eq!(e.location.map(|l| l.line), Some(line));
+    let e = Problem::from_toml(&format!("{text}\n[optimize]\nobjective = \"p50\"\n"), "t")
+        .expect_err("no such objective");
+    assert!(e.message.contains("\"p50\""), "{}", e.message);
+    let (tolerant, _) = with_tolerances("leg_width = \"2%\"");
+    let p = Problem::from_toml(
+        &format!("{tolerant}\n[optimize]\nobjective = \"yield\"\n"),
+        "t",
+    )
+    .expect("a robust objective with [tolerances]");
+    assert_eq!(p.objective, Some(stickslip::robust::Goal::Yield));
+    let out = Command::new(env!("CARGO_BIN_EXE_stickslip"))
+        .args([
+            "optimize",
+            "problems/pzt5a_brass_quad.toml",
+            "--objective",
+            "p10",
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--objective p10") && err.contains("[tolerances]"),
+        "{err}"
+    );
+}

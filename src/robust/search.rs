@@ -144,7 +144,7 @@ fn poll_points(o: &Objective, x: &DVector<f64>, step: f64) -> Vec<DVector<f64>> 
 }
 
 /// A compass search on `r` from `x0`, polling opportunistically: the first poll point (in
-/// the order of [`poll_points`]) that gains replaces the centre, and the next poll tries
+/// the order of `poll_points`) that gains replaces the centre, and the next poll tries
 /// the same move first; the step halves when none gains, from `first` down to `last`, at
 /// most `max_polls` polls.
 pub fn compass(
