@@ -37,6 +37,8 @@
 //!   stamped JSON): [`front_end`].
 //! - **Regression checks** of optimal designs against expected files: [`check::check`].
 //! - **The paper's figures** (Fig. 3 and Fig. 4): [`paper`].
+//! - **How far an answer holds**: its fragility (damping and modes varied) and the spread
+//!   of a batch of legs built to tolerances, and the robust objectives: [`robust`].
 //! - **Stopping a long run** from another thread (Ctrl-C in a notebook): [`cancel`].
 //!
 //! ```
@@ -95,6 +97,7 @@ pub mod pareto;
 pub mod problem;
 pub mod rank;
 pub mod report;
+pub mod robust;
 pub mod simulate;
 pub mod study;
 pub mod sweep;

@@ -6,12 +6,13 @@ use anyhow::Context;
 
 use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
-use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
+use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::{self};
+use stickslip::robust::Goal;
 use stickslip::verdict::Validation;
-use stickslip::{verdict, walk};
+use stickslip::{robust, verdict, walk};
 
 use super::args::OptimizeArgs;
 use super::common::*;
@@ -46,8 +47,18 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
     let title = format!("{} ({})", problem.name, path.display());
     let chosen = speed_model(&problem, model, SpeedModel::Simulation);
     let mut a = match chosen {
-        SpeedModel::Simulation => simulated(path, &problem, &settings, run, &title)?,
-        SpeedModel::Formula => formula(path, &problem, &settings, run, model, &title)?,
+        SpeedModel::Simulation => {
+            let tol = tolerances(&problem, args.samples)?;
+            match (goal(&problem, args, chosen)?, tol.as_ref()) {
+                (Goal::Nominal, tol) => simulated(path, &problem, (&settings, tol), run, &title)?,
+                (g, Some(tol)) => robust_answer(path, &problem, (&settings, tol, g), run, &title)?,
+                (g, None) => return Err(no_tolerances(g)),
+            }
+        }
+        SpeedModel::Formula => {
+            goal(&problem, args, chosen)?;
+            formula(path, &problem, &settings, run, model, &title)?
+        }
     };
     a.json = stamped(&problem, path, a.json);
     if let Some(out) = args.out.as_deref() {
@@ -66,6 +77,87 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
         a.text
     });
     Ok(a.code)
+}
+
+/// The objective: the flag's, else the file's, else nominal; a robust one only in the
+/// simulation model.
+fn goal(problem: &Problem, args: &OptimizeArgs, model: SpeedModel) -> Result<Goal, Failure> {
+    let g = args
+        .objective
+        .map(Goal::from)
+        .or(problem.objective)
+        .unwrap_or_default();
+    if g != Goal::Nominal && model == SpeedModel::Formula {
+        return Err(Failure::input(anyhow::anyhow!(
+            "objective \"{}\" is the simulation model's: leave out --model formula",
+            g.name()
+        )));
+    }
+    Ok(g)
+}
+
+/// A robust objective asked for a problem without `[tolerances]`.
+fn no_tolerances(g: Goal) -> Failure {
+    Failure::input(anyhow::anyhow!(
+        "--objective {}: a spread over [tolerances], which the problem file has not",
+        g.name()
+    ))
+}
+
+/// The optimum of a robust goal: its table, JSON and exit code.
+fn robust_answer(
+    path: &Path,
+    problem: &Problem,
+    (settings, tol, g): (&SimulationSettings, &Tolerances, Goal),
+    run: &RunArgs,
+    title: &str,
+) -> Result<Answered, Failure> {
+    let w = walk_settings(run)?;
+    let bar = progress_bar(
+        (w.starts + walk::starts::LADDER.len() + 1) as u64,
+        run.quiet,
+        1,
+    );
+    let tick = || bar.inc(1);
+    let result = with_threads(run.threads, || {
+        robust::optimize_robust(problem, settings, (&w, tol, g), &tick)
+    })?;
+    bar.finish_and_clear();
+    let o = match result {
+        Ok(o) => o,
+        Err(robust::RobustOptimizeError::Walk(walk::WalkError::Settings(e))) => {
+            return Err(flag_error(e));
+        }
+        Err(robust::RobustOptimizeError::Walk(e @ walk::WalkError::Infeasible(_))) => {
+            eprintln!("stickslip: {}: {e}", path.display());
+            return Ok(infeasible(e.to_string()));
+        }
+        Err(e) => return Err(in_file(path)(e)),
+    };
+    if let Some(w) = report::walk::validation_warning(&o.optimum.validation, "the robust optimum") {
+        eprintln!("{w}");
+    }
+    Ok(Answered {
+        text: report::robust_optimum::robust_table(&o, title),
+        json: report::robust_optimum::robust_json(&o),
+        code: exit_code(o.optimum.status),
+        status: o.optimum.status.name(),
+        design: Some(o.optimum.evaluation),
+        validation: Some(o.optimum.validation),
+    })
+}
+
+/// The answer of a problem with no feasible design.
+fn infeasible(reason: String) -> Answered {
+    let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": reason});
+    Answered {
+        text: format!("status: infeasible\n{reason}\n"),
+        json,
+        code: EXIT_INFEASIBLE,
+        status: "infeasible",
+        design: None,
+        validation: None,
+    }
 }
 
 /// `optimize --csv`: the model, the status, the design with its figures and constraints,
@@ -130,7 +222,7 @@ fn hand_off(
 fn simulated(
     path: &Path,
     problem: &Problem,
-    settings: &SimulationSettings,
+    (settings, tol): (&SimulationSettings, Option<&Tolerances>),
     run: &RunArgs,
     title: &str,
 ) -> Result<Answered, Failure> {
@@ -163,14 +255,55 @@ fn simulated(
     if let Some(w) = report::walk::validation_warning(&o.validation, "the simulated optimum") {
         eprintln!("{w}");
     }
+    let mut text = report::walk::walk_table(&o, title);
+    let mut json = report::walk::walk_json(&o);
+    let (key, value, block) = how_far_it_holds(path, problem, (settings, tol), run, &o)?;
+    text.push_str(&block);
+    json[key] = value;
     Ok(Answered {
-        text: report::walk::walk_table(&o, title),
-        json: report::walk::walk_json(&o),
+        text,
+        json,
         code: exit_code(o.status),
         status: o.status.name(),
         design: Some(o.evaluation),
         validation: Some(o.validation),
     })
+}
+
+/// How far the simulated optimum `o` holds: its robustness over `tol` where the problem
+/// has `[tolerances]`, else its fragility (warned about on stderr); the JSON key, its value
+/// and the table's block.
+fn how_far_it_holds(
+    path: &Path,
+    problem: &Problem,
+    (settings, tol): (&SimulationSettings, Option<&Tolerances>),
+    run: &RunArgs,
+    o: &walk::WalkOptimum,
+) -> Result<(&'static str, serde_json::Value, String), Failure> {
+    let design = o.evaluation.design.to_design();
+    if let Some(tol) = tol {
+        let r = robustness_of(path, problem, &design, settings, (tol, run.threads))?;
+        let block = report::robustness::robustness_table(&r);
+        return Ok(("robustness", report::robustness::robustness_json(&r), block));
+    }
+    let speed = o.simulation.simulated.speed;
+    let s = with_threads(run.threads, || {
+        robust::sensitivity(problem, &design, settings, speed)
+    })?
+    .map_err(|e| {
+        Failure::input(anyhow::anyhow!(
+            "simulation of the optimum's variations: {e}"
+        ))
+    })?;
+    if let Some(w) = report::sensitivity::sensitivity_warning(&s, "the simulated optimum") {
+        eprintln!("{w}");
+    }
+    let block = report::sensitivity::sensitivity_table(&s);
+    Ok((
+        "sensitivity",
+        report::sensitivity::sensitivity_json(&s),
+        block,
+    ))
 }
 
 /// The formula model's optimum with the simulation's verdict on it.
