@@ -48,7 +48,7 @@ pub struct SimulatedPoint {
 /// that meet their target as they are (the same designs at every point, simulated once for
 /// the whole front): the user guide's design decisions (docs/src/decisions.md) give what
 /// restoring them onto every target cost and found.
-/// Returns the non-dominated points and the number dropped.
+/// Returns the non-dominated points that go forward and the number dropped.
 pub fn simulated_front(
     problem: &Problem,
     front: &Front,
@@ -102,6 +102,8 @@ pub fn simulated_front(
             None => None,
         };
     }
+    // a target whose fastest design found does not go forward has no point on the front
+    candidates.retain(|p| p.answer.speed() > 0.0);
     let kept = non_dominated(&candidates, |p| {
         (p.answer.speed(), p.answer.evaluation.performance.mu_max)
     });
@@ -192,7 +194,8 @@ pub struct StudiedFront {
     pub model: SpeedModel,
     /// The non-dominated points.
     pub rows: Vec<FrontRow>,
-    /// Points dropped as dominated or unsolved.
+    /// Points dropped as dominated or unsolved, or (in simulation) where the fastest design
+    /// found does not go forward.
     pub dropped: usize,
     /// The formula's front.
     pub formula: Front,
