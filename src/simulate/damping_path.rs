@@ -59,7 +59,7 @@ fn on_path(
     let mut start: Option<State> = None;
     for z in dampings(xi) {
         let mut on_path = match Simulator::new(model, design, &settings, z) {
-            Ok(s) => s,
+            Ok(s) => s.with_event_cap(sim.event_cap()),
             Err(e) => return (Err(e.into()), periods),
         };
         let (orbit, used) = solve_at(&mut on_path, start.take());

@@ -8,21 +8,23 @@ use nalgebra::DVector;
 use super::{SimulationError, Simulator, State};
 
 /// The most events in one half-period before the motion counts as chattering.
-const MAX_EVENTS_PER_HALF: usize = 100_000;
+pub const MAX_EVENTS_PER_HALF: usize = 100_000;
 
 /// The half-period a run is in and the events counted in it.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct HalfPeriods {
     current: usize,
     events: usize,
+    most: usize,
 }
 
 impl HalfPeriods {
-    /// Before the first half-period.
-    pub fn new() -> Self {
+    /// Before the first half-period, with at most `most` events in each.
+    pub fn new(most: usize) -> Self {
         HalfPeriods {
             current: usize::MAX,
             events: 0,
+            most,
         }
     }
 
@@ -36,11 +38,11 @@ impl HalfPeriods {
         new
     }
 
-    /// One more event: more than [`MAX_EVENTS_PER_HALF`] in a half-period is chatter.
+    /// One more event: more than the most in a half-period is chatter.
     pub fn event(&mut self) -> Result<(), SimulationError> {
         self.events += 1;
-        if self.events > MAX_EVENTS_PER_HALF {
-            return Err(SimulationError::Chatter(MAX_EVENTS_PER_HALF));
+        if self.events > self.most {
+            return Err(SimulationError::Chatter(self.most));
         }
         Ok(())
     }

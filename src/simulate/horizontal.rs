@@ -81,7 +81,7 @@ impl Simulator {
         mut sensitivity: Option<&mut Sensitivity>,
     ) -> Result<f64, SimulationError> {
         let mut slip_time = 0.0;
-        let mut halves = HalfPeriods::new();
+        let mut halves = HalfPeriods::new(self.events_per_half);
         while Self::before(state.time, until) {
             let (half, tau) = self.clock(state.time);
             if halves.enters(half) {

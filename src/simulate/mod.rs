@@ -167,6 +167,8 @@ pub struct Simulator {
     slip_previous: Option<slip::SlipHistory>,
     /// The scale of each component of the augmented state in the slip step's error.
     slip_scale: DVector<f64>,
+    /// The most stick-slip events in one half-period before the motion counts as chatter.
+    events_per_half: usize,
 }
 
 impl Simulator {
@@ -225,7 +227,20 @@ impl Simulator {
             slip_level: Cell::new(0),
             slip_previous: None,
             slip_scale,
+            events_per_half: drive::MAX_EVENTS_PER_HALF,
         })
+    }
+
+    /// This simulator with at most `most` stick-slip events in a half-period before the
+    /// motion counts as chatter ([`SimulationError::Chatter`]; 100,000 unless set).
+    pub fn with_event_cap(mut self, most: usize) -> Self {
+        self.events_per_half = most;
+        self
+    }
+
+    /// The most stick-slip events in a half-period it simulates.
+    pub fn event_cap(&self) -> usize {
+        self.events_per_half
     }
 
     /// The damping ratio a run reports: `xi` of the modal model, or the Rayleigh ratio at

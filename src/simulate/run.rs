@@ -87,6 +87,12 @@ fn periods_from(
     Ok((run, window))
 }
 
+/// The most stick-slip events in a half-period of a search's run before its motion counts
+/// as chatter: a gait has a few, and a motion that chatters runs to the simulation's own
+/// limit of 100,000 at a cost of about 0.4 s (84 such designs cost the quad's search 32 s of
+/// its 36 s of ratings).
+pub const SEARCH_EVENTS_PER_HALF: usize = 1000;
+
 /// One run from rest (or from `start`) with damping ratio `xi` and its figures.
 fn run_case(
     problem: &Problem,
@@ -96,6 +102,9 @@ fn run_case(
     samples: Option<&mut Vec<Sample>>,
 ) -> Result<CaseRun, SimulationError> {
     let mut sim = Simulator::new(&problem.model, design, settings, xi)?;
+    if search || gait {
+        sim = sim.with_event_cap(SEARCH_EVENTS_PER_HALF);
+    }
     let mut start = start;
     let mut solved = 0;
     if gait && !settings.vertical && samples.is_none() {

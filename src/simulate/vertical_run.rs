@@ -79,7 +79,7 @@ impl Simulator {
             lift_offs: 0,
             min_normal: self.normal_force(vs).max(0.0),
         };
-        let mut halves = HalfPeriods::new();
+        let mut halves = HalfPeriods::new(self.events_per_half);
         while Self::before(vs.state.time, until) {
             let (half, tau) = self.clock(vs.state.time);
             if halves.enters(half) {
