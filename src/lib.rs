@@ -69,6 +69,7 @@ pub mod evaluate;
 pub mod front_end;
 pub mod materials;
 pub mod model;
+mod numbers;
 pub mod optimize;
 pub mod paper;
 pub mod pareto;

@@ -222,7 +222,8 @@ impl SweepParameter {
         {
             return Err(self.bad(value, "the wang rule sets metal_thickness".into()));
         }
-        let missing = |key, why| SweepError::Problem(ProblemError::nowhere(key, why));
+        let end = p.end;
+        let missing = |key, why| SweepError::Problem(ProblemError::missing_table(end, key, why));
         if optimizing {
             let b = p
                 .bounds

@@ -237,8 +237,9 @@ pub fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dimension), UnitError>
     Ok((scale, dim))
 }
 
-/// Parses `"127 um"` (or `"127um"`) into a value in SI units, checking its dimension.
-pub fn parse_quantity(text: &str, expected: Dimension) -> Result<f64, UnitError> {
+/// The number and the unit of a quantity's text: `("127", "um")` of `"127 um"` or `"127um"`
+/// (the unit trimmed; either may be empty).
+pub fn split_quantity(text: &str) -> (&str, &str) {
     let t = text.trim();
     let split = t
         .char_indices()
@@ -255,6 +256,13 @@ pub fn parse_quantity(text: &str, expected: Dimension) -> Result<f64, UnitError>
         })
         .map_or(t.len(), |(i, _)| i);
     let (number, unit) = t.split_at(split);
+    (number, unit.trim())
+}
+
+/// Parses `"127 um"` (or `"127um"`) into a value in SI units, checking its dimension.
+pub fn parse_quantity(text: &str, expected: Dimension) -> Result<f64, UnitError> {
+    let t = text.trim();
+    let (number, unit) = split_quantity(t);
     let lower = t.to_ascii_lowercase();
     if lower.starts_with("nan") || lower.contains("inf") {
         return Err(UnitError::NotFinite(text.to_string()));

@@ -568,7 +568,13 @@ fn implausible_magnitudes_and_out_of_bounds_designs_are_named() {
     let o = run(&["evaluate", arg(&metres), "--no-validate"]);
     assert_eq!(o.status.code(), Some(0));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("warning: design.leg_length = 10 m"), "{err}");
+    assert!(
+        err.contains(
+            "warning: design.leg_length (line 38): 10 m is an unusual leg length: \
+             1 mm to 50 mm is typical; a plain number is SI: did you mean \"10 mm\"?"
+        ),
+        "{err}"
+    );
 }
 
 /// A fixed-design sweep flags the constraints each step violates (issue 11): on the

@@ -94,9 +94,7 @@ pub fn optimize(
         Ok(o) => Ok(report::walk::walk_json(&o)),
         Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
         Err(WalkError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
-        Err(e @ WalkError::Infeasible(_)) => {
-            Ok(json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()}))
-        }
+        Err(WalkError::Infeasible(e)) => Ok(report::walk::no_design_json(&e)),
     }
 }
 

@@ -23,7 +23,7 @@ pub fn json_text(v: &serde_json::Value) -> String {
 /// A problem file, its implausible magnitudes warned about on stderr.
 pub fn load(path: &Path) -> Result<Problem, Failure> {
     let problem = read(path)?;
-    for w in problem.magnitude_warnings() {
+    for w in &problem.warnings {
         eprintln!("{}: {w}", path.display());
     }
     Ok(problem)

@@ -47,8 +47,18 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     let mut validation = None;
     if !a.no_validate {
         let settings = simulation_settings(&problem, &a.sim)?;
-        let (v, _) =
-            stickslip::verdict::validate(&problem, design, &settings).map_err(in_file(path))?;
+        let v = match stickslip::verdict::validate(&problem, design, &settings) {
+            Ok((v, _)) => v,
+            Err(error) => {
+                // the formula's figures stand without the simulation: shown, then its error
+                if let Some(csv) = a.csv.as_deref() {
+                    let row: Verdicted = (e.clone(), None);
+                    save_table(csv, &verdicted_columns(&row.0), [&row])?;
+                }
+                emit(&if a.json { json_text(&json) } else { text });
+                return Err(in_file(path)(format!("no simulation verdict: {error}")));
+            }
+        };
         json["validation"] = report::walk::validation_json(&v);
         text.push_str(&format!(
             "\n{}\n",

@@ -147,11 +147,12 @@ fn simulated(
         Ok(o) => o,
         Err(walk::WalkError::Problem(e)) => return Err(in_file(path)(e)),
         Err(walk::WalkError::Settings(e)) => return Err(flag_error(e)),
-        Err(e @ walk::WalkError::Infeasible(_)) => {
+        Err(walk::WalkError::Infeasible(no)) => {
+            let json = report::walk::no_design_json(&no);
+            let e = walk::WalkError::Infeasible(no);
             eprintln!("stickslip: {}: {e}", path.display());
-            let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": e.to_string()});
             return Ok(Answered {
-                text: format!("status: infeasible\n{e}\n"),
+                text: String::new(),
                 json,
                 code: EXIT_INFEASIBLE,
                 status: "infeasible",

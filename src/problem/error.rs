@@ -24,6 +24,16 @@ impl Location {
     }
 }
 
+impl Location {
+    /// The start of `source`'s last line with text: where a missing table's error points,
+    /// since that is where one is added.
+    pub fn end_of(source: &str) -> Location {
+        let text = source.trim_end();
+        let start = text.rfind('\n').map_or(0, |i| i + 1);
+        Location::of_offset(source, start)
+    }
+}
+
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "line {}, column {}", self.line, self.column)
@@ -64,7 +74,20 @@ impl ProblemError {
         }
     }
 
-    /// An error with no place in the file (a missing top-level table).
+    /// A missing top-level table's error, at the file's last line ([`Location::end_of`]).
+    pub fn missing_table(
+        end: Location,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        ProblemError {
+            key: key.into(),
+            location: Some(end),
+            message: message.into(),
+        }
+    }
+
+    /// An error with no place in the file.
     pub fn nowhere(key: impl Into<String>, message: impl Into<String>) -> Self {
         ProblemError {
             key: key.into(),

@@ -105,6 +105,12 @@ pub struct Problem {
     pub simulation: SimulationSettings,
     /// `[optimize] model`, when the file chooses one.
     pub speed_model: Option<SpeedModel>,
+    /// Warnings on the file's values no microrobot has ([`magnitudes`]), each naming its
+    /// key and line, for the front end to show.
+    pub warnings: Vec<String>,
+    /// The file's last line, where the error of a table a command needs and the file lacks
+    /// points.
+    pub end: Location,
 }
 
 /// Which speed an optimisation maximises.
@@ -181,17 +187,16 @@ impl Problem {
     /// The bounds, or an error naming `[bounds]` for commands that optimise.
     pub fn require_bounds(&self) -> Result<&Bounds, ProblemError> {
         self.bounds.as_ref().ok_or_else(|| {
-            ProblemError::nowhere("bounds", "the [bounds] table is required to optimise")
+            let why = "the [bounds] table is required to optimise";
+            ProblemError::missing_table(self.end, "bounds", why)
         })
     }
 
     /// The fixed design, or an error naming `[design]` for commands that evaluate one.
     pub fn require_design(&self) -> Result<&Design<f64>, ProblemError> {
         self.design.as_ref().ok_or_else(|| {
-            ProblemError::nowhere(
-                "design",
-                "the [design] table is required to evaluate a design",
-            )
+            let why = "the [design] table is required to evaluate a design";
+            ProblemError::missing_table(self.end, "design", why)
         })
     }
 }

@@ -3,11 +3,11 @@
 use serde_json::{Value, json};
 
 use super::columns::{Column, all_of};
-use super::numbers::{decimals, si, si_digits};
 use super::study::design_columns;
 use super::study::validation_columns;
-use crate::constraints::ConstraintValue;
+use crate::constraints::{ConstraintKind, ConstraintValue};
 use crate::evaluate::{Evaluation, PerformanceReport};
+use crate::numbers::{decimals, si, si_digits};
 use crate::units::Dimension;
 use crate::verdict::Validation;
 
@@ -26,12 +26,45 @@ fn constraint_number(c: &ConstraintValue, x: f64) -> String {
     }
 }
 
-/// The text table of `evaluate`.
+/// The text table of `evaluate`: the design, the formula's figures, the constraints.
 pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
+    let mut s = design_block(e, title);
+    s.push_str("\nperformance\n");
+    s.push_str(&rows_text(&formula_rows(
+        &e.performance,
+        "average speed v",
+        "step length d",
+    )));
+    s.push_str(&constraints_block(e));
+    s
+}
+
+/// A table of the simulation model's answer: the design, then `lead` (the simulated speed
+/// and the verdict) as its performance, the formula's figures after them, the constraints.
+pub fn simulated_evaluation_table(e: &Evaluation, title: &str, lead: &[(&str, String)]) -> String {
+    let mut s = design_block(e, title);
+    s.push_str("\nperformance (simulated)\n");
+    s.push_str(&rows_text(lead));
+    s.push_str("\nthe formula's figures (eqs. 39-44)\n");
+    s.push_str(&rows_text(&formula_rows(
+        &e.performance,
+        "formula speed v",
+        "formula step length d",
+    )));
+    s.push_str(&constraints_block(e));
+    s
+}
+
+/// Rows of a name and its value, aligned.
+fn rows_text(rows: &[(&str, String)]) -> String {
+    rows.iter()
+        .map(|(k, v)| format!("  {k:<28} {v:>14}\n"))
+        .collect()
+}
+
+/// The title and the design's values.
+fn design_block(e: &Evaluation, title: &str) -> String {
     let d = &e.design;
-    let p = &e.performance;
-    let mut s = String::new();
-    s.push_str(&format!("{title}\n\ndesign\n"));
     let rows = [
         ("piezo thickness h_p", si(d.piezo_thickness, "m")),
         ("metal thickness h_m", si(d.metal_thickness, "m")),
@@ -41,18 +74,23 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         ("voltage V0", si(d.voltage, "V")),
         ("frequency f", si(d.frequency, "Hz")),
     ];
-    for (k, v) in rows {
-        s.push_str(&format!("  {k:<28} {v:>14}\n"));
-    }
-    s.push_str("\nperformance\n");
+    format!("{title}\n\ndesign\n{}", rows_text(&rows))
+}
+
+/// The formula's figures, its speed and step named `speed` and `step`.
+fn formula_rows(
+    p: &PerformanceReport,
+    speed: &'static str,
+    step: &'static str,
+) -> Vec<(&'static str, String)> {
     let motion = if p.net_motion {
         "yes".to_string()
     } else {
         "no (mu >= mu_max: the robot oscillates in place)".to_string()
     };
-    let rows = [
-        ("average speed v", si(p.speed, "m/s")),
-        ("step length d", si(p.step_length, "m")),
+    vec![
+        (speed, si(p.speed, "m/s")),
+        (step, si(p.step_length, "m")),
         ("mu_max", format!("{:.6}", p.mu_max)),
         ("net motion", motion),
         ("natural frequency f0", si(p.natural_frequency, "Hz")),
@@ -68,11 +106,12 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
         ("electric field V0/h_p", si(p.electric_field, "V/m")),
         ("leg mass (all legs)", si(p.leg_mass, "kg")),
         ("total mass m", si(p.total_mass, "kg")),
-    ];
-    for (k, v) in rows {
-        s.push_str(&format!("  {k:<28} {v:>14}\n"));
-    }
-    s.push_str("\nconstraints\n");
+    ]
+}
+
+/// The constraints' values against their limits.
+fn constraints_block(e: &Evaluation) -> String {
+    let mut s = String::from("\nconstraints\n");
     s.push_str(&format!(
         "  {:<22} {:>14} {:>3} {:>14}  {}\n",
         "name", "value", "", "limit", "status"
@@ -89,15 +128,45 @@ pub fn evaluation_table(e: &Evaluation, title: &str) -> String {
             format!("VIOLATED by {:.2e} of the limit", c.slack.abs())
         };
         s.push_str(&format!(
-            "  {:<22} {:>14} {:>3} {:>14}  {}\n",
+            "  {:<22} {:>14} {:>3} {:>14}  {status}{}\n",
             c.kind.name(),
             constraint_number(c, c.value),
             op,
             constraint_number(c, c.limit),
-            status
+            key_note(c)
         ));
     }
     s
+}
+
+/// The constraint in the terms of the file's key, where the key is not the limit itself:
+/// ` (mu_max/mu = 4.73 >= 3.0)` for `friction_margin`, whose key is the margin.
+fn key_note(c: &ConstraintValue) -> String {
+    if c.kind != ConstraintKind::FrictionMargin || c.limit_per_key <= 0.0 {
+        return String::new();
+    }
+    let (ratio, margin) = (c.value / c.limit_per_key, c.limit / c.limit_per_key);
+    let significant = if c.satisfied {
+        3
+    } else {
+        (2.0 - c.slack.abs().log10().floor()).clamp(3.0, 15.0) as usize
+    };
+    format!(
+        " (mu_max/mu = {ratio:.*} >= {})",
+        decimals(ratio, significant),
+        short(margin)
+    )
+}
+
+/// A key's value as a file writes it, one decimal at least: `3.0`, `3.5`, `1.05`.
+fn short(x: f64) -> String {
+    let t = format!("{x:.10}");
+    let t = t.trim_end_matches('0');
+    if t.ends_with('.') {
+        format!("{t}0")
+    } else {
+        t.to_string()
+    }
 }
 
 /// One constraint as JSON: `name, value, limit, satisfied` and its slack.

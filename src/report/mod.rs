@@ -7,7 +7,6 @@ pub mod evaluation;
 pub mod front;
 pub mod handoff;
 pub mod materials;
-mod numbers;
 pub mod optimum;
 pub mod plot;
 pub mod rank;
@@ -17,7 +16,9 @@ pub mod study;
 pub mod sweep;
 pub mod walk;
 
+pub use crate::numbers::{si, si_digits};
 pub(crate) use atomic::Staged;
 pub use atomic::{check_writable, write_atomic};
-pub use evaluation::{constraint_json, evaluation_json, evaluation_table};
-pub use numbers::{si, si_digits};
+pub use evaluation::{
+    constraint_json, evaluation_json, evaluation_table, simulated_evaluation_table,
+};

@@ -4,7 +4,7 @@ use serde_json::{Value, json};
 
 use super::{constraint_json, evaluation_json, evaluation_table, si};
 use crate::optimize::kkt::End;
-use crate::optimize::{Optimum, Status};
+use crate::optimize::{Infeasibility, Optimum, Status};
 
 /// `optimize --json`: `{"status", "design", "performance", "constraints", "bounds", "solver"}`.
 pub fn optimum_json(o: &Optimum) -> Value {
@@ -64,10 +64,14 @@ pub fn optimum_json(o: &Optimum) -> Value {
         "wall_time": o.solver.wall_time,
     });
     if let Some(i) = &o.infeasibility {
-        out["infeasibility"] =
-            json!({ "constraint": i.violated.name(), "smallest_violation": i.smallest_violation });
+        out["infeasibility"] = infeasibility_json(i);
     }
     out
+}
+
+/// `"infeasibility": {"constraint", "smallest_violation"}` of an infeasible answer.
+pub fn infeasibility_json(i: &Infeasibility) -> Value {
+    json!({ "constraint": i.violated.name(), "smallest_violation": i.smallest_violation })
 }
 
 /// The text report of `optimize`.

@@ -3,10 +3,10 @@
 
 use serde_json::{Value, json};
 
-use super::{constraint_json, evaluation_json, evaluation_table, si};
+use super::{constraint_json, evaluation_json, si, simulated_evaluation_table};
 use crate::simulate::report::{SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
-use crate::walk::{WalkOptimum, end_name};
+use crate::walk::{NoDesign, WalkError, WalkOptimum, end_name};
 
 /// `"vertical": {"lambda", "simulated", "min_normal_force_ratio", "lift_offs",
 /// "flight_fraction"}` (the last three `null` without the vertical model).
@@ -99,6 +99,20 @@ pub fn simulated_json(r: &SimulationReport) -> Value {
     })
 }
 
+/// `optimize --model simulation --json` without a design: `{"model", "status", "reason"}`,
+/// and the formula's `infeasibility` where no design meets the constraints.
+pub fn no_design_json(e: &NoDesign) -> Value {
+    let mut out = json!({
+        "model": "simulation",
+        "status": "infeasible",
+        "reason": WalkError::Infeasible(e.clone()).to_string(),
+    });
+    if let Some(i) = &e.infeasibility {
+        out["infeasibility"] = super::optimum::infeasibility_json(i);
+    }
+    out
+}
+
 /// `optimize --model simulation --json`.
 pub fn walk_json(o: &WalkOptimum) -> Value {
     let mut v = evaluation_json(&o.evaluation);
@@ -131,22 +145,33 @@ pub fn walk_json(o: &WalkOptimum) -> Value {
     out
 }
 
+/// The simulation model's performance: the simulated speed, the verdict against the
+/// formula, the simulated step and slip fraction.
+fn simulated_rows(o: &WalkOptimum) -> Vec<(&'static str, String)> {
+    let (s, v) = (&o.simulation.simulated, &o.validation);
+    let verdict = match v.ratio {
+        Some(r) => format!("{} ({r:.3} of the formula)", v.verdict.name()),
+        None => format!("{} (formula speed 0)", v.verdict.name()),
+    };
+    vec![
+        ("simulated speed v", si(s.speed, "m/s")),
+        ("verdict", verdict),
+        ("simulated step length d", si(s.step_length, "m")),
+        ("slip fraction", format!("{:.3}", s.slip_fraction)),
+    ]
+}
+
 /// The text report of `optimize --model simulation`.
 pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
     let mut s = format!(
         "model: simulation (the time-domain simulation's average speed)\nstatus: {}\n\n",
         o.status.name()
     );
-    s.push_str(&evaluation_table(&o.evaluation, title));
     let r = &o.simulation;
-    s.push_str(&format!(
-        "\nspeed of this design       {:>14} simulated   {:>14} formula\n",
-        si(r.simulated.speed, "m/s"),
-        si(r.analytic.speed, "m/s")
-    ));
-    s.push_str(&format!(
-        "{}\n",
-        validation_line(&o.validation, r.analytic.speed)
+    s.push_str(&simulated_evaluation_table(
+        &o.evaluation,
+        title,
+        &simulated_rows(o),
     ));
     let orbit = match (r.settled, r.orbit_period) {
         (true, 1) => "settled".to_string(),
@@ -154,7 +179,7 @@ pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
         _ => "NOT settled (mean of the last periods)".to_string(),
     };
     s.push_str(&format!(
-        "{} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n{}\ngait: {}\n",
+        "\nsimulation: {} modes, {} periods from rest, {orbit}; slip fraction {:.3}\n{}\ngait: {}\n",
         r.modes,
         r.periods,
         r.simulated.slip_fraction,

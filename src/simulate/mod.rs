@@ -12,7 +12,8 @@
 //! `run.rs`, its report in `report.rs`, the steady state in `steady.rs`, and a run's jumps
 //! toward its orbit in `extrapolate.rs`; the period map and its monodromy matrix in
 //! `shooting.rs`, the steady gait solved for on it in `gait.rs`, and the gait a design
-//! reaches from rest, by continuation in damping, in `damping_path.rs`.
+//! reaches from rest, by continuation in damping, in `damping_path.rs`; the exact steps'
+//! length, and the designs that need too many, in `stiff.rs`.
 
 mod collocation;
 mod conditions;
@@ -33,6 +34,7 @@ mod run;
 pub mod shooting;
 mod slip;
 pub mod steady;
+pub mod stiff;
 pub mod vertical;
 mod vertical_run;
 
@@ -102,17 +104,8 @@ pub enum SimulationError {
     #[error("the slip-phase mass matrix is singular (zeta = {0}): the tip has no inertia")]
     SingularSlip(f64),
     /// The fastest mode needs more exact steps than can be taken in reasonable time.
-    #[error(
-        "the {phase} phase's fastest mode needs {steps:.0} steps per half-period (at most {max:.0}): use fewer modes"
-    )]
-    TooStiff {
-        /// stick or slip
-        phase: &'static str,
-        /// the steps it would take
-        steps: f64,
-        /// the most allowed
-        max: f64,
-    },
+    #[error(transparent)]
+    TooStiff(#[from] stiff::TooStiff),
     /// The damping setting gave no ratio to simulate.
     #[error("no damping ratio to simulate")]
     NoCases,
@@ -186,24 +179,22 @@ impl Simulator {
             return Err(SimulationError::SingularSlip(zeta));
         }
         let half = dynamics.period / 2.0;
-        // Exact steps short enough against the fastest mode that no event is stepped over.
         let per_cycle = settings.samples_per_cycle.max(2.0);
-        const MAX_STEPS_PER_HALF: f64 = 2e5;
-        let step_for = |w: f64, phase: &'static str| {
-            let n = (half * w / (2.0 * std::f64::consts::PI) * per_cycle)
-                .ceil()
-                .max(settings.steps_per_half as f64);
-            if n.is_nan() || n > MAX_STEPS_PER_HALF {
-                return Err(SimulationError::TooStiff {
-                    phase,
-                    steps: n,
-                    max: MAX_STEPS_PER_HALF,
-                });
-            }
-            Ok(half / n)
+        let step_for = |phase: Phase, name: &'static str| {
+            let w = dynamics.highest_frequency(phase);
+            stiff::exact_step(half, w, per_cycle, settings.steps_per_half).map_err(|steps| {
+                stiff::TooStiff {
+                    phase: name,
+                    steps,
+                    frequency: design.frequency,
+                    natural_frequency: model.evaluate(design, 1.0).natural_frequency,
+                    leg: (design.piezo_thickness, design.leg_length),
+                    modes,
+                }
+            })
         };
-        let step_stick = step_for(dynamics.highest_frequency(Phase::Stick), "stick")?;
-        let step_slip = step_for(dynamics.highest_frequency(Phase::Slip(1.0)), "slip")?;
+        let step_stick = step_for(Phase::Stick, "stick")?;
+        let step_slip = step_for(Phase::Slip(1.0), "slip")?;
         let hold_rows = [
             dynamics.holding_row(Self::offset(0)),
             dynamics.holding_row(Self::offset(1)),

@@ -9,7 +9,7 @@ use nalgebra::DVector;
 
 use super::objective::Objective;
 use super::search::{Poll, poll};
-use super::{WalkError, WalkOptimum, WalkReport, WalkSettings};
+use super::{NoDesign, WalkError, WalkOptimum, WalkReport, WalkSettings};
 use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
 use crate::optimize::Status;
@@ -60,10 +60,9 @@ impl Searched<'_> {
         };
         let problem = self.exact.nlp.problem;
         let design = self.exact.nlp.design(&x);
-        let simulation = self
-            .exact
-            .report(&x)
-            .ok_or_else(|| WalkError::Infeasible("the optimum could not be simulated".into()))?;
+        let simulation = self.exact.report(&x).ok_or_else(|| {
+            WalkError::Infeasible(NoDesign::because("the optimum could not be simulated"))
+        })?;
         let simulations =
             self.search.simulations() + self.exact.simulations() + self.warm_simulations;
         let periods = self.search.periods() + self.exact.periods() + self.warm_periods;

@@ -20,6 +20,7 @@
 //! Every figure reported is that of a run from rest identical to `simulate` of the design.
 
 mod certify;
+pub mod infeasible;
 pub mod objective;
 mod optimum;
 pub mod search;
@@ -27,6 +28,7 @@ mod settings;
 pub mod starts;
 
 pub use certify::Searched;
+pub use infeasible::NoDesign;
 pub use optimum::{WalkError, WalkOptimum, WalkReport, end_name};
 pub use settings::{HOP_RADIUS, WalkSettings, search_settings};
 
@@ -200,9 +202,10 @@ pub fn search_near<'a>(
     all.extend(near_starts);
     all.extend(starts::spread(&search, w.starts, w.seed, w.restore_spread));
     if all.is_empty() {
-        return Err(WalkError::Infeasible(
-            "no formula optimum, design near or spread start meets the constraints".into(),
-        ));
+        return Err(WalkError::Infeasible(NoDesign::no_start(
+            &search.nlp,
+            &w.formula,
+        )));
     }
     let near_range = ladder_starts..ladder_starts + near_count;
     let values = starts::screen(&search, &exact, &all, near_range.clone(), progress);
@@ -245,7 +248,9 @@ pub fn search_near<'a>(
         .filter(|&i| exact_values[i].is_finite())
         .max_by(|&a, &b| exact_values[a].total_cmp(&exact_values[b]).then(b.cmp(&a)))
         .ok_or_else(|| {
-            WalkError::Infeasible("no candidate design could be simulated (or settled)".into())
+            WalkError::Infeasible(NoDesign::because(
+                "no candidate design could be simulated (or settled)",
+            ))
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop((&search, &exact), x, origin, w);

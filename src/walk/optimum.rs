@@ -13,6 +13,8 @@ use crate::problem::limits::SettingsError;
 use crate::simulate::report::SimulationReport;
 use crate::verdict::Validation;
 
+use super::infeasible::NoDesign;
+
 /// What the optimiser did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WalkReport {
@@ -121,7 +123,7 @@ pub enum WalkError {
     Problem(#[from] ProblemError),
     /// No start met the constraints.
     #[error("no feasible design found: {0}")]
-    Infeasible(String),
+    Infeasible(NoDesign),
     /// A setting is out of its range.
     #[error(transparent)]
     Settings(#[from] SettingsError),

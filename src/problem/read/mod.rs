@@ -47,9 +47,10 @@ impl Reader<'_> {
         let name = raw
             .name
             .map_or_else(|| default_name.to_string(), |n| n.into_inner());
-        let materials = required(raw.materials.as_ref(), "materials")?;
-        let robot = required(raw.robot.as_ref(), "robot")?;
-        let substrate = required(raw.substrate.as_ref(), "substrate")?;
+        let end = Location::end_of(self.source);
+        let materials = required(raw.materials.as_ref(), "materials", end)?;
+        let robot = required(raw.robot.as_ref(), "robot", end)?;
+        let substrate = required(raw.substrate.as_ref(), "substrate", end)?;
         let (piezo, metal) = self.materials(materials)?;
         let Robot {
             legs,
@@ -84,6 +85,14 @@ impl Reader<'_> {
             design,
             simulation,
             speed_model,
+            warnings: super::magnitudes::warnings(
+                self.source,
+                [
+                    ("design", raw.design.as_ref()),
+                    ("bounds", raw.bounds.as_ref()),
+                ],
+            ),
+            end,
         })
     }
 
@@ -181,9 +190,11 @@ impl Reader<'_> {
     }
 }
 
-/// A top-level table the file must have.
-fn required<T>(table: Option<T>, name: &str) -> Result<T, ProblemError> {
-    table.ok_or_else(|| ProblemError::nowhere(name, format!("the [{name}] table is missing")))
+/// A top-level table the file must have; its error points at the file's `end`.
+fn required<T>(table: Option<T>, name: &str, end: Location) -> Result<T, ProblemError> {
+    table.ok_or_else(|| {
+        ProblemError::missing_table(end, name, format!("the [{name}] table is missing"))
+    })
 }
 
 #[cfg(test)]
@@ -231,6 +242,20 @@ mod tests {
         assert_eq!(e.key, "constraints.max_field");
         // the [constraints] header is on line 7 of the file
         assert_eq!(e.location.map(|l| l.line), Some(7));
+    }
+
+    /// A missing table's error points at the file's last line with text, where it would
+    /// be added: line 5 of this file (the blank lines after it do not count).
+    #[test]
+    fn a_missing_table_is_placed_at_the_files_last_line() {
+        let text = "[materials]\npiezo = \"PZT-5A\"\nmetal = \"brass\"\n[robot]\nlegs = 2\n\n\n";
+        let e = Problem::from_toml(text, "t").expect_err("no [substrate]");
+        assert_eq!(e.key, "substrate");
+        assert_eq!(e.location.map(|l| (l.line, l.column)), Some((5, 1)));
+        let p = Problem::from_toml(&format!("{text}[substrate]\nfriction = 0.3\n"), "t")
+            .expect("valid");
+        let e = p.require_bounds().expect_err("no [bounds]");
+        assert_eq!(e.location.map(|l| l.line), Some(9));
     }
 
     #[test]

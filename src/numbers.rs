@@ -1,4 +1,5 @@
-//! Numbers for people: SI prefixes to a chosen number of significant digits.
+//! Numbers for people: SI prefixes to a chosen number of significant digits, for the
+//! reports and for the messages of every layer.
 
 /// A number with an SI prefix: `si(1.27e-4, "m")` is `"127 um"`.
 pub fn si(value: f64, unit: &str) -> String {
