@@ -9,6 +9,7 @@ pub use run::{CheckError, CheckReport, CheckSettings, check, problem_files};
 use crate::evaluate::DesignReport;
 use crate::model::Variable;
 use crate::optimize::{Optimum, Status};
+use crate::verdict::Verdict;
 use crate::walk::{WalkOptimum, end_name};
 
 /// What a problem's optimum is expected to be.
@@ -27,6 +28,10 @@ pub struct Expected {
     pub design: std::collections::BTreeMap<String, f64>,
     /// Active constraints and bounds (`max_field`, `leg_length:upper`), sorted.
     pub active: Vec<String>,
+    /// The simulation's verdict on the optimum (`walks`, `backwards`, ...); `None` where
+    /// it was not simulated (an infeasible answer, a design the simulation cannot run).
+    #[serde(default)]
+    pub verdict: Option<Verdict>,
 }
 
 impl Expected {
@@ -35,7 +40,7 @@ impl Expected {
         status: Status,
         (speed, mu_max): (f64, f64),
         design: &DesignReport,
-        mut active: Vec<String>,
+        (mut active, verdict): (Vec<String>, Option<Verdict>),
     ) -> Self {
         active.sort();
         Expected {
@@ -48,11 +53,13 @@ impl Expected {
                 .map(|v| (v.key().to_string(), design.get(*v)))
                 .collect(),
             active,
+            verdict,
         }
     }
 
-    /// The expected record of the formula model's optimum.
-    pub fn of(problem: &str, o: &Optimum) -> Self {
+    /// The expected record of the formula model's optimum, with the simulation's `verdict`
+    /// on it.
+    pub fn of(problem: &str, o: &Optimum, verdict: Option<Verdict>) -> Self {
         let active = o
             .certificate
             .constraints
@@ -70,7 +77,7 @@ impl Expected {
             o.status,
             (p.speed, p.mu_max),
             &o.evaluation.design,
-            active,
+            (active, verdict),
         )
     }
 
@@ -85,7 +92,7 @@ impl Expected {
             o.status,
             speeds,
             &o.evaluation.design,
-            o.active_names(),
+            (o.active_names(), Some(o.validation.verdict)),
         )
     }
 }
@@ -162,7 +169,8 @@ impl std::fmt::Display for Reading {
 /// One thing that moved.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Change {
-    /// What moved: `speed`, `mu_max`, a design variable, `active set` or `status`.
+    /// What moved: `speed`, `mu_max`, a design variable, `active set`, `verdict` or
+    /// `status`.
     pub quantity: String,
     /// The expected value.
     pub old: Reading,
@@ -210,6 +218,15 @@ pub fn compare(old: &Expected, new: &Expected, rtol: f64) -> Vec<Change> {
             None => number(k, a, f64::NAN),
         }
     }
+    if old.verdict != new.verdict {
+        let name = |v: Option<Verdict>| v.map_or("missing", Verdict::name).to_string();
+        changes.push(Change {
+            quantity: "verdict".into(),
+            old: Reading::Text(name(old.verdict)),
+            new: Reading::Text(name(new.verdict)),
+            relative_change: None,
+        });
+    }
     if old.active != new.active {
         changes.push(Change {
             quantity: "active set".into(),
@@ -241,6 +258,32 @@ mod tests {
             let back = serde_json::to_value(&e).expect("json");
             assert_eq!(back["status"], name);
         }
+    }
+
+    /// A verdict that changes is a change, as a moved optimum is; a record written before
+    /// expected files held verdicts has none, which differs from any verdict now.
+    #[test]
+    fn a_changed_or_missing_verdict_is_a_change() {
+        let with = |verdict: &str| {
+            let text = RECORD
+                .replace("STATUS", "optimal")
+                .replace("\"active\"", &format!("\"verdict\": {verdict}, \"active\""));
+            serde_json::from_str::<Expected>(&text).expect("a record")
+        };
+        let walks = with("\"walks\"");
+        assert_eq!(walks.verdict, Some(Verdict::Walks));
+        assert!(compare(&walks, &walks, 0.0).is_empty());
+        let backwards = with("\"backwards\"");
+        let changes = compare(&walks, &backwards, 0.0);
+        assert_eq!(changes.len(), 1, "{changes:?}");
+        assert_eq!(changes[0].quantity, "verdict");
+        assert_eq!(changes[0].old, Reading::Text("walks".into()));
+        assert_eq!(changes[0].new, Reading::Text("backwards".into()));
+        let old: Expected =
+            serde_json::from_str(&RECORD.replace("STATUS", "optimal")).expect("a record");
+        assert_eq!(old.verdict, None);
+        let changes = compare(&old, &walks, 0.0);
+        assert_eq!(changes[0].old, Reading::Text("missing".into()));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! that. Every formula answer (an optimum, a front point, a ranked pair, a sweep step, a fixed
 //! design) is simulated and classified by the first class that applies.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::model::Design;
 use crate::problem::Problem;
@@ -18,7 +18,7 @@ pub const SLIP_LIMIT: f64 = 0.999;
 pub const AGREEMENT: f64 = 0.9;
 
 /// How the simulated motion compares with the formula's promise.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// The simulated speed is zero or negative.

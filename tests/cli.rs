@@ -635,6 +635,40 @@ fn check_passes_on_shipped_problems_and_fails_when_a_material_moves() {
     );
 }
 
+/// A changed verdict fails the check as a moved optimum does: the quad's formula optimum
+/// simulates `backwards` (its expected file says so); a file that says `walks` fails with
+/// the verdict named, old and new.
+#[test]
+fn check_fails_when_a_verdict_changes() {
+    let dir = temp_dir();
+    let copy = dir.path().join("problems");
+    std::fs::create_dir_all(copy.join("expected")).expect("mkdir");
+    let name = "pzt5a_brass_quad";
+    std::fs::copy(
+        format!("problems/{name}.toml"),
+        copy.join(format!("{name}.toml")),
+    )
+    .expect("copy");
+    let expected = std::fs::read_to_string(format!("problems/expected/{name}.json")).expect("read");
+    let walks = expected.replacen("\"verdict\": \"backwards\"", "\"verdict\": \"walks\"", 1);
+    assert_ne!(expected, walks, "the shipped record says backwards");
+    write(&copy, &format!("expected/{name}.json"), walks.as_bytes());
+    let o = run(&[
+        "check",
+        copy.to_str().expect("path"),
+        "--json",
+        "--model",
+        "formula",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let changes = v["problems"][0]["changes"].as_array().expect("changes");
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    assert_eq!(changes[0]["quantity"], "formula: verdict");
+    assert_eq!(changes[0]["old"], "walks");
+    assert_eq!(changes[0]["new"], "backwards");
+}
+
 #[test]
 fn check_without_expected_file_fails() {
     let dir = temp_dir();

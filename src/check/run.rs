@@ -7,9 +7,10 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use super::{Change, Expected, ExpectedFile, Reading, compare};
-use crate::optimize::{self, OptimizeSettings};
+use crate::optimize::{self, OptimizeSettings, Status};
 use crate::problem::{Problem, SpeedModel};
 use crate::report;
+use crate::verdict;
 use crate::walk::{self, WalkSettings};
 
 /// What a check compares, and how.
@@ -182,7 +183,14 @@ fn optimum_now(problem: &Problem, settings: &CheckSettings) -> Result<ExpectedFi
             SpeedModel::Formula => {
                 let o = optimize::optimize(problem, &settings.optimize, &|| {})
                     .map_err(|e| e.to_string())?;
-                now.formula = Some(Expected::of(&problem.name, &o));
+                let verdict = (o.status != Status::Infeasible)
+                    .then(|| {
+                        let design = o.evaluation.design.to_design();
+                        verdict::validate(problem, &design, &problem.simulation).ok()
+                    })
+                    .flatten()
+                    .map(|(v, _)| v.verdict);
+                now.formula = Some(Expected::of(&problem.name, &o, verdict));
             }
             SpeedModel::Simulation => {
                 let o = walk::optimize(problem, &problem.simulation, &settings.walk, &|| {})
