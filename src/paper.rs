@@ -3,6 +3,7 @@
 
 use crate::model::performance::{normalised_mu_max, normalised_speed, zeta_independent_point};
 use crate::report::columns::Column;
+use crate::report::plot::text::plain;
 use crate::report::plot::{Chart, Series, Style};
 
 /// Points of `zeta` from 0 to 1.
@@ -58,12 +59,13 @@ pub fn figure4_columns<'a>() -> Vec<Column<'a, (f64, Vec<f64>)>> {
 pub fn figure3_chart(points: usize) -> Chart {
     Chart {
         title: "Fig. 3: roughness tolerance against leg-mass share".into(),
-        x_label: "zeta = m_leg / m".into(),
-        y_label: "alpha_F * mu_max".into(),
+        x_label: "ζ = m_leg / m".into(),
+        y_label: "α_F μ_max".into(),
         series: vec![Series {
-            name: "alpha_F mu_max (eq. 44)".into(),
+            name: "α_F μ_max (eq. 44)".into(),
             points: figure3(points),
             style: Style::Line,
+            colour: None,
         }],
         labels: vec![],
         ..Default::default()
@@ -89,13 +91,13 @@ pub fn figure4_chart(points: usize) -> Chart {
     let reach = zeta.max(1.0) * 1.05;
     let n = points.max(2);
     Chart {
-        title: "Fig. 4: normalised speed against leg-mass share (lines drawn on past zeta = 1 to their crossing)".into(),
-        x_label: "zeta = m_leg / m".into(),
-        y_label: "v / theta".into(),
+        title: "Fig. 4: normalised speed against leg-mass share (lines drawn on past ζ = 1 to their crossing)".into(),
+        x_label: "ζ = m_leg / m".into(),
+        y_label: "v / θ".into(),
         series: figure4_levels()
             .into_iter()
             .map(|level| Series {
-                name: format!("alpha_F mu = {level:.4}"),
+                name: format!("α_F μ = {}", plain((level * 1e4).round() / 1e4)),
                 points: (0..n)
                     .map(|i| {
                         let z = reach * i as f64 / (n - 1) as f64;
@@ -103,14 +105,16 @@ pub fn figure4_chart(points: usize) -> Chart {
                     })
                     .collect(),
                 style: Style::Line,
+                colour: None,
             })
             .chain(std::iter::once(Series {
                 // named in the legend, clear of the curves
                 name: format!(
-                    "common point: zeta {zeta:.3}, v/theta {v:.4} (flat at alpha_F mu {am:.4})"
+                    "common point: ζ {zeta:.3}, v/θ {v:.4} (flat at α_F μ {am:.4})"
                 ),
                 points: vec![(zeta, v)],
                 style: Style::Rings,
+                colour: None,
             }))
             .collect(),
         bands: vec![(1.0, reach)],

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 use stickslip::problem::{SpeedModel, limits};
+use stickslip::report::plot;
 use stickslip::sweep::SweepParameter;
 
 /// Designs the piezoelectric legs of stick-slip microrobots (Kamali Eigoli & Vossoughi 2010).
@@ -274,9 +275,8 @@ pub struct PaperArgs {
     /// Points along zeta.
     #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=100_000))]
     pub points: u32,
-    /// Each plot's size in pixels, WIDTHxHEIGHT (default 900x560).
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
-    pub size: Option<(u32, u32)>,
+    #[command(flatten)]
+    pub look: LookArgs,
 }
 
 /// Options shared by the commands that optimise.
@@ -357,9 +357,48 @@ pub struct Outputs {
     /// Plot the results (.svg or .png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// The plot's size in pixels, WIDTHxHEIGHT (default 900x560 a panel).
+    #[command(flatten)]
+    pub look: LookArgs,
+}
+
+/// How a plot looks and how large it is.
+#[derive(clap::Args, Clone, Default)]
+pub struct LookArgs {
+    /// For a screen (titles, default 900x560 pixels a panel) or for a paper (no titles,
+    /// 7 pt text, the legend above the plot, default 85mmx60mm a panel).
+    #[arg(long, value_enum, default_value_t = LookName::Screen, ignore_case = true)]
+    pub style: LookName,
+    /// The plot's size in all: WIDTHxHEIGHT in pixels (900x560) or millimetres (85mmx60mm).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
-    pub size: Option<(u32, u32)>,
+    pub size: Option<plot::Size>,
+    /// A PNG's resolution in dots per inch: the pixels of a size in millimetres and of a
+    /// point of paper text (SVG stays vector).
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u32).range(i64::from(*plot::DPI.start())..=i64::from(*plot::DPI.end())))]
+    pub dpi: u32,
+}
+
+impl LookArgs {
+    /// The page plots are drawn for.
+    pub fn page(&self) -> plot::Page {
+        plot::Page {
+            look: match self.style {
+                LookName::Screen => plot::Look::Screen,
+                LookName::Paper => plot::Look::Paper,
+            },
+            size: self.size,
+            dpi: self.dpi,
+        }
+    }
+}
+
+/// A plot's look on the command line.
+#[derive(clap::ValueEnum, Clone, Copy, PartialEq, Eq, Debug, Default)]
+pub enum LookName {
+    /// For a screen.
+    #[default]
+    Screen,
+    /// For a paper, as it goes in.
+    Paper,
 }
 
 /// A model's name on the command line.
@@ -404,13 +443,7 @@ fn sweep_parameter(name: &str) -> Result<SweepParameter, String> {
     SweepParameter::from_name(name).map_err(|e| e.to_string())
 }
 
-/// A `--size WxH` value: pixels, each from 200 to 10000.
-pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let parsed = text.split_once(['x', 'X']).and_then(|(w, h)| {
-        let (w, h) = (w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?);
-        ((200..=10_000).contains(&w) && (200..=10_000).contains(&h)).then_some((w, h))
-    });
-    parsed.ok_or_else(|| {
-        format!("--size must be WIDTHxHEIGHT in pixels, each 200 to 10000, got `{text}`")
-    })
+/// A `--size WxH` value: pixels (each 200 to 10000) or millimetres ([`plot::Size::parse`]).
+pub fn parse_size(text: &str) -> Result<plot::Size, String> {
+    plot::Size::parse(text)
 }

@@ -133,7 +133,7 @@ pub fn paper(a: &PaperArgs) -> Result<u8, Failure> {
         ("fig4", paper::figure4_chart(points)),
     ];
     for (name, chart) in charts {
-        plot::save_sized(&file(name, &format), &[chart], a.size)?;
+        plot::save_page(&file(name, &format), &[chart], &a.look.page())?;
     }
     let written: Vec<String> = [
         ("fig3", "csv"),

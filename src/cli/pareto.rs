@@ -51,7 +51,11 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
         save_table(csv, &front::front_columns(), &f.rows)?;
     }
     if let Some(plot_out) = a.out.plot.as_deref() {
-        plot::save_sized(plot_out, &[front::front_chart(&problem, &f)], a.out.size)?;
+        plot::save_page(
+            plot_out,
+            &[front::front_chart(&problem, &f)],
+            &a.out.look.page(),
+        )?;
     }
     emit(&if a.out.json {
         json_text(&stamped(&problem, path, front::front_json(&f)))

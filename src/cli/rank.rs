@@ -36,7 +36,7 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
     }
     if let Some(plot_out) = a.out.plot.as_deref() {
         let chart = report::rank_chart(&problem.name, model, &rows);
-        plot::save_sized(plot_out, &[chart], a.out.size)?;
+        plot::save_page(plot_out, &[chart], &a.out.look.page())?;
     }
     emit(&if a.out.json {
         json_text(&stamped(&problem, path, report::ranking_json(model, &rows)))

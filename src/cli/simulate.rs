@@ -94,7 +94,7 @@ impl Job<'_> {
         }
         if let Some(plot_out) = out.plot.as_deref() {
             let chart = simulation_plot::scan_chart(p, d, s, &scan);
-            plot::save_sized(plot_out, &[chart], out.size)?;
+            plot::save_page(plot_out, &[chart], &out.look.page())?;
         }
         emit(&if out.json {
             let json = serde_json::to_value(&scan).context("json")?;
@@ -135,7 +135,7 @@ impl Job<'_> {
         if let Some(plot_out) = out.plot.as_deref() {
             let periods = self.a.last.map_or(5.0, |n| n as f64);
             let charts = simulation_plot::trajectory_charts(p, d, s, &samples, periods);
-            plot::save_sized(plot_out, &charts, out.size)?;
+            plot::save_page(plot_out, &charts, &out.look.page())?;
         }
         emit(&if out.json {
             let json = serde_json::to_value(&r).context("json")?;

@@ -52,7 +52,7 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
     };
     if let Some(plot_out) = a.out.plot.as_deref() {
         let chart = report::sweep_chart(&problem.name, param, &label, &rows);
-        plot::save_sized(plot_out, &[chart], a.out.size)?;
+        plot::save_page(plot_out, &[chart], &a.out.look.page())?;
     }
     emit(&if a.out.json {
         let v = report::sweep_json(param, a.optimize, &points);

@@ -119,6 +119,7 @@ pub fn front_chart(problem: &Problem, f: &StudiedFront) -> plot::Chart {
         name: format!("Pareto front ({} model)", f.model.name()),
         points: f.rows.iter().map(at).collect(),
         style: plot::Style::LineAndMarkers,
+        colour: None,
     }];
     let not_walking: Vec<(f64, f64)> = f
         .rows
@@ -135,12 +136,13 @@ pub fn front_chart(problem: &Problem, f: &StudiedFront) -> plot::Chart {
             name: "does not walk as the formula says (simulation)".into(),
             points: not_walking,
             style: plot::Style::Rings,
+            colour: None,
         });
     }
     series.push(floor_line(problem, f));
     plot::Chart {
         title: format!("{}: speed against roughness tolerance", problem.name),
-        x_label: "mu_max (roughness tolerance)".into(),
+        x_label: "μ_max (roughness tolerance)".into(),
         y_label: "average speed (mm/s)".into(),
         series,
         labels: anchor_labels(f),
@@ -161,9 +163,9 @@ fn anchor_labels(f: &StudiedFront) -> Vec<(f64, f64, String)> {
             p.evaluation.performance.speed * 1e3,
             format!(
                 "{what}: h_p {}, L {}, f {}",
-                si(d.piezo_thickness, "m"),
-                si(d.leg_length, "m"),
-                si(d.frequency, "Hz")
+                plot::text::si(d.piezo_thickness, "m"),
+                plot::text::si(d.leg_length, "m"),
+                plot::text::si(d.frequency, "Hz")
             ),
         )
     };
@@ -173,8 +175,8 @@ fn anchor_labels(f: &StudiedFront) -> Vec<(f64, f64, String)> {
     ]
 }
 
-/// The floor's own mu as a vertical line, as high as the points drawn: below it no design
-/// moves. (The formula's anchors are drawn only in the formula model: a simulated front's
+/// The floor's own mu as a vertical line, as high as the points drawn, in the floor's colour
+/// in either model: below it no design moves. (The formula's anchors are drawn only in the formula model: a simulated front's
 /// speeds can be a fraction of the formula's fastest, and a line up to it would squash them.)
 fn floor_line(problem: &Problem, f: &StudiedFront) -> plot::Series {
     let anchor = match f.model {
@@ -188,10 +190,53 @@ fn floor_line(problem: &Problem, f: &StudiedFront) -> plot::Series {
         .fold(anchor, f64::max);
     plot::Series {
         name: format!(
-            "the floor's mu = {} (no motion at mu_max below it)",
+            "the floor's μ = {} (no motion at μ_max below it)",
             problem.friction
         ),
         points: vec![(problem.friction, 0.0), (problem.friction, top)],
         style: plot::Style::Line,
+        colour: Some(plot::FLOOR_COLOUR),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pareto::{ParetoSettings, studied_front};
+    use crate::walk::WalkSettings;
+
+    /// The floor's line has the floor's colour in either model's front, wherever it comes in
+    /// the series (after the rings of the formula's front, second in the simulation's).
+    #[test]
+    fn the_floor_has_one_colour_in_both_models() {
+        let p = Problem::from_file(std::path::Path::new("problems/pzt5a_brass_quad.toml"))
+            .expect("the quad");
+        let settings = ParetoSettings {
+            points: 3,
+            tolerance_range: None,
+            optimize: Default::default(),
+        };
+        let mut f = studied_front(
+            &p,
+            &settings,
+            (SpeedModel::Formula, &WalkSettings::default(), true),
+            &|| {},
+        )
+        .expect("a front");
+        let floor = |f: &StudiedFront| {
+            let chart = front_chart(&p, f);
+            let i = chart
+                .series
+                .iter()
+                .position(|s| s.name.starts_with("the floor's"))
+                .expect("the floor's line");
+            (i, chart.series[i].colour)
+        };
+        let formula = floor(&f);
+        f.model = SpeedModel::Simulation;
+        let simulation = floor(&f);
+        assert_ne!(formula.0, simulation.0, "the line's place differs");
+        assert_eq!(formula.1, Some(plot::FLOOR_COLOUR));
+        assert_eq!(simulation.1, Some(plot::FLOOR_COLOUR));
     }
 }

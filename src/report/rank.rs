@@ -81,6 +81,7 @@ pub fn rank_chart(name: &str, model: SpeedModel, rows: &[RankRow]) -> plot::Char
             .map(|(i, r)| (r.ranked.answer.speed() * 1e3, (n - 1 - i) as f64))
             .collect(),
         style: plot::Style::Bars,
+        colour: None,
     };
     plot::Chart {
         title: format!(

@@ -13,6 +13,7 @@ fn marker(name: String, x: f64, (y0, y1): (f64, f64)) -> plot::Series {
         name,
         points: vec![(x, y0), (x, y1)],
         style: plot::Style::Line,
+        colour: None,
     }
 }
 
@@ -47,11 +48,13 @@ pub fn scan_chart(
             name: format!("simulated, {} modes", settings.modes),
             points: simulated,
             style: plot::Style::LineAndMarkers,
+            colour: None,
         },
         plot::Series {
             name: "formula (eqs. 39-42)".into(),
             points: formula,
             style: plot::Style::Line,
+            colour: None,
         },
     ];
     for (name, f) in [("f0", f0), ("2 f0", 2.0 * f0)] {
@@ -82,6 +85,7 @@ pub fn scan_chart(
             name: "not settled".into(),
             points: unsettled,
             style: plot::Style::Rings,
+            colour: None,
         });
     }
     plot::Chart {
@@ -89,7 +93,7 @@ pub fn scan_chart(
         x_label: "drive frequency (Hz)".into(),
         y_label: "average speed (mm/s)".into(),
         series,
-        legend: plot::Legend::UpperLeft,
+        legend: plot::Legend::AboveData,
         ..Default::default()
     }
 }
@@ -114,8 +118,9 @@ fn spans(samples: &[&Sample], phase: impl Fn(&Sample) -> bool) -> Vec<(f64, f64)
     out
 }
 
-/// The last `periods` periods: tip and body position, the drive voltage, and the friction
-/// force within its `+-mu m g` limits; slip phases shaded grey.
+/// The last `periods` periods: the tip's and the body's displacement from where the body
+/// was when they start, the drive voltage, and the friction force within its `+-mu m g`
+/// limits; slip phases shaded grey, each legend above the data.
 pub fn trajectory_charts(
     problem: &Problem,
     design: &Design<f64>,
@@ -134,6 +139,7 @@ pub fn trajectory_charts(
         name: name.to_string(),
         points: shown.iter().map(|s| (s.time * 1e3, f(s))).collect(),
         style: plot::Style::Line,
+        colour: None,
     };
     let weight = problem.model.evaluate(design, problem.friction).total_mass * GRAVITY * 1e3;
     let (hold, slide) = (
@@ -145,6 +151,7 @@ pub fn trajectory_charts(
         name,
         points: vec![(t0, y), (t1, y)],
         style: plot::Style::Line,
+        colour: None,
     };
     let panel = |title: &str, y_label: &str, series: Vec<plot::Series>| plot::Chart {
         title: title.to_string(),
@@ -152,15 +159,16 @@ pub fn trajectory_charts(
         y_label: y_label.to_string(),
         series,
         bands: bands.clone(),
-        legend: plot::Legend::UpperRight,
+        legend: plot::Legend::AboveData,
         ..Default::default()
     };
+    let origin = shown.first().map_or(0.0, |s| s.body);
     let mut positions = panel(
-        &format!("{}: positions over the last periods", problem.name),
-        "position (um)",
+        &format!("{}: displacement over the last periods", problem.name),
+        &format!("displacement since {} (µm)", plot::text::si(t0 * 1e-3, "s")),
         vec![
-            line("body", &|s| s.body * 1e6),
-            line("tip", &|s| s.tip * 1e6),
+            line("body", &|s| (s.body - origin) * 1e6),
+            line("tip", &|s| (s.tip - origin) * 1e6),
         ],
     );
     if !flights.is_empty() {
@@ -168,6 +176,7 @@ pub fn trajectory_charts(
             name: "tip in flight".into(),
             points: flights,
             style: plot::Style::Shade,
+            colour: None,
         });
     }
     let voltage = panel(
@@ -180,15 +189,14 @@ pub fn trajectory_charts(
         "friction (mN)",
         vec![
             line("friction", &|s| s.friction * 1e3),
-            level(format!("+mu_s m g = {hold:.3} mN (static limit)"), hold),
-            level(format!("-mu_s m g = {:.3} mN", -hold), -hold),
+            level(format!("+μ_s m g = {hold:.3} mN (static limit)"), hold),
+            level(format!("−μ_s m g = −{hold:.3} mN"), -hold),
         ],
     );
     if slide < hold {
-        friction.series.push(level(
-            format!("+-mu_k m g = {slide:.3} mN (sliding)"),
-            slide,
-        ));
+        friction
+            .series
+            .push(level(format!("±μ_k m g = {slide:.3} mN (sliding)"), slide));
         friction.series.push(level(String::new(), -slide));
     }
     friction.y_range = Some((-1.15 * hold, 1.15 * hold));

@@ -137,7 +137,7 @@ pub fn whole_number_note(
 /// A parameter in words, the unit its axis is drawn in, and that unit's size in SI.
 fn axis(param: SweepParameter) -> (&'static str, &'static str, f64) {
     match param {
-        SweepParameter::Friction => ("floor friction coefficient mu", "", 1.0),
+        SweepParameter::Friction => ("floor friction coefficient μ", "", 1.0),
         SweepParameter::Legs => ("number of legs", "", 1.0),
         SweepParameter::Modes => ("cantilever modes simulated", "", 1.0),
         SweepParameter::DampingRatio => ("modal damping ratio", "", 1.0),
@@ -146,8 +146,8 @@ fn axis(param: SweepParameter) -> (&'static str, &'static str, f64) {
         SweepParameter::MaxLegLength => ("maximum leg length", "mm", 1e-3),
         SweepParameter::Design(v) => match v {
             Variable::BodyMass => ("body mass", "g", 1e-3),
-            Variable::PiezoThickness => ("piezo thickness", "um", 1e-6),
-            Variable::MetalThickness => ("metal thickness", "um", 1e-6),
+            Variable::PiezoThickness => ("piezo thickness", "µm", 1e-6),
+            Variable::MetalThickness => ("metal thickness", "µm", 1e-6),
             Variable::LegLength => ("leg length", "mm", 1e-3),
             Variable::LegWidth => ("leg width", "mm", 1e-3),
             Variable::Voltage => ("voltage amplitude", "V", 1.0),
@@ -171,6 +171,7 @@ pub fn sweep_chart(
         name: label.to_string(),
         points: rows.iter().map(|r| speed_at(&r)).collect(),
         style: plot::Style::LineAndMarkers,
+        colour: None,
     }];
     let simulated: Vec<(f64, f64)> = rows
         .iter()
@@ -216,6 +217,7 @@ pub fn sweep_chart(
                 name: name.into(),
                 points,
                 style,
+                colour: None,
             });
         }
     }

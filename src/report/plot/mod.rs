@@ -1,9 +1,17 @@
-//! Line plots with plotters, as SVG or PNG by the file's extension, written atomically.
+//! Line plots with plotters, as SVG or PNG by the file's extension, written atomically, for
+//! a screen or for a paper ([`Page`]).
 //!
 //! Text is laid out (and, in PNG, drawn) with DejaVu Sans compiled into the binary
-//! (`assets/fonts/`, with its licence), so plots need no system fonts or font libraries.
+//! (`assets/fonts/`, with its licence), so plots need no system fonts or font libraries; it
+//! has the micro sign and the Greek letters figures write (`µm`, `μ_max`, `ζ`).
 
 mod draw;
+mod label_room;
+mod labels;
+mod legend;
+mod page;
+mod runs;
+pub mod text;
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -12,6 +20,7 @@ use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
 use draw::draw_all;
+pub use page::{DPI, Format, Look, PAPER_PANEL, Page, SCREEN_PANEL, Size};
 
 /// Points above which a line series is drawn 1 pixel wide.
 const DENSE_SERIES: usize = 1000;
@@ -47,7 +56,13 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How the points are drawn.
     pub style: Style,
+    /// The palette colour at this index (as [`FLOOR_COLOUR`]); `None`: the series' place
+    /// in its chart.
+    pub colour: Option<usize>,
 }
+
+/// The colour of the floor's friction line, in every chart that draws one.
+pub const FLOOR_COLOUR: usize = 2;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,21 +118,20 @@ pub enum Legend {
     UpperLeft,
     /// Bottom right.
     LowerRight,
+    /// Top right, with the y axis raised so that no data lies behind it.
+    AboveData,
 }
 
 impl Legend {
     fn position(self) -> SeriesLabelPosition {
         match self {
             Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::UpperRight | Legend::AboveData => SeriesLabelPosition::UpperRight,
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::LowerRight => SeriesLabelPosition::LowerRight,
         }
     }
 }
-
-/// A PNG's default size, per panel.
-pub const PANEL_SIZE: (u32, u32) = (900, 560);
 
 /// Why a plot could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -144,48 +158,52 @@ pub enum PlotError {
 }
 
 /// Draws the charts stacked vertically into `path` (`.svg` or `.png`), atomically, each
-/// panel [`PANEL_SIZE`].
+/// panel [`SCREEN_PANEL`].
 pub fn save(path: &Path, charts: &[Chart]) -> Result<(), PlotError> {
-    save_sized(path, charts, None)
+    save_page(path, charts, &Page::default())
 }
 
-/// [`save`] at `size` pixels in all (default: [`PANEL_SIZE`] a panel).
-pub fn save_sized(
-    path: &Path,
-    charts: &[Chart],
-    size: Option<(u32, u32)>,
-) -> Result<(), PlotError> {
+/// [`save`] for `page`.
+pub fn save_page(path: &Path, charts: &[Chart], page: &Page) -> Result<(), PlotError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    let format = match ext.as_deref() {
+        Some("svg") => Format::Svg,
+        Some("png") => Format::Png,
+        _ => return Err(PlotError::Format(path.display().to_string())),
+    };
     embedded_font()?;
-    let size = size.unwrap_or((PANEL_SIZE.0, PANEL_SIZE.1 * charts.len().max(1) as u32));
+    let rows = charts.iter().map(|c| c.y_names.len()).max().unwrap_or(0);
+    let canvas = page.canvas(format, charts.len(), rows);
     let io = |source: std::io::Error| PlotError::Io {
         path: path.display().to_string(),
         source,
     };
-    match ext.as_deref() {
-        Some("svg") => {
+    match format {
+        Format::Svg => {
             let mut text = String::new();
             draw_all(
-                SVGBackend::with_string(&mut text, size).into_drawing_area(),
+                SVGBackend::with_string(&mut text, canvas.pixels).into_drawing_area(),
                 charts,
+                &canvas.metrics,
             )?;
+            let text = page::declare_millimetres(text, &canvas);
             super::write_atomic(path, text.as_bytes()).map_err(io)
         }
-        Some("png") => {
+        Format::Png => {
             // The bitmap backend writes a file by name: draw into a temporary file beside the
             // target, then rename it over, so the old file stays whole until the new is done.
             // The backend truncates the staged file, which keeps its mode (see write_atomic).
             let staged = super::Staged::beside(path).map_err(io)?;
             draw_all(
-                BitMapBackend::new(staged.path(), size).into_drawing_area(),
+                BitMapBackend::new(staged.path(), canvas.pixels).into_drawing_area(),
                 charts,
+                &canvas.metrics,
             )?;
             staged.commit(path).map_err(io)
         }
-        _ => Err(PlotError::Format(path.display().to_string())),
     }
 }
 
@@ -222,6 +240,7 @@ mod tests {
                 name: "line".into(),
                 points: vec![(0.0, 0.0), (1.0, 1.0)],
                 style: Style::Line,
+                colour: None,
             }],
             ..Chart::default()
         };
