@@ -20,8 +20,8 @@ out = sys.argv[2] if len(sys.argv) > 2 else "front_and_staircase.png"
 prob = ss.Problem.load(path)
 
 front = prob.pareto(points=15)  # formula model, each point with the simulation's verdict
-walks = [p["validation"]["verdict"] == "walks" for p in front.points]
-simulated = front.column("simulated_speed")
+walks = front.verdict == "walks"
+simulated = front.simulated_speed
 
 # of the points whose leg walks as the formula says, the one that sticks longest (the
 # clearest staircase), simulated with its trajectory

@@ -6,7 +6,7 @@ model and a time-domain simulation) for Python::
     import stickslip as ss
     prob = ss.Problem.load("problems/pzt5a_brass_quad.toml")
     opt = prob.optimize(model="simulation", starts=32, seed=0)
-    front = prob.pareto(points=25)          # front.tau, front.speed, front.mu_max
+    front = prob.pareto(points=25)          # front.tau, front.speed, front.verdict, ...
     sim = prob.simulate(design=opt.design)  # sim.time, sim.body, sim.tip, ...
 
 Every result carries the same fields and values as the command's ``--json`` document, all
@@ -108,7 +108,8 @@ class Result(Mapping):
 
 class Front(Result):
     """A Pareto front of speed against roughness tolerance ``mu_max``: ``points`` (each the
-    answer at one target ``tau``), ``anchors``, ``dropped``, and its columns as arrays."""
+    answer at one target ``tau``), ``anchors``, ``dropped``, and its columns as arrays
+    (``tau``, ``speed``, ``mu_max``, ``simulated_speed``, ``verdict``)."""
 
     def column(self, key: str) -> np.ndarray:
         """One key of every point as an array (``None`` becomes NaN)."""
@@ -129,6 +130,19 @@ class Front(Result):
     def mu_max(self) -> np.ndarray:
         """The roughness tolerance ``mu_max`` (eq. 44) of each point."""
         return self.column("mu_max")
+
+    @property
+    def simulated_speed(self) -> np.ndarray:
+        """The simulated speed of each point's design, m/s (NaN where it was not simulated,
+        ``validate=False`` on a formula front)."""
+        return self.column("simulated_speed")
+
+    @property
+    def verdict(self) -> np.ndarray:
+        """The simulation's verdict on each point (``"walks"``, ``"backwards"``, ...; ``""``
+        where it was not simulated), as an array of strings."""
+        verdicts = [(p.get("validation") or {}).get("verdict") or "" for p in self._document["points"]]
+        return np.array(verdicts, dtype=str)
 
 
 class Simulation(Result):

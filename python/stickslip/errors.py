@@ -11,8 +11,10 @@ class ProblemError(ValueError):
     """Bad input: a problem that does not check, or a bad argument value.
 
     ``key`` is the dotted key (``"bounds.leg_length"``), the table of a missing key, or the
-    argument to blame; ``line`` and ``column`` (from 1) say where in the file, ``None`` when
-    the file has no place for it; ``path`` is the file's, when it came from one.
+    argument to blame; ``line`` and ``column`` (from 1) say where in the file: for a missing
+    table (``[robot]``, or the ``[bounds]`` that ``optimize`` needs), the start of the file's
+    last line with text, where one is added; ``None`` for an argument, which has no place
+    in the file. ``path`` is the file's, when it came from one.
     """
 
     def __init__(

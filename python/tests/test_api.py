@@ -1,5 +1,7 @@
 """The Python side: arrays and their units, a given design, errors with key and line."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -40,6 +42,44 @@ def test_front_columns_are_arrays_of_its_points():
     # epsilon-constraint: each point's mu_max reaches its target tau (within the solver's
     # feasibility tolerance, 1e-7 of the target)
     assert np.all(front.mu_max >= front.tau * (1 - 1e-7))
+
+
+def test_a_fronts_simulated_speeds_and_verdicts_are_arrays_of_its_points():
+    front = ss.Problem.load(BIPED).pareto(points=4)
+    n = len(front.points)
+    assert front.simulated_speed.shape == front.verdict.shape == (n,)
+    # each array element is its point's document entry: the validation's speed and verdict
+    for i, p in enumerate(front.points):
+        assert front.simulated_speed[i] == p["simulated_speed"]
+        assert front.verdict[i] == p["validation"]["verdict"]
+    assert set(front.verdict) <= {"walks", "walks_slower", "unsettled", "slips", "backwards"}
+    # not simulated: NaN speeds and empty verdicts, still one a point
+    quick = ss.Problem.load(BIPED).pareto(points=4, validate=False)
+    assert np.all(np.isnan(quick.simulated_speed))
+    assert list(quick.verdict) == [""] * len(quick.points)
+
+
+def without_table(text: str, name: str) -> str:
+    """`text` without its table `[name]`: the header line and its keys, to the next header."""
+    return re.sub(rf"(?ms)^\[{name}\].*?(?=^\[)", "", text)
+
+
+def test_a_missing_table_is_placed_at_the_files_last_line():
+    # the error points at the start of the last line with text, where the table is added
+    # (the quad's [design] gives every variable, so it reads without [bounds])
+    text = (ROOT / "problems" / "pzt5a_brass_quad.toml").read_text()
+    no_bounds = without_table(text, "bounds")
+    assert "\n[bounds]" not in no_bounds and "\n[constraints]" in no_bounds
+    with pytest.raises(ss.ProblemError) as e:
+        ss.Problem.from_toml(no_bounds).optimize(model="formula")
+    last = len(no_bounds.rstrip().splitlines())
+    assert (e.value.key, e.value.line, e.value.column) == ("bounds", last, 1)
+    # a table every command needs is missing when the file is read
+    no_robot = without_table(text, "robot")
+    with pytest.raises(ss.ProblemError) as e:
+        ss.Problem.from_toml(no_robot)
+    last = len(no_robot.rstrip().splitlines())
+    assert (e.value.key, e.value.line, e.value.column) == ("robot", last, 1)
 
 
 def test_a_given_design_is_what_the_problem_file_would_say():
