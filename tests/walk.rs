@@ -49,6 +49,7 @@ fn random_search(
 }
 
 #[test]
+#[ignore = "exhaustive: the hexapod's full search and a random search; .ci/run runs it with --ignored"]
 fn the_simulated_optimum_walks_and_is_not_beaten() {
     // STICKSLIP_RANDOM_PROBLEM=FILE checks another problem whose formula optimum fails
     let p = match std::env::var("STICKSLIP_RANDOM_PROBLEM") {
@@ -198,6 +199,7 @@ fn quad_one_mode() -> Problem {
 /// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
 /// `progress` is called as often as `rank::progress_steps` says, less the own pair's step.
 #[test]
+#[ignore = "exhaustive: a simulated ranking and a full search of its leader; .ci/run runs it with --ignored"]
 fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     use stickslip::study::Optimiser;
     let p = quad_one_mode();
