@@ -182,8 +182,9 @@ fn outcome(p: &Problem, d: &Design<f64>) -> Outcome {
 }
 
 #[test]
+#[ignore = "exhaustive: random designs, each run from rest for up to 20000 periods; .ci/run runs it with --ignored"]
 fn the_gait_is_the_orbit_a_long_run_from_rest_reaches() {
-    // STICKSLIP_GAIT_DESIGNS=300 runs the full count (several minutes); the suite runs 12.
+    // STICKSLIP_GAIT_DESIGNS=300 runs the full count (several minutes); by default 12.
     let count = std::env::var("STICKSLIP_GAIT_DESIGNS")
         .ok()
         .and_then(|v| v.parse().ok())

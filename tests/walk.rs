@@ -311,6 +311,7 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
 
 /// (And the front is the same on one thread as on several.)
 #[test]
+#[ignore = "exhaustive: a simulated front on one thread and on several, and each point's own search; .ci/run runs it with --ignored"]
 fn a_simulated_front_point_is_at_least_its_own_optimum() {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;
