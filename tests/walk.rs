@@ -49,6 +49,7 @@ fn random_search(
 }
 
 #[test]
+#[ignore = "exhaustive: the hexapod's full search and a random search; .ci/run runs it with --ignored"]
 fn the_simulated_optimum_walks_and_is_not_beaten() {
     // STICKSLIP_RANDOM_PROBLEM=FILE checks another problem whose formula optimum fails
     let p = match std::env::var("STICKSLIP_RANDOM_PROBLEM") {
@@ -198,6 +199,7 @@ fn quad_one_mode() -> Problem {
 /// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
 /// `progress` is called as often as `rank::progress_steps` says, less the own pair's step.
 #[test]
+#[ignore = "exhaustive: a simulated ranking and a full search of its leader; .ci/run runs it with --ignored"]
 fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     use stickslip::study::Optimiser;
     let p = quad_one_mode();
@@ -309,6 +311,7 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
 
 /// (And the front is the same on one thread as on several.)
 #[test]
+#[ignore = "exhaustive: a simulated front on one thread and on several, and each point's own search; .ci/run runs it with --ignored"]
 fn a_simulated_front_point_is_at_least_its_own_optimum() {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;
