@@ -1,7 +1,8 @@
 //! The robust objective: on the shipped quad built to tolerances, the optimum of p10 beats
 //! the nominal optimum's p10 on the search's samples and on a fresh sample of another seed,
 //! and the p10 of random feasible designs, half over the box and half within 15% of it
-//! (`STICKSLIP_ROBUST_DESIGNS`, default 2; the full count is 200).
+//! (`STICKSLIP_ROBUST_DESIGNS`, default 2; 200 for the full count). It takes about 40 s of
+//! two cores, so it runs with the exhaustive tests (`cargo test --release -- --ignored`).
 
 mod common;
 use common::shipped;
@@ -43,6 +44,7 @@ fn random_points(o: &Objective, centre: &DVector<f64>, count: usize) -> Vec<DVec
 }
 
 #[test]
+#[ignore = "exhaustive: about 40 s; run with --ignored"]
 fn the_p10_optimum_beats_the_nominal_one_and_random_designs() {
     let p = shipped("pzt5a_brass_quad_tolerances");
     let tol = p.tolerances.clone().expect("[tolerances]");
