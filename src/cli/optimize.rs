@@ -104,6 +104,15 @@ fn no_tolerances(g: Goal) -> Failure {
     ))
 }
 
+/// The progress bar of the simulation model's search: one tick a start screened.
+fn search_bar(w: &walk::WalkSettings, run: &RunArgs) -> indicatif::ProgressBar {
+    progress_bar(
+        (w.starts + walk::starts::LADDER.len() + 1) as u64,
+        run.quiet,
+        1,
+    )
+}
+
 /// The optimum of a robust goal: its table, JSON and exit code.
 fn robust_answer(
     path: &Path,
@@ -113,11 +122,7 @@ fn robust_answer(
     title: &str,
 ) -> Result<Answered, Failure> {
     let w = walk_settings(run)?;
-    let bar = progress_bar(
-        (w.starts + walk::starts::LADDER.len() + 1) as u64,
-        run.quiet,
-        1,
-    );
+    let bar = search_bar(&w, run);
     let tick = || bar.inc(1);
     let result = with_threads(run.threads, || {
         robust::optimize_robust(problem, settings, (&w, tol, g), &tick)
@@ -227,11 +232,7 @@ fn simulated(
     title: &str,
 ) -> Result<Answered, Failure> {
     let w = walk_settings(run)?;
-    let bar = progress_bar(
-        (w.starts + walk::starts::LADDER.len() + 1) as u64,
-        run.quiet,
-        1,
-    );
+    let bar = search_bar(&w, run);
     let tick = || bar.inc(1);
     let result = with_threads(run.threads, || walk::optimize(problem, settings, &w, &tick))?;
     bar.finish_and_clear();
