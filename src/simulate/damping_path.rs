@@ -32,8 +32,8 @@ pub const START_PERIODS: usize = 32;
 /// The longest run from rest followed where the path finds no gait.
 pub const LONG_RUN: usize = 2048;
 
-/// The gait a design reaches from rest: along the path ([`on_path`]), or where that finds no
-/// stable gait, along the run from rest itself ([`along_run`]); the periods simulated.
+/// The gait a design reaches from rest: along the path (`on_path`), or where that finds no
+/// stable gait, along the run from rest itself (`along_run`); the periods simulated.
 pub fn gait_from_rest(
     sim: &mut Simulator,
     model: &LegModel,

@@ -85,7 +85,7 @@ pub fn near(objective: &Objective, designs: &[Design<f64>]) -> Vec<Start> {
 
 /// Hypercubes drawn for the spread before any point is restored: the feasible set can be a
 /// small corner of the box, and points restored onto it crowd onto a few of its vertices.
-const SPREAD_ROUNDS: u64 = 64;
+pub const SPREAD_ROUNDS: u64 = 64;
 
 /// Up to `count` feasible points spread over the box, in order: the feasible points of
 /// seeded Latin hypercubes (up to [`SPREAD_ROUNDS`] of them); where these are fewer than
