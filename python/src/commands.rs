@@ -77,8 +77,44 @@ pub fn evaluate(
     if let Some(s) = settings {
         let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
         out["validation"] = validation_json(&v);
+        if let Some(tol) = &problem.tolerances {
+            out["robustness"] = robustness_json(problem, design, s, tol)?;
+        }
     }
     Ok(out)
+}
+
+/// The `robustness` of `design` over the file's `[tolerances]`, as `evaluate` and `optimize`
+/// report it.
+fn robustness_json(
+    problem: &Problem,
+    design: &Design<f64>,
+    settings: &SimulationSettings,
+    tol: &stickslip::robust::Tolerances,
+) -> Result<Value, Failure> {
+    let r = stickslip::robust::robustness(problem, design, settings, tol)
+        .map_err(|e| Failure::input(None, e))?;
+    Ok(report::robustness::robustness_json(&r))
+}
+
+/// How far the simulated optimum `o` holds, as `optimize` reports it: its `robustness` over
+/// the file's `[tolerances]`, else its fragility (`sensitivity`).
+fn how_far_it_holds(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    o: &walk::WalkOptimum,
+) -> Result<(&'static str, Value), Failure> {
+    let design = o.evaluation.design.to_design();
+    if let Some(tol) = &problem.tolerances {
+        return Ok((
+            "robustness",
+            robustness_json(problem, &design, settings, tol)?,
+        ));
+    }
+    let speed = o.simulation.simulated.speed;
+    let s = stickslip::robust::sensitivity(problem, &design, settings, speed)
+        .map_err(Failure::simulation)?;
+    Ok(("sensitivity", report::sensitivity::sensitivity_json(&s)))
 }
 
 /// `optimize --json` in the run's model (default: simulation).
@@ -91,7 +127,12 @@ pub fn optimize(
         return formula_optimum(problem, settings, run);
     }
     match walk::optimize(problem, settings, &run.walk(), &|| {}) {
-        Ok(o) => Ok(report::walk::walk_json(&o)),
+        Ok(o) => {
+            let mut out = report::walk::walk_json(&o);
+            let (key, value) = how_far_it_holds(problem, settings, &o)?;
+            out[key] = value;
+            Ok(out)
+        }
         Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
         Err(WalkError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
         Err(WalkError::Infeasible(e)) => Ok(report::walk::no_design_json(&e)),
