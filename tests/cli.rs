@@ -41,8 +41,21 @@ fn replace(from: &str, to: &str) -> String {
     GOOD.replacen(from, to, 1)
 }
 
-/// (case, file text, what the message must name)
-fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
+/// A bad problem file: (case, file text, what the message must name).
+type BadCase = (&'static str, String, &'static str);
+
+/// Every bad problem file the tests try.
+fn bad_cases() -> Vec<BadCase> {
+    [
+        bad_syntax_and_keys(),
+        bad_units_and_numbers(),
+        bad_rules_and_tables(),
+    ]
+    .concat()
+}
+
+/// Files broken in their syntax or their keys.
+fn bad_syntax_and_keys() -> Vec<BadCase> {
     vec![
         ("syntax error", replace("legs = 2", "legs = = 2"), "line 6"),
         (
@@ -73,6 +86,12 @@ fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
             ),
             "leg_height",
         ),
+    ]
+}
+
+/// Files with a unit, a material or a number out of its domain.
+fn bad_units_and_numbers() -> Vec<BadCase> {
+    vec![
         (
             "unknown unit",
             replace("\"2 g\"", "\"2 stone\""),
@@ -153,6 +172,13 @@ fn bad_cases() -> Vec<(&'static str, String, &'static str)> {
             replace("friction_margin = 1.2", "min_frequency_ratio = 1.5"),
             "constraints.min_frequency_ratio",
         ),
+    ]
+}
+
+/// Files that break a rule of the problem: margins, thickness rules, the tables and bounds it
+/// needs.
+fn bad_rules_and_tables() -> Vec<BadCase> {
+    vec![
         (
             "metal thickness under wang",
             replace(
@@ -357,10 +383,10 @@ fn shipped_problems_evaluate() {
             "total_mass",
             "leg_mass",
             "electric_field",
-            "net_motion",
         ] {
-            assert!(v["performance"].get(key).is_some(), "{key}");
+            assert!(v["performance"][key].is_number(), "{key}");
         }
+        assert!(v["performance"]["net_motion"].is_boolean());
         for key in [
             "piezo_thickness",
             "metal_thickness",
@@ -694,8 +720,9 @@ fn simulate_json_has_the_documented_fields() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
-    for k in ["settled", "periods", "modes", "relative_difference"] {
-        assert!(v.get(k).is_some(), "{k}");
+    assert!(v["settled"].is_boolean());
+    for k in ["periods", "modes", "relative_difference"] {
+        assert!(v[k].is_number(), "{k}");
     }
     for k in [
         "speed",
@@ -727,7 +754,19 @@ fn simulate_json_has_the_documented_fields() {
     let s: serde_json::Value = serde_json::from_slice(&scan.stdout).expect("json");
     assert_eq!(s["points"].as_array().map(Vec::len), Some(4));
     assert!(s["peak_frequency"].is_number());
-    assert!(s.get("agreement_ceiling").is_some());
+    // The ceiling is the last frequency of the leading points whose simulated speed is within
+    // 10% of the formula's, or null when the first point already disagrees.
+    let agrees = |p: &serde_json::Value| {
+        let (sim, formula) = (p["simulated_speed"].as_f64(), p["analytic_speed"].as_f64());
+        let (sim, formula) = (sim.expect("simulated"), formula.expect("analytic"));
+        formula != 0.0 && ((sim - formula) / formula).abs() <= 0.1
+    };
+    let points = s["points"].as_array().expect("points");
+    let leading = points.iter().take_while(|p| agrees(p)).last();
+    assert_eq!(
+        s["agreement_ceiling"],
+        leading.map_or(serde_json::Value::Null, |p| p["frequency"].clone())
+    );
     assert_eq!(
         run(&[
             "simulate",

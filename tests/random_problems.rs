@@ -6,27 +6,42 @@ use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::problem::Problem;
 
 mod common;
-use common::{Drawn, drawn_problem};
+use common::{Drawn, drawn_problem, run_counted};
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
-    #[test]
-    fn optimal_means_feasible_and_certified(
-        drawn in drawn_problem(),
-    ) {
+/// Generated problems per run.
+const CASES: u32 = 48;
+
+#[test]
+fn optimal_means_feasible_and_certified() {
+    let tally = run_counted(CASES, drawn_problem(), |drawn, tally| {
         let Drawn { text, margin, .. } = drawn;
         let p = Problem::from_toml(&text, "random").expect("valid");
-        let o = optimize::optimize(&p, &OptimizeSettings::default().with_starts(12).expect("in range"), &|| {}).expect("bounds");
+        let settings = OptimizeSettings::default()
+            .with_starts(12)
+            .expect("in range");
+        let o = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
         match o.status {
             Status::Optimal => {
                 for c in &o.evaluation.constraints {
                     prop_assert!(c.slack >= -1e-9, "{:?} slack {}\n{}", c.kind, c.slack, text);
                 }
-                prop_assert!(o.certificate.kkt_residual < 1e-8, "KKT {}\n{}", o.certificate.kkt_residual, text);
+                let kkt = o.certificate.kkt_residual;
+                prop_assert!(kkt < 1e-8, "KKT {kkt}\n{text}");
                 prop_assert!(o.evaluation.performance.speed > 0.0 || margin == 1.0);
+                tally.checked();
             }
-            Status::NotConverged => prop_assert!(o.certificate.violation <= 1e-9),
-            Status::Infeasible => prop_assert!(o.infeasibility.is_some()),
+            Status::NotConverged => {
+                prop_assert!(o.certificate.violation <= 1e-9);
+                tally.skipped();
+            }
+            Status::Infeasible => {
+                prop_assert!(o.infeasibility.is_some());
+                tally.skipped();
+            }
         }
-    }
+        Ok(())
+    });
+    // About one drawn problem in six is infeasible or does not converge (15% over six runs, 4
+    // to 9 of 48): a run skipping over 40% (five standard deviations) has stopped testing.
+    tally.assert_enough("optimal problems", (CASES / 2) as usize, 0.4);
 }

@@ -7,7 +7,9 @@
 mod grid;
 mod problems;
 mod random;
+mod tally;
 
 pub use grid::*;
 pub use problems::*;
 pub use random::*;
+pub use tally::*;
