@@ -27,10 +27,10 @@
 //!   [`simulate::vertical`].
 //! - **The simulation's verdict** on a formula answer: [`verdict::validate`].
 //! - **Optimise the simulated speed**, the fastest leg that walks: [`walk::optimize`].
-//! - **Studies**: one optimiser in either model, [`study::Optimiser`], and the continuation
-//!   of a study's points, [`study::continue_along`]; the formula model's continuation over
-//!   branches, [`continuation`]; **Pareto fronts** [`pareto::pareto`] (and
-//!   [`pareto::simulated_front`]); **sweeps** [`sweep::sweep`]; **rankings** of material
+//! - **Studies**: the optimiser of one problem in either model, [`study::Optimise`], one
+//!   point type, [`study::Point`], and one driver that continues a study along its
+//!   problems, [`study::continue_along`]; **Pareto fronts** [`pareto::pareto`] (and
+//!   [`pareto::studied_front`]); **sweeps** [`sweep::sweep`]; **rankings** of material
 //!   pairs [`rank::rank`].
 //! - **Reports** (tables, JSON, CSV columns, plots, atomic files): [`report`]; the rules the
 //!   command line and the Python module share (simulation overrides, trajectory limits,
@@ -86,7 +86,6 @@
 pub mod cancel;
 pub mod check;
 pub mod constraints;
-pub mod continuation;
 pub mod evaluate;
 pub mod front_end;
 pub mod materials;

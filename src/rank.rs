@@ -5,19 +5,8 @@ use rayon::prelude::*;
 use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError, SettingsError};
-use crate::study::{self, Answer, Optimiser, StudyError};
-use crate::walk::{Neighbourhood, WalkSettings};
-
-/// One pair's result.
-#[derive(Debug, Clone)]
-pub struct Ranked {
-    /// The piezo ceramic.
-    pub piezo: Piezo,
-    /// The leg metal.
-    pub metal: Metal,
-    /// Its optimum.
-    pub answer: Answer,
-}
+use crate::study::{self, Optimise, Optimiser, Pair, Plan, Point, Seeds, StudyError, Walk};
+use crate::walk::WalkSettings;
 
 /// Why no ranking.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -97,23 +86,75 @@ pub fn rank(
     problem: &Problem,
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Ranked>, RankError> {
+) -> Result<Vec<Point<Pair>>, RankError> {
     rank_knowing(problem, &pairs(request)?, request, None, progress)
 }
 
-/// How many times [`rank_with_own`] calls its `progress`: once for each pair the request
-/// ranks (in the simulation model once more for each backward step of its piezo's chain,
-/// [`study::continuation_steps`]), once for the own pair, once for the leader.
-pub fn progress_steps(request: &RankRequest) -> Result<usize, RankError> {
-    let pairs = pairs(request)?;
-    let each = match request.optimiser {
-        Optimiser::Simulation(_) => chains(&pairs)
-            .iter()
-            .map(|c| study::continuation_steps(c.len()))
-            .sum(),
-        _ => pairs.len(),
-    };
-    Ok(each + 2)
+/// A ranking with the problem's own pair ready to run: the pairs it ranks.
+#[derive(Debug, Clone)]
+pub struct Ranking<'a> {
+    /// What it ranks, and how.
+    request: &'a RankRequest<'a>,
+    /// Every listed piezo with every listed metal.
+    pairs: Vec<(Piezo, Metal)>,
+}
+
+impl<'a> Ranking<'a> {
+    /// The ranking `request` asks for (an unknown name is an error here).
+    pub fn new(request: &'a RankRequest<'a>) -> Result<Self, RankError> {
+        Ok(Ranking {
+            request,
+            pairs: pairs(request)?,
+        })
+    }
+
+    /// How many times [`Ranking::run`] calls its `progress`: once for each pair the request
+    /// ranks (in the simulation model as its piezo's chain's plan says), once for the own
+    /// pair, once for the leader.
+    pub fn steps(&self) -> usize {
+        let each = match self.request.optimiser {
+            Optimiser::Simulation(w) => chains(&self.pairs)
+                .iter()
+                .map(|c| screening(w, Vec::new()).steps(c.len()))
+                .sum(),
+            Optimiser::Formula(_) => self.pairs.len(),
+        };
+        each + 2
+    }
+
+    /// [`rank_with_own`] of this ranking.
+    pub fn run(
+        &self,
+        problem: &Problem,
+        progress: &(dyn Fn() + Sync),
+    ) -> Result<Vec<Point<Pair>>, RankError> {
+        let (request, pairs) = (self.request, &self.pairs);
+        let own = answer(problem, request.optimiser, request.validate)
+            .map_err(StudyError::into_error::<RankError>)?;
+        progress();
+        let mut rows = rank_knowing(problem, pairs, request, Some((problem, &own)), progress)?;
+        rows.push(own.at(Pair {
+            piezo: problem.model.piezo.clone(),
+            metal: problem.model.metal.clone(),
+            own: true,
+        }));
+        rows.sort_by(order);
+        Ok(rows)
+    }
+}
+
+/// The simulation model's plan of a piezo's chain: each pair searched in turn from the
+/// previous metal's optimum, then back; the answers `given` stand.
+fn screening(w: &WalkSettings, given: Vec<Option<Point>>) -> Plan {
+    Plan::Walk(Walk {
+        settings: *w,
+        given,
+        hints: Vec::new(),
+        parameters: Vec::new(),
+        shared_runs: false,
+        pipelined: false,
+        backward: true,
+    })
 }
 
 /// The pairs of each piezo (a ranking lists them piezo by piezo): the simulation model's
@@ -172,9 +213,9 @@ fn rank_knowing(
     problem: &Problem,
     pairs: &[(Piezo, Metal)],
     request: &RankRequest,
-    known: Option<(&Problem, &Answer)>,
+    known: Option<(&Problem, &Point)>,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Ranked>, RankError> {
+) -> Result<Vec<Point<Pair>>, RankError> {
     problem.require_bounds()?;
     let known_answer = |p: &Problem| {
         known
@@ -202,7 +243,7 @@ fn rank_knowing(
 
 /// A ranking's rows: each pair's answer, and whether it was searched in full (or is `known`'s
 /// full answer).
-type Rows = Vec<(Ranked, bool)>;
+type Rows = Vec<(Point<Pair>, bool)>;
 
 /// Each pair optimised on its own by `optimiser` (a full search), in parallel, unless
 /// `known` has its answer.
@@ -211,7 +252,7 @@ fn optimise_each(
     pairs: &[(Piezo, Metal)],
     optimiser: &Optimiser,
     validate: bool,
-    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    known: &(dyn Fn(&Problem) -> Option<Point> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Rows, StudyError> {
     pairs
@@ -223,7 +264,7 @@ fn optimise_each(
                 None => answer(&p, optimiser, validate)?,
             };
             progress();
-            Ok((ranked(piezo, metal, answer), true))
+            Ok((answer.at(library_pair(piezo, metal)), true))
         })
         .collect()
 }
@@ -235,7 +276,7 @@ fn screen(
     problem: &Problem,
     pairs: &[(Piezo, Metal)],
     w: &WalkSettings,
-    known: &(dyn Fn(&Problem) -> Option<Answer> + Sync),
+    known: &(dyn Fn(&Problem) -> Option<Point> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Rows, StudyError> {
     let rows = chains(pairs)
@@ -245,31 +286,32 @@ fn screen(
                 .iter()
                 .map(|(piezo, metal)| pair_problem(problem, piezo, metal))
                 .collect();
-            let given: Vec<Option<Answer>> = problems.iter().map(known).collect();
+            let given: Vec<Option<Point>> = problems.iter().map(known).collect();
             let full: Vec<bool> = given.iter().map(Option::is_some).collect();
-            let answers = study::continue_along(&problems, w, given, progress)?;
+            let answers = study::continue_along(&problems, screening(w, given), progress)?;
             Ok(chain
                 .iter()
                 .zip(answers.into_iter().zip(full))
-                .map(|((piezo, metal), (a, full))| (ranked(piezo, metal, a), full))
+                .map(|((piezo, metal), (a, full))| (a.at(library_pair(piezo, metal)), full))
                 .collect::<Vec<_>>())
         })
         .collect::<Result<Vec<_>, StudyError>>()?;
     Ok(rows.concat())
 }
 
-/// The row of a pair.
-fn ranked(piezo: &Piezo, metal: &Metal, answer: Answer) -> Ranked {
-    Ranked {
+/// A library pair's place.
+fn library_pair(piezo: &Piezo, metal: &Metal) -> Pair {
+    Pair {
         piezo: piezo.clone(),
         metal: metal.clone(),
-        answer,
+        own: false,
     }
 }
 
-/// `problem` optimised by `optimiser`, and with `validate` simulated for its verdict.
-fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<Answer, StudyError> {
-    let mut answer = study::solve(problem, optimiser, Neighbourhood::default())?;
+/// `problem` optimised by `optimiser` on its own, and with `validate` simulated for its
+/// verdict.
+fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<Point, StudyError> {
+    let mut answer = optimiser.solve(problem, &Seeds::default())?;
     if validate {
         study::validate_all(&mut [(problem, &mut answer)]);
     }
@@ -282,18 +324,14 @@ fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<An
 /// continuation can find a faster basin than a search of the pair on its own).
 fn search_leader(
     problem: &Problem,
-    out: &mut [(Ranked, bool)],
+    out: &mut [(Point<Pair>, bool)],
     optimiser: &Optimiser,
 ) -> Result<(), StudyError> {
     let Some((r, full)) = out.first_mut().filter(|(_, full)| !*full) else {
         return Ok(());
     };
-    let p = pair_problem(problem, &r.piezo, &r.metal);
-    let searched = ranked(
-        &r.piezo,
-        &r.metal,
-        study::solve(&p, optimiser, Neighbourhood::default())?,
-    );
+    let p = pair_problem(problem, &r.at.piezo, &r.at.metal);
+    let searched = optimiser.solve(&p, &Seeds::default())?.at(r.at.clone());
     if order_key(&searched) >= order_key(r) {
         *r = searched;
     }
@@ -301,65 +339,31 @@ fn search_leader(
     Ok(())
 }
 
-/// One row of a ranking: a library pair, or the problem's own (marked, ranked with the rest).
-#[derive(Debug, Clone)]
-pub struct RankRow {
-    /// The pair and its optimum.
-    pub ranked: Ranked,
-    /// Whether it is the problem's own pair rather than a library one.
-    pub own: bool,
-}
-
-/// The problem's own materials optimised as they stand (validated as [`rank`] validates).
-fn own_pair(
-    problem: &Problem,
-    optimiser: &Optimiser,
-    validate: bool,
-) -> Result<RankRow, StudyError> {
-    let ranked = Ranked {
-        piezo: problem.model.piezo.clone(),
-        metal: problem.model.metal.clone(),
-        answer: answer(problem, optimiser, validate)?,
-    };
-    Ok(RankRow { ranked, own: true })
-}
-
-/// [`rank`] of the library pairs with the problem's own pair among them, fastest first (a
-/// stable sort: the own pair after an equally fast library pair). The own pair is optimised
-/// first, in full; a library pair that poses the same problem (the file names library
-/// materials, or gives their numbers inline) takes its answer. `progress` is called once
-/// more, as the own pair ends.
+/// [`rank`] of the library pairs with the problem's own pair among them (its place marked
+/// `own`), fastest first (a stable sort: the own pair after an equally fast library pair).
+/// The own pair is optimised first, in full; a library pair that poses the same problem (the
+/// file names library materials, or gives their numbers inline) takes its answer.
+/// `progress` is called once more, as the own pair ends ([`Ranking::steps`] times in all).
 pub fn rank_with_own(
     problem: &Problem,
     request: &RankRequest,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<RankRow>, RankError> {
-    let pairs = pairs(request)?;
-    let own = own_pair(problem, request.optimiser, request.validate)
-        .map_err(StudyError::into_error::<RankError>)?;
-    progress();
-    let known = Some((problem, &own.ranked.answer));
-    let mut rows: Vec<RankRow> = rank_knowing(problem, &pairs, request, known, progress)?
-        .into_iter()
-        .map(|ranked| RankRow { ranked, own: false })
-        .collect();
-    rows.push(own);
-    rows.sort_by(|a, b| order(&a.ranked, &b.ranked));
-    Ok(rows)
+) -> Result<Vec<Point<Pair>>, RankError> {
+    Ranking::new(request)?.run(problem, progress)
 }
 
 /// Fastest first, infeasible pairs last (for a stable sort, so equal speeds keep their
 /// order).
-fn order(a: &Ranked, b: &Ranked) -> std::cmp::Ordering {
+fn order(a: &Point<Pair>, b: &Point<Pair>) -> std::cmp::Ordering {
     order_key(b).total_cmp(&order_key(a))
 }
 
 /// What a ranking sorts by, fastest first: the speed, infeasible pairs last.
-pub fn order_key(r: &Ranked) -> f64 {
-    if r.answer.status == Some(Status::Infeasible) {
+pub fn order_key(r: &Point<Pair>) -> f64 {
+    if r.status == Some(Status::Infeasible) {
         f64::NEG_INFINITY
     } else {
-        r.answer.speed()
+        r.speed()
     }
 }
 
@@ -386,7 +390,7 @@ mod tests {
         let p = pairs(&request).expect("library names");
         let named: Vec<(&str, &str)> = p.iter().map(|(a, b)| (&*a.name, &*b.name)).collect();
         assert_eq!(named, [("PZT-4", "brass"), ("PZT-4", "copper")]);
-        assert_eq!(progress_steps(&request), Ok(4));
+        assert_eq!(Ranking::new(&request).map(|r| r.steps()), Ok(4));
     }
 
     /// The shipped biped gives the library's PZT-4 numbers inline, on the library's

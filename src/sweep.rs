@@ -2,11 +2,10 @@
 
 use rayon::prelude::*;
 
-use crate::continuation;
 use crate::model::Variable;
 use crate::problem::limits::{self, MAX_MODES, SettingsError};
 use crate::problem::{Damping, Problem, ProblemError, Range};
-use crate::study::{self, Answer, Optimiser, StudyError};
+use crate::study::{self, Optimiser, Plan, Point, StudyError, Walk};
 use crate::units::Dimension;
 
 /// What a sweep moves.
@@ -250,15 +249,6 @@ impl SweepParameter {
     }
 }
 
-/// One step of a sweep.
-#[derive(Debug, Clone)]
-pub struct SweepPoint {
-    /// The parameter's value, SI.
-    pub value: f64,
-    /// The fixed design or the optimum there, with its simulation where run.
-    pub answer: Answer,
-}
-
 /// `steps` values from `from` to `to` (whole numbers for `legs`).
 pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f64> {
     let n = steps.max(1);
@@ -278,22 +268,94 @@ pub fn values(param: SweepParameter, from: f64, to: f64, steps: usize) -> Vec<f6
     v
 }
 
-/// How many times [`sweep`] calls its `progress` for `values` steps with `optimiser`: once a
-/// step, and in the simulation model once more for each step of the backward pass (none
-/// without an optimiser).
-pub fn progress_steps(values: usize, optimiser: Option<&Optimiser>) -> usize {
-    match optimiser {
-        None => 0,
-        Some(Optimiser::Formula(_)) => values,
-        Some(Optimiser::Simulation(_)) => study::continuation_steps(values),
+/// A sweep ready to run: the problem at each value, and how each is answered.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The parameter's values, SI.
+    values: Vec<f64>,
+    /// The problem at each value.
+    problems: Vec<Problem>,
+    /// How the optimised steps continue along the values (none for a fixed design).
+    plan: Option<Plan>,
+    /// Whether every answer is also simulated.
+    validate: bool,
+}
+
+impl Sweep {
+    /// The sweep of `param` over `values`: the fixed design evaluated, or with an optimiser
+    /// re-optimised, at each value; with `validate` every answer is also simulated. The
+    /// formula model's steps are continued along branches from both ends, the simulation
+    /// model's in order, each also starting from its neighbour's optimum, then back
+    /// ([`study::continue_along`]).
+    pub fn new(
+        problem: &Problem,
+        param: SweepParameter,
+        values: &[f64],
+        optimiser: Option<&Optimiser>,
+        validate: bool,
+    ) -> Result<Self, SweepError> {
+        let problems: Vec<Problem> = values
+            .iter()
+            .map(|&v| param.apply(problem, v, optimiser.is_some()))
+            .collect::<Result<_, _>>()?;
+        let plan = optimiser.map(|o| match o {
+            Optimiser::Formula(s) => Plan::Branches {
+                settings: *s,
+                ends: (None, None),
+            },
+            Optimiser::Simulation(w) => Plan::Walk(Walk {
+                settings: *w,
+                given: Vec::new(),
+                hints: Vec::new(),
+                parameters: Vec::new(),
+                shared_runs: false,
+                pipelined: false,
+                backward: true,
+            }),
+        });
+        Ok(Sweep {
+            values: values.to_vec(),
+            problems,
+            plan,
+            validate,
+        })
+    }
+
+    /// How many times [`Sweep::run`] calls its `progress`: as its plan says (none for a
+    /// fixed design).
+    pub fn steps(&self) -> usize {
+        self.plan
+            .as_ref()
+            .map_or(0, |p| p.steps(self.problems.len()))
+    }
+
+    /// The answer at each value, in order; `progress` is called as each optimised step ends
+    /// ([`Sweep::steps`] times).
+    pub fn run(self, progress: &(dyn Fn() + Sync)) -> Result<Vec<Point<f64>>, SweepError> {
+        let problems = &self.problems;
+        let mut answers: Vec<Point> = match self.plan {
+            None => problems
+                .par_iter()
+                .map(|p| Ok(Point::of_design(p, p.require_design()?)))
+                .collect::<Result<_, ProblemError>>()?,
+            Some(plan) => study::continue_along(problems, plan, progress)
+                .map_err(StudyError::into_error::<SweepError>)?,
+        };
+        if self.validate {
+            let mut pairs: Vec<(&Problem, &mut Point)> =
+                problems.iter().zip(answers.iter_mut()).collect();
+            study::validate_all(&mut pairs);
+        }
+        Ok(self
+            .values
+            .iter()
+            .zip(answers)
+            .map(|(&value, answer)| answer.at(value))
+            .collect())
     }
 }
 
-/// Runs the sweep: evaluates the fixed design, or with an optimiser re-optimises, at each
-/// value; with `validate` every answer is also simulated. The formula model's steps are
-/// solved by [`continuation::solve_sequence`]; the simulation model's in order, each also
-/// starting from its neighbour's optimum, then back ([`study::continue_along`]). `progress`
-/// is called as each optimised step ends ([`progress_steps`] times).
+/// Runs the sweep ([`Sweep::new`], then [`Sweep::run`]): each step at its value.
 pub fn sweep(
     problem: &Problem,
     param: SweepParameter,
@@ -301,37 +363,8 @@ pub fn sweep(
     optimiser: Option<&Optimiser>,
     validate: bool,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<SweepPoint>, SweepError> {
-    let problems: Vec<Problem> = values
-        .iter()
-        .map(|&v| param.apply(problem, v, optimiser.is_some()))
-        .collect::<Result<_, _>>()?;
-    let mut answers: Vec<Answer> = match optimiser {
-        None => problems
-            .par_iter()
-            .map(|p| Ok(Answer::of_design(p, p.require_design()?)))
-            .collect::<Result<_, ProblemError>>()?,
-        Some(Optimiser::Formula(s)) => {
-            continuation::solve_sequence(&problems, s, (None, None), progress)?
-                .into_iter()
-                .map(Answer::of_optimum)
-                .collect()
-        }
-        Some(Optimiser::Simulation(w)) => {
-            study::continue_along(&problems, w, vec![None; problems.len()], progress)
-                .map_err(StudyError::into_error::<SweepError>)?
-        }
-    };
-    if validate {
-        let mut pairs: Vec<(&Problem, &mut Answer)> =
-            problems.iter().zip(answers.iter_mut()).collect();
-        study::validate_all(&mut pairs);
-    }
-    Ok(values
-        .iter()
-        .zip(answers)
-        .map(|(&value, answer)| SweepPoint { value, answer })
-        .collect())
+) -> Result<Vec<Point<f64>>, SweepError> {
+    Sweep::new(problem, param, values, optimiser, validate)?.run(progress)
 }
 
 #[cfg(test)]

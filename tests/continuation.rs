@@ -37,10 +37,10 @@ proptest! {
         let p = Problem::from_toml(&text, "random").expect("valid");
         let settings = ParetoSettings { points: 9, tolerance_range: None, optimize: OptimizeSettings::default() };
         let Ok(front) = pareto(&p, &settings) else { return Ok(()) };
-        for pt in front.points.iter().filter(|pt| pt.status == Status::Optimal) {
-            let Some(v) = single(&p, pt.tau) else { continue };
+        for pt in front.points.iter().filter(|pt| pt.status == Some(Status::Optimal)) {
+            let Some(v) = single(&p, pt.at) else { continue };
             let here = pt.evaluation.performance.speed;
-            prop_assert!((here - v).abs() <= 1e-7 * v.abs(), "tau {}: front {here} vs optimize {v}\n{text}", pt.tau);
+            prop_assert!((here - v).abs() <= 1e-7 * v.abs(), "tau {}: front {here} vs optimize {v}\n{text}", pt.at);
         }
     }
 
@@ -59,12 +59,12 @@ proptest! {
         let param = SweepParameter::from_name(name).expect("known");
         let settings = OptimizeSettings::default();
         let steps = sweep(&p, param, &values, Some(&Optimiser::Formula(settings)), false, &|| {}).expect("sweep");
-        for s in steps.iter().filter(|s| s.answer.status == Some(Status::Optimal)) {
-            let own = param.apply(&p, s.value, true).expect("value");
+        for s in steps.iter().filter(|s| s.status == Some(Status::Optimal)) {
+            let own = param.apply(&p, s.at, true).expect("value");
             let o = optimize::optimize(&own, &settings, &|| {}).expect("bounds");
             if o.status != Status::Optimal { continue; }
-            let (here, v) = (s.answer.evaluation.performance.speed, o.evaluation.performance.speed);
-            prop_assert!((here - v).abs() <= 1e-7 * v.abs(), "{name} {}: sweep {here} vs optimize {v}\n{text}", s.value);
+            let (here, v) = (s.evaluation.performance.speed, o.evaluation.performance.speed);
+            prop_assert!((here - v).abs() <= 1e-7 * v.abs(), "{name} {}: sweep {here} vs optimize {v}\n{text}", s.at);
         }
     }
 }

@@ -31,12 +31,13 @@ fn front_is_monotone_feasible_and_matches_single_runs() {
         assert!(b.mu_max >= a.mu_max * (1.0 - 1e-9));
     }
     for pt in &front.points {
-        assert_eq!(pt.status, Status::Optimal);
-        assert!(pt.kkt_residual < 1e-8, "KKT {}", pt.kkt_residual);
+        assert_eq!(pt.status, Some(Status::Optimal));
+        let kkt = pt.kkt_residual.expect("a formula optimum");
+        assert!(kkt < 1e-8, "KKT {kkt}");
         assert!(pt.evaluation.constraints.iter().all(|c| c.slack >= -1e-9));
-        assert!(pt.evaluation.performance.mu_max >= pt.tau * (1.0 - 1e-9));
+        assert!(pt.evaluation.performance.mu_max >= pt.at * (1.0 - 1e-9));
         // the same tolerance as an extra constraint of a single optimize run
-        let o = optimum(&with_min_mu_max(&p, pt.tau));
+        let o = optimum(&with_min_mu_max(&p, pt.at));
         let (v1, v2) = (
             o.evaluation.performance.speed,
             pt.evaluation.performance.speed,
@@ -44,7 +45,7 @@ fn front_is_monotone_feasible_and_matches_single_runs() {
         assert!(
             (v1 - v2).abs() <= 1e-7 * v1,
             "tau {}: front {v2} vs optimize {v1}",
-            pt.tau
+            pt.at
         );
     }
     // anchors: the fastest design's mu_max is the front's low end
@@ -79,7 +80,7 @@ fn tolerance_range_limits_the_sweep() {
     };
     let front = pareto(&p, &settings).expect("front");
     for pt in &front.points {
-        assert!(pt.tau >= 2.0 - 1e-12 && pt.tau <= 3.0 + 1e-12);
+        assert!(pt.at >= 2.0 - 1e-12 && pt.at <= 3.0 + 1e-12);
     }
 }
 
@@ -112,18 +113,16 @@ fn rank_orders_pairs_by_speed_and_matches_optimize() {
     let ranked = rank(&p, &request(&piezos, &metals, &formula), &|| {}).expect("rank");
     assert_eq!(ranked.len(), 4);
     for w in ranked.windows(2) {
-        assert!(
-            w[0].answer.evaluation.performance.speed >= w[1].answer.evaluation.performance.speed
-        );
+        assert!(w[0].evaluation.performance.speed >= w[1].evaluation.performance.speed);
     }
     // The problem's own pair gives the problem's own optimum.
     let own = ranked
         .iter()
-        .find(|r| r.piezo.name == "PZT-5A" && r.metal.name == "brass")
+        .find(|r| r.at.piezo.name == "PZT-5A" && r.at.metal.name == "brass")
         .expect("pair");
     let direct = optimize::optimize(&p, &settings, &|| {}).expect("bounds");
     let (a, b) = (
-        own.answer.evaluation.performance.speed,
+        own.evaluation.performance.speed,
         direct.evaluation.performance.speed,
     );
     assert!((a - b).abs() <= 1e-9 * b);
@@ -138,18 +137,18 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     let param = SweepParameter::from_name("friction").expect("param");
     let pts = sweep(&p, param, &values(param, 0.1, 2.5, 9), None, false, &|| {}).expect("sweep");
     let (a, b) = (
-        &pts[0].answer.evaluation.performance,
-        &pts[1].answer.evaluation.performance,
+        &pts[0].evaluation.performance,
+        &pts[1].evaluation.performance,
     );
-    let slope = (b.speed - a.speed) / (pts[1].value - pts[0].value);
+    let slope = (b.speed - a.speed) / (pts[1].at - pts[0].at);
     for w in &pts {
-        let q = &w.answer.evaluation.performance;
-        let linear = a.speed + slope * (w.value - pts[0].value);
-        let expect = if w.value < q.mu_max { linear } else { 0.0 };
+        let q = &w.evaluation.performance;
+        let linear = a.speed + slope * (w.at - pts[0].at);
+        let expect = if w.at < q.mu_max { linear } else { 0.0 };
         assert!(
             (q.speed - expect).abs() <= 1e-12 + 1e-9 * a.speed,
             "mu {}: {} vs {expect}",
-            w.value,
+            w.at,
             q.speed
         );
     }
@@ -171,8 +170,7 @@ fn sweeps_follow_the_model_and_relaxing_a_bound_never_slows_the_optimum() {
     .expect("sweep");
     for w in pts.windows(2) {
         assert!(
-            w[1].answer.evaluation.performance.speed
-                >= w[0].answer.evaluation.performance.speed * (1.0 - 1e-9)
+            w[1].evaluation.performance.speed >= w[0].evaluation.performance.speed * (1.0 - 1e-9)
         );
     }
     assert!(
@@ -210,14 +208,14 @@ frequency = "1 kHz"
     };
     let front = pareto(&p, &settings).expect("front");
     for pt in &front.points {
-        let q = with_min_mu_max(&p, pt.tau);
+        let q = with_min_mu_max(&p, pt.at);
         let nlp = Nlp::new(&q, q.bounds.as_ref().expect("bounds"));
         let (best, _) = best_on_grid(&nlp, 40, &nlp.lower, &nlp.upper);
         let speed = pt.evaluation.performance.speed;
         assert!(
             best <= speed * (1.0 + 1e-9),
             "tau {}: grid {best} beats the front's {speed}",
-            pt.tau
+            pt.at
         );
     }
 }
@@ -235,7 +233,7 @@ fn continuation_lands_on_the_global_point_on_both_sides_of_an_active_set_switch(
         optimize: OptimizeSettings::default(),
     };
     let front = pareto(&p, &settings).expect("front");
-    let binding = |pt: &stickslip::pareto::FrontPoint| -> Vec<String> {
+    let binding = |pt: &stickslip::study::Point<f64>| -> Vec<String> {
         pt.evaluation
             .constraints
             .iter()
@@ -250,7 +248,7 @@ fn continuation_lands_on_the_global_point_on_both_sides_of_an_active_set_switch(
         }
         switches += 1;
         for pt in w {
-            let o = optimum(&with_min_mu_max(&p, pt.tau));
+            let o = optimum(&with_min_mu_max(&p, pt.at));
             let (v1, v2) = (
                 o.evaluation.performance.speed,
                 pt.evaluation.performance.speed,
@@ -258,7 +256,7 @@ fn continuation_lands_on_the_global_point_on_both_sides_of_an_active_set_switch(
             assert!(
                 (v1 - v2).abs() <= 1e-9 * v1,
                 "tau {}: front {v2} vs optimize {v1}",
-                pt.tau
+                pt.at
             );
         }
     }

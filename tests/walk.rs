@@ -197,7 +197,7 @@ fn quad_one_mode() -> Problem {
 /// row is at least what `walk::optimize` gives for its pair (the same search on the same
 /// problem: no tolerance); the other row is a polled optimum of its own (`optimal`). The
 /// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
-/// `progress` is called as often as `rank::progress_steps` says, less the own pair's step.
+/// `progress` is called as often as the ranking says it will be, less the own pair's step.
 #[test]
 #[ignore = "exhaustive: a simulated ranking and a full search of its leader; .ci/run runs it with --ignored"]
 fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
@@ -220,15 +220,17 @@ fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     let ranked = stickslip::rank::rank(&p, &request, &tick).expect("rank");
     assert_eq!(ranked.len(), 2);
     // the bar's length counts the own pair too, which `rank` does not search
-    let steps = stickslip::rank::progress_steps(&request).expect("library names");
+    let steps = stickslip::rank::Ranking::new(&request)
+        .expect("library names")
+        .steps();
     assert_eq!(calls.into_inner() + 1, steps);
     let mut leader = p.clone();
-    leader.model.metal = ranked[0].metal.clone();
+    leader.model.metal = ranked[0].at.metal.clone();
     let direct = walk::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
-    let r = &ranked[0].answer;
+    let r = &ranked[0];
     assert!(r.speed() >= direct.simulation.simulated.speed);
     assert_eq!(r.status, Some(Status::Optimal));
-    assert_eq!(ranked[1].answer.status, Some(Status::Optimal));
+    assert_eq!(ranked[1].status, Some(Status::Optimal));
 }
 
 #[test]
@@ -238,18 +240,18 @@ fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
     let param = SweepParameter::from_name("modes").expect("param");
     let pts = sweep(&p, param, &values(param, 1.0, 3.0, 3), None, true, &|| {}).expect("sweep");
     assert_eq!(
-        pts.iter().map(|s| s.value).collect::<Vec<_>>(),
+        pts.iter().map(|s| s.at).collect::<Vec<_>>(),
         [1.0, 2.0, 3.0]
     );
     let design = p.design.expect("design");
     for s in &pts {
         let mut settings = p.simulation;
-        settings.modes = s.value as usize;
+        settings.modes = s.at as usize;
         let (direct, _) = stickslip::verdict::validate(&p, &design, &settings).expect("simulates");
-        assert_eq!(s.answer.validation(), Some(direct), "modes {}", s.value);
+        assert_eq!(s.validation(), Some(direct), "modes {}", s.at);
     }
     // the formula does not see the modes: every step's formula speed is the same
-    let speeds: Vec<f64> = pts.iter().map(|s| s.answer.speed()).collect();
+    let speeds: Vec<f64> = pts.iter().map(|s| s.speed()).collect();
     assert!(speeds.windows(2).all(|w| w[0] == w[1]));
 }
 
@@ -338,8 +340,8 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
             .iter()
             .map(|r| {
                 (
-                    r.answer.speed().to_bits(),
-                    r.answer.evaluation.design.leg_length.to_bits(),
+                    r.speed().to_bits(),
+                    r.evaluation.design.leg_length.to_bits(),
                 )
             })
             .collect()
@@ -347,28 +349,28 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
     assert_eq!(bits(&front), bits(&alone));
     let row = front.rows.last().expect("a point");
     let own = walk::optimize(
-        &common::with_min_mu_max(&p, row.tau),
+        &common::with_min_mu_max(&p, row.at),
         &p.simulation,
         &w,
         &|| {},
     )
     .expect("feasible");
-    assert_eq!(row.answer.status, Some(Status::Optimal));
+    assert_eq!(row.status, Some(Status::Optimal));
     assert_eq!(own.status, Status::Optimal);
     // The front's point is a lighter search than `optimize` (one compass search, no basin
     // hopping), so nothing forces the two onto one local optimum: on the biped they are
     // (docs/src/limits.md records its fronts equal to their own optimize to 1e-6), and 1e-3, the
     // polls' gain tolerance, is the least gap that says the front's search stopped short.
-    let (front_speed, own_speed) = (row.answer.speed(), own.simulation.simulated.speed);
+    let (front_speed, own_speed) = (row.speed(), own.simulation.simulated.speed);
     assert!(
         front_speed >= own_speed * (1.0 - w.gain_tolerance),
         "front {front_speed} against its own optimum {own_speed} at tau {}",
-        row.tau
+        row.at
     );
 }
 
 /// A continuation's backward pass searches from the carried design alone: without the ladder
-/// and the spread (`ladder: false`, `starts: 0`) the design near is the only start, no
+/// and the spread (a neighbourhood with `ladder: false`, `starts: 0`) the design near is the only start, no
 /// compass search runs from it (a neighbour's optimum goes straight to the refinement), and
 /// with no design near there is no start at all.
 #[test]
@@ -377,14 +379,21 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
     let p = common::biped();
     let w = WalkSettings {
         starts: 0,
-        ladder: false,
-        ..stickslip::study::continuation(&WalkSettings::default())
+        ..WalkSettings::default()
     };
-    let none = walk::optimize_near(&p, &p.simulation, &w, Neighbourhood::default(), &|| {});
+    let alone = Neighbourhood {
+        ladder: false,
+        ..Neighbourhood::default()
+    };
+    let none = walk::optimize_near(&p, &p.simulation, &w, alone, &|| {});
     assert!(matches!(none, Err(WalkError::Infeasible(_))), "{none:?}");
     let near = [p.design.expect("the file's design")];
-    let o = walk::optimize_near(&p, &p.simulation, &w, Neighbourhood::of(&near), &|| {})
-        .expect("the file's design walks");
+    let hood = Neighbourhood {
+        ladder: false,
+        ..Neighbourhood::of(&near)
+    };
+    let o =
+        walk::optimize_near(&p, &p.simulation, &w, hood, &|| {}).expect("the file's design walks");
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
     assert_eq!(o.solver.local_searches, 0);
     // the design near, or a basin hop from it
@@ -421,13 +430,13 @@ fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
 /// design as the simulation model rates it under the step's own problem (the objective:
 /// minus infinity where a design slips or does not settle). On the quad from friction 0.3 to
 /// 0.35 the step at 0.3 gives 57.40 mm/s, and the design found at 0.35 walks there at 56.71.
-/// `progress` is called as often as `sweep::progress_steps` says: once a step, once for each
+/// `progress` is called as often as the sweep's plan says: once a step, once for each
 /// backward step.
 #[test]
 fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use stickslip::study::Optimiser;
-    use stickslip::sweep::{SweepParameter, progress_steps, sweep, values};
+    use stickslip::sweep::{Sweep, SweepParameter, values};
     let p = quad();
     let optimiser = Optimiser::Simulation(WalkSettings::default());
     let param = SweepParameter::from_name("friction").expect("param");
@@ -436,25 +445,23 @@ fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
     let tick = || {
         calls.fetch_add(1, Ordering::Relaxed);
     };
-    let pts = sweep(&p, param, &vs, Some(&optimiser), false, &tick).expect("sweep");
-    assert_eq!(
-        calls.into_inner(),
-        progress_steps(vs.len(), Some(&optimiser))
-    );
+    let study = Sweep::new(&p, param, &vs, Some(&optimiser), false).expect("sweep");
+    let steps = study.steps();
+    assert_eq!(steps, 2 * vs.len() - 1, "once a step, once a backward step");
+    let pts = study.run(&tick).expect("sweep");
+    assert_eq!(calls.into_inner(), steps);
     let here = param.apply(&p, vs[0], true).expect("applies");
     let exact = Objective::new(
         &here,
         here.bounds.as_ref().expect("bounds"),
         here.simulation,
     );
-    let x = exact
-        .nlp
-        .point(&pts[1].answer.evaluation.design.to_design());
+    let x = exact.nlp.point(&pts[1].evaluation.design.to_design());
     // a lower friction loosens the friction margin: the neighbour's design is feasible here
     assert!(exact.feasible(&x));
     let carried = exact.value(&x);
     assert!(carried.is_finite(), "it walks here");
-    assert!(pts[0].answer.speed() >= carried);
+    assert!(pts[0].speed() >= carried);
 }
 
 /// The secant predictor moves each variable geometrically: a step from 10 to 11 mm carried

@@ -242,7 +242,7 @@ pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, 
     })?;
     let rows: Vec<Value> = points
         .iter()
-        .map(|p| answer_json(json!({"value": p.value}), &p.answer))
+        .map(|p| answer_json(json!({"value": p.at}), p))
         .collect();
     Ok(json!({
         "parameter": req.param.name(),

@@ -192,8 +192,8 @@ pub fn optimiser(
 }
 
 /// Warns on stderr about answers that do not walk; the exit code `--strict` asks for.
-pub fn verdict_exit<'a>(
-    answers: impl Iterator<Item = &'a stickslip::study::Answer>,
+pub fn verdict_exit<'a, K: 'a>(
+    answers: impl Iterator<Item = &'a stickslip::study::Point<K>>,
     what: &str,
     strict: bool,
 ) -> u8 {

@@ -62,8 +62,7 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
     } else {
         front::front_table(&format!("{} ({})", problem.name, path.display()), &f)
     });
-    let answers = f.rows.iter().map(|r| &r.answer);
-    Ok(verdict_exit(answers, "front points", a.model.strict))
+    Ok(verdict_exit(f.rows.iter(), "front points", a.model.strict))
 }
 
 /// A note for stderr when `--tolerance-range` reaches past what the designs span, and so

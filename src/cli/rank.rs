@@ -21,14 +21,11 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
         optimiser: &optimiser,
         validate: !a.model.no_validate,
     };
-    // an unknown name has no steps: rank_with_own then says which it is
-    let steps = rank::progress_steps(&request).unwrap_or(0);
-    let bar = progress_bar(steps as u64, a.run.quiet, 1);
+    let ranking = rank::Ranking::new(&request).map_err(in_file(path))?;
+    let bar = progress_bar(ranking.steps() as u64, a.run.quiet, 1);
     let tick = || bar.inc(1);
-    let rows = with_threads(a.run.threads, || {
-        rank::rank_with_own(&problem, &request, &tick)
-    })?
-    .map_err(in_file(path))?;
+    let rows =
+        with_threads(a.run.threads, || ranking.run(&problem, &tick))?.map_err(in_file(path))?;
     bar.finish_and_clear();
     let model = optimiser.model();
     if let Some(csv) = a.out.csv.as_deref() {
@@ -47,6 +44,5 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
             &rows,
         )
     });
-    let answers = rows.iter().map(|r| &r.ranked.answer);
-    Ok(verdict_exit(answers, "ranked optima", a.model.strict))
+    Ok(verdict_exit(rows.iter(), "ranked optima", a.model.strict))
 }

@@ -26,20 +26,13 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
     }
     let optimiser = optimiser(&problem, &a.model, SpeedModel::Simulation, &a.run)?;
     let optimising = a.optimize.then_some(&optimiser);
-    let steps = sweep::progress_steps(values.len(), optimising);
-    let bar = progress_bar(steps as u64, a.run.quiet, 1);
+    let validate = !a.model.no_validate;
+    let study = sweep::Sweep::new(&problem, param, &values, optimising, validate)
+        .map_err(|e| sweep_error(a, (from, to), e))?;
+    let bar = progress_bar(study.steps() as u64, a.run.quiet, 1);
     let tick = || bar.inc(1);
-    let points = with_threads(a.run.threads, || {
-        sweep::sweep(
-            &problem,
-            param,
-            &values,
-            optimising,
-            !a.model.no_validate,
-            &tick,
-        )
-    })?
-    .map_err(|e| sweep_error(a, (from, to), e))?;
+    let points = with_threads(a.run.threads, || study.run(&tick))?
+        .map_err(|e| sweep_error(a, (from, to), e))?;
     bar.finish_and_clear();
     let rows = report::sweep_rows(&points);
     if let Some(csv) = a.out.csv.as_deref() {
@@ -66,8 +59,7 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
         );
         report::sweep_table(&title, param, a.optimize, &rows)
     });
-    let answers = points.iter().map(|p| &p.answer);
-    Ok(verdict_exit(answers, "sweep steps", a.model.strict))
+    Ok(verdict_exit(points.iter(), "sweep steps", a.model.strict))
 }
 
 /// A sweep's error, blaming what caused it: a value out of range blames `--from` or `--to`;

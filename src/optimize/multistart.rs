@@ -16,7 +16,9 @@ use rayon::prelude::*;
 
 use super::nlp::Nlp;
 use super::run::Run;
-use super::{OptimizeSettings, StartResult};
+use super::{OptimizeSettings, Optimum, StartResult};
+use crate::model::Design;
+use crate::problem::{Problem, ProblemError};
 
 /// Distance in every log variable (0.1%) within which two runs with one active set are in
 /// one basin.
@@ -98,4 +100,57 @@ fn merge(runs: &mut [Run]) {
             runs[j].merged_into = Some(i);
         }
     }
+}
+
+/// Two local optima closer than this in every log variable are one.
+const SAME_POINT: f64 = 1e-6;
+
+/// The optimum of `problem` as a point of a study: started from the designs `near` (moved
+/// into the box) and `guards` Latin-hypercube starts seeded by the point's `index`; a full
+/// multistart ([`optimize`](super::optimize)) where that leaves no start.
+pub fn optimize_near(
+    problem: &Problem,
+    settings: &OptimizeSettings,
+    near: &[Design<f64>],
+    (guards, index): (usize, usize),
+) -> Result<Optimum, ProblemError> {
+    let nlp = Nlp::new(problem, problem.require_bounds()?);
+    let mut starts: Vec<DVector<f64>> = near.iter().map(|d| inside(&nlp, d)).collect();
+    let seed = settings.seed.wrapping_add(1 + index as u64);
+    starts.extend(latin_hypercube(&nlp, guards, seed));
+    if starts.is_empty() {
+        return super::optimize(problem, settings, &|| {});
+    }
+    Ok(super::optimize_from(&nlp, starts, settings, &|| {}))
+}
+
+/// The point of a design in a program, moved into its box.
+fn inside(nlp: &Nlp, design: &Design<f64>) -> DVector<f64> {
+    let mut x = nlp.point(design);
+    for j in 0..x.len() {
+        x[j] = x[j].clamp(nlp.lower[j], nlp.upper[j]);
+    }
+    x
+}
+
+/// The distinct converged local optima of a multistart `o` of `problem`, as designs, best
+/// first: the branches a study carries to its next point.
+pub fn distinct(problem: &Problem, o: &Optimum) -> Result<Vec<Design<f64>>, ProblemError> {
+    let nlp = Nlp::new(problem, problem.require_bounds()?);
+    let mut found: Vec<&StartResult> = o.starts.iter().filter(|r| r.converged).collect();
+    found.sort_by(|a, b| {
+        b.objective
+            .total_cmp(&a.objective)
+            .then(a.index.cmp(&b.index))
+    });
+    let mut kept: Vec<&StartResult> = Vec::new();
+    for r in found {
+        if kept
+            .iter()
+            .all(|k| (&k.point - &r.point).amax() >= SAME_POINT)
+        {
+            kept.push(r);
+        }
+    }
+    Ok(kept.into_iter().map(|r| nlp.design(&r.point)).collect())
 }

@@ -1,20 +1,16 @@
 //! Pareto fronts of speed against roughness tolerance `mu_max` by the epsilon-constraint
 //! method: the two anchors, then the fastest design with `mu_max >= tau` for targets between
-//! them, solved by continuation from both ends ([`continuation`]).
+//! them, solved by continuation from both ends ([`study::continue_along`]).
 
 mod simulated;
 
-pub use simulated::{
-    FrontRow, SimulatedPoint, StudiedFront, simulated_front, studied_front, validate,
-};
+pub use simulated::{StudiedFront, studied_front, validate};
 
-use crate::continuation;
-use crate::evaluate::Evaluation;
 use crate::optimize::nlp::{Nlp, Objective};
-use crate::optimize::{self, OptimizeSettings, Optimum, Status};
+use crate::optimize::{self, OptimizeSettings, Optimum, Status, multistart};
 use crate::problem::limits;
 use crate::problem::{Problem, ProblemError, SettingsError};
-use crate::simulate::report::SimulationReport;
+use crate::study::{self, Plan, Point, StudyError};
 
 /// Settings of a front.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,30 +45,15 @@ impl ParetoSettings {
     }
 }
 
-/// One point of the front.
-#[derive(Debug, Clone)]
-pub struct FrontPoint {
-    /// The tolerance target `tau` (`mu_max >= tau`).
-    pub tau: f64,
-    /// The design and its performance.
-    pub evaluation: Evaluation,
-    /// The optimiser's status for this point.
-    pub status: Status,
-    /// KKT residual of this point.
-    pub kkt_residual: f64,
-    /// The run from rest of the design, once [`validate`] has simulated it.
-    pub simulation: Option<SimulationReport>,
-}
-
 /// A front.
 #[derive(Debug, Clone)]
 pub struct Front {
-    /// Non-dominated points by increasing `tau`.
-    pub points: Vec<FrontPoint>,
+    /// Non-dominated points by increasing `tau`, each at its target `tau` (`mu_max >= tau`).
+    pub points: Vec<Point<f64>>,
     /// The fastest design (its `mu_max` is `tau_lo`).
-    pub fastest: FrontPoint,
+    pub fastest: Point<f64>,
     /// The most tolerant design, the fastest among those.
-    pub most_tolerant: FrontPoint,
+    pub most_tolerant: Point<f64>,
     /// Points dropped as dominated or unsolved.
     pub dropped: usize,
 }
@@ -105,14 +86,18 @@ pub enum ParetoError {
     Settings(#[from] SettingsError),
 }
 
-fn point(tau: f64, o: &Optimum) -> FrontPoint {
-    FrontPoint {
-        tau,
-        evaluation: o.evaluation.clone(),
-        status: o.status,
-        kkt_residual: o.certificate.kkt_residual,
-        simulation: None,
+/// A point of the formula's front: its optimum `p` at the target `tau`, listed without its
+/// active set (the front's documents show none).
+fn point<K>(tau: f64, p: Point<K>) -> Point<f64> {
+    Point {
+        active: Vec::new(),
+        ..p.at(tau)
     }
+}
+
+/// [`point`] of an optimum.
+fn point_of(tau: f64, o: &Optimum) -> Point<f64> {
+    point(tau, Point::of_optimum(o.clone()))
 }
 
 fn with_tolerance(problem: &Problem, tau: f64) -> Problem {
@@ -225,18 +210,25 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
     let problems: Vec<Problem> = taus.iter().map(|&t| with_tolerance(problem, t)).collect();
     // The ends of the sequence where they are problems solved already: the fastest design
     // is the optimum at tau_lo (its own mu_max), the tolerant one at tau_hi.
+    // (the fastest design's, started from its distinct local optima)
     let first = if low == a.tau_lo {
-        Some(continuation::warm(&problems[0], opt, problem, &a.fastest)?)
+        let near = multistart::distinct(problem, &a.fastest)?;
+        Some(multistart::optimize_near(&problems[0], opt, &near, (0, 0))?)
     } else {
         None
     };
     let last = (high == a.tau_hi_target && usable(&a.tolerant)).then(|| a.tolerant.clone());
-    let solved = continuation::solve_sequence(&problems, opt, (first, last), &|| {})?;
-    let candidates: Vec<FrontPoint> = taus
+    let plan = Plan::Branches {
+        settings: *opt,
+        ends: (first, last),
+    };
+    let solved = study::continue_along(&problems, plan, &|| {})
+        .map_err(StudyError::into_error::<ParetoError>)?;
+    let candidates: Vec<Point<f64>> = taus
         .iter()
-        .zip(&solved)
-        .filter(|(_, o)| usable(o))
-        .map(|(&t, o)| point(t, o))
+        .zip(solved)
+        .filter(|(_, p)| p.solved())
+        .map(|(&t, p)| point(t, p))
         .collect();
     let points = non_dominated(&candidates, |p| {
         let q = &p.evaluation.performance;
@@ -245,7 +237,7 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
     Ok(Front {
         dropped: n - points.len(),
         points,
-        fastest: point(a.tau_lo, &a.fastest),
-        most_tolerant: point(tau_hi, &a.tolerant),
+        fastest: point_of(a.tau_lo, &a.fastest),
+        most_tolerant: point_of(tau_hi, &a.tolerant),
     })
 }

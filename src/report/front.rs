@@ -7,24 +7,24 @@ use super::evaluation::figure_columns;
 use super::study::{answer_columns, answer_json, design_columns, verdict_cell};
 use super::{plot, si};
 use crate::evaluate::PerformanceReport;
-use crate::pareto::{FrontPoint, FrontRow, StudiedFront};
+use crate::pareto::StudiedFront;
 use crate::problem::{Problem, SpeedModel};
+use crate::study::Point;
 use crate::verdict::Verdict;
 
 /// `pareto --json`: `{"model", "points": [{"tau", ...answer, "kkt_residual"}], "anchors":
 /// {"fastest", "most_tolerant"}, "dropped"}`.
 pub fn front_json(f: &StudiedFront) -> Value {
-    let anchor = |p: &FrontPoint| row_json(&FrontRow::of_formula(p));
     json!({
         "model": f.model.name(),
         "points": f.rows.iter().map(row_json).collect::<Vec<_>>(),
-        "anchors": {"fastest": anchor(&f.formula.fastest), "most_tolerant": anchor(&f.formula.most_tolerant)},
+        "anchors": {"fastest": row_json(&f.formula.fastest), "most_tolerant": row_json(&f.formula.most_tolerant)},
         "dropped": f.dropped,
     })
 }
 
-fn row_json(r: &FrontRow) -> Value {
-    let mut j = answer_json(json!({"tau": r.tau}), &r.answer);
+fn row_json(r: &Point<f64>) -> Value {
+    let mut j = answer_json(json!({"tau": r.at}), r);
     if let Some(k) = r.kkt_residual {
         j["kkt_residual"] = json!(k);
     }
@@ -32,20 +32,20 @@ fn row_json(r: &FrontRow) -> Value {
 }
 
 /// A row's formula figures.
-fn performance(r: &FrontRow) -> &PerformanceReport {
-    &r.answer.evaluation.performance
+fn performance(r: &Point<f64>) -> &PerformanceReport {
+    &r.evaluation.performance
 }
 
 /// `pareto --csv`: the target, the model's speed, the design and the formula's figures, then
 /// the answer's columns.
-pub fn front_columns<'a>() -> Vec<Column<'a, FrontRow>> {
+pub fn front_columns<'a>() -> Vec<Column<'a, Point<f64>>> {
     let mut columns = vec![
-        Column::number("tau", "1", |r: &FrontRow| r.tau),
-        Column::number("speed", "m/s", |r: &FrontRow| r.answer.speed()),
+        Column::number("tau", "1", |r: &Point<f64>| r.at),
+        Column::number("speed", "m/s", Point::speed),
     ];
     columns.extend(all_of(figure_columns(&["mu_max"]), performance));
-    columns.extend(all_of(design_columns(), |r: &FrontRow| {
-        &r.answer.evaluation.design
+    columns.extend(all_of(design_columns(), |r: &Point<f64>| {
+        &r.evaluation.design
     }));
     let figures = [
         "step_length",
@@ -60,7 +60,7 @@ pub fn front_columns<'a>() -> Vec<Column<'a, FrontRow>> {
         "electric_field",
     ];
     columns.extend(all_of(figure_columns(&figures), performance));
-    columns.extend(all_of(answer_columns(), |r: &FrontRow| &r.answer));
+    columns.extend(answer_columns());
     columns
 }
 
@@ -77,14 +77,11 @@ pub fn front_table(title: &str, f: &StudiedFront) -> String {
         "tau", "speed", "formula", "mu_max", "h_p", "L", "f", "KKT", "verdict"
     ));
     for r in &f.rows {
-        let (d, q) = (
-            &r.answer.evaluation.design,
-            &r.answer.evaluation.performance,
-        );
+        let (d, q) = (&r.evaluation.design, &r.evaluation.performance);
         s.push_str(&format!(
             "  {:>10.5} {:>14} {:>14} {:>10.5} {:>12} {:>12} {:>12} {:>10}  {}\n",
-            r.tau,
-            si(r.answer.speed(), "m/s"),
+            r.at,
+            si(r.speed(), "m/s"),
             si(q.speed, "m/s"),
             q.mu_max,
             si(d.piezo_thickness, "m"),
@@ -92,7 +89,7 @@ pub fn front_table(title: &str, f: &StudiedFront) -> String {
             si(d.frequency, "Hz"),
             r.kkt_residual
                 .map_or("-".to_string(), |k| format!("{k:.1e}")),
-            verdict_cell(&r.answer)
+            verdict_cell(r)
         ));
     }
     let (fast, tolerant) = (&f.formula.fastest, &f.formula.most_tolerant);
@@ -109,12 +106,7 @@ pub fn front_table(title: &str, f: &StudiedFront) -> String {
 /// `pareto --plot`: the front, its points that do not walk as the formula says, the formula
 /// anchors named, and the floor's own friction as a line.
 pub fn front_chart(problem: &Problem, f: &StudiedFront) -> plot::Chart {
-    let at = |r: &FrontRow| {
-        (
-            r.answer.evaluation.performance.mu_max,
-            r.answer.speed() * 1e3,
-        )
-    };
+    let at = |r: &Point<f64>| (r.evaluation.performance.mu_max, r.speed() * 1e3);
     let mut series = vec![plot::Series {
         name: format!("Pareto front ({} model)", f.model.name()),
         points: f.rows.iter().map(at).collect(),
@@ -124,11 +116,7 @@ pub fn front_chart(problem: &Problem, f: &StudiedFront) -> plot::Chart {
     let not_walking: Vec<(f64, f64)> = f
         .rows
         .iter()
-        .filter(|r| {
-            r.answer
-                .validation()
-                .is_some_and(|v| v.verdict != Verdict::Walks)
-        })
+        .filter(|r| r.validation().is_some_and(|v| v.verdict != Verdict::Walks))
         .map(at)
         .collect();
     if f.model == SpeedModel::Formula && !not_walking.is_empty() {
@@ -156,7 +144,7 @@ fn anchor_labels(f: &StudiedFront) -> Vec<(f64, f64, String)> {
     if f.model != SpeedModel::Formula {
         return Vec::new();
     }
-    let label = |p: &FrontPoint, what: &str| {
+    let label = |p: &Point<f64>, what: &str| {
         let d = &p.evaluation.design;
         (
             p.evaluation.performance.mu_max,
@@ -186,7 +174,7 @@ fn floor_line(problem: &Problem, f: &StudiedFront) -> plot::Series {
     let top = f
         .rows
         .iter()
-        .map(|r| r.answer.speed() * 1e3)
+        .map(|r| r.speed() * 1e3)
         .fold(anchor, f64::max);
     plot::Series {
         name: format!(

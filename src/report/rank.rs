@@ -7,30 +7,29 @@ use super::columns::{Column, all_of};
 use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdict_cell};
 use super::{plot, si};
 use crate::problem::SpeedModel;
-use crate::rank::RankRow;
-use crate::study::Answer;
+use crate::study::{Pair, Point};
 
 /// A ranked row and its place (1 for the fastest).
-pub type Placed<'a> = (usize, &'a RankRow);
+pub type Placed<'a> = (usize, &'a Point<Pair>);
 
 /// The rows of a ranking with their places.
-pub fn placed(rows: &[RankRow]) -> Vec<Placed<'_>> {
+pub fn placed(rows: &[Point<Pair>]) -> Vec<Placed<'_>> {
     rows.iter().enumerate().map(|(i, r)| (i + 1, r)).collect()
 }
 
-fn answer<'r>(r: &'r Placed<'_>) -> &'r Answer {
-    &r.1.ranked.answer
+fn answer<'r>(r: &'r Placed<'_>) -> &'r Point<Pair> {
+    r.1
 }
 
 /// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer, "own"}]}`.
-pub fn ranking_json(model: SpeedModel, rows: &[RankRow]) -> Value {
+pub fn ranking_json(model: SpeedModel, rows: &[Point<Pair>]) -> Value {
     let rows: Vec<Value> = placed(rows)
         .iter()
         .map(|&(place, row)| {
-            let r = &row.ranked;
+            let r = &row.at;
             let head = json!({"rank": place, "piezo": r.piezo.name, "metal": r.metal.name});
-            let mut j = answer_json(head, &r.answer);
-            j["own"] = json!(row.own);
+            let mut j = answer_json(head, row);
+            j["own"] = json!(r.own);
             j
         })
         .collect();
@@ -42,9 +41,9 @@ pub fn ranking_json(model: SpeedModel, rows: &[RankRow]) -> Value {
 pub fn rank_columns<'a>() -> Vec<Column<'a, Placed<'a>>> {
     let mut columns: Vec<Column<'a, Placed<'a>>> = vec![
         Column::text("rank", |r: &Placed| r.0.to_string()),
-        Column::text("piezo", |r: &Placed| r.1.ranked.piezo.name.clone()),
-        Column::text("metal", |r: &Placed| r.1.ranked.metal.name.clone()),
-        Column::text("own", |r: &Placed| r.1.own.to_string()),
+        Column::text("piezo", |r: &Placed| r.1.at.piezo.name.clone()),
+        Column::text("metal", |r: &Placed| r.1.at.metal.name.clone()),
+        Column::text("own", |r: &Placed| r.1.at.own.to_string()),
         Column::text("status", |r: &Placed| status_cell(answer(r)).to_string()),
         Column::number("speed", "m/s", |r: &Placed| answer(r).speed()),
         Column::number("mu_max", "1", |r: &Placed| {
@@ -62,23 +61,23 @@ pub fn rank_columns<'a>() -> Vec<Column<'a, Placed<'a>>> {
 }
 
 /// A pair's name in tables and plots; the file's own marked.
-fn pair_name(row: &RankRow) -> String {
-    let r = &row.ranked;
-    let mark = if row.own { " (this file)" } else { "" };
+fn pair_name(row: &Point<Pair>) -> String {
+    let r = &row.at;
+    let mark = if r.own { " (this file)" } else { "" };
     format!("{} / {}{mark}", r.piezo.name, r.metal.name)
 }
 
 /// `rank --plot`: each pair's speed as a bar, fastest at the top, the file's own pair in
 /// its own colour.
-pub fn rank_chart(name: &str, model: SpeedModel, rows: &[RankRow]) -> plot::Chart {
+pub fn rank_chart(name: &str, model: SpeedModel, rows: &[Point<Pair>]) -> plot::Chart {
     let n = rows.len();
     let bars = |own: bool| plot::Series {
         name: String::new(),
         points: rows
             .iter()
             .enumerate()
-            .filter(|(_, r)| r.ranked.answer.solved() && r.own == own)
-            .map(|(i, r)| (r.ranked.answer.speed() * 1e3, (n - 1 - i) as f64))
+            .filter(|(_, r)| r.solved() && r.at.own == own)
+            .map(|(i, r)| (r.speed() * 1e3, (n - 1 - i) as f64))
             .collect(),
         style: plot::Style::Bars,
         colour: None,
@@ -97,7 +96,7 @@ pub fn rank_chart(name: &str, model: SpeedModel, rows: &[RankRow]) -> plot::Char
 }
 
 /// `rank`'s table under `title`.
-pub fn rank_table(title: &str, model: SpeedModel, rows: &[RankRow]) -> String {
+pub fn rank_table(title: &str, model: SpeedModel, rows: &[Point<Pair>]) -> String {
     let mut s = format!(
         "{title}: material pairs by optimal speed ({} model; * the file's own materials)\n",
         model.name()
@@ -106,16 +105,15 @@ pub fn rank_table(title: &str, model: SpeedModel, rows: &[RankRow]) -> String {
         "  {:>3} {:<9} {:<18} {:>13} {:>13} {:>9} {:>10} {:>10} {:>10}  {:<20} {}\n",
         "#", "piezo", "metal", "speed", "formula", "mu_max", "h_p", "L", "f", "verdict", "active"
     ));
-    for (place, row) in placed(rows) {
-        let r = &row.ranked;
-        let a = &r.answer;
+    for (place, a) in placed(rows) {
+        let r = &a.at;
         let (d, q) = (&a.evaluation.design, &a.evaluation.performance);
         let speed = if a.solved() {
             si(a.speed(), "m/s")
         } else {
             "infeasible".to_string()
         };
-        let piezo = format!("{}{}", if row.own { "*" } else { "" }, r.piezo.name);
+        let piezo = format!("{}{}", if r.own { "*" } else { "" }, r.piezo.name);
         s.push_str(&format!(
             "  {:>3} {:<9} {:<18} {:>13} {:>13} {:>9.4} {:>10} {:>10} {:>10}  {:<20} {}\n",
             place,

@@ -8,13 +8,13 @@ use super::walk::{simulated_json, validation_json};
 use crate::evaluate::DesignReport;
 use crate::model::Variable;
 use crate::optimize::Status;
-use crate::study::Answer;
+use crate::study::Point;
 use crate::verdict::{Validation, Verdict};
 
 /// `head` (a study's own keys: `tau`, `rank`, `value`) followed by `{"model", "status",
 /// "speed", "formula_speed", "simulated_speed", "mu_max", "design", "performance", "active",
 /// "simulated", "validation"}`: `speed` is the model's.
-pub fn answer_json(mut head: Value, a: &Answer) -> Value {
+pub fn answer_json<K>(mut head: Value, a: &Point<K>) -> Value {
     let q = &a.evaluation.performance;
     let body = json!({
         "model": a.model.name(),
@@ -37,11 +37,11 @@ pub fn answer_json(mut head: Value, a: &Answer) -> Value {
 
 /// The CSV columns every study's row ends with: the formula's speed and the simulation's
 /// verdict on it (empty where not simulated).
-pub fn answer_columns<'a>() -> Vec<Column<'a, Answer>> {
-    let mut columns = vec![Column::number("formula_speed", "m/s", |a: &Answer| {
+pub fn answer_columns<'a, K: 'a>() -> Vec<Column<'a, Point<K>>> {
+    let mut columns = vec![Column::number("formula_speed", "m/s", |a: &Point<K>| {
         a.evaluation.performance.speed
     })];
-    columns.extend(validation_columns(Answer::validation));
+    columns.extend(validation_columns(Point::<K>::validation));
     columns
 }
 
@@ -63,7 +63,7 @@ pub fn validation_columns<'a, T: 'a>(
 }
 
 /// The table cell of an answer's verdict: `walks (1.21)`, or `-` where not simulated.
-pub fn verdict_cell(a: &Answer) -> String {
+pub fn verdict_cell<K>(a: &Point<K>) -> String {
     match a.validation() {
         Some(v) => match v.ratio {
             Some(r) => format!("{} ({r:.2})", v.verdict.name()),
@@ -74,8 +74,8 @@ pub fn verdict_cell(a: &Answer) -> String {
 }
 
 /// A stderr warning counting the answers whose verdict is not `walks`, if any.
-pub fn verdict_warning<'a>(
-    answers: impl Iterator<Item = &'a Answer>,
+pub fn verdict_warning<'a, K: 'a>(
+    answers: impl Iterator<Item = &'a Point<K>>,
     what: &str,
 ) -> Option<String> {
     let (mut bad, mut all) = (0, 0);
@@ -91,7 +91,7 @@ pub fn verdict_warning<'a>(
 }
 
 /// How an answer's optimisation ended (`evaluated` for a fixed design).
-pub fn status_cell(a: &Answer) -> &'static str {
+pub fn status_cell<K>(a: &Point<K>) -> &'static str {
     a.status.map_or("evaluated", Status::name)
 }
 

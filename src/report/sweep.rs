@@ -8,20 +8,20 @@ use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdic
 use super::{plot, si};
 use crate::model::Variable;
 use crate::problem::SpeedModel;
-use crate::study::Answer;
-use crate::sweep::{SweepParameter, SweepPoint};
+use crate::study::Point;
+use crate::sweep::SweepParameter;
 
 /// One row of a sweep's report: the step, and whether its active set differs from the step
 /// before.
 pub struct SweepRow<'a> {
-    /// The step.
-    pub point: &'a SweepPoint,
+    /// The step, at its value.
+    pub point: &'a Point<f64>,
     /// Whether the active set changed here.
     pub changed: bool,
 }
 
 /// The rows of a sweep's report, each marked where its active set changes.
-pub fn sweep_rows(points: &[SweepPoint]) -> Vec<SweepRow<'_>> {
+pub fn sweep_rows(points: &[Point<f64>]) -> Vec<SweepRow<'_>> {
     let changes = active_set_changes(points);
     points
         .iter()
@@ -32,17 +32,16 @@ pub fn sweep_rows(points: &[SweepPoint]) -> Vec<SweepRow<'_>> {
 
 /// For each step, whether its active set differs from the step before (never the first;
 /// always false for a fixed design, which has none).
-fn active_set_changes(points: &[SweepPoint]) -> Vec<bool> {
+fn active_set_changes(points: &[Point<f64>]) -> Vec<bool> {
     let mut out = vec![false; points.len()];
     for (i, pair) in points.windows(2).enumerate() {
-        out[i + 1] =
-            pair[0].answer.status.is_some() && pair[0].answer.active != pair[1].answer.active;
+        out[i + 1] = pair[0].status.is_some() && pair[0].active != pair[1].active;
     }
     out
 }
 
 /// The constraints a step's design violates, by name.
-fn violated(a: &Answer) -> Vec<&'static str> {
+fn violated(a: &Point<f64>) -> Vec<&'static str> {
     a.evaluation
         .constraints
         .iter()
@@ -55,14 +54,14 @@ fn violated(a: &Answer) -> Vec<&'static str> {
 /// then the answer's columns.
 pub fn sweep_columns<'a>(param: SweepParameter) -> Vec<Column<'a, SweepRow<'a>>> {
     let unit = param.dimension().si_unit();
-    let number = |name: &'static str, unit, f: fn(&Answer) -> f64| {
+    let number = |name: &'static str, unit, f: fn(&Point<f64>) -> f64| {
         Column::number(name, unit, move |r: &SweepRow<'a>| f(answer(r)))
     };
     let text = |name: &'static str, f: fn(&SweepRow<'a>) -> String| Column::text(name, f);
     let mut columns = vec![
-        Column::number(param.name(), unit, |r: &SweepRow<'a>| r.point.value),
-        text("status", |r| status_cell(&r.point.answer).to_string()),
-        number("speed", "m/s", Answer::speed),
+        Column::number(param.name(), unit, |r: &SweepRow<'a>| r.point.at),
+        text("status", |r| status_cell(r.point).to_string()),
+        number("speed", "m/s", Point::speed),
         number("mu_max", "1", |a| a.evaluation.performance.mu_max),
         number("natural_frequency", "Hz", |a| {
             a.evaluation.performance.natural_frequency
@@ -82,25 +81,25 @@ pub fn sweep_columns<'a>(param: SweepParameter) -> Vec<Column<'a, SweepRow<'a>>>
         number("electric_field", "V/m", |a| {
             a.evaluation.performance.electric_field
         }),
-        text("active", |r| r.point.answer.active.join(" ")),
+        text("active", |r| r.point.active.join(" ")),
         text("active_set_changed", |r| r.changed.to_string()),
-        text("violated", |r| violated(&r.point.answer).join(" ")),
-        text("model", |r| r.point.answer.model.name().to_string()),
+        text("violated", |r| violated(r.point).join(" ")),
+        text("model", |r| r.point.model.name().to_string()),
     ]);
     columns.extend(all_of(answer_columns(), answer));
     columns
 }
 
 /// A row's answer.
-fn answer<'r>(r: &'r SweepRow<'_>) -> &'r Answer {
-    &r.point.answer
+fn answer<'r>(r: &'r SweepRow<'_>) -> &'r Point<f64> {
+    r.point
 }
 
 /// `sweep --json`: `{"parameter", "unit", "optimize", "points": [{"value", ...answer}]}`.
-pub fn sweep_json(param: SweepParameter, optimizing: bool, points: &[SweepPoint]) -> Value {
+pub fn sweep_json(param: SweepParameter, optimizing: bool, points: &[Point<f64>]) -> Value {
     let rows: Vec<Value> = points
         .iter()
-        .map(|p| answer_json(json!({"value": p.value}), &p.answer))
+        .map(|p| answer_json(json!({"value": p.at}), p))
         .collect();
     json!({
         "parameter": param.name(),
@@ -165,8 +164,8 @@ pub fn sweep_chart(
     rows: &[SweepRow],
 ) -> plot::Chart {
     let (words, unit, size) = axis(param);
-    let at = |r: &SweepRow, speed: f64| (r.point.value / size, speed * 1e3);
-    let speed_at = |r: &&SweepRow| at(r, r.point.answer.speed());
+    let at = |r: &SweepRow, speed: f64| (r.point.at / size, speed * 1e3);
+    let speed_at = |r: &&SweepRow| at(r, r.point.speed());
     let mut series = vec![plot::Series {
         name: label.to_string(),
         points: rows.iter().map(|r| speed_at(&r)).collect(),
@@ -175,13 +174,8 @@ pub fn sweep_chart(
     }];
     let simulated: Vec<(f64, f64)> = rows
         .iter()
-        .filter(|r| r.point.answer.model == SpeedModel::Formula)
-        .filter_map(|r| {
-            r.point
-                .answer
-                .validation()
-                .map(|v| at(r, v.simulated_speed))
-        })
+        .filter(|r| r.point.model == SpeedModel::Formula)
+        .filter_map(|r| r.point.validation().map(|v| at(r, v.simulated_speed)))
         .collect();
     let marked = |keep: &dyn Fn(&SweepRow) -> bool| -> Vec<(f64, f64)> {
         rows.iter()
@@ -202,12 +196,12 @@ pub fn sweep_chart(
         ),
         (
             "violates a constraint",
-            marked(&|r| !violated(&r.point.answer).is_empty()),
+            marked(&|r| !violated(r.point).is_empty()),
             plot::Style::Rings,
         ),
         (
             "its run from rest does not settle",
-            marked(&|r| r.point.answer.validation().is_some_and(|v| !v.settled)),
+            marked(&|r| r.point.validation().is_some_and(|v| !v.settled)),
             plot::Style::Rings,
         ),
     ];
@@ -269,7 +263,7 @@ pub fn sweep_table(
 
 /// One step's line of [`sweep_table`].
 fn step_line(param: SweepParameter, r: &SweepRow) -> String {
-    let (a, value) = (&r.point.answer, r.point.value);
+    let (a, value) = (r.point, r.point.at);
     let q = &a.evaluation.performance;
     let unit = param.dimension().si_unit();
     let v = if unit == "1" && value.fract() == 0.0 {

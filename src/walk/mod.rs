@@ -124,19 +124,51 @@ fn hop(
     }
 }
 
-/// What a study gives the search of one of its points.
-#[derive(Debug, Clone, Copy, Default)]
+/// What a study gives the search of one of its points: designs and runs it has already,
+/// and which of the search's own starts it has screened at this problem already. A search
+/// on its own ([`Neighbourhood::default`]) has no designs near, shares no runs, starts from
+/// the ladder and restores every spread start, and refines from rest.
+#[derive(Debug, Clone, Copy)]
 pub struct Neighbourhood<'a> {
-    /// Designs close by (its neighbours' optima), as further starts.
+    /// Designs close by (its neighbours' optima, a prediction), as further starts.
     pub near: &'a [Design<f64>],
     /// The runs from rest the study's problems share, where they simulate alike.
     pub runs: Option<&'a SharedRuns>,
+    /// Whether the formula's optima under the ladder of frequency caps are starts (a
+    /// continuation's backward pass searches without them: its forward pass screened them at
+    /// the same problem already).
+    pub ladder: bool,
+    /// Whether a spread start that misses the constraints is restored onto them (else
+    /// dropped: a front's points after the first keep only the spread's designs that meet
+    /// their target as they are, which every point shares and simulates once).
+    pub restore_spread: bool,
+    /// Whether the refinement's runs start warm and are extrapolated toward their orbits (a
+    /// study's point, whose neighbour's optimum is a candidate): fewer periods a run; every
+    /// figure reported stays a run from rest.
+    pub warm_refinement: bool,
+}
+
+impl Default for Neighbourhood<'_> {
+    fn default() -> Self {
+        Neighbourhood {
+            near: &[],
+            runs: None,
+            ladder: true,
+            restore_spread: true,
+            warm_refinement: false,
+        }
+    }
 }
 
 impl<'a> Neighbourhood<'a> {
-    /// The designs `near`, and no shared runs.
+    /// The designs `near` as a study's point offers them: no shared runs, and the refinement
+    /// started warm.
     pub fn of(near: &'a [Design<f64>]) -> Self {
-        Neighbourhood { near, runs: None }
+        Neighbourhood {
+            near,
+            warm_refinement: true,
+            ..Neighbourhood::default()
+        }
     }
 }
 
@@ -181,7 +213,7 @@ pub fn search_near<'a>(
     let exact = Objective::new(problem, bounds, *settings)
         .rated_by_gait()
         .sharing(hood.runs);
-    let mut all = if w.ladder {
+    let mut all = if hood.ladder {
         starts::ladder(&search, &w.formula)
     } else {
         Vec::new()
@@ -190,7 +222,8 @@ pub fn search_near<'a>(
     let near_starts = starts::near(&search, hood.near);
     let near_count = near_starts.len();
     all.extend(near_starts);
-    all.extend(starts::spread(&search, w.starts, w.seed, w.restore_spread));
+    let restore = hood.restore_spread;
+    all.extend(starts::spread(&search, w.starts, w.seed, restore));
     if all.is_empty() {
         return Err(WalkError::Infeasible(NoDesign::no_start(
             &search.nlp,
@@ -242,7 +275,8 @@ pub fn search_near<'a>(
         })?;
     let (x, origin) = candidates.swap_remove(best);
     let (x, origin) = hop((&search, &exact), x, origin, w);
-    let ((x, states), fx, (warm_simulations, warm_periods)) = refine(&exact, bounds, x, w);
+    let warm = hood.warm_refinement;
+    let ((x, states), fx, (warm_simulations, warm_periods)) = refine(&exact, bounds, x, w, warm);
     Ok(Searched {
         search,
         exact,
@@ -261,8 +295,8 @@ pub fn search_near<'a>(
 }
 
 /// The best candidate `x` refined with the problem's own settings (`exact`'s), to half the
-/// poll step. In a study whose objective is not gait-rated each of the refinement's runs
-/// starts warm, from the state the run from rest of `x` ends in, and is extrapolated toward
+/// poll step. With `warm` (a study's point), where the objective is not gait-rated, each of
+/// the refinement's runs starts warm, from the state the run from rest of `x` ends in, and is extrapolated toward
 /// its orbit. Returns the end with its rating's states, its speed, and the warm runs'
 /// count and periods.
 fn refine(
@@ -270,8 +304,9 @@ fn refine(
     bounds: &Bounds,
     (x, states): Rated,
     w: &WalkSettings,
+    warm: bool,
 ) -> (Rated, f64, (usize, usize)) {
-    let warm = (w.warm_refinement && !exact.gait_rated())
+    let warm = (warm && !exact.gait_rated())
         .then(|| exact.end_states(&x))
         .flatten()
         .map(|states| {

@@ -10,14 +10,6 @@ use crate::simulate::SimulationSettings;
 pub struct WalkSettings {
     /// Designs spread over the feasible set, besides the ladder.
     pub starts: usize,
-    /// Whether the formula's optima under the ladder of frequency caps are starts (a
-    /// continuation's backward pass searches without them: its forward pass screened them
-    /// at the same problem already).
-    pub ladder: bool,
-    /// Whether a spread start that misses the constraints is restored onto them (else
-    /// dropped: a front's points after the first keep only the spread's designs that meet
-    /// their target as they are, which every point shares and simulates once).
-    pub restore_spread: bool,
     /// Seed of the spread starts.
     pub seed: u64,
     /// Compass searches from the best distinct starts.
@@ -35,10 +27,6 @@ pub struct WalkSettings {
     /// Designs tried around the best candidate before the final refinement (basin hopping,
     /// within [`HOP_RADIUS`] in every log variable); 0 for none.
     pub hops: usize,
-    /// Whether the refinement's runs start warm and are extrapolated toward their orbits (a
-    /// study's lighter search, [`continuation`](crate::study::continuation)): fewer periods
-    /// a run; every figure reported stays a run from rest.
-    pub warm_refinement: bool,
     /// The formula optimiser's settings for the ladder.
     pub formula: OptimizeSettings,
 }
@@ -47,8 +35,6 @@ impl Default for WalkSettings {
     fn default() -> Self {
         WalkSettings {
             starts: 32,
-            ladder: true,
-            restore_spread: true,
             seed: 0,
             local_searches: 4,
             initial_step: 0.2,
@@ -57,7 +43,6 @@ impl Default for WalkSettings {
             max_iterations: 60,
             max_confirmations: 8,
             hops: 128,
-            warm_refinement: false,
             formula: OptimizeSettings {
                 starts: 8,
                 ..OptimizeSettings::default()
@@ -73,8 +58,8 @@ pub const HOP_RADIUS: f64 = 0.15;
 
 impl WalkSettings {
     /// Checks every setting against its range (no spread starts is allowed: the ladder, where
-    /// it is on, and the designs near are then the only starts), and the ladder's formula
-    /// settings.
+    /// a study searches it, and the designs near are then the only starts), and the ladder's
+    /// formula settings.
     pub fn validate(&self) -> Result<(), SettingsError> {
         limits::whole("starts", self.starts, 0, MAX_STARTS)?;
         limits::whole("local_searches", self.local_searches, 1, MAX_STARTS)?;

@@ -1,0 +1,410 @@
+//! The sequence driver of every study: the optima of a sequence of neighbouring problems
+//! (the targets of a front, the steps of a sweep, the metals of a piezo's ranking) at a
+//! fraction of one full search each, by the [`Plan`] that pays in each model.
+//!
+//! - **Branches** (the formula model): the two ends get the full multistart. From each end,
+//!   every distinct local optimum found there is carried along the sequence as a start of the
+//!   next problem (a branch); the forward pass adds [`GUARD_STARTS`] Latin-hypercube starts
+//!   per point, and a full multistart wherever the best point's active set differs from its
+//!   predecessor's (a constraint switched on or off, where a branch may stop being global).
+//!   Each point keeps the better of its forward and backward answers. Every answer is a
+//!   certified optimum of its own problem, started from points that depend on nothing but
+//!   the sequence, so the result is the same for any thread count.
+//! - **Walk** (the simulation model): each point searched in order with the full search of
+//!   `optimize` (every start, every local search, the basin hopping), with the designs the
+//!   study offers as further candidates: the point's own hint, its neighbour's optimum and,
+//!   where the study has a parameter, the [`secant`] prediction from the last two points. Its
+//!   problems can share their runs from rest, and each point's certificate (its polls from
+//!   rest) can run beside the next point's search, which then starts from the design before
+//!   those polls. Then, where it pays, back: each point searched again from its right
+//!   neighbour's design where that is faster under its own problem (a forward pass can lose
+//!   a basin that a later point finds).
+
+use crate::model::Design;
+use crate::optimize::{OptimizeSettings, Optimum, Status, multistart};
+use crate::problem::Problem;
+use crate::walk::objective::{Objective, SharedRuns};
+use crate::walk::{self, Neighbourhood, Searched, WalkError, WalkSettings, starts};
+
+use super::optimiser::answer_of;
+use super::{Optimise, Point, Seeds, StudyError, secant};
+
+/// Latin-hypercube starts added to the carried branches at each point of the formula
+/// model's forward pass.
+pub const GUARD_STARTS: usize = 2;
+
+/// How a study continues along its problems.
+#[derive(Debug, Clone)]
+pub enum Plan {
+    /// The formula model's continuation over branches, from both ends.
+    Branches {
+        /// The multistart of every point.
+        settings: OptimizeSettings,
+        /// The full multistart optima of the first and last problems, where the study has
+        /// them already.
+        ends: (Option<Optimum>, Option<Optimum>),
+    },
+    /// The simulation model's search point after point.
+    Walk(Walk),
+}
+
+/// The simulation model's plan: what each point's search is offered, and what runs beside
+/// it or after it.
+#[derive(Debug, Clone)]
+pub struct Walk {
+    /// The search of every point.
+    pub settings: WalkSettings,
+    /// Answers that stand, one entry a problem (empty: none do); such a point is not
+    /// searched, in either pass.
+    pub given: Vec<Option<Point>>,
+    /// A design each problem starts from besides its neighbour's, one a problem (empty:
+    /// none).
+    pub hints: Vec<Design<f64>>,
+    /// The study parameter of each problem, which the secant prediction steps along (empty:
+    /// no prediction). A prediction bridges a point without an answer: the next point starts
+    /// from the last points found; without one, only a solved neighbour is a start.
+    pub parameters: Vec<f64>,
+    /// Whether the problems share their runs from rest (they differ only in a constraint):
+    /// then the spread starts are restored onto the constraints only until a point is found
+    /// (the spread's designs that need no restoring are the same at every point, simulated
+    /// once for the whole study; the user guide's design decisions, docs/src/decisions.md,
+    /// give what restoring them onto every target cost and found).
+    pub shared_runs: bool,
+    /// Whether each point's certificate runs beside the next point's search (the two fill
+    /// each other's idle thread, and the answer depends on no timing).
+    pub pipelined: bool,
+    /// Whether the backward pass runs.
+    pub backward: bool,
+}
+
+impl Plan {
+    /// How many times [`continue_along`] calls its `progress` for `points` problems: once as
+    /// each point ends (the formula's ends count once, together), and once for each step of
+    /// a backward pass that carries designs back.
+    pub fn steps(&self, points: usize) -> usize {
+        match self {
+            Plan::Branches { .. } => points.max(1),
+            Plan::Walk(w) => {
+                points
+                    + if w.backward {
+                        points.saturating_sub(1)
+                    } else {
+                        0
+                    }
+            }
+        }
+    }
+}
+
+/// The answer at each of `problems` by `plan`, in order; `progress` is called as each point
+/// ends ([`Plan::steps`] times). A point the simulation model finds no design for answers
+/// with status `infeasible` and the formula's least-violating design.
+pub fn continue_along(
+    problems: &[Problem],
+    plan: Plan,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Point>, StudyError> {
+    match plan {
+        Plan::Branches { settings, ends } => Ok(branches(problems, &settings, ends, progress)?
+            .into_iter()
+            .map(Point::of_optimum)
+            .collect()),
+        Plan::Walk(walk) => {
+            let mut out = forward(problems, &walk, progress)?;
+            if walk.backward {
+                let kept: Vec<bool> = (0..problems.len())
+                    .map(|i| walk.given.get(i).is_some_and(Option::is_some))
+                    .collect();
+                backward_pass(problems, &mut out, &kept, &walk.settings, progress);
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// The formula model's plan: both ends (the study's, or a full multistart), then a pass
+/// from each.
+fn branches(
+    problems: &[Problem],
+    settings: &OptimizeSettings,
+    ends: (Option<Optimum>, Option<Optimum>),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Optimum>, crate::problem::ProblemError> {
+    let n = problems.len();
+    let full = |k: usize| crate::optimize::optimize(&problems[k], settings, &|| {});
+    if n <= 1 {
+        let only = problems.first().map(|_| ends.0.map_or_else(|| full(0), Ok));
+        progress();
+        return only.into_iter().collect();
+    }
+    let (first, last) = rayon::join(
+        || ends.0.map_or_else(|| full(0), Ok),
+        || ends.1.map_or_else(|| full(n - 1), Ok),
+    );
+    let (first, last) = (first?, last?);
+    progress();
+    let (forward, backward) = rayon::join(
+        || pass(problems, settings, first, true, progress),
+        || pass(problems, settings, last, false, &|| {}),
+    );
+    let (forward, backward) = (forward?, backward?);
+    Ok(forward
+        .into_iter()
+        .zip(backward)
+        .filter_map(|pair| match pair {
+            (Some(f), Some(b)) => Some(if better(&b, &f) { b } else { f }),
+            (f, b) => f.or(b),
+        })
+        .collect())
+}
+
+/// One pass of branches along the sequence (forward from the first problem, or backward
+/// from the last), each point started from the branches of the one before it.
+fn pass(
+    problems: &[Problem],
+    settings: &OptimizeSettings,
+    anchor: Optimum,
+    forward: bool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Option<Optimum>>, crate::problem::ProblemError> {
+    let n = problems.len();
+    let order: Vec<usize> = if forward {
+        (0..n).collect()
+    } else {
+        (0..n).rev().collect()
+    };
+    let mut out: Vec<Option<Optimum>> = vec![None; n];
+    let mut branches = multistart::distinct(&problems[order[0]], &anchor)?;
+    let mut previous = anchor.certificate.active_names();
+    out[order[0]] = Some(anchor);
+    progress();
+    // The far end is the other pass's anchor.
+    for &k in &order[1..n - 1] {
+        let guards = if forward { GUARD_STARTS } else { 0 };
+        let mut o = multistart::optimize_near(&problems[k], settings, &branches, (guards, k))?;
+        let active = o.certificate.active_names();
+        if forward && (active != previous || o.status != Status::Optimal) {
+            let again = crate::optimize::optimize(&problems[k], settings, &|| {})?;
+            if better(&again, &o) {
+                o = again;
+            } else {
+                branches.extend(multistart::distinct(&problems[k], &again)?);
+            }
+        }
+        previous = o.certificate.active_names();
+        branches = multistart::distinct(&problems[k], &o)?;
+        out[k] = Some(o);
+        progress();
+    }
+    Ok(out)
+}
+
+/// Whether `a` is a better formula answer than `b`: feasible where `b` is not, or faster by
+/// more than rounding.
+fn better(a: &Optimum, b: &Optimum) -> bool {
+    let solved = |o: &Optimum| o.status != Status::Infeasible;
+    match (solved(a), solved(b)) {
+        (true, false) => true,
+        (false, _) => false,
+        (true, true) => {
+            a.evaluation.performance.speed > b.evaluation.performance.speed * (1.0 + 1e-9)
+        }
+    }
+}
+
+/// The simulation model's forward pass: each point given, or searched from what the study
+/// offers it, its certificate run after its search or beside the next one.
+fn forward(
+    problems: &[Problem],
+    walk: &Walk,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Point>, StudyError> {
+    let n = problems.len();
+    let runs = SharedRuns::default();
+    let mut done = Done {
+        out: vec![None; n],
+        found: Vec::new(),
+        progress,
+    };
+    // the last point's search, whose certificate runs beside the next point's search
+    let mut pending: Option<(usize, Searched)> = None;
+    for k in 0..=n {
+        let mut before = done.found.clone();
+        before.extend(pending.as_ref().map(|(i, s)| (*i, s.design())));
+        let last = pending.take();
+        let (certified, searched) = rayon::join(
+            || last.map(|(i, s)| (i, s.certify())),
+            || (k < n).then(|| walk.point(&problems[k], k, &before, &runs)),
+        );
+        if let Some((i, c)) = certified {
+            done.record(
+                i,
+                answer_of(&problems[i], &walk.settings, c.map(Point::of_walk))?,
+            );
+        }
+        match searched {
+            None => {}
+            Some(Step::Given(a)) => done.record(k, a),
+            Some(Step::Searched(Ok(s))) if walk.pipelined => pending = Some((k, s)),
+            Some(Step::Searched(s)) => {
+                let c = s.and_then(Searched::certify).map(Point::of_walk);
+                done.record(k, answer_of(&problems[k], &walk.settings, c)?);
+            }
+        }
+    }
+    let Done { out, .. } = done;
+    Ok(out.into_iter().flatten().collect())
+}
+
+/// The forward pass's answers so far.
+struct Done<'a> {
+    /// Each point's answer, once it ends.
+    out: Vec<Option<Point>>,
+    /// Each solved point's index and design, in order.
+    found: Vec<(usize, Design<f64>)>,
+    progress: &'a (dyn Fn() + Sync),
+}
+
+impl Done<'_> {
+    /// The `i`th point's answer `a`, as it ends.
+    fn record(&mut self, i: usize, a: Point) {
+        if a.solved() {
+            self.found.push((i, a.evaluation.design.to_design()));
+        }
+        self.out[i] = Some(a);
+        (self.progress)();
+    }
+}
+
+/// A point of the forward pass before its certificate.
+enum Step<'p> {
+    /// The study's answer, which stands.
+    Given(Point),
+    /// Its search, or why it found no design.
+    Searched(Result<Searched<'p>, WalkError>),
+}
+
+impl Walk {
+    /// The `k`th point, `problem`, given or searched from the designs of the points
+    /// `before` it (each one's index and design, in order).
+    fn point<'p>(
+        &self,
+        problem: &'p Problem,
+        k: usize,
+        before: &[(usize, Design<f64>)],
+        runs: &SharedRuns,
+    ) -> Step<'p> {
+        if let Some(Some(a)) = self.given.get(k) {
+            return Step::Given(a.clone());
+        }
+        let near = self.near(k, before);
+        let restore = !self.shared_runs || before.is_empty();
+        let hood = |restore_spread| Neighbourhood {
+            runs: self.shared_runs.then_some(runs),
+            restore_spread,
+            ..Neighbourhood::of(&near)
+        };
+        let search = |restore| {
+            walk::search_near(
+                problem,
+                &problem.simulation,
+                &self.settings,
+                hood(restore),
+                &|| {},
+            )
+        };
+        // where no start walks without restoring the spread, searched again with it
+        Step::Searched(match search(restore) {
+            Err(WalkError::Infeasible(_)) if !restore => search(true),
+            s => s,
+        })
+    }
+
+    /// The designs the `k`th point starts from besides the spread: its hint, the last
+    /// point's design, and the secant prediction from the last two (`before`: each point's
+    /// index and design, in order).
+    fn near(&self, k: usize, before: &[(usize, Design<f64>)]) -> Vec<Design<f64>> {
+        let mut near: Vec<Design<f64>> = self.hints.get(k).copied().into_iter().collect();
+        let predicting = !self.parameters.is_empty();
+        let neighbour = before
+            .last()
+            .filter(|(i, _)| predicting || i + 1 == k)
+            .map(|(_, d)| *d);
+        near.extend(neighbour);
+        if let (true, [.., (ia, a), (ib, b)]) = (predicting, before) {
+            let p = &self.parameters;
+            near.push(secant(a, b, (p[k] - p[*ib]) / (p[*ib] - p[*ia])));
+        }
+        near
+    }
+}
+
+/// The simulation model's backward pass: from the last point back to the first, each
+/// point's answer [`carried_back`] from its right neighbour's where that is faster, except at
+/// the points `kept`. `progress` is called as each step ends.
+fn backward_pass(
+    problems: &[Problem],
+    answers: &mut [Point],
+    kept: &[bool],
+    w: &WalkSettings,
+    progress: &(dyn Fn() + Sync),
+) {
+    let again = WalkSettings { starts: 0, ..*w };
+    for i in (0..answers.len().saturating_sub(1)).rev() {
+        if !kept[i]
+            && let Some(a) = carried_back(&problems[i], &answers[i], &answers[i + 1], &again)
+        {
+            answers[i] = a;
+        }
+        progress();
+    }
+}
+
+/// `problem`'s answer `here` searched again with `again` (the forward pass's search without
+/// spread starts or the ladder, which the forward pass screened at this problem already)
+/// from the design of `next` alone, where that design, simulated under this problem, is
+/// faster than `here`; the new answer where it is faster still.
+fn carried_back(
+    problem: &Problem,
+    here: &Point,
+    next: &Point,
+    again: &WalkSettings,
+) -> Option<Point> {
+    if !next.solved() || (here.solved() && here.speed() >= next.speed()) {
+        return None;
+    }
+    let near = [next.evaluation.design.to_design()];
+    // the carried design's run from rest, which the search confirms it by: a design that
+    // does not walk here leaves the search no start
+    let runs = SharedRuns::default();
+    let carried = carried_speed(problem, &near[0], &runs);
+    if carried == f64::NEG_INFINITY || (here.solved() && carried <= here.speed()) {
+        return None;
+    }
+    let hood = Neighbourhood {
+        runs: Some(&runs),
+        ladder: false,
+        ..Neighbourhood::of(&near)
+    };
+    let seeds = Seeds {
+        hood,
+        guards: (0, 0),
+    };
+    again
+        .solve(problem, &seeds)
+        .ok()
+        .filter(|a| a.solved() && (!here.solved() || a.speed() > here.speed()))
+}
+
+/// The simulated speed (worst damping case) of `design` under `problem`'s own settings, as
+/// the search's start near ([`starts::near`]: moved into its box and onto its constraints),
+/// its run kept in `runs`; minus infinity where it cannot be.
+fn carried_speed(problem: &Problem, design: &Design<f64>, runs: &SharedRuns) -> f64 {
+    let Ok(bounds) = problem.require_bounds() else {
+        return f64::NEG_INFINITY;
+    };
+    let exact = Objective::new(problem, bounds, problem.simulation).sharing(Some(runs));
+    starts::near(&exact, std::slice::from_ref(design))
+        .first()
+        .map_or(f64::NEG_INFINITY, |s| exact.value(&s.point))
+}
