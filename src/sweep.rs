@@ -301,7 +301,7 @@ impl Sweep {
         let plan = optimiser.map(|o| match o {
             Optimiser::Formula(s) => Plan::Branches {
                 settings: *s,
-                ends: (None, None),
+                ends: Box::default(),
             },
             Optimiser::Simulation(w) => Plan::Walk(Walk {
                 settings: *w,

@@ -220,7 +220,7 @@ pub fn pareto(problem: &Problem, settings: &ParetoSettings) -> Result<Front, Par
     let last = (high == a.tau_hi_target && usable(&a.tolerant)).then(|| a.tolerant.clone());
     let plan = Plan::Branches {
         settings: *opt,
-        ends: (first, last),
+        ends: Box::new((first, last)),
     };
     let solved = study::continue_along(&problems, plan, &|| {})
         .map_err(StudyError::into_error::<ParetoError>)?;

@@ -42,7 +42,7 @@ pub enum Plan {
         settings: OptimizeSettings,
         /// The full multistart optima of the first and last problems, where the study has
         /// them already.
-        ends: (Option<Optimum>, Option<Optimum>),
+        ends: Box<(Option<Optimum>, Option<Optimum>)>,
     },
     /// The simulation model's search point after point.
     Walk(Walk),
@@ -105,7 +105,7 @@ pub fn continue_along(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Point>, StudyError> {
     match plan {
-        Plan::Branches { settings, ends } => Ok(branches(problems, &settings, ends, progress)?
+        Plan::Branches { settings, ends } => Ok(branches(problems, &settings, *ends, progress)?
             .into_iter()
             .map(Point::of_optimum)
             .collect()),
@@ -113,7 +113,7 @@ pub fn continue_along(
             let mut out = forward(problems, &walk, progress)?;
             if walk.backward {
                 let kept: Vec<bool> = (0..problems.len())
-                    .map(|i| walk.given.get(i).is_some_and(Option::is_some))
+                    .map(|i| walk.given(i).is_some())
                     .collect();
                 backward_pass(problems, &mut out, &kept, &walk.settings, progress);
             }
@@ -234,7 +234,10 @@ fn forward(
         let last = pending.take();
         let (certified, searched) = rayon::join(
             || last.map(|(i, s)| (i, s.certify())),
-            || (k < n).then(|| walk.point(&problems[k], k, &before, &runs)),
+            || {
+                (k < n && walk.given(k).is_none())
+                    .then(|| walk.search(&problems[k], k, &before, &runs))
+            },
         );
         if let Some((i, c)) = certified {
             done.record(
@@ -243,10 +246,13 @@ fn forward(
             );
         }
         match searched {
-            None => {}
-            Some(Step::Given(a)) => done.record(k, a),
-            Some(Step::Searched(Ok(s))) if walk.pipelined => pending = Some((k, s)),
-            Some(Step::Searched(s)) => {
+            None => {
+                if let Some(a) = walk.given(k) {
+                    done.record(k, a.clone());
+                }
+            }
+            Some(Ok(s)) if walk.pipelined => pending = Some((k, s)),
+            Some(s) => {
                 let c = s.and_then(Searched::certify).map(Point::of_walk);
                 done.record(k, answer_of(&problems[k], &walk.settings, c)?);
             }
@@ -276,27 +282,22 @@ impl Done<'_> {
     }
 }
 
-/// A point of the forward pass before its certificate.
-enum Step<'p> {
-    /// The study's answer, which stands.
-    Given(Point),
-    /// Its search, or why it found no design.
-    Searched(Result<Searched<'p>, WalkError>),
-}
-
 impl Walk {
-    /// The `k`th point, `problem`, given or searched from the designs of the points
-    /// `before` it (each one's index and design, in order).
-    fn point<'p>(
+    /// The study's answer at the `k`th point, where it has one.
+    fn given(&self, k: usize) -> Option<&Point> {
+        self.given.get(k).and_then(Option::as_ref)
+    }
+
+    /// The search of the `k`th point, `problem`, up to its certificate, from the designs of
+    /// the points `before` it (each one's index and design, in order); or why it found no
+    /// design.
+    fn search<'p>(
         &self,
         problem: &'p Problem,
         k: usize,
         before: &[(usize, Design<f64>)],
         runs: &SharedRuns,
-    ) -> Step<'p> {
-        if let Some(Some(a)) = self.given.get(k) {
-            return Step::Given(a.clone());
-        }
+    ) -> Result<Searched<'p>, WalkError> {
         let near = self.near(k, before);
         let restore = !self.shared_runs || before.is_empty();
         let hood = |restore_spread| Neighbourhood {
@@ -314,10 +315,10 @@ impl Walk {
             )
         };
         // where no start walks without restoring the spread, searched again with it
-        Step::Searched(match search(restore) {
+        match search(restore) {
             Err(WalkError::Infeasible(_)) if !restore => search(true),
             s => s,
-        })
+        }
     }
 
     /// The designs the `k`th point starts from besides the spread: its hint, the last
