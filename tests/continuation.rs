@@ -49,15 +49,15 @@ fn every_front_point_is_its_own_optimum() {
             return Ok(());
         };
         for pt in &front.points {
-            let own = (pt.status == Status::Optimal)
-                .then(|| single(&p, pt.tau))
+            let own = (pt.status == Some(Status::Optimal))
+                .then(|| single(&p, pt.at))
                 .flatten();
             let Some(v) = own else {
                 tally.skipped();
                 continue;
             };
             let here = pt.evaluation.performance.speed;
-            let tau = pt.tau;
+            let tau = pt.at;
             prop_assert!(
                 (here - v).abs() <= 1e-7 * v.abs(),
                 "tau {tau}: front {here} vs optimize {v}\n{text}"
@@ -83,20 +83,20 @@ fn every_sweep_step_is_its_own_optimum() {
         let optimiser = Optimiser::Formula(settings);
         let steps = sweep(&p, param, &values, Some(&optimiser), false, &|| {}).expect("sweep");
         for s in &steps {
-            let own = param.apply(&p, s.value, true).expect("value");
+            let own = param.apply(&p, s.at, true).expect("value");
             let o = optimize::optimize(&own, &settings, &|| {}).expect("bounds");
-            if s.answer.status != Some(Status::Optimal) || o.status != Status::Optimal {
+            if s.status != Some(Status::Optimal) || o.status != Status::Optimal {
                 tally.skipped();
                 continue;
             }
             let (here, v) = (
-                s.answer.evaluation.performance.speed,
+                s.evaluation.performance.speed,
                 o.evaluation.performance.speed,
             );
             prop_assert!(
                 (here - v).abs() <= 1e-7 * v.abs(),
                 "{name} {}: sweep {here} vs optimize {v}\n{text}",
-                s.value
+                s.at
             );
             tally.checked();
         }
