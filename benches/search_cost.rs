@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use stickslip::problem::Problem;
 use stickslip::simulate::SimulationSettings;
-use stickslip::simulate::report::simulate;
+use stickslip::simulate::simulate;
 use stickslip::walk::objective::Objective;
 use stickslip::walk::{search_settings, starts};
 

@@ -119,7 +119,7 @@ fn studies(c: &mut Criterion) {
 }
 
 fn simulation(c: &mut Criterion) {
-    use stickslip::simulate::report::simulate;
+    use stickslip::simulate::simulate;
     let p = problem("pzt5a_brass_quad");
     let design = *p.design.as_ref().expect("design");
     let mut settings = p.simulation;
@@ -184,7 +184,7 @@ fn simulation_model(c: &mut Criterion) {
 /// The vertical model against the horizontal one: 3 modes, 200 periods, at each shipped
 /// problem's simulation-model optimum (the target: at most twice the cost).
 fn vertical(c: &mut Criterion) {
-    use stickslip::simulate::report::simulate;
+    use stickslip::simulate::simulate;
     let mut group = c.benchmark_group("vertical");
     group.sample_size(10);
     for name in [

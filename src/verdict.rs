@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::Design;
 use crate::problem::Problem;
-use crate::simulate::report::{Case, SimulationReport, VerticalFigures, simulate};
+use crate::simulate::report::{Case, SimulationReport, VerticalFigures};
+use crate::simulate::simulate;
 use crate::simulate::{SimulationError, SimulationSettings};
 
 /// A slip fraction above this means no stick phase to speak of.

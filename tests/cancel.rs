@@ -29,13 +29,13 @@ fn a_raised_flag_stops_a_simulation_at_its_first_period() {
     let flag = Arc::new(AtomicBool::new(true));
     cancel::watch(Some(flag.clone()));
     let run = catch_unwind(|| {
-        stickslip::simulate::report::simulate(&problem, &design, &problem.simulation, None)
+        stickslip::simulate::simulate(&problem, &design, &problem.simulation, None)
     });
     cancel::watch(None);
     let payload = run.expect_err("the run unwinds");
     assert_eq!(payload.downcast_ref::<Cancelled>(), Some(&Cancelled));
     // watching nothing, the same call runs to its end
-    let r = stickslip::simulate::report::simulate(&problem, &design, &problem.simulation, None);
+    let r = stickslip::simulate::simulate(&problem, &design, &problem.simulation, None);
     assert!(r.is_ok());
 }
 

@@ -13,7 +13,7 @@ use stickslip::problem::{Damping, Problem, SimulationSettings};
 use stickslip::robust::robustness::{Case, summary};
 use stickslip::robust::sample::{Draw, latin_hypercube};
 use stickslip::robust::{percentile, robustness, sensitivity};
-use stickslip::simulate::report::simulate;
+use stickslip::simulate::simulate;
 
 /// The shipped quad built to tolerances.
 fn tolerant_quad() -> Problem {

@@ -7,7 +7,7 @@ use common::{biped, quad};
 use stickslip::model::modes::{GAUSS_NODES, GAUSS_WEIGHTS, constants};
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::Problem;
-use stickslip::simulate::report::simulate;
+use stickslip::simulate::simulate;
 use stickslip::simulate::{Damping, Phase, SimulationSettings, Simulator, State};
 
 /// PZT-5A (61 GPa, -171 pm/V, 7750 kg/m^3) on brass (100 GPa, 8500 kg/m^3), Wang rule,

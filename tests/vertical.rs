@@ -7,7 +7,8 @@ use nalgebra::DVector;
 use stickslip::model::modes::{CantileverMode, GAUSS_NODES, GAUSS_WEIGHTS, integrate};
 use stickslip::model::{Design, GRAVITY};
 use stickslip::problem::{DampingModel, Problem};
-use stickslip::simulate::report::{SimulationReport, simulate};
+use stickslip::simulate::report::SimulationReport;
+use stickslip::simulate::simulate;
 use stickslip::simulate::{
     Damping, Flight, Phase, SimulationSettings, Simulator, State, VerticalState, vertical,
 };

@@ -68,13 +68,9 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
     );
     let best = o.simulation.simulated.speed;
     // the reported figure is a run from rest identical to `simulate`
-    let direct = stickslip::simulate::report::simulate(
-        &p,
-        &o.evaluation.design.to_design(),
-        &settings,
-        None,
-    )
-    .expect("simulates");
+    let direct =
+        stickslip::simulate::simulate(&p, &o.evaluation.design.to_design(), &settings, None)
+            .expect("simulates");
     assert_eq!(direct.simulated.speed, best);
     // at least as fast as every formula optimum of the ladder, in simulation
     let exact = Objective::new(&p, p.bounds.as_ref().expect("bounds"), settings);
@@ -171,7 +167,7 @@ fn the_damping_range_objective_is_the_worst_of_three_runs() {
         .map(|&xi| {
             let mut one = s;
             one.damping_ratio = Damping::Ratio(xi);
-            stickslip::simulate::report::simulate(&p, &d, &one, None)
+            stickslip::simulate::simulate(&p, &d, &one, None)
                 .expect("simulates")
                 .simulated
                 .speed

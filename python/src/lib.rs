@@ -17,7 +17,7 @@ use pyo3::types::PyDict;
 
 use stickslip::front_end::{TrajectoryError, trajectory_fits};
 use stickslip::problem::Problem;
-use stickslip::simulate::report as simulation;
+use stickslip::simulate as simulation;
 use stickslip::units::Dimension;
 
 use convert::to_python;

@@ -5,8 +5,8 @@ use anyhow::Context;
 use stickslip::model::Design;
 use stickslip::problem::{Problem, SimulationSettings};
 use stickslip::report::{plot, simulation, simulation_plot};
+use stickslip::simulate as run;
 use stickslip::simulate::SimulationError;
-use stickslip::simulate::report as run;
 use stickslip::units::{Dimension, parse_value};
 
 use super::args::SimulateArgs;

@@ -9,7 +9,7 @@ use super::{
 };
 use crate::model::Design;
 use crate::problem::{Problem, SpeedModel};
-use crate::simulate::report::simulate;
+use crate::simulate::simulate;
 use crate::study::{self, Answer};
 use crate::walk::objective::SharedRuns;
 use crate::walk::{self, Neighbourhood, Searched, WalkError, WalkSettings};

@@ -14,7 +14,7 @@ use super::tolerances::Tolerances;
 use crate::constraints::{self, ConstraintKind};
 use crate::model::{Design, Variable};
 use crate::problem::{Problem, SimulationSettings};
-use crate::simulate::report::simulate;
+use crate::simulate::simulate;
 use crate::verdict::SLIP_LIMIT;
 
 /// One sampled robot and how it walks.

@@ -15,7 +15,7 @@ use super::sample::{draw, latin_hypercube};
 use super::tolerances::Tolerances;
 use crate::problem::{Problem, SimulationSettings};
 use crate::simulate::State;
-use crate::simulate::report::{Warmup, simulate_from};
+use crate::simulate::{Warmup, simulate_from};
 use crate::verdict::SLIP_LIMIT;
 use crate::walk::objective::Objective;
 

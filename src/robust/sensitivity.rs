@@ -9,7 +9,7 @@ use crate::model::Design;
 use crate::problem::simulation::MAX_MODES;
 use crate::problem::{Damping, DampingModel, Problem, SimulationSettings};
 use crate::simulate::SimulationError;
-use crate::simulate::report::simulate;
+use crate::simulate::simulate;
 
 /// A variation losing more than this share of the nominal speed makes the answer fragile.
 pub const FRAGILE_LOSS: f64 = 0.25;

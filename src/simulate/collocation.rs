@@ -166,7 +166,10 @@ impl Collocation {
             m[(n + j, n + j + 1)] = (j + 1) as f64 / h;
         }
         // Lagrange basis coefficients on the monomials: the inverse Vandermonde
-        let vandermonde = DMatrix::from_fn(NODES, NODES, |j, p| s[j].powi(p as i32));
+        // the powers taken at run time: `powi` folded at compile time rounds otherwise
+        let vandermonde = DMatrix::from_fn(NODES, NODES, |j, p| {
+            std::hint::black_box(s[j]).powi(p as i32)
+        });
         let coefficients = vandermonde
             .try_inverse()
             .unwrap_or_else(|| DMatrix::from_element(NODES, NODES, f64::NAN));

@@ -1,11 +1,11 @@
 //! The tip's contact with the floor in the vertical model (docs/src/model.md, "Vertical
-//! motion"): the states of contact and flight, the normal force and friction of a state,
-//! and what happens at each event: a tip at rest sticks or slips, a pulled tip lifts off,
-//! a landing tip takes the inelastic impact and its Coulomb impulse.
+//! motion"): the states of contact and flight, the mode of a state, and what happens at
+//! each event: a tip at rest sticks or slips, a pulled tip lifts off, a landing tip takes
+//! the inelastic impact and its Coulomb impulse.
 
 use nalgebra::DVector;
 
-use super::{Phase, Sample, SimulationError, Simulator, State};
+use super::{Phase, SimulationError, Simulator, State};
 use crate::model::GRAVITY;
 
 /// The centre of mass in flight, ballistic from the lift-off.
@@ -65,186 +65,137 @@ pub(super) enum Mode {
     Flight(Flight),
 }
 
-impl Simulator {
-    pub(super) fn mode(&self, vs: &VerticalState) -> Mode {
+impl Mode {
+    /// The mode of a vertical state under the weight `weight`, N.
+    pub fn of(vs: &VerticalState, weight: f64) -> Mode {
         match (vs.flight, vs.state.phase) {
             (Some(f), _) => Mode::Flight(f),
             (None, Phase::Stick) => Mode::Stick,
-            (None, Phase::Slip(f)) => Mode::Slip(f / self.dynamics.weight),
+            (None, Phase::Slip(f)) => Mode::Slip(f / weight),
         }
     }
+}
 
-    /// The normal force at a state, N: `m g` without the vertical model, 0 in flight.
-    pub fn normal_force(&self, vs: &VerticalState) -> f64 {
-        let Some(v) = &self.vertical else {
-            return self.dynamics.weight;
-        };
-        let (half, w) = self.packed(&vs.state);
-        match self.mode(vs) {
-            Mode::Flight(_) => 0.0,
-            Mode::Stick => v.stick_normal(&w, half),
-            Mode::Slip(fhat) => v.slip_normal(&w, half, fhat).unwrap_or(f64::NAN),
-        }
-    }
-
-    /// The tip's height above the floor, m (0 in contact).
-    pub fn tip_height(&self, vs: &VerticalState) -> f64 {
-        match (&self.vertical, vs.flight) {
-            (Some(v), Some(f)) => {
-                let w = self.pack(&vs.state, 0.0);
-                f.height_at(vs.state.time) + v.lowering(&w).0
-            }
-            _ => 0.0,
-        }
-    }
-
-    /// The friction force at a state, N.
-    pub fn vertical_friction(&self, vs: &VerticalState) -> f64 {
-        match self.mode(vs) {
-            Mode::Flight(_) => 0.0,
-            Mode::Stick => self.holding_force(&vs.state),
-            Mode::Slip(fhat) => fhat * self.normal_force(vs),
-        }
-    }
-
-    /// A sample of a vertical state.
-    pub fn vertical_sample(&self, vs: &VerticalState, v0: f64) -> Sample {
-        Sample {
-            friction: self.vertical_friction(vs),
-            slipping: matches!(self.mode(vs), Mode::Slip(_)),
-            flying: vs.flight.is_some(),
-            normal_force: self.normal_force(vs).max(0.0),
-            tip_height: self.tip_height(vs),
-            ..self.sample(&vs.state, v0)
-        }
-    }
-
-    /// A tip at rest on the floor: it sticks if the floor can hold it, else slips in the
-    /// holding force's direction (and flies if the floor would have to pull).
-    pub(super) fn at_rest(&self, mut state: State) -> Result<VerticalState, SimulationError> {
-        let v = self.vertical.as_ref().expect("vertical model");
-        state.p_dot = 0.0;
-        state.phase = Phase::Stick;
-        let (half, w) = self.packed(&state);
-        let hold = self.hold_rows[half % 2].dot(&w);
-        if self.holds(hold, v.stick_normal(&w, half)) {
-            return Ok(VerticalState {
-                state,
-                flight: None,
-            });
-        }
-        state.phase = self.slip_against(hold);
-        self.lift_if_pulled(state)
-    }
-
-    /// A slipping tip leaves the floor where the normal force would be negative.
-    fn lift_if_pulled(&self, state: State) -> Result<VerticalState, SimulationError> {
-        let v = self.vertical.as_ref().expect("vertical model");
-        let (half, w) = self.packed(&state);
-        let Phase::Slip(f) = state.phase else {
-            return Ok(VerticalState {
-                state,
-                flight: None,
-            });
-        };
-        let normal = v
-            .slip_normal(&w, half, f / self.dynamics.weight)
-            .ok_or(SimulationError::Painleve(state.time))?;
-        if normal >= 0.0 {
-            return Ok(VerticalState {
-                state,
-                flight: None,
-            });
-        }
-        Ok(self.lift_off(state))
-    }
-
-    /// The tip leaves the floor with the centre of mass at its contact height and rate.
-    fn lift_off(&self, mut state: State) -> VerticalState {
-        let v = self.vertical.as_ref().expect("vertical model");
-        let (low, low_rate) = v.lowering(&self.pack(&state, 0.0));
-        state.phase = Phase::Slip(0.0);
-        VerticalState {
-            flight: Some(Flight {
-                since: state.time,
-                height: -low,
-                rate: -low_rate,
-            }),
+/// A tip at rest on the floor: it sticks if the floor can hold it, else slips in the
+/// holding force's direction (and flies if the floor would have to pull).
+fn at_rest(sim: &Simulator, mut state: State) -> Result<VerticalState, SimulationError> {
+    let v = sim.vertical.as_ref().expect("vertical model");
+    state.p_dot = 0.0;
+    state.phase = Phase::Stick;
+    let (half, w) = sim.packed(&state);
+    let hold = sim.hold_rows[half % 2].dot(&w);
+    if sim.floor.holds(hold, v.stick_normal(&w, half)) {
+        return Ok(VerticalState {
             state,
-        }
-    }
-
-    /// Touchdown: a perfectly inelastic vertical impact `P_N = m |z_t'|` and a tangential
-    /// impulse that stops the tip if `mu_s P_N` can, otherwise `mu_k P_N` against its slip.
-    fn touch_down(&self, vs: &VerticalState) -> Result<VerticalState, SimulationError> {
-        let v = self.vertical.as_ref().expect("vertical model");
-        let (Some(f), mut state) = (vs.flight, vs.state.clone()) else {
-            return Ok(vs.clone());
-        };
-        let (_, low_rate) = v.lowering(&self.pack(&state, 0.0));
-        let impact = self.dynamics.mass * (f.rate_at(state.time) + low_rate).abs();
-        let response = v.tip_response();
-        let stop = -state.p_dot / response[0];
-        let (impulse, stops) = if self.holds(stop, impact) {
-            (stop, true)
-        } else {
-            (self.kinetic(impact, -state.p_dot), false)
-        };
-        state.p_dot += response[0] * impulse;
-        for i in 0..self.dynamics.modes {
-            state.psi_dot[i] += response[i + 1] * impulse;
-        }
-        if stops || state.p_dot == 0.0 {
-            return self.at_rest(state);
-        }
-        state.phase = self.slip_against(-state.p_dot);
-        self.lift_if_pulled(state)
-    }
-
-    /// The state after the failure of condition `which` of `mode` at `w`, time `t`.
-    pub(super) fn after_vertical_event(
-        &self,
-        mode: Mode,
-        which: usize,
-        w: &DVector<f64>,
-        t: f64,
-    ) -> Result<VerticalState, SimulationError> {
-        match mode {
-            Mode::Stick => {
-                let mut state = self.unpack(w, t, Phase::Stick);
-                state.phase = self.slip_against(self.holding_force(&state));
-                self.lift_if_pulled(state)
-            }
-            Mode::Slip(fhat) if which == 0 => {
-                let f = fhat * self.dynamics.weight;
-                self.at_rest(self.unpack(w, t, Phase::Slip(f)))
-            }
-            Mode::Slip(_) => Ok(self.lift_off(self.unpack(w, t, Phase::Slip(0.0)))),
-            Mode::Flight(f) => self.touch_down(&VerticalState {
-                state: self.unpack(w, t, Phase::Slip(0.0)),
-                flight: Some(f),
-            }),
-        }
-    }
-
-    /// At a half-period's start the drive jumps: a stuck tip may break loose, a slipping
-    /// one may be pulled off the floor.
-    pub(super) fn recheck_contact(
-        &self,
-        vs: &VerticalState,
-    ) -> Result<VerticalState, SimulationError> {
-        match self.mode(vs) {
-            Mode::Flight(_) => Ok(vs.clone()),
-            Mode::Stick => self.at_rest(vs.state.clone()),
-            Mode::Slip(_) => self.lift_if_pulled(vs.state.clone()),
-        }
-    }
-
-    /// The vertical model's state at rest at time 0.
-    pub fn vertical_rest(&self) -> VerticalState {
-        VerticalState {
-            state: self.rest(),
             flight: None,
+        });
+    }
+    state.phase = sim.floor.slip_against(hold);
+    lift_if_pulled(sim, state)
+}
+
+/// A slipping tip leaves the floor where the normal force would be negative.
+fn lift_if_pulled(sim: &Simulator, state: State) -> Result<VerticalState, SimulationError> {
+    let v = sim.vertical.as_ref().expect("vertical model");
+    let (half, w) = sim.packed(&state);
+    let Phase::Slip(f) = state.phase else {
+        return Ok(VerticalState {
+            state,
+            flight: None,
+        });
+    };
+    let normal = v
+        .slip_normal(&w, half, f / sim.dynamics.weight)
+        .ok_or(SimulationError::Painleve(state.time))?;
+    if normal >= 0.0 {
+        return Ok(VerticalState {
+            state,
+            flight: None,
+        });
+    }
+    Ok(lift_off(sim, state))
+}
+
+/// The tip leaves the floor with the centre of mass at its contact height and rate.
+fn lift_off(sim: &Simulator, mut state: State) -> VerticalState {
+    let v = sim.vertical.as_ref().expect("vertical model");
+    let (low, low_rate) = v.lowering(&sim.pack(&state, 0.0));
+    state.phase = Phase::Slip(0.0);
+    VerticalState {
+        flight: Some(Flight {
+            since: state.time,
+            height: -low,
+            rate: -low_rate,
+        }),
+        state,
+    }
+}
+
+/// Touchdown: a perfectly inelastic vertical impact `P_N = m |z_t'|` and a tangential
+/// impulse that stops the tip if `mu_s P_N` can, otherwise `mu_k P_N` against its slip.
+fn touch_down(sim: &Simulator, vs: &VerticalState) -> Result<VerticalState, SimulationError> {
+    let v = sim.vertical.as_ref().expect("vertical model");
+    let (Some(f), mut state) = (vs.flight, vs.state.clone()) else {
+        return Ok(vs.clone());
+    };
+    let (_, low_rate) = v.lowering(&sim.pack(&state, 0.0));
+    let impact = sim.dynamics.mass * (f.rate_at(state.time) + low_rate).abs();
+    let response = v.tip_response();
+    let stop = -state.p_dot / response[0];
+    let (impulse, stops) = if sim.floor.holds(stop, impact) {
+        (stop, true)
+    } else {
+        (sim.floor.kinetic(impact, -state.p_dot), false)
+    };
+    state.p_dot += response[0] * impulse;
+    for i in 0..sim.dynamics.modes {
+        state.psi_dot[i] += response[i + 1] * impulse;
+    }
+    if stops || state.p_dot == 0.0 {
+        return at_rest(sim, state);
+    }
+    state.phase = sim.floor.slip_against(-state.p_dot);
+    lift_if_pulled(sim, state)
+}
+
+/// The state after the failure of condition `which` of `mode` at `w`, time `t`.
+pub(super) fn after_vertical_event(
+    sim: &Simulator,
+    mode: Mode,
+    which: usize,
+    w: &DVector<f64>,
+    t: f64,
+) -> Result<VerticalState, SimulationError> {
+    match mode {
+        Mode::Stick => {
+            let mut state = sim.unpack(w, t, Phase::Stick);
+            state.phase = sim.floor.slip_against(sim.holding_force(&state));
+            lift_if_pulled(sim, state)
         }
+        Mode::Slip(fhat) if which == 0 => {
+            let f = fhat * sim.dynamics.weight;
+            at_rest(sim, sim.unpack(w, t, Phase::Slip(f)))
+        }
+        Mode::Slip(_) => Ok(lift_off(sim, sim.unpack(w, t, Phase::Slip(0.0)))),
+        Mode::Flight(f) => touch_down(
+            sim,
+            &VerticalState {
+                state: sim.unpack(w, t, Phase::Slip(0.0)),
+                flight: Some(f),
+            },
+        ),
+    }
+}
+
+/// At a half-period's start the drive jumps: a stuck tip may break loose, a slipping
+/// one may be pulled off the floor.
+pub(super) fn recheck_contact(
+    sim: &Simulator,
+    vs: &VerticalState,
+) -> Result<VerticalState, SimulationError> {
+    match Mode::of(vs, sim.dynamics.weight) {
+        Mode::Flight(_) => Ok(vs.clone()),
+        Mode::Stick => at_rest(sim, vs.state.clone()),
+        Mode::Slip(_) => lift_if_pulled(sim, vs.state.clone()),
     }
 }

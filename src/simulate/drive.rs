@@ -3,9 +3,7 @@
 //! `tau` into it. That arithmetic, the end of a step within a half-period and the count of
 //! events in one are written here once, for both models' runs.
 
-use nalgebra::DVector;
-
-use super::{SimulationError, Simulator, State};
+use super::SimulationError;
 
 /// The most events in one half-period before the motion counts as chattering.
 pub const MAX_EVENTS_PER_HALF: usize = 100_000;
@@ -48,11 +46,18 @@ impl HalfPeriods {
     }
 }
 
-impl Simulator {
+/// The drive's clock: the half-period a time falls in, and the sawtooth of eq. 1.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Drive {
+    /// The drive's period, s.
+    pub period: f64,
+}
+
+impl Drive {
     /// The half-period `t` falls in; a time within rounding of a boundary belongs to the
     /// half that starts there.
-    pub(super) fn half_of(&self, t: f64) -> usize {
-        let x = (t / (self.dynamics.period / 2.0)).max(0.0);
+    pub fn half_of(&self, t: f64) -> usize {
+        let x = (t / (self.period / 2.0)).max(0.0);
         let r = x.round();
         if (x - r).abs() <= 1e-13 * r.max(1.0) {
             r as usize
@@ -62,55 +67,39 @@ impl Simulator {
     }
 
     /// The time half-period `half` starts at, s.
-    pub(super) fn half_start(&self, half: usize) -> f64 {
-        half as f64 * self.dynamics.period / 2.0
+    pub fn half_start(&self, half: usize) -> f64 {
+        half as f64 * self.period / 2.0
     }
 
     /// The half-period `t` falls in and the time `tau` into it, s.
-    pub(super) fn clock(&self, t: f64) -> (usize, f64) {
+    pub fn clock(&self, t: f64) -> (usize, f64) {
         let half = self.half_of(t);
         (half, t - self.half_start(half))
     }
 
-    /// The augmented state of `s` and the half-period it is in.
-    pub(super) fn packed(&self, s: &State) -> (usize, DVector<f64>) {
-        let (half, tau) = self.clock(s.time);
-        (half, self.pack(s, tau))
-    }
-
-    /// Whether a run at `time` has yet to reach `until` (to rounding).
-    pub(super) fn before(time: f64, until: f64) -> bool {
-        time < until * (1.0 - 1e-15) - 1e-300
-    }
-
-    /// The time a step of `dt` from `time` reaches: `segment_end` exactly when the step was
-    /// cut to it.
-    pub(super) fn step_end(time: f64, dt: f64, segment_end: f64) -> f64 {
-        if dt == segment_end - time {
-            segment_end
-        } else {
-            time + dt
-        }
-    }
-
-    /// The normalised sawtooth's offset in a half-period: the drive is `s0 + 2 tau/T`.
-    pub(super) fn offset(half: usize) -> f64 {
-        if half.is_multiple_of(2) { 0.0 } else { -1.0 }
-    }
-
     /// The normalised sawtooth `s0 + 2 tau/T` at time `t`.
-    fn sawtooth(&self, t: f64) -> f64 {
+    pub fn sawtooth(&self, t: f64) -> f64 {
         let (half, tau) = self.clock(t);
-        Self::offset(half) + 2.0 * tau / self.dynamics.period
+        offset(half) + 2.0 * tau / self.period
     }
+}
 
-    /// The drive voltage of eq. 1 at time `t` for amplitude `v0`.
-    pub fn voltage(&self, t: f64, v0: f64) -> f64 {
-        -v0 * self.sawtooth(t)
-    }
+/// Whether a run at `time` has yet to reach `until` (to rounding).
+pub(super) fn before(time: f64, until: f64) -> bool {
+    time < until * (1.0 - 1e-15) - 1e-300
+}
 
-    /// The generalised piezo force on each mode at time `t`, N.
-    pub fn modal_forcing(&self, t: f64) -> DVector<f64> {
-        &self.dynamics.forcing * self.sawtooth(t)
+/// The time a step of `dt` from `time` reaches: `segment_end` exactly when the step was
+/// cut to it.
+pub(super) fn step_end(time: f64, dt: f64, segment_end: f64) -> f64 {
+    if dt == segment_end - time {
+        segment_end
+    } else {
+        time + dt
     }
+}
+
+/// The normalised sawtooth's offset in a half-period: the drive is `s0 + 2 tau/T`.
+pub(super) fn offset(half: usize) -> f64 {
+    if half.is_multiple_of(2) { 0.0 } else { -1.0 }
 }

@@ -168,75 +168,73 @@ pub(super) struct RunRecords {
     pub end: State,
 }
 
-impl Simulator {
-    /// A run of at most `cycles` periods from `start` until `done` (judged over the periods
-    /// since the last jump), in rounds of `d + 1` periods, each ended by a jump to the RRE of
-    /// its start states (see the module's doc) while the round's residual is above
-    /// `on_orbit` and at least `judged` periods remain after it. A jump whose first period
-    /// fails or moves the state by more than [`KEEP`] of what the period before the jump
-    /// did is undone: the run goes on from where it jumped. At most [`MAX_JUMPS`] jumps
-    /// stay, and the periods of undone ones are at most [`MAX_UNDONE`] of the run.
-    pub(super) fn run_extrapolated(
-        &mut self,
-        start: State,
-        (cycles, judged, v0): (usize, usize, f64),
-        on_orbit: f64,
-        done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
-    ) -> Result<RunRecords, SimulationError> {
-        let (n, d) = (self.dynamics.modes, 2 * self.dynamics.modes + 1);
-        let mut records = Vec::with_capacity(cycles.min(4096));
-        let (mut from, mut jumps, mut undone) = (0, 0, 0);
-        let mut round = Round::at(&start);
-        let mut trial: Option<Trial> = None;
-        let mut x = start;
-        while records.len() + undone < cycles {
-            let ran = self.run(x, 1, v0, None);
-            if let Some(t) = trial.take() {
-                let moved = |end: &State| residual(&(continuous(end) - &round.xs[0]), &t.scale);
-                if !ran
-                    .as_ref()
-                    .is_ok_and(|(end, _)| moved(end) <= KEEP * t.residual)
-                {
-                    (x, from, undone) = (t.from, t.judged_from, undone + 1);
-                    round = Round::at(&x);
-                    continue;
-                }
-                jumps += 1;
-            }
-            let (end, run) = ran?;
-            records.extend(run);
-            round.push(&end);
-            x = end;
-            if done(&records[from..]) {
-                break;
-            }
-            if round.xs.len() < d + 2 {
+/// A run of at most `cycles` periods from `start` until `done` (judged over the periods
+/// since the last jump), in rounds of `d + 1` periods, each ended by a jump to the RRE of
+/// its start states (see the module's doc) while the round's residual is above
+/// `on_orbit` and at least `judged` periods remain after it. A jump whose first period
+/// fails or moves the state by more than [`KEEP`] of what the period before the jump
+/// did is undone: the run goes on from where it jumped. At most [`MAX_JUMPS`] jumps
+/// stay, and the periods of undone ones are at most [`MAX_UNDONE`] of the run.
+pub(super) fn run_extrapolated(
+    sim: &mut Simulator,
+    start: State,
+    (cycles, judged, v0): (usize, usize, f64),
+    on_orbit: f64,
+    done: &mut dyn FnMut(&[PeriodRecord]) -> bool,
+) -> Result<RunRecords, SimulationError> {
+    let (n, d) = (sim.dynamics.modes, 2 * sim.dynamics.modes + 1);
+    let mut records = Vec::with_capacity(cycles.min(4096));
+    let (mut from, mut jumps, mut undone) = (0, 0, 0);
+    let mut round = Round::at(&start);
+    let mut trial: Option<Trial> = None;
+    let mut x = start;
+    while records.len() + undone < cycles {
+        let ran = sim.run(x, 1, v0, None);
+        if let Some(t) = trial.take() {
+            let moved = |end: &State| residual(&(continuous(end) - &round.xs[0]), &t.scale);
+            if !ran
+                .as_ref()
+                .is_ok_and(|(end, _)| moved(end) <= KEEP * t.residual)
+            {
+                (x, from, undone) = (t.from, t.judged_from, undone + 1);
+                round = Round::at(&x);
                 continue;
             }
-            let scale = scale_of(&round.xs, n);
-            let now = residual(&(&round.xs[d + 1] - &round.xs[d]), &scale);
-            let room = records.len() + undone + judged <= cycles;
-            let affordable = (undone + 1) as f64 <= MAX_UNDONE * records.len() as f64;
-            let jump = round.same && room && affordable && now > on_orbit && jumps < MAX_JUMPS;
-            if let Some(target) = jump.then(|| rre(&round.xs, &scale)).flatten() {
-                let next = with_continuous(&x, &target);
-                trial = Some(Trial {
-                    from: std::mem::replace(&mut x, next),
-                    residual: now,
-                    scale,
-                    judged_from: from,
-                });
-                from = records.len();
-            }
-            round = Round::at(&x);
+            jumps += 1;
         }
-        Ok(RunRecords {
-            periods: records.len() + undone,
-            records,
-            judged_from: from,
-            end: x,
-        })
+        let (end, run) = ran?;
+        records.extend(run);
+        round.push(&end);
+        x = end;
+        if done(&records[from..]) {
+            break;
+        }
+        if round.xs.len() < d + 2 {
+            continue;
+        }
+        let scale = scale_of(&round.xs, n);
+        let now = residual(&(&round.xs[d + 1] - &round.xs[d]), &scale);
+        let room = records.len() + undone + judged <= cycles;
+        let affordable = (undone + 1) as f64 <= MAX_UNDONE * records.len() as f64;
+        let jump = round.same && room && affordable && now > on_orbit && jumps < MAX_JUMPS;
+        if let Some(target) = jump.then(|| rre(&round.xs, &scale)).flatten() {
+            let next = with_continuous(&x, &target);
+            trial = Some(Trial {
+                from: std::mem::replace(&mut x, next),
+                residual: now,
+                scale,
+                judged_from: from,
+            });
+            from = records.len();
+        }
+        round = Round::at(&x);
     }
+    Ok(RunRecords {
+        periods: records.len() + undone,
+        records,
+        judged_from: from,
+        end: x,
+    })
 }
 
 #[cfg(test)]

@@ -112,190 +112,186 @@ struct Budget {
     best: f64,
 }
 
-impl Simulator {
-    /// The steady gait nearest `start` (a period's start): the first stable orbit of period
-    /// 1 to 4 that Newton reaches from it; an unstable one where no stable one is found.
-    /// Returns the orbit, or why there is none, and the periods simulated.
-    pub fn steady_gait(&mut self, start: &State) -> (Result<Orbit, GaitError>, usize) {
-        self.steady_gait_within(start, BUDGET)
-    }
-
-    /// [`steady_gait`](Self::steady_gait) within `limit` periods.
-    pub fn steady_gait_within(
-        &mut self,
-        start: &State,
-        limit: usize,
-    ) -> (Result<Orbit, GaitError>, usize) {
-        let mut budget = Budget {
-            used: 0,
-            limit,
-            best: f64::INFINITY,
-        };
-        let mut unstable = None;
-        for k in 1..=MAX_ORBIT {
-            match self.newton(start, k, &mut budget) {
-                Ok(orbit) if orbit.stable() => return (Ok(orbit), budget.used),
-                Ok(orbit) => {
-                    unstable.get_or_insert(orbit);
-                }
-                // a motion that chatters is no gait of this period; another may be
-                Err(GaitError::Simulation(SimulationError::Chatter(_))) => {}
-                Err(GaitError::Simulation(e)) => return (Err(e.into()), budget.used),
-                Err(_) => {}
+/// [`Simulator::steady_gait`] within `limit` periods.
+pub(super) fn steady_gait_within(
+    sim: &mut Simulator,
+    start: &State,
+    limit: usize,
+) -> (Result<Orbit, GaitError>, usize) {
+    let mut budget = Budget {
+        used: 0,
+        limit,
+        best: f64::INFINITY,
+    };
+    let mut unstable = None;
+    for k in 1..=MAX_ORBIT {
+        match newton(sim, start, k, &mut budget) {
+            Ok(orbit) if orbit.stable() => return (Ok(orbit), budget.used),
+            Ok(orbit) => {
+                unstable.get_or_insert(orbit);
             }
-            if budget.used >= budget.limit {
-                break;
+            // a motion that chatters is no gait of this period; another may be
+            Err(GaitError::Simulation(SimulationError::Chatter(_))) => {}
+            Err(GaitError::Simulation(e)) => return (Err(e.into()), budget.used),
+            Err(_) => {}
+        }
+        if budget.used >= budget.limit {
+            break;
+        }
+    }
+    let failure = GaitError::NotConverged {
+        residual: budget.best,
+        periods: budget.used,
+    };
+    (unstable.ok_or(failure), budget.used)
+}
+
+/// Newton on `P^k(x) - x` from `start`.
+fn newton(
+    sim: &mut Simulator,
+    start: &State,
+    k: usize,
+    budget: &mut Budget,
+) -> Result<Orbit, GaitError> {
+    let scale = orbit_scale(sim);
+    let mut s = start.clone();
+    let mut here = periods_map(sim, &s, k, budget)?;
+    for _ in 0..MAX_NEWTON {
+        let r = Simulator::continuous_part(&here.end) - Simulator::continuous_part(&s);
+        let norm = scaled(&r, &scale);
+        budget.best = budget.best.min(norm);
+        if norm <= TOLERANCE {
+            return Ok(orbit(s, here, k, norm));
+        }
+        if budget.used + k > budget.limit {
+            break;
+        }
+        match damped_step(sim, &s, &here, (&r, norm), k, budget)? {
+            Some((next, map)) => (s, here) = (next, map),
+            None if norm <= FLOOR => return Ok(orbit(s, here, k, norm)),
+            None => {
+                // no damped step helps: run on, and start again where the run ends
+                if budget.used + RELAX + k > budget.limit {
+                    break;
+                }
+                // (each period's events capped, as a Newton trial's: a chattering
+                // motion is no gait to converge to)
+                let mut end = here.end.clone();
+                for _ in 0..RELAX {
+                    end = sim.period_map(&end, true)?.end;
+                }
+                budget.used += RELAX;
+                s = end;
+                here = periods_map(sim, &s, k, budget)?;
             }
         }
-        let failure = GaitError::NotConverged {
-            residual: budget.best,
-            periods: budget.used,
-        };
-        (unstable.ok_or(failure), budget.used)
     }
+    Err(GaitError::NotConverged {
+        residual: budget.best,
+        periods: budget.used,
+    })
+}
 
-    /// Newton on `P^k(x) - x` from `start`.
-    fn newton(&mut self, start: &State, k: usize, budget: &mut Budget) -> Result<Orbit, GaitError> {
-        let scale = self.orbit_scale();
-        let mut s = start.clone();
-        let mut here = self.periods_map(&s, k, budget)?;
-        for _ in 0..MAX_NEWTON {
-            let r = Self::continuous_part(&here.end) - Self::continuous_part(&s);
-            let norm = scaled(&r, &scale);
-            budget.best = budget.best.min(norm);
-            if norm <= TOLERANCE {
-                return Ok(self.orbit(s, here, k, norm));
-            }
-            if budget.used + k > budget.limit {
-                break;
-            }
-            match self.damped_step(&s, &here, (&r, norm), k, budget)? {
-                Some((next, map)) => (s, here) = (next, map),
-                None if norm <= FLOOR => return Ok(self.orbit(s, here, k, norm)),
-                None => {
-                    // no damped step helps: run on, and start again where the run ends
-                    if budget.used + RELAX + k > budget.limit {
-                        break;
-                    }
-                    // (each period's events capped, as a Newton trial's: a chattering
-                    // motion is no gait to converge to)
-                    let mut end = here.end.clone();
-                    for _ in 0..RELAX {
-                        end = self.period_map(&end, true)?.end;
-                    }
-                    budget.used += RELAX;
-                    s = end;
-                    here = self.periods_map(&s, k, budget)?;
-                }
-            }
-        }
-        Err(GaitError::NotConverged {
-            residual: budget.best,
-            periods: budget.used,
-        })
-    }
-
-    /// The Newton step from `s` (residual `r`, of scaled size `norm`), halved until the
-    /// residual falls: the new start and its map, or `None`.
-    fn damped_step(
-        &mut self,
-        s: &State,
-        here: &Periods,
-        (r, norm): (&DVector<f64>, f64),
-        k: usize,
-        budget: &mut Budget,
-    ) -> Result<Option<(State, Periods)>, SimulationError> {
-        let d = r.len();
-        let jacobian = &here.monodromy - DMatrix::identity(d, d);
-        let Some(delta) = jacobian
-            .lu()
-            .solve(&(-r))
-            .filter(|d| d.iter().all(|v| v.is_finite()))
-        else {
+/// The Newton step from `s` (residual `r`, of scaled size `norm`), halved until the
+/// residual falls: the new start and its map, or `None`.
+fn damped_step(
+    sim: &mut Simulator,
+    s: &State,
+    here: &Periods,
+    (r, norm): (&DVector<f64>, f64),
+    k: usize,
+    budget: &mut Budget,
+) -> Result<Option<(State, Periods)>, SimulationError> {
+    let d = r.len();
+    let jacobian = &here.monodromy - DMatrix::identity(d, d);
+    let Some(delta) = jacobian
+        .lu()
+        .solve(&(-r))
+        .filter(|d| d.iter().all(|v| v.is_finite()))
+    else {
+        return Ok(None);
+    };
+    let scale = orbit_scale(sim);
+    let x = Simulator::continuous_part(s);
+    // a trust region: no step moves the state by more than its scale
+    let mut lambda = (1.0 / scaled(&delta, &scale)).min(1.0);
+    for _ in 0..=MAX_HALVINGS {
+        if budget.used + k > budget.limit {
             return Ok(None);
+        }
+        let trial = sim.state_at(s, &(&x + &delta * lambda));
+        // a trial that chatters or fails is a step too long
+        let map = match periods_map(sim, &trial, k, budget) {
+            Ok(map) => map,
+            Err(SimulationError::Chatter(_)) => {
+                lambda *= 0.5;
+                continue;
+            }
+            Err(e) => return Err(e),
         };
-        let scale = self.orbit_scale();
-        let x = Self::continuous_part(s);
-        // a trust region: no step moves the state by more than its scale
-        let mut lambda = (1.0 / scaled(&delta, &scale)).min(1.0);
-        for _ in 0..=MAX_HALVINGS {
-            if budget.used + k > budget.limit {
-                return Ok(None);
-            }
-            let trial = self.state_at(s, &(&x + &delta * lambda));
-            // a trial that chatters or fails is a step too long
-            let map = match self.periods_map(&trial, k, budget) {
-                Ok(map) => map,
-                Err(SimulationError::Chatter(_)) => {
-                    lambda *= 0.5;
-                    continue;
-                }
-                Err(e) => return Err(e),
-            };
-            let r1 = Self::continuous_part(&map.end) - Self::continuous_part(&trial);
-            if scaled(&r1, &scale) < norm {
-                return Ok(Some((trial, map)));
-            }
-            lambda *= 0.5;
+        let r1 = Simulator::continuous_part(&map.end) - Simulator::continuous_part(&trial);
+        if scaled(&r1, &scale) < norm {
+            return Ok(Some((trial, map)));
         }
-        Ok(None)
+        lambda *= 0.5;
     }
+    Ok(None)
+}
 
-    /// `k` periods of the map from `s`, with their monodromy.
-    fn periods_map(
-        &mut self,
-        s: &State,
-        k: usize,
-        budget: &mut Budget,
-    ) -> Result<Periods, SimulationError> {
-        let d = Self::continuous_part(s).len();
-        let mut out = Periods {
-            end: s.clone(),
-            steps: Vec::with_capacity(k),
-            slip_time: 0.0,
-            monodromy: DMatrix::identity(d, d),
-        };
-        for _ in 0..k {
-            let PeriodMap {
-                end,
-                step,
-                slip_time,
-                monodromy,
-                ..
-            } = self.period_map(&out.end, true)?;
-            budget.used += 1;
-            out.end = end;
-            out.steps.push(step);
-            out.slip_time += slip_time;
-            if let Some(m) = monodromy {
-                out.monodromy = m * &out.monodromy;
-            }
-        }
-        Ok(out)
-    }
-
-    /// The orbit through `s`, whose `k` periods are `map`.
-    fn orbit(&self, s: State, map: Periods, k: usize, residual: f64) -> Orbit {
-        Orbit {
-            start: s,
-            period: k,
-            steps: map.steps,
-            slip_time: map.slip_time,
-            multipliers: moduli(map.monodromy),
-            residual,
+/// `k` periods of the map from `s`, with their monodromy.
+fn periods_map(
+    sim: &mut Simulator,
+    s: &State,
+    k: usize,
+    budget: &mut Budget,
+) -> Result<Periods, SimulationError> {
+    let d = Simulator::continuous_part(s).len();
+    let mut out = Periods {
+        end: s.clone(),
+        steps: Vec::with_capacity(k),
+        slip_time: 0.0,
+        monodromy: DMatrix::identity(d, d),
+    };
+    for _ in 0..k {
+        let PeriodMap {
+            end,
+            step,
+            slip_time,
+            monodromy,
+            ..
+        } = sim.period_map(&out.end, true)?;
+        budget.used += 1;
+        out.end = end;
+        out.steps.push(step);
+        out.slip_time += slip_time;
+        if let Some(m) = monodromy {
+            out.monodromy = m * &out.monodromy;
         }
     }
+    Ok(out)
+}
 
-    /// The scale of each component of the continuous state in the residual.
-    fn orbit_scale(&self) -> DVector<f64> {
-        let d = &self.dynamics;
-        let w = super::slip::state_scale(d, d.highest_frequency(super::Phase::Slip(1.0)));
-        let n = d.modes;
-        DVector::from_fn(
-            2 * n + 1,
-            |i, _| if i < 2 * n { w[i] } else { w[2 * n + 1] },
-        )
+/// The orbit through `s`, whose `k` periods are `map`.
+fn orbit(s: State, map: Periods, k: usize, residual: f64) -> Orbit {
+    Orbit {
+        start: s,
+        period: k,
+        steps: map.steps,
+        slip_time: map.slip_time,
+        multipliers: moduli(map.monodromy),
+        residual,
     }
+}
+
+/// The scale of each component of the continuous state in the residual.
+fn orbit_scale(sim: &Simulator) -> DVector<f64> {
+    let d = &sim.dynamics;
+    let w = super::slip::state_scale(d, d.highest_frequency(super::Phase::Slip(1.0)));
+    let n = d.modes;
+    DVector::from_fn(
+        2 * n + 1,
+        |i, _| if i < 2 * n { w[i] } else { w[2 * n + 1] },
+    )
 }
 
 /// The largest component of `r` relative to its scale; infinite where any component is not

@@ -1,10 +1,7 @@
-//! The simulation's figures beside the formula's: what [`simulate`] and [`frequency_scan`]
-//! report (their runs live in `run.rs`; they are re-exported here, where callers have
-//! found them).
+//! The simulation's figures beside the formula's: what [`simulate`](super::simulate) and
+//! [`frequency_scan`](super::frequency_scan) report.
 
 use serde::Serialize;
-
-pub use super::run::{Warmup, frequency_scan, frequency_scan_with, simulate, simulate_from};
 
 /// The figures of the tip's vertical motion over the averaged periods.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

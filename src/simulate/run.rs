@@ -2,7 +2,7 @@
 //! periods), the worst case beside the formula, and a scan over drive frequencies.
 
 use super::damping_path::gait_near;
-use super::extrapolate::RunRecords;
+use super::extrapolate::{RunRecords, run_extrapolated};
 use super::gait::Orbit;
 use super::report::{
     Analytic, Case, FrequencyScan, GaitFigures, ScanPoint, Simulated, SimulationReport,
@@ -74,7 +74,7 @@ fn periods_from(
     if extrapolate && until_settled && !settings.vertical && samples.is_none() {
         let on_orbit = ON_ORBIT * settings.settle;
         let judged = window + steady::MAX_ORBIT;
-        let run = sim.run_extrapolated(start, (cycles, judged, voltage), on_orbit, &mut done)?;
+        let run = run_extrapolated(sim, start, (cycles, judged, voltage), on_orbit, &mut done)?;
         return Ok((run, window));
     }
     let (end, records) = sim.run_until(start, cycles, voltage, samples, &mut done)?;

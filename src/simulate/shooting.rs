@@ -25,7 +25,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::dynamics::Phase;
 use super::events::PhaseSolution;
-use super::extrapolate::{continuous, with_continuous};
+use super::horizontal::HorizontalStepper;
 use super::{SimulationError, Simulator, State};
 
 /// The most events a tracked run passes: a gait has a few a period, and a Newton trial
@@ -137,49 +137,36 @@ pub struct PeriodMap {
     pub monodromy: Option<DMatrix<f64>>,
 }
 
-impl Simulator {
-    /// The period map from `start` (a period's start: its time is taken as 0), with the
-    /// monodromy matrix if `jacobian`.
-    pub fn period_map(
-        &mut self,
-        start: &State,
-        jacobian: bool,
-    ) -> Result<PeriodMap, SimulationError> {
-        let mut s = State {
-            time: 0.0,
-            p: 0.0,
-            ..start.clone()
-        };
-        if s.phase == Phase::Stick {
-            s.p_dot = 0.0;
-        }
-        let body0 = self.body(&s);
-        let mut sensitivity = jacobian.then(|| Sensitivity::at(self, &s));
-        let period = self.dynamics.period;
-        let slip_time =
-            self.advance_tracked(&mut s, period, &mut |_, _| {}, sensitivity.as_mut())?;
-        let step = self.body(&s) - body0;
-        let end = State {
-            time: 0.0,
-            p: 0.0,
-            ..s
-        };
-        Ok(PeriodMap {
-            end,
-            step,
-            slip_time,
-            monodromy: sensitivity.map(Sensitivity::monodromy),
-        })
+/// The period map from `start` (a period's start: its time is taken as 0), with the
+/// monodromy matrix if `jacobian`, stepped by `stepper` on `sim`'s problem.
+pub(super) fn period_map(
+    sim: &Simulator,
+    stepper: &mut HorizontalStepper,
+    start: &State,
+    jacobian: bool,
+) -> Result<PeriodMap, SimulationError> {
+    let mut s = State {
+        time: 0.0,
+        p: 0.0,
+        ..start.clone()
+    };
+    if s.phase == Phase::Stick {
+        s.p_dot = 0.0;
     }
-
-    /// `start` with its continuous part moved to `x`, in `start`'s phase (a stuck tip keeps
-    /// its velocity 0).
-    pub fn state_at(&self, start: &State, x: &DVector<f64>) -> State {
-        with_continuous(start, x)
-    }
-
-    /// The continuous part `(psi, psi_dot, p_dot)` of a state.
-    pub fn continuous_part(s: &State) -> DVector<f64> {
-        continuous(s)
-    }
+    let body0 = sim.body(&s);
+    let mut sensitivity = jacobian.then(|| Sensitivity::at(sim, &s));
+    let period = sim.dynamics.period;
+    let slip_time = stepper.advance(sim, &mut s, period, &mut |_, _| {}, sensitivity.as_mut())?;
+    let step = sim.body(&s) - body0;
+    let end = State {
+        time: 0.0,
+        p: 0.0,
+        ..s
+    };
+    Ok(PeriodMap {
+        end,
+        step,
+        slip_time,
+        monodromy: sensitivity.map(Sensitivity::monodromy),
+    })
 }

@@ -3,12 +3,13 @@
 //! each started from the previous step's friction, and the phase's conditions tested at
 //! the nodes and between them on the Hermite interpolant ([`Dense`]).
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::DVector;
 
 use super::collocation::{Collocation, DEGREE, Trial};
-use super::conditions::Conditions;
+use super::conditions::{Conditions, conditions, failing, last_holding_along, violation};
 use super::contact::Mode;
 use super::dynamics::LegDynamics;
 use super::hermite::Dense;
@@ -61,23 +62,33 @@ pub(super) fn state_scale(d: &LegDynamics, fastest: f64) -> DVector<f64> {
     s
 }
 
-impl Simulator {
+/// The slip integrator's state: its steps, by half-period and halving of the longest
+/// step, built once each; the halvings to try next; and the last step, whose friction
+/// starts the next one's.
+#[derive(Debug, Clone, Default)]
+pub(super) struct SlipSteps {
+    cache: HashMap<(u8, u32), Arc<Collocation>>,
+    level: u32,
+    previous: Option<SlipHistory>,
+}
+
+impl SlipSteps {
     /// The slip integrator's step of `halvings` halvings of the longest (built once).
-    fn collocation(&mut self, half: usize, halvings: u32) -> Arc<Collocation> {
+    fn collocation(&mut self, sim: &Simulator, half: usize, halvings: u32) -> Arc<Collocation> {
         let key = ((half % 2) as u8, halvings);
-        if let Some(c) = self.collocation_cache.get(&key) {
+        if let Some(c) = self.cache.get(&key) {
             return c.clone();
         }
-        let v = self.vertical.as_ref().expect("vertical model");
-        let h = self.step_slip * SLIP_STEP_CAP / 2f64.powi(halvings as i32);
-        let reduced = 2 * self.dynamics.modes;
+        let v = sim.vertical.as_ref().expect("vertical model");
+        let h = sim.step_slip * SLIP_STEP_CAP / 2f64.powi(halvings as i32);
+        let reduced = 2 * sim.dynamics.modes;
         let c = Arc::new(Collocation::new(
             v.free_system(half),
             v.friction_column(),
             h,
             reduced,
         ));
-        self.collocation_cache.insert(key, c.clone());
+        self.cache.insert(key, c.clone());
         c
     }
 
@@ -85,19 +96,20 @@ impl Simulator {
     /// estimate against the tolerance.
     fn slip_trial(
         &mut self,
+        sim: &Simulator,
         fhat: f64,
         half: usize,
         w0: &DVector<f64>,
     ) -> Result<(Arc<Collocation>, Trial), SimulationError> {
-        let tol = self.settings.vertical_tolerance;
+        let tol = sim.settings().vertical_tolerance;
         // each component's scale, or its size at the start if larger (a motion far from
         // the drive's, as without drive)
-        let scale = self.slip_scale.zip_map(w0, |s, w| s.max(w.abs()));
-        let mut level = self.slip_level.get();
-        let previous = self.slip_previous.take();
+        let scale = sim.slip_scale.zip_map(w0, |s, w| s.max(w.abs()));
+        let mut level = self.level;
+        let previous = self.previous.take();
         loop {
-            let c = self.collocation(half, level);
-            let v = self.vertical.as_ref().expect("vertical model");
+            let c = self.collocation(sim, half, level);
+            let v = sim.vertical.as_ref().expect("vertical model");
             let normal = |x: &[f64], tau: f64| v.slip_normal_reduced(x, tau, half, fhat);
             let guess = previous
                 .as_ref()
@@ -111,9 +123,8 @@ impl Simulator {
                 Some(t) if t.error <= tol || level >= MAX_SLIP_HALVINGS => {
                     // the error goes as h^(m+2): a doubled step would still be within
                     let grow = t.error * 2f64.powi(DEGREE as i32 + 2) <= 0.5 * tol;
-                    self.slip_level
-                        .set(if grow { level.saturating_sub(1) } else { level });
-                    self.slip_previous = Some(SlipHistory {
+                    self.level = if grow { level.saturating_sub(1) } else { level };
+                    self.previous = Some(SlipHistory {
                         level,
                         half,
                         fhat,
@@ -124,7 +135,7 @@ impl Simulator {
                 }
                 None if level >= MAX_SLIP_HALVINGS => {
                     return Err(SimulationError::Painleve(
-                        self.half_start(half) + w0[w0.len() - 1],
+                        sim.drive.half_start(half) + w0[w0.len() - 1],
                     ));
                 }
                 _ => level += 1,
@@ -132,33 +143,24 @@ impl Simulator {
         }
     }
 
-    /// The conditions of slip at node `i` of a trial, and their rates.
-    fn node_conditions(&self, fhat: f64, c: &Collocation, t: &Trial, i: usize) -> Conditions {
-        let k = 2 * self.dynamics.modes + 1;
-        let s = -fhat.signum();
-        (
-            [s * t.state(i)[k], t.normals[i]],
-            [s * c.node_rate(t, i, k), c.rate_at_node(&t.normals, i)],
-        )
-    }
-
     /// One step in slip of at most `h_max`: the time reached, the state, the condition
     /// that failed, and the least normal force at the nodes passed.
-    pub(super) fn slip_step(
+    pub fn step(
         &mut self,
+        sim: &Simulator,
         fhat: f64,
         half: usize,
         w0: &DVector<f64>,
         h_max: f64,
     ) -> Result<StepOutcome, SimulationError> {
-        let (c, trial) = self.slip_trial(fhat, half, w0)?;
+        let (c, trial) = self.slip_trial(sim, fhat, half, w0)?;
         let mode = Mode::Slip(fhat);
         let end = c.h.min(h_max);
         let times = c.times();
         let dense = std::cell::OnceCell::new();
         let at = |s: f64| dense.get_or_init(|| Dense::new(&c, &trial)).at(s);
         let mut least = f64::INFINITY;
-        let mut start = self.node_conditions(fhat, &c, &trial, 0);
+        let mut start = node_conditions(sim, fhat, &c, &trial, 0);
         for i in 1..times.len() {
             let (t0, t1) = (times[i - 1], times[i].min(end));
             if t1 <= t0 {
@@ -166,16 +168,16 @@ impl Simulator {
             }
             least = least.min(start.0[1]);
             let finish = if times[i] <= end {
-                self.node_conditions(fhat, &c, &trial, i)
+                node_conditions(sim, fhat, &c, &trial, i)
             } else {
-                self.conditions(mode, &at(end), half)
+                conditions(sim, mode, &at(end), half)
             };
             let (g1, _) = finish;
-            let bound = self.violation((mode, half), (t0, start), (t1, finish), &at);
+            let bound = violation(sim, (mode, half), (t0, start), (t1, finish), &at);
             start = finish;
             if let Some(bound) = bound {
-                let (dt, w, after) = self.last_holding_along(mode, half, (t0, bound), &at);
-                let which = self.failing(mode, &after, half);
+                let (dt, w, after) = last_holding_along(sim, mode, half, (t0, bound), &at);
+                let which = failing(sim, mode, &after, half);
                 return Ok((dt, w, Some(which), least));
             }
             if times[i] <= end {
@@ -189,4 +191,14 @@ impl Simulator {
         };
         Ok((end, w, None, least))
     }
+}
+
+/// The conditions of slip at node `i` of a trial, and their rates.
+fn node_conditions(sim: &Simulator, fhat: f64, c: &Collocation, t: &Trial, i: usize) -> Conditions {
+    let k = 2 * sim.dynamics.modes + 1;
+    let s = -fhat.signum();
+    (
+        [s * t.state(i)[k], t.normals[i]],
+        [s * c.node_rate(t, i, k), c.rate_at_node(&t.normals, i)],
+    )
 }

@@ -13,8 +13,9 @@ use crate::constraints::ConstraintKind;
 use crate::model::LegModel;
 use crate::optimize::nlp::Nlp;
 use crate::problem::{Bounds, Problem};
-use crate::simulate::report::{SimulationReport, Warmup, simulate_from};
+use crate::simulate::report::SimulationReport;
 use crate::simulate::{SimulationSettings, State};
+use crate::simulate::{Warmup, simulate_from};
 use crate::verdict::SLIP_LIMIT;
 
 /// Scaled violation below which a design counts as feasible (as in the formula model).
