@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::{Front, ParetoError, ParetoSettings, non_dominated, pareto, with_tolerance};
 use crate::problem::{Problem, SpeedModel};
-use crate::simulate::report::simulate;
+use crate::simulate::simulate;
 use crate::study::{self, Plan, Point, StudyError, Walk};
 use crate::walk::WalkSettings;
 

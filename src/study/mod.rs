@@ -15,7 +15,7 @@ use rayon::prelude::*;
 
 use crate::model::Design;
 use crate::problem::{Problem, ProblemError, SettingsError};
-use crate::simulate::report::simulate;
+use crate::simulate::simulate;
 
 /// The design a continuation predicts for its next point from its last two optima `a` and
 /// `b`, `ratio` times their step on (the next step of the study parameter over theirs): each
