@@ -148,7 +148,7 @@ impl ExpectedFile {
 }
 
 /// A value of an expected record: a number (SI), or text (a status, an active set).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum Reading {
     /// A number, SI.
@@ -167,7 +167,7 @@ impl std::fmt::Display for Reading {
 }
 
 /// One thing that moved.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Change {
     /// What moved: `speed`, `mu_max`, a design variable, `active set`, `verdict` or
     /// `status`.

@@ -7,7 +7,7 @@ use crate::model::{Design, Performance, Variable};
 use crate::problem::Problem;
 
 /// A design in SI units with the metal thickness the thickness rule gives.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct DesignReport {
     /// `h_p`, m.
     pub piezo_thickness: f64,
@@ -46,7 +46,7 @@ impl DesignReport {
 }
 
 /// The figures of merit a user reads, in SI units (the field names of `evaluate --json`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PerformanceReport {
     /// Average speed `v = d*f`, m/s; 0 without net motion.
     pub speed: f64,

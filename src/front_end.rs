@@ -1,6 +1,6 @@
 //! Rules the two front ends (the command line and the Python module) apply to what they are
 //! given, written once: the overrides of a problem's `[simulation]`, the size limit of a
-//! recorded trajectory, and the stamp every JSON document starts with.
+//! recorded trajectory.
 
 use crate::model::Design;
 use crate::problem::{Damping, DampingModel, Problem, SettingsError, SimulationSettings};
@@ -117,53 +117,4 @@ pub fn trajectory_fits(
         return Err(TrajectoryError::TooLong(estimate));
     }
     Ok(())
-}
-
-/// `json` after the problem it answers (`{"name", "file"}`, the file as given, `null` for
-/// a problem not read from a file) and the tool's version; a document that is not an
-/// object goes under `result`.
-pub fn stamped(
-    problem: &Problem,
-    file: Option<&str>,
-    json: serde_json::Value,
-) -> serde_json::Value {
-    let mut out = serde_json::json!({
-        "problem": {"name": problem.name, "file": file},
-        "version": env!("CARGO_PKG_VERSION"),
-    });
-    match json {
-        serde_json::Value::Object(map) => {
-            for (k, v) in map {
-                out[k] = v;
-            }
-        }
-        other => out["result"] = other,
-    }
-    out
-}
-
-/// `materials --json`: the tool's version, the piezos, and the metals with their aliases.
-pub fn materials_json() -> serde_json::Value {
-    use crate::materials;
-    let metals: Vec<serde_json::Value> = materials::metals()
-        .iter()
-        .map(|m| {
-            let mut j = serde_json::json!(m);
-            j["aliases"] = serde_json::json!(materials::metal_aliases(&m.name));
-            j
-        })
-        .collect();
-    serde_json::json!({
-        "version": env!("CARGO_PKG_VERSION"), "piezos": materials::piezos(), "metals": metals
-    })
-}
-
-/// `evaluate --json` of an evaluation before any simulation's verdict: the evaluation,
-/// and where the problem has bounds, each variable against them.
-pub fn evaluation_json(problem: &Problem, e: &crate::evaluate::Evaluation) -> serde_json::Value {
-    let mut json = crate::report::evaluation_json(e);
-    if let Some(b) = &problem.bounds {
-        json["bounds"] = crate::report::bounds::bounds_json(b, &e.design);
-    }
-    json
 }

@@ -34,7 +34,8 @@
 //!   pairs [`rank::rank`].
 //! - **Reports** (tables, JSON, CSV columns, plots, atomic files): [`report`]; the rules the
 //!   command line and the Python module share (simulation overrides, trajectory limits,
-//!   stamped JSON): [`front_end`].
+//!   stamped JSON): [`front_end`]; each command's **JSON document** and its schema:
+//!   [`document`].
 //! - **Regression checks** of optimal designs against expected files: [`check::check`].
 //! - **The paper's figures** (Fig. 3 and Fig. 4): [`paper`].
 //! - **How far an answer holds**: its fragility (damping and modes varied) and the spread
@@ -87,6 +88,7 @@ pub mod cancel;
 pub mod check;
 pub mod constraints;
 pub mod continuation;
+pub mod document;
 pub mod evaluate;
 pub mod front_end;
 pub mod materials;

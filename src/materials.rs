@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 /// A piezoelectric ceramic: the active layer of the unimorph leg.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Piezo {
     /// Name as written in problem files (`"PZT-5A"`), or `"inline"`.
     pub name: String,
@@ -21,7 +21,7 @@ pub struct Piezo {
 }
 
 /// A metal: the passive layer of the unimorph leg.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Metal {
     /// Name as written in problem files (`"brass"`), or `"inline"`.
     pub name: String,

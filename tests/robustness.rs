@@ -40,7 +40,7 @@ fn every_listed_case_rerun_with_simulate_gives_its_speed() {
     p.tolerances = None;
     let design = quad_optimum(&p);
     let r = robustness(&p, &design, &p.simulation, &tol).expect("positive samples");
-    let json = stickslip::report::robustness::robustness_json(&r);
+    let json = serde_json::to_value(&r).expect("json");
     let cases = json["cases"].as_array().expect("cases");
     assert_eq!(cases.len(), 8);
     for (c, case) in cases.iter().zip(&r.cases) {

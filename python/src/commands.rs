@@ -1,17 +1,19 @@
-//! Each command's result as the JSON document the command line prints with `--json`, from
-//! the crate's own report builders (`stickslip::report`). Only the few keys the command line
-//! wraps around them are written here; `tests/test_parity.py` compares every document with
-//! the binary's on every shipped problem, so a drift fails there.
+//! Each command's result as the document the command line prints with `--json`: the
+//! crate's own document types (`stickslip::document`), built by the crate's report builders.
 
-use serde_json::{Value, json};
-
+use stickslip::document::{
+    CheckDocument, EvaluateDocument, FormulaOptimumDocument, MaterialsDocument, OptimizeDocument,
+};
 use stickslip::evaluate::Evaluation;
 use stickslip::model::Design;
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{self, ParetoError, ParetoSettings};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
-use stickslip::report::study::answer_json;
-use stickslip::report::{self, walk::validation_json};
+use stickslip::report::front::FrontDocument;
+use stickslip::report::optimum::OptimumDocument;
+use stickslip::report::rank::RankingDocument;
+use stickslip::report::sweep::SweepDocument;
+use stickslip::report::walk::{NoDesignDocument, ValidationDocument, WalkDocument};
 use stickslip::study::Optimiser;
 use stickslip::walk::{self, WalkError, WalkSettings};
 use stickslip::{check, rank, sweep, verdict};
@@ -63,8 +65,8 @@ impl Run {
 }
 
 /// `materials --json`.
-pub fn materials() -> Value {
-    stickslip::front_end::materials_json()
+pub fn materials() -> MaterialsDocument {
+    MaterialsDocument::new()
 }
 
 /// `evaluate --json` of `design`; with `settings`, the simulation's verdict too.
@@ -72,13 +74,13 @@ pub fn evaluate(
     problem: &Problem,
     design: &Design<f64>,
     settings: Option<&SimulationSettings>,
-) -> Result<Value, Failure> {
-    let mut out = stickslip::front_end::evaluation_json(problem, &Evaluation::new(problem, design));
+) -> Result<EvaluateDocument, Failure> {
+    let mut out = EvaluateDocument::new(problem, &Evaluation::new(problem, design));
     if let Some(s) = settings {
         let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
-        out["validation"] = validation_json(&v);
+        out.validation = Some(ValidationDocument::of(&v));
         if let Some(tol) = &problem.tolerances {
-            out["robustness"] = robustness_json(problem, design, s, tol)?;
+            out.robustness = Some(robustness(problem, design, s, tol)?);
         }
     }
     Ok(out)
@@ -86,35 +88,34 @@ pub fn evaluate(
 
 /// The `robustness` of `design` over the file's `[tolerances]`, as `evaluate` and `optimize`
 /// report it.
-fn robustness_json(
+fn robustness(
     problem: &Problem,
     design: &Design<f64>,
     settings: &SimulationSettings,
     tol: &stickslip::robust::Tolerances,
-) -> Result<Value, Failure> {
-    let r = stickslip::robust::robustness(problem, design, settings, tol)
-        .map_err(|e| Failure::input(None, e))?;
-    Ok(report::robustness::robustness_json(&r))
+) -> Result<stickslip::robust::Robustness, Failure> {
+    stickslip::robust::robustness(problem, design, settings, tol)
+        .map_err(|e| Failure::input(None, e))
 }
 
 /// How far the simulated optimum `o` holds, as `optimize` reports it: its `robustness` over
-/// the file's `[tolerances]`, else its fragility (`sensitivity`).
+/// the file's `[tolerances]`, else its fragility (`sensitivity`), set in `out`.
 fn how_far_it_holds(
     problem: &Problem,
     settings: &SimulationSettings,
     o: &walk::WalkOptimum,
-) -> Result<(&'static str, Value), Failure> {
+    out: &mut WalkDocument,
+) -> Result<(), Failure> {
     let design = o.evaluation.design.to_design();
     if let Some(tol) = &problem.tolerances {
-        return Ok((
-            "robustness",
-            robustness_json(problem, &design, settings, tol)?,
-        ));
+        out.robustness = Some(robustness(problem, &design, settings, tol)?);
+        return Ok(());
     }
     let speed = o.simulation.simulated.speed;
     let s = stickslip::robust::sensitivity(problem, &design, settings, speed)
         .map_err(Failure::simulation)?;
-    Ok(("sensitivity", report::sensitivity::sensitivity_json(&s)))
+    out.sensitivity = Some(s);
+    Ok(())
 }
 
 /// `optimize --json` in the run's model (default: simulation).
@@ -122,20 +123,20 @@ pub fn optimize(
     problem: &Problem,
     settings: &SimulationSettings,
     run: &Run,
-) -> Result<Value, Failure> {
+) -> Result<OptimizeDocument, Failure> {
     if run.model(problem, SpeedModel::Simulation) == SpeedModel::Formula {
-        return formula_optimum(problem, settings, run);
+        let out = formula_optimum(problem, settings, run)?;
+        return Ok(OptimizeDocument::Formula(Box::new(out)));
     }
     match walk::optimize(problem, settings, &run.walk(), &|| {}) {
         Ok(o) => {
-            let mut out = report::walk::walk_json(&o);
-            let (key, value) = how_far_it_holds(problem, settings, &o)?;
-            out[key] = value;
-            Ok(out)
+            let mut out = WalkDocument::of(&o);
+            how_far_it_holds(problem, settings, &o, &mut out)?;
+            Ok(OptimizeDocument::Simulation(Box::new(out)))
         }
         Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
         Err(WalkError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
-        Err(WalkError::Infeasible(e)) => Ok(report::walk::no_design_json(&e)),
+        Err(WalkError::Infeasible(e)) => Ok(OptimizeDocument::NoDesign(NoDesignDocument::of(&e))),
     }
 }
 
@@ -143,23 +144,15 @@ fn formula_optimum(
     problem: &Problem,
     settings: &SimulationSettings,
     run: &Run,
-) -> Result<Value, Failure> {
+) -> Result<FormulaOptimumDocument, Failure> {
     let o = optimize::optimize(problem, &run.formula(), &|| {})?;
-    let mut out = json!({"model": "formula"});
-    merge(&mut out, report::optimum::optimum_json(&o));
+    let mut out = FormulaOptimumDocument::new(OptimumDocument::of(&o));
     if run.validate && o.status != Status::Infeasible {
         let design = o.evaluation.design.to_design();
         let (v, _) = verdict::validate(problem, &design, settings).map_err(Failure::simulation)?;
-        out["validation"] = validation_json(&v);
+        out.validation = Some(ValidationDocument::of(&v));
     }
     Ok(out)
-}
-
-/// Appends `extra`'s keys to the object `out`, in order.
-fn merge(out: &mut Value, extra: Value) {
-    if let (Some(o), Value::Object(e)) = (out.as_object_mut(), extra) {
-        o.extend(e);
-    }
 }
 
 /// `pareto --json` (default model: formula); the problem's `[simulation]` is the study's.
@@ -168,7 +161,7 @@ pub fn pareto(
     points: usize,
     tolerance_range: Option<(f64, f64)>,
     run: &Run,
-) -> Result<Value, Failure> {
+) -> Result<FrontDocument, Failure> {
     let settings = ParetoSettings {
         points,
         tolerance_range,
@@ -177,7 +170,7 @@ pub fn pareto(
     let model = run.model(problem, SpeedModel::Formula);
     let how = (model, &run.walk(), run.validate);
     let front = pareto::studied_front(problem, &settings, how, &|| {}).map_err(pareto_failure)?;
-    Ok(report::front::front_json(&front))
+    Ok(FrontDocument::of(&front))
 }
 
 fn pareto_failure(e: ParetoError) -> Failure {
@@ -194,7 +187,7 @@ pub fn rank(
     piezos: &[String],
     metals: &[String],
     run: &Run,
-) -> Result<Value, Failure> {
+) -> Result<RankingDocument, Failure> {
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
     let request = rank::RankRequest {
         piezos,
@@ -207,7 +200,7 @@ pub fn rank(
         rank::RankError::Settings(e) => Failure::input(Some(e.key), e),
         e @ rank::RankError::Unknown { kind, .. } => Failure::input(Some(kind), e),
     })?;
-    Ok(report::rank::ranking_json(optimiser.model(), &ranked))
+    Ok(RankingDocument::of(optimiser.model(), &ranked))
 }
 
 /// What `sweep` moves: the parameter, its values in SI, and whether it re-optimises.
@@ -225,7 +218,7 @@ pub struct SweepRequest {
 }
 
 /// `sweep --json` (optimising default model: simulation).
-pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, Failure> {
+pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<SweepDocument, Failure> {
     let values = sweep::values(req.param, req.from, req.to, req.steps);
     let optimiser = run.optimiser(problem, SpeedModel::Simulation);
     let points = sweep::sweep(
@@ -240,16 +233,7 @@ pub fn sweep(problem: &Problem, req: &SweepRequest, run: &Run) -> Result<Value, 
         sweep::SweepError::Problem(e) => Failure::Problem(e),
         e => Failure::input(Some("param"), e),
     })?;
-    let rows: Vec<Value> = points
-        .iter()
-        .map(|p| answer_json(json!({"value": p.value}), &p.answer))
-        .collect();
-    Ok(json!({
-        "parameter": req.param.name(),
-        "unit": req.param.dimension().si_unit(),
-        "optimize": req.optimize,
-        "points": rows,
-    }))
+    Ok(SweepDocument::of(req.param, req.optimize, &points))
 }
 
 /// What `check` compares: the run's starts and seed, its model (default: both), `rtol`.
@@ -272,7 +256,7 @@ pub fn check(
     files: &[std::path::PathBuf],
     problems: &[Problem],
     settings: &check::CheckSettings,
-) -> Result<Value, Failure> {
+) -> Result<CheckDocument, Failure> {
     check::check(dir, files, problems, settings, &|| {})
         .map(|r| r.json)
         .map_err(check_failure)

@@ -1,7 +1,15 @@
-//! `stickslip._native`: the engine of the `stickslip` crate for Python. The public API, its
-//! keyword arguments and docstrings are in `stickslip/__init__.py`, which hands each call's
-//! arguments over as one dict; this module runs the engine (off the GIL, answering Ctrl-C)
-//! and returns the command line's JSON documents as dicts, trajectories as numpy arrays.
+//! `stickslip._native`: the engine of the `stickslip` crate for Python. The public API and
+//! its docstrings are in `stickslip/__init__.py`, which passes each call's keyword arguments
+//! on to the native function's own; this module runs the engine (off the GIL, answering
+//! Ctrl-C) and returns the command line's JSON documents as dicts, trajectories as numpy
+//! arrays.
+
+/// The [`Options`] of a call's keyword arguments, each named as its argument.
+macro_rules! keywords {
+    ($py:expr; $($key:ident),*) => {
+        Options::new($py, vec![$((stringify!($key), $key)),*])
+    };
+}
 
 mod commands;
 mod convert;
@@ -15,12 +23,14 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use serde::Serialize;
+use stickslip::document::Stamped;
 use stickslip::front_end::{TrajectoryError, trajectory_fits};
-use stickslip::problem::Problem;
+use stickslip::problem::{Problem, limits};
 use stickslip::simulate::report as simulation;
 use stickslip::units::Dimension;
 
-use convert::to_python;
+use convert::document_to_python;
 use failure::Failure;
 use options::Options;
 
@@ -61,8 +71,28 @@ impl NativeProblem {
         self.problem.name.clone()
     }
 
-    fn evaluate<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
+    #[pyo3(signature = (*, design=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        design: Option<Bound<'py, PyAny>>,
+        validate: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; design, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let design = o.design(&self.problem)?;
         let settings = o
             .run()?
@@ -78,8 +108,30 @@ impl NativeProblem {
         )
     }
 
-    fn optimize<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
+    #[pyo3(signature = (*, model=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn optimize<'py>(
+        &self,
+        py: Python<'py>,
+        model: Option<Bound<'py, PyAny>>,
+        starts: Option<Bound<'py, PyAny>>,
+        seed: Option<Bound<'py, PyAny>>,
+        validate: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; model, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let (settings, r) = (o.simulation(&self.problem)?, o.run()?);
         let problem = self.problem.clone();
         self.document(
@@ -90,9 +142,35 @@ impl NativeProblem {
         )
     }
 
-    fn pareto<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
-        let points = o.count("points", 2..=10_000)?.unwrap_or(25) as usize;
+    #[pyo3(signature = (*, points=None, tolerance_range=None, model=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn pareto<'py>(
+        &self,
+        py: Python<'py>,
+        points: Option<Bound<'py, PyAny>>,
+        tolerance_range: Option<Bound<'py, PyAny>>,
+        model: Option<Bound<'py, PyAny>>,
+        starts: Option<Bound<'py, PyAny>>,
+        seed: Option<Bound<'py, PyAny>>,
+        validate: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; points, tolerance_range, model, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
+        let points = o
+            .count("points", 2..=stickslip::pareto::MAX_POINTS as u64)?
+            .unwrap_or(25) as usize;
         let range = match o.get("tolerance_range")? {
             None => None,
             Some(r) => match r.extract::<(f64, f64)>()? {
@@ -109,8 +187,32 @@ impl NativeProblem {
         )
     }
 
-    fn rank<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
+    #[pyo3(signature = (*, piezos=None, metals=None, model=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn rank<'py>(
+        &self,
+        py: Python<'py>,
+        piezos: Option<Bound<'py, PyAny>>,
+        metals: Option<Bound<'py, PyAny>>,
+        model: Option<Bound<'py, PyAny>>,
+        starts: Option<Bound<'py, PyAny>>,
+        seed: Option<Bound<'py, PyAny>>,
+        validate: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; piezos, metals, model, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let (piezos, metals) = (o.texts("piezos")?, o.texts("metals")?);
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
         self.document(
@@ -121,8 +223,35 @@ impl NativeProblem {
         )
     }
 
-    fn sweep<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
+    #[pyo3(signature = (*, param=None, from=None, to=None, steps=None, optimize=None, model=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        param: Option<Bound<'py, PyAny>>,
+        from: Option<Bound<'py, PyAny>>,
+        to: Option<Bound<'py, PyAny>>,
+        steps: Option<Bound<'py, PyAny>>,
+        optimize: Option<Bound<'py, PyAny>>,
+        model: Option<Bound<'py, PyAny>>,
+        starts: Option<Bound<'py, PyAny>>,
+        seed: Option<Bound<'py, PyAny>>,
+        validate: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; param, from, to, steps, optimize, model, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let name = o
             .text("param")?
             .ok_or_else(|| o.bad("param", "is required"))?;
@@ -136,7 +265,9 @@ impl NativeProblem {
             param,
             from: value("from")?,
             to: value("to")?,
-            steps: o.count("steps", 1..=100_000)?.unwrap_or(21) as usize,
+            steps: o
+                .count("steps", 1..=limits::MAX_STEPS as u64)?
+                .unwrap_or(21) as usize,
             optimize: o.flag("optimize", false)?,
         };
         let (problem, r) = (self.study_problem(&o)?, o.run()?);
@@ -150,11 +281,28 @@ impl NativeProblem {
 
     /// `simulate --json` of the design, and its trajectory as arrays (`None` without
     /// `trajectory`).
+    #[pyo3(signature = (*, design=None, trajectory=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
     fn simulate<'py>(
         &self,
-        opts: &Bound<'py, PyDict>,
+        py: Python<'py>,
+        design: Option<Bound<'py, PyAny>>,
+        trajectory: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let (py, o) = (opts.py(), Options::new(opts));
+        let o = keywords!(py; design, trajectory, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
         let keep = o.flag("trajectory", true)?;
         if keep {
@@ -177,18 +325,39 @@ impl NativeProblem {
                     .map_err(Failure::simulation)?;
             Ok((r, samples))
         })?;
-        let json = serde_json::to_value(&report).map_err(|e| failure::internal(e.to_string()))?;
         let arrays = if keep {
-            trajectory(py, &samples)?.into_any()
+            trajectory_arrays(py, &samples)?.into_any()
         } else {
             py.None().into_bound(py)
         };
-        Ok((to_python(py, &self.stamp(json))?, arrays))
+        Ok((document_to_python(py, &self.stamp(report))?, arrays))
     }
 
     /// `simulate --frequency-scan A B N --json` of the design.
-    fn frequency_scan<'py>(&self, opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-        let (py, o) = (opts.py(), Options::new(opts));
+    #[pyo3(signature = (*, low=None, high=None, count=None, design=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+    fn frequency_scan<'py>(
+        &self,
+        py: Python<'py>,
+        low: Option<Bound<'py, PyAny>>,
+        high: Option<Bound<'py, PyAny>>,
+        count: Option<Bound<'py, PyAny>>,
+        design: Option<Bound<'py, PyAny>>,
+        threads: Option<Bound<'py, PyAny>>,
+        modes: Option<Bound<'py, PyAny>>,
+        damping_ratio: Option<Bound<'py, PyAny>>,
+        static_friction: Option<Bound<'py, PyAny>>,
+        kinetic_friction: Option<Bound<'py, PyAny>>,
+        cycles: Option<Bound<'py, PyAny>>,
+        max_cycles: Option<Bound<'py, PyAny>>,
+        settle: Option<Bound<'py, PyAny>>,
+        require_settled: Option<Bound<'py, PyAny>>,
+        vertical: Option<Bound<'py, PyAny>>,
+        damping_model: Option<Bound<'py, PyAny>>,
+        rayleigh_ratios: Option<Bound<'py, PyAny>>,
+        rayleigh_frequencies: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let o = keywords!(py; low, high, count, design, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let (design, settings) = (o.design(&self.problem)?, o.simulation(&self.problem)?);
         let frequency = |key| match o.quantity(key, Dimension::FREQUENCY)? {
             Some(f) if f > 0.0 => Ok(f),
@@ -198,30 +367,32 @@ impl NativeProblem {
         if low > high {
             return Err(o.bad("low", format!("{low} Hz exceeds high = {high} Hz")));
         }
-        let count = o.count("count", 1..=10_000)?.unwrap_or(21) as usize;
+        let count = o
+            .count("count", 1..=limits::MAX_SCAN_POINTS as u64)?
+            .unwrap_or(21) as usize;
         let problem = self.problem.clone();
         let scan = run::run(py, o.threads()?, move || {
             simulation::frequency_scan(&problem, &design, &settings, low, high, count)
                 .map_err(Failure::simulation)
         })?;
-        let json = serde_json::to_value(&scan).map_err(|e| failure::internal(e.to_string()))?;
-        to_python(py, &self.stamp(json))
+        document_to_python(py, &self.stamp(scan))
     }
 }
 
 impl NativeProblem {
-    /// `json` after the problem it answers and the version, as the command line prints it.
-    fn stamp(&self, json: serde_json::Value) -> serde_json::Value {
-        stickslip::front_end::stamped(&self.problem, self.file.as_deref(), json)
+    /// `document` after the problem it answers and the version, as the command line prints
+    /// it.
+    fn stamp<T>(&self, document: T) -> Stamped<T> {
+        Stamped::new(&self.problem, self.file.as_deref(), document)
     }
 
     /// A command's document, stamped, as a Python object.
-    fn document<'py>(
+    fn document<'py, T: Serialize>(
         &self,
         py: Python<'py>,
-        v: PyResult<serde_json::Value>,
+        v: PyResult<T>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &self.stamp(v?))
+        document_to_python(py, &self.stamp(v?))
     }
 
     /// The problem of a study: its `[simulation]` overridden by the arguments.
@@ -233,7 +404,7 @@ impl NativeProblem {
 }
 
 /// The samples as one numpy array per quantity (SI), and the phase as booleans.
-fn trajectory<'py>(
+fn trajectory_arrays<'py>(
     py: Python<'py>,
     samples: &[stickslip::simulate::Sample],
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -264,14 +435,25 @@ fn trajectory<'py>(
 /// `materials --json`.
 #[pyfunction]
 fn materials(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
-    to_python(py, &commands::materials())
+    document_to_python(py, &commands::materials())
 }
 
 /// `check --json` of a folder of problems (or of one problem file in its folder), or
 /// with `bless` the expected files rewritten (`True`: all, a name: only that problem).
 #[pyfunction]
-fn check<'py>(opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
-    let (py, o) = (opts.py(), Options::new(opts));
+#[pyo3(signature = (*, path=None, bless=None, rtol=None, model=None, starts=None, seed=None, threads=None))]
+#[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
+fn check<'py>(
+    py: Python<'py>,
+    path: Option<Bound<'py, PyAny>>,
+    bless: Option<Bound<'py, PyAny>>,
+    rtol: Option<Bound<'py, PyAny>>,
+    model: Option<Bound<'py, PyAny>>,
+    starts: Option<Bound<'py, PyAny>>,
+    seed: Option<Bound<'py, PyAny>>,
+    threads: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let o = keywords!(py; path, bless, rtol, model, starts, seed, threads);
     let path: PathBuf = o
         .get("path")?
         .map_or(Ok("problems".into()), |p| p.extract())?;
@@ -304,11 +486,12 @@ fn check<'py>(opts: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
     let json = run::run(py, o.threads()?, move || {
         commands::check(&dir, &files, &problems, &settings)
     })?;
-    to_python(py, &json)
+    document_to_python(py, &json)
 }
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", stickslip::document::VERSION)?;
     m.add_class::<NativeProblem>()?;
     m.add_function(wrap_pyfunction!(materials, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;

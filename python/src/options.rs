@@ -1,31 +1,29 @@
-//! Keyword arguments (handed over as one dict by `stickslip/__init__.py`) to the engine's
-//! settings, each checked as the command line checks its flag; a bad one raises
-//! `ProblemError` naming the argument.
+//! A call's keyword arguments (each a parameter of the native function's signature) to the
+//! engine's settings, each checked as the command line checks its flag, within the limits of
+//! `stickslip::problem::limits`; a bad one raises `ProblemError` naming the argument.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use stickslip::front_end::SimulationOverrides;
 use stickslip::model::{Design, ThicknessRule, Variable};
+use stickslip::problem::limits::{MAX_CYCLES, MAX_MODES, MAX_STARTS, MAX_THREADS};
 use stickslip::problem::{Damping, DampingModel, Problem, SimulationSettings, SpeedModel};
 use stickslip::units::{Dimension, parse_quantity};
 
 use crate::commands::Run;
 use crate::failure::Failure;
 
-/// The keyword arguments of one call.
+/// The keyword arguments of one call, by name (`None`: not given).
 pub struct Options<'py> {
     py: Python<'py>,
-    dict: Bound<'py, PyDict>,
+    given: Vec<(&'static str, Option<Bound<'py, PyAny>>)>,
 }
 
 impl<'py> Options<'py> {
-    /// The arguments in `dict` (a missing key or `None`: not given).
-    pub fn new(dict: &Bound<'py, PyDict>) -> Self {
-        Options {
-            py: dict.py(),
-            dict: dict.clone(),
-        }
+    /// The arguments `given`, each with its keyword.
+    pub fn new(py: Python<'py>, given: Vec<(&'static str, Option<Bound<'py, PyAny>>)>) -> Self {
+        Options { py, given }
     }
 
     /// A bad value of `key`, as `ProblemError`.
@@ -35,7 +33,8 @@ impl<'py> Options<'py> {
 
     /// The argument `key`, unless missing or `None`.
     pub fn get(&self, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
-        Ok(self.dict.get_item(key)?.filter(|v| !v.is_none()))
+        let value = self.given.iter().find(|(k, _)| *k == key);
+        Ok(value.and_then(|(_, v)| v.clone()).filter(|v| !v.is_none()))
     }
 
     /// A whole number in `range`.
@@ -105,7 +104,9 @@ impl<'py> Options<'py> {
 
     /// The worker threads (default: all cores).
     pub fn threads(&self) -> PyResult<Option<usize>> {
-        Ok(self.count("threads", 1..=1024)?.map(|t| t as usize))
+        Ok(self
+            .count("threads", 1..=MAX_THREADS as u64)?
+            .map(|t| t as usize))
     }
 
     /// `starts`, `seed`, `model` and `validate`.
@@ -120,7 +121,7 @@ impl<'py> Options<'py> {
             })?),
         };
         Ok(Run {
-            starts: self.count("starts", 1..=100_000)?.unwrap_or(32) as usize,
+            starts: self.count("starts", 1..=MAX_STARTS as u64)?.unwrap_or(32) as usize,
             seed: self.count("seed", 0..=u64::MAX)?.unwrap_or(0),
             model,
             validate: self.flag("validate", true)?,
@@ -132,13 +133,13 @@ impl<'py> Options<'py> {
     pub fn simulation(&self, problem: &Problem) -> PyResult<SimulationSettings> {
         let count = |key, high| Ok::<_, PyErr>(self.count(key, 1..=high)?.map(|n| n as usize));
         let overrides = SimulationOverrides {
-            modes: count("modes", 10)?,
+            modes: count("modes", MAX_MODES as u64)?,
             damping_ratio: self.damping_ratio()?,
             damping_model: self.damping_model(&problem.simulation.damping_model)?,
             static_friction: self.number("static_friction")?,
             kinetic_friction: self.number("kinetic_friction")?,
-            cycles: count("cycles", 1_000_000)?,
-            max_cycles: count("max_cycles", 1_000_000)?,
+            cycles: count("cycles", MAX_CYCLES as u64)?,
+            max_cycles: count("max_cycles", MAX_CYCLES as u64)?,
             settle: self.number("settle")?,
             require_settled: self.flag("require_settled", false)?,
             vertical: self.flag("vertical", false)?,

@@ -32,16 +32,18 @@ given to :meth:`Problem.load`, ``None`` from :meth:`Problem.from_toml`) and ``ve
 
 from __future__ import annotations
 
-import copy
-import keyword
+import copy as _copy
+import keyword as _keyword
 from collections.abc import Mapping
 from os import PathLike
 from typing import Any, Dict, Iterator, Optional, Sequence, Tuple, Union
 
-import numpy as np
+import numpy as _np
 
 from . import _native
 from .errors import InfeasibleError, ProblemError, ProblemFileError
+
+__version__ = _native.__version__
 
 __all__ = [
     "Problem",
@@ -60,11 +62,11 @@ Damping = Union[float, Tuple[float, float]]
 
 
 def _attribute(key: str) -> str:
-    return key + "_" if keyword.iskeyword(key) else key
+    return key + "_" if _keyword.iskeyword(key) else key
 
 
 def _key(attribute: str) -> str:
-    if attribute.endswith("_") and keyword.iskeyword(attribute[:-1]):
+    if attribute.endswith("_") and _keyword.iskeyword(attribute[:-1]):
         return attribute[:-1]
     return attribute
 
@@ -103,7 +105,7 @@ class Result(Mapping):
 
     def to_dict(self) -> Dict[str, Any]:
         """The document as a new dict (as ``json.loads`` of the command's ``--json``)."""
-        return copy.deepcopy(self._document)
+        return _copy.deepcopy(self._document)
 
 
 class Front(Result):
@@ -111,38 +113,38 @@ class Front(Result):
     answer at one target ``tau``), ``anchors``, ``dropped``, and its columns as arrays
     (``tau``, ``speed``, ``mu_max``, ``simulated_speed``, ``verdict``)."""
 
-    def column(self, key: str) -> np.ndarray:
+    def column(self, key: str) -> _np.ndarray:
         """One key of every point as an array (``None`` becomes NaN)."""
         values = [p.get(key) for p in self._document["points"]]
-        return np.array([np.nan if v is None else v for v in values], dtype=float)
+        return _np.array([_np.nan if v is None else v for v in values], dtype=float)
 
     @property
-    def tau(self) -> np.ndarray:
+    def tau(self) -> _np.ndarray:
         """The epsilon-constraint targets of ``mu_max``."""
         return self.column("tau")
 
     @property
-    def speed(self) -> np.ndarray:
+    def speed(self) -> _np.ndarray:
         """The model's speed at each point, m/s."""
         return self.column("speed")
 
     @property
-    def mu_max(self) -> np.ndarray:
+    def mu_max(self) -> _np.ndarray:
         """The roughness tolerance ``mu_max`` (eq. 44) of each point."""
         return self.column("mu_max")
 
     @property
-    def simulated_speed(self) -> np.ndarray:
+    def simulated_speed(self) -> _np.ndarray:
         """The simulated speed of each point's design, m/s (NaN where it was not simulated,
         ``validate=False`` on a formula front)."""
         return self.column("simulated_speed")
 
     @property
-    def verdict(self) -> np.ndarray:
+    def verdict(self) -> _np.ndarray:
         """The simulation's verdict on each point (``"walks"``, ``"backwards"``, ...; ``""``
         where it was not simulated), as an array of strings."""
         verdicts = [(p.get("validation") or {}).get("verdict") or "" for p in self._document["points"]]
-        return np.array(verdicts, dtype=str)
+        return _np.array(verdicts, dtype=str)
 
 
 class Simulation(Result):
@@ -153,11 +155,11 @@ class Simulation(Result):
     (bool). Each exact step is a sample (the worst damping
     case's, with a range)."""
 
-    def __init__(self, document: Dict[str, Any], arrays: Optional[Dict[str, np.ndarray]]) -> None:
+    def __init__(self, document: Dict[str, Any], arrays: Optional[Dict[str, _np.ndarray]]) -> None:
         super().__init__(document)
         self._arrays = arrays or {}
 
-    def _array(self, name: str) -> np.ndarray:
+    def _array(self, name: str) -> _np.ndarray:
         if name not in self._arrays:
             raise AttributeError(f"no trajectory: simulate(..., trajectory=True) records {name}")
         return self._arrays[name]
@@ -221,7 +223,7 @@ class Problem:
         simulation's ``validation`` (verdict). ``design`` is a dict of design variables in
         SI or as texts with units (``{"leg_length": "10 mm"}``); omitted ones come from
         the problem's ``[design]`` or what it fixes. Default: the problem's ``[design]``."""
-        return Result(self._native.evaluate(_options(locals())))
+        return Result(self._native.evaluate(**_options(locals())))
 
     def optimize(self, *, model: Optional[str] = None, starts: int = 32, seed: int = 0,
                  validate: bool = True, threads: Optional[int] = None,
@@ -238,7 +240,7 @@ class Problem:
         Fields: ``status`` (``optimal``, ``infeasible``, ``not_converged``), ``design``,
         ``performance``, ``constraints``, ``bounds``, ``solver``; the simulation model adds
         ``simulated``; both ``validation`` (the formula's unless ``validate=False``)."""
-        return Result(self._native.optimize(_options(locals())))
+        return Result(self._native.optimize(**_options(locals())))
 
     def pareto(self, *, points: int = 25, tolerance_range: Optional[Tuple[float, float]] = None,
                model: Optional[str] = None, starts: int = 32, seed: int = 0,
@@ -253,7 +255,7 @@ class Problem:
         """The front of speed against roughness tolerance ``mu_max`` (``pareto --json``),
         of the formula (default) or the simulated speed (``model="simulation"``, minutes).
         Raises :class:`InfeasibleError` when no design is feasible."""
-        return Front(self._native.pareto(_options(locals())))
+        return Front(self._native.pareto(**_options(locals())))
 
     def rank(self, *, piezos: Sequence[str] = (), metals: Sequence[str] = (),
              model: Optional[str] = None, starts: int = 32, seed: int = 0,
@@ -268,7 +270,7 @@ class Problem:
         """The problem optimised for every piezo-and-metal pair of the library (or of
         ``piezos`` x ``metals``) and for the problem's own pair, fastest first (``rank --json``):
         ``model``, ``ranking`` (each row's ``own`` marks the problem's own pair)."""
-        return Result(self._native.rank(_options(locals())))
+        return Result(self._native.rank(**_options(locals())))
 
     def sweep(self, param: str, from_: Quantity, to: Quantity, *, steps: int = 21,
               optimize: bool = False, model: Optional[str] = None, starts: int = 32,
@@ -287,7 +289,7 @@ class Problem:
         max_frequency, max_leg_length."""
         opts = _options(locals())
         opts["from"] = opts.pop("from_")
-        return Result(self._native.sweep(opts))
+        return Result(self._native.sweep(**opts))
 
     def simulate(self, *, design: Optional[Dict[str, Quantity]] = None, trajectory: bool = True,
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
@@ -300,7 +302,7 @@ class Problem:
         """The time-domain simulation of a design from rest (``simulate --json``), with the
         trajectory as arrays unless ``trajectory=False``. ``design`` as for
         :meth:`evaluate`; default: the problem's ``[design]``."""
-        document, arrays = self._native.simulate(_options(locals()))
+        document, arrays = self._native.simulate(**_options(locals()))
         return Simulation(document, arrays)
 
     def frequency_scan(self, low: Quantity, high: Quantity, count: int = 21, *,
@@ -316,7 +318,7 @@ class Problem:
         """Simulated speed against drive frequency beside the formula's, ``count``
         frequencies from ``low`` to ``high`` (``simulate --frequency-scan --json``):
         ``points``, ``peak_frequency``, ``agreement_ceiling``."""
-        return Result(self._native.frequency_scan(_options(locals())))
+        return Result(self._native.frequency_scan(**_options(locals())))
 
 
 def materials() -> Result:
@@ -336,5 +338,10 @@ def check(path: Union[str, "PathLike[str]"] = "problems", *, bless: Union[bool, 
     relative tolerance for speed, ``mu_max`` and each design variable. ``bless=True``
     rewrites the expected files that changed (only of problems that solved), ``bless=NAME``
     only that problem's."""
-    return Result(_native.check(dict(path=path, bless=bless, rtol=rtol, model=model,
-                                     starts=starts, seed=seed, threads=threads)))
+    return Result(_native.check(path=path, bless=bless, rtol=rtol, model=model, starts=starts,
+                                seed=seed, threads=threads))
+
+
+# the names above that only annotate or build the API, kept out of dir(stickslip)
+del Any, Dict, Iterator, Mapping, Optional, PathLike, Sequence, Tuple, Union
+del Quantity, Damping, annotations

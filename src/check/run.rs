@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
-use serde_json::{Value, json};
 
 use super::{Change, Expected, ExpectedFile, Reading, compare};
+use crate::document::{CheckDocument, CheckRow, VERSION};
 use crate::optimize::{self, OptimizeSettings, Status};
 use crate::problem::{Problem, SpeedModel};
 use crate::report;
@@ -68,8 +68,8 @@ pub enum CheckError {
 pub struct CheckReport {
     /// One line (or block) a problem.
     pub text: String,
-    /// `{"version", "folder", "passed", "rtol", "problems": [{"problem", "result", ...}]}`.
-    pub json: Value,
+    /// The check's document.
+    pub json: CheckDocument,
     /// Whether anything moved, lacked an expected file, or could not be blessed.
     pub failed: bool,
 }
@@ -147,8 +147,13 @@ pub fn check(
         text.push_str(&outcome.text);
         rows.push(outcome.row);
     }
-    let json = json!({"version": env!("CARGO_PKG_VERSION"), "folder": dir.display().to_string(),
-                      "passed": !failed, "rtol": settings.rtol, "problems": rows});
+    let json = CheckDocument {
+        version: VERSION,
+        folder: dir.display().to_string(),
+        passed: !failed,
+        rtol: settings.rtol,
+        problems: rows,
+    };
     Ok(CheckReport { text, json, failed })
 }
 
@@ -248,7 +253,7 @@ fn file_changes(old: &ExpectedFile, now: &ExpectedFile, rtol: f64) -> Vec<Change
 /// What one problem's check says: a line of the table and a JSON row, and whether it failed.
 struct Outcome {
     text: String,
-    row: Value,
+    row: CheckRow,
     failed: bool,
 }
 
@@ -264,7 +269,7 @@ fn bless_one(
     if !now.solved() {
         return Ok(Outcome {
             text: format!("NOT blessed {stem}: not every model solved\n"),
-            row: json!({"problem": stem, "result": "not_blessed"}),
+            row: CheckRow::new(stem, "not_blessed", None),
             failed: true,
         });
     }
@@ -276,7 +281,7 @@ fn bless_one(
     if old.is_some() && changes.is_empty() {
         return Ok(Outcome {
             text: format!("{stem}: unchanged (within rtol {rtol:e}), not rewritten\n"),
-            row: json!({"problem": stem, "result": "unchanged"}),
+            row: CheckRow::new(stem, "unchanged", None),
             failed: false,
         });
     }
@@ -293,7 +298,7 @@ fn bless_one(
             path.display(),
             what.join(", ")
         ),
-        row: json!({"problem": stem, "result": "blessed", "changes": changes}),
+        row: CheckRow::new(stem, "blessed", Some(changes)),
         failed: false,
     })
 }
@@ -326,7 +331,7 @@ fn check_one(
                 path.display(),
                 dir.display()
             ),
-            row: json!({"problem": stem, "result": "missing_expected"}),
+            row: CheckRow::new(stem, "missing_expected", None),
             failed: true,
         };
     };
@@ -341,13 +346,13 @@ fn check_one(
             .collect();
         return Outcome {
             text: format!("{stem}: ok ({}, within rtol {rtol:e})\n", speeds.join(", ")),
-            row: json!({"problem": stem, "result": "ok"}),
+            row: CheckRow::new(stem, "ok", None),
             failed: false,
         };
     }
     Outcome {
         text: moved_table(stem, &changes),
-        row: json!({"problem": stem, "result": "moved", "changes": changes}),
+        row: CheckRow::new(stem, "moved", Some(changes)),
         failed: true,
     }
 }

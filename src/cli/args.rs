@@ -52,6 +52,8 @@ pub enum Command {
     /// anything moved beyond the tolerance, a problem has no expected file, or a problem
     /// that used to solve no longer does.
     Check(CheckArgs),
+    /// Print the JSON Schema of a command's --json document (of every command's without one).
+    Schema(SchemaArgs),
     /// Write the paper's Fig. 3 and Fig. 4 as CSV and plots into a folder.
     Paper(PaperArgs),
 }
@@ -88,6 +90,16 @@ pub struct MaterialsArgs {
     pub json: bool,
 }
 
+/// The options of `schema`.
+#[derive(clap::Args)]
+pub struct SchemaArgs {
+    /// The command whose document's schema to print.
+    #[arg(value_parser = clap::builder::PossibleValuesParser::new(
+        stickslip::document::schema::Command::ALL.map(|c| c.name())
+    ))]
+    pub command: Option<String>,
+}
+
 /// The options of `evaluate`.
 #[derive(clap::Args)]
 pub struct EvaluateArgs {
@@ -114,7 +126,7 @@ pub struct EvaluateArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=stickslip::robust::tolerances::MAX_SAMPLES as u64))]
     pub samples: Option<u64>,
     /// Worker threads for the [tolerances] samples (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_THREADS as u64))]
     pub threads: Option<u64>,
     #[command(flatten)]
     pub sim: SimArgs,
@@ -217,7 +229,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     pub last: Option<u64>,
     /// Worker threads for a scan (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_THREADS as u64))]
     pub threads: Option<u64>,
     #[command(flatten)]
     pub out: Outputs,
@@ -238,7 +250,7 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub to: String,
     /// Number of values.
-    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 21, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_STEPS as u64))]
     pub steps: u64,
     /// Re-optimise at each value instead of evaluating the fixed design.
     #[arg(long)]
@@ -303,7 +315,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (default: all cores).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=limits::MAX_THREADS as u64))]
     pub threads: Option<u64>,
     /// `--quiet`, the global flag: no progress bar.
     #[arg(skip)]

@@ -4,7 +4,8 @@ use std::path::Path;
 
 use anyhow::Context;
 
-use stickslip::front_end::{self, SimulationOverrides};
+use stickslip::document::Stamped;
+use stickslip::front_end::SimulationOverrides;
 use stickslip::optimize::OptimizeSettings;
 use stickslip::problem::{
     Damping, Problem, SettingsError, SimulationSettings, SpeedModel, Tolerances,
@@ -15,7 +16,8 @@ use stickslip::units::{Dimension, parse_value};
 
 use super::{Failure, ModelArgs, RunArgs, SimArgs};
 
-pub fn json_text(v: &serde_json::Value) -> String {
+/// A document as the command line prints it: pretty, with a final newline.
+pub fn json_text(v: &impl serde::Serialize) -> String {
     let mut s =
         serde_json::to_string_pretty(v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
@@ -210,9 +212,9 @@ pub fn verdict_exit<'a>(
     }
 }
 
-/// `json` after the problem it answers and the tool's version ([`front_end::stamped`]).
-pub fn stamped(problem: &Problem, path: &Path, json: serde_json::Value) -> serde_json::Value {
-    front_end::stamped(problem, Some(&path.display().to_string()), json)
+/// `document` after the problem it answers and the tool's version.
+pub fn stamped<T>(problem: &Problem, path: &Path, document: T) -> Stamped<T> {
+    Stamped::new(problem, Some(&path.display().to_string()), document)
 }
 
 /// The design a command evaluates: that of `--design FILE.json` (an `optimize` JSON), else

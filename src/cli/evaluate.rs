@@ -4,9 +4,11 @@ use std::path::Path;
 
 use anyhow::Context;
 
+use stickslip::document::EvaluateDocument;
 use stickslip::evaluate::Evaluation;
 use stickslip::paper;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
+use stickslip::report::walk::ValidationDocument;
 use stickslip::report::{self, plot};
 
 use super::args::{EvaluateArgs, MaterialsArgs, PaperArgs, PlotFormat};
@@ -16,7 +18,7 @@ use super::{EXIT_CHECK_FAILED, EXIT_OK, Failure, emit};
 
 pub fn materials(a: &MaterialsArgs) -> Result<u8, Failure> {
     emit(&if a.json {
-        json_text(&stickslip::front_end::materials_json())
+        json_text(&stickslip::document::MaterialsDocument::new())
     } else {
         report::materials::materials_table()
     });
@@ -37,8 +39,7 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     let problem = load(path)?;
     let design = &chosen_design(&problem, path, a.design.as_deref())?;
     let e = Evaluation::new(&problem, design);
-    let json = stickslip::front_end::evaluation_json(&problem, &e);
-    let mut json = stamped(&problem, path, json);
+    let mut json = stamped(&problem, path, EvaluateDocument::new(&problem, &e));
     let mut text = report::evaluation_table(&e, &format!("{} ({})", problem.name, path.display()));
     if let Some(b) = &problem.bounds {
         text.push_str(&report::bounds::bounds_table(b, &e.design));
@@ -59,7 +60,7 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
                 return Err(in_file(path)(format!("no simulation verdict: {error}")));
             }
         };
-        json["validation"] = report::walk::validation_json(&v);
+        json.document.validation = Some(ValidationDocument::of(&v));
         text.push_str(&format!(
             "\n{}\n",
             report::walk::validation_line(&v, e.performance.speed)
@@ -71,8 +72,8 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
         validation = Some(v);
         if let Some(tol) = tolerances(&problem, a.samples)? {
             let r = robustness_of(path, &problem, design, &settings, (&tol, a.threads))?;
-            json["robustness"] = report::robustness::robustness_json(&r);
             text.push_str(&report::robustness::robustness_table(&r));
+            json.document.robustness = Some(r);
         }
     }
     let strict_fail = a.strict && (!e.feasible() || !walks);

@@ -10,6 +10,7 @@ mod optimize;
 mod pareto;
 mod paths;
 mod rank;
+mod schema;
 mod simulate;
 mod sweep;
 
@@ -115,6 +116,7 @@ fn run(cli: &Cli) -> Result<u8, Failure> {
         Command::Simulate(a) => simulate::simulate(a, cli.quiet),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Check(a) => check::check(a),
+        Command::Schema(a) => schema::schema(a),
         Command::Paper(a) => evaluate::paper(a),
     }
 }

@@ -4,11 +4,14 @@ use std::path::Path;
 
 use anyhow::Context;
 
+use stickslip::document::{FormulaOptimumDocument, OptimizeDocument};
 use stickslip::evaluate::Evaluation;
 use stickslip::optimize::{self, Status};
 use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
+use stickslip::report::optimum::OptimumDocument;
+use stickslip::report::walk::{NoDesignDocument, ValidationDocument, WalkDocument};
 use stickslip::report::{self};
 use stickslip::robust::Goal;
 use stickslip::verdict::Validation;
@@ -27,7 +30,7 @@ use super::{
 /// verdict on it.
 struct Answered {
     text: String,
-    json: serde_json::Value,
+    json: OptimizeDocument,
     code: u8,
     status: &'static str,
     design: Option<Evaluation>,
@@ -46,7 +49,7 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
     let settings = simulation_settings(&problem, &args.sim)?;
     let title = format!("{} ({})", problem.name, path.display());
     let chosen = speed_model(&problem, model, SpeedModel::Simulation);
-    let mut a = match chosen {
+    let a = match chosen {
         SpeedModel::Simulation => {
             let tol = tolerances(&problem, args.samples)?;
             match (goal(&problem, args, chosen)?, tol.as_ref()) {
@@ -60,22 +63,18 @@ pub fn optimize(args: &OptimizeArgs) -> Result<u8, Failure> {
             formula(path, &problem, &settings, run, model, &title)?
         }
     };
-    a.json = stamped(&problem, path, a.json);
+    let json = stamped(&problem, path, &a.json);
     if let Some(out) = args.out.as_deref() {
         if is_toml(out) {
             hand_off(path, &problem, chosen, &a, out)?;
         } else {
-            save(out, json_text(&a.json).as_bytes())?;
+            save(out, json_text(&json).as_bytes())?;
         }
     }
     if let Some(csv) = args.csv.as_deref() {
         save_optimum_csv(csv, chosen, &a)?;
     }
-    emit(&if args.json {
-        json_text(&a.json)
-    } else {
-        a.text
-    });
+    emit(&if args.json { json_text(&json) } else { a.text });
     Ok(a.code)
 }
 
@@ -144,7 +143,7 @@ fn robust_answer(
     }
     Ok(Answered {
         text: report::robust_optimum::robust_table(&o, title),
-        json: report::robust_optimum::robust_json(&o),
+        json: OptimizeDocument::Simulation(Box::new(report::robust_optimum::robust_document(&o))),
         code: exit_code(o.optimum.status),
         status: o.optimum.status.name(),
         design: Some(o.optimum.evaluation),
@@ -154,10 +153,9 @@ fn robust_answer(
 
 /// The answer of a problem with no feasible design.
 fn infeasible(reason: String) -> Answered {
-    let json = serde_json::json!({"model": "simulation", "status": "infeasible", "reason": reason});
     Answered {
         text: format!("status: infeasible\n{reason}\n"),
-        json,
+        json: OptimizeDocument::NoDesign(NoDesignDocument::new(reason)),
         code: EXIT_INFEASIBLE,
         status: "infeasible",
         design: None,
@@ -241,7 +239,7 @@ fn simulated(
         Err(walk::WalkError::Problem(e)) => return Err(in_file(path)(e)),
         Err(walk::WalkError::Settings(e)) => return Err(flag_error(e)),
         Err(walk::WalkError::Infeasible(no)) => {
-            let json = report::walk::no_design_json(&no);
+            let json = OptimizeDocument::NoDesign(NoDesignDocument::of(&no));
             let e = walk::WalkError::Infeasible(no);
             eprintln!("stickslip: {}: {e}", path.display());
             return Ok(Answered {
@@ -258,13 +256,12 @@ fn simulated(
         eprintln!("{w}");
     }
     let mut text = report::walk::walk_table(&o, title);
-    let mut json = report::walk::walk_json(&o);
-    let (key, value, block) = how_far_it_holds(path, problem, (settings, tol), run, &o)?;
+    let mut json = WalkDocument::of(&o);
+    let block = how_far_it_holds(path, problem, (settings, tol), run, &o, &mut json)?;
     text.push_str(&block);
-    json[key] = value;
     Ok(Answered {
         text,
-        json,
+        json: OptimizeDocument::Simulation(Box::new(json)),
         code: exit_code(o.status),
         status: o.status.name(),
         design: Some(o.evaluation),
@@ -273,20 +270,22 @@ fn simulated(
 }
 
 /// How far the simulated optimum `o` holds: its robustness over `tol` where the problem
-/// has `[tolerances]`, else its fragility (warned about on stderr); the JSON key, its value
-/// and the table's block.
+/// has `[tolerances]`, else its fragility (warned about on stderr), set in `json`; the
+/// table's block.
 fn how_far_it_holds(
     path: &Path,
     problem: &Problem,
     (settings, tol): (&SimulationSettings, Option<&Tolerances>),
     run: &RunArgs,
     o: &walk::WalkOptimum,
-) -> Result<(&'static str, serde_json::Value, String), Failure> {
+    json: &mut WalkDocument,
+) -> Result<String, Failure> {
     let design = o.evaluation.design.to_design();
     if let Some(tol) = tol {
         let r = robustness_of(path, problem, &design, settings, (tol, run.threads))?;
         let block = report::robustness::robustness_table(&r);
-        return Ok(("robustness", report::robustness::robustness_json(&r), block));
+        json.robustness = Some(r);
+        return Ok(block);
     }
     let speed = o.simulation.simulated.speed;
     let s = with_threads(run.threads, || {
@@ -301,11 +300,8 @@ fn how_far_it_holds(
         eprintln!("{w}");
     }
     let block = report::sensitivity::sensitivity_table(&s);
-    Ok((
-        "sensitivity",
-        report::sensitivity::sensitivity_json(&s),
-        block,
-    ))
+    json.sensitivity = Some(s);
+    Ok(block)
 }
 
 /// The formula model's optimum with the simulation's verdict on it.
@@ -323,14 +319,7 @@ fn formula(
     let optimum = with_threads(run.threads, || optimize::optimize(problem, &formula, &tick))?
         .map_err(in_file(path))?;
     bar.finish_and_clear();
-    let mut json = serde_json::json!({"model": "formula"});
-    for (k, v) in report::optimum::optimum_json(&optimum)
-        .as_object()
-        .into_iter()
-        .flatten()
-    {
-        json[k] = v.clone();
-    }
+    let mut json = FormulaOptimumDocument::new(OptimumDocument::of(&optimum));
     let mut text = format!(
         "model: formula (eqs. 39-42)\n{}",
         report::optimum::optimum_table(&optimum, title)
@@ -341,7 +330,7 @@ fn formula(
         let design = optimum.evaluation.design.to_design();
         let (v, _) = verdict::validate(problem, &design, settings)
             .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
-        json["validation"] = report::walk::validation_json(&v);
+        json.validation = Some(ValidationDocument::of(&v));
         text.push_str(&format!(
             "\n{}\n",
             report::walk::validation_line(&v, optimum.evaluation.performance.speed)
@@ -356,7 +345,7 @@ fn formula(
     }
     Ok(Answered {
         text,
-        json,
+        json: OptimizeDocument::Formula(Box::new(json)),
         code,
         status: optimum.status.name(),
         design: Some(optimum.evaluation),

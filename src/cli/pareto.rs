@@ -58,7 +58,7 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
         )?;
     }
     emit(&if a.out.json {
-        json_text(&stamped(&problem, path, front::front_json(&f)))
+        json_text(&stamped(&problem, path, front::FrontDocument::of(&f)))
     } else {
         front::front_table(&format!("{} ({})", problem.name, path.display()), &f)
     });

@@ -39,7 +39,11 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
         plot::save_page(plot_out, &[chart], &a.out.look.page())?;
     }
     emit(&if a.out.json {
-        json_text(&stamped(&problem, path, report::ranking_json(model, &rows)))
+        json_text(&stamped(
+            &problem,
+            path,
+            report::RankingDocument::of(model, &rows),
+        ))
     } else {
         report::rank_table(
             &format!("{} ({})", problem.name, path.display()),

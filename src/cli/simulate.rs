@@ -1,8 +1,7 @@
 //! `simulate` and its frequency scan.
 
-use anyhow::Context;
-
 use stickslip::model::Design;
+use stickslip::problem::limits::MAX_SCAN_POINTS;
 use stickslip::problem::{Problem, SimulationSettings};
 use stickslip::report::{plot, simulation, simulation_plot};
 use stickslip::simulate::SimulationError;
@@ -15,7 +14,6 @@ use super::paths;
 use super::{EXIT_OK, Failure, emit};
 
 /// The most frequencies one scan takes.
-const MAX_SCAN_POINTS: usize = 10_000;
 
 pub fn simulate(a: &SimulateArgs, quiet: bool) -> Result<u8, Failure> {
     paths::outputs(&a.out)?;
@@ -97,8 +95,7 @@ impl Job<'_> {
             plot::save_page(plot_out, &[chart], &out.look.page())?;
         }
         emit(&if out.json {
-            let json = serde_json::to_value(&scan).context("json")?;
-            json_text(&stamped(p, &self.a.problem, json))
+            json_text(&stamped(p, &self.a.problem, &scan))
         } else {
             simulation::scan_table(&self.title(), s.modes, &scan)
         });
@@ -138,8 +135,7 @@ impl Job<'_> {
             plot::save_page(plot_out, &charts, &out.look.page())?;
         }
         emit(&if out.json {
-            let json = serde_json::to_value(&r).context("json")?;
-            json_text(&stamped(p, &self.a.problem, json))
+            json_text(&stamped(p, &self.a.problem, &r))
         } else {
             let table = simulation::simulation_table(&r);
             format!("{}: time-domain simulation\n{table}", self.title())

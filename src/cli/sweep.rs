@@ -55,7 +55,7 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
         plot::save_page(plot_out, &[chart], &a.out.look.page())?;
     }
     emit(&if a.out.json {
-        let v = report::sweep_json(param, a.optimize, &points);
+        let v = report::SweepDocument::of(param, a.optimize, &points);
         json_text(&stamped(&problem, path, v))
     } else {
         let title = format!(

@@ -6,7 +6,7 @@ use std::fmt;
 use crate::units::Dimension;
 
 /// How the metal layer's thickness is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ThicknessRule {
     /// Wang's condition (the paper's eq. 6), `h_m = h_p*sqrt(E_p/E_m)`: the neutral axis on
@@ -93,7 +93,7 @@ impl fmt::Display for Variable {
 
 /// A full design, generic in its number type so that the model can be differentiated.
 /// Under the Wang rule `metal_thickness` is ignored by the model (it follows from `h_p`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Design<T> {
     /// `h_p`, m.
     pub piezo_thickness: T,

@@ -32,7 +32,7 @@ pub struct ConstraintCertificate {
 }
 
 /// Which end of a variable's range.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum End {
     /// The lower end.

@@ -50,6 +50,12 @@ pub const MAX_MODES: usize = 10;
 pub const MAX_CYCLES: usize = 1_000_000;
 /// The most starting points of one optimisation.
 pub const MAX_STARTS: usize = 100_000;
+/// The most worker threads a run is given.
+pub const MAX_THREADS: usize = 1024;
+/// The most values of a sweep.
+pub const MAX_STEPS: usize = 100_000;
+/// The most frequencies of a frequency scan.
+pub const MAX_SCAN_POINTS: usize = 10_000;
 
 /// The rule of a whole number from `low` to `high`.
 pub fn whole_rule(low: impl Display, high: impl Display) -> String {

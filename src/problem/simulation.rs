@@ -8,7 +8,7 @@ pub use super::limits::{MAX_CYCLES, MAX_MODES};
 
 /// The modal damping ratio: one value, or a range whose two ends and geometric middle are
 /// each simulated, the worst of them counting.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum Damping {
     /// One damping ratio, in `[0, 1)`.

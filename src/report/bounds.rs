@@ -1,7 +1,8 @@
 //! A fixed design against the file's `[bounds]`: `evaluate` says which values lie outside
 //! the ranges `optimize` would keep to.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::si;
 use crate::evaluate::DesignReport;
@@ -47,13 +48,31 @@ pub fn bounds_table(bounds: &Bounds, design: &DesignReport) -> String {
     s
 }
 
-/// `"bounds": [{"variable", "value", "low", "high", "within"}]`, SI.
-pub fn bounds_json(bounds: &Bounds, design: &DesignReport) -> Value {
-    let rows: Vec<Value> = rows(bounds, design)
+/// A `[design]` value against its `[bounds]` range, SI.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct BoundRow {
+    /// The variable's key.
+    pub variable: &'static str,
+    /// The design's value.
+    pub value: f64,
+    /// The range's low end.
+    pub low: f64,
+    /// The range's high end.
+    pub high: f64,
+    /// Whether the value lies in the range.
+    pub within: bool,
+}
+
+/// Each bounded variable of `design` against its range.
+pub fn bound_rows(bounds: &Bounds, design: &DesignReport) -> Vec<BoundRow> {
+    rows(bounds, design)
         .into_iter()
-        .map(|(v, x, low, high, at)| {
-            json!({"variable": v.key(), "value": x, "low": low, "high": high, "within": at == "ok"})
+        .map(|(v, x, low, high, at)| BoundRow {
+            variable: v.key(),
+            value: x,
+            low,
+            high,
+            within: at == "ok",
         })
-        .collect();
-    json!(rows)
+        .collect()
 }

@@ -1,12 +1,13 @@
 //! One design's report: its figures and constraints as a table, as JSON and as CSV columns.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::columns::{Column, all_of};
 use super::study::design_columns;
 use super::study::validation_columns;
 use crate::constraints::{ConstraintKind, ConstraintValue};
-use crate::evaluate::{Evaluation, PerformanceReport};
+use crate::evaluate::{DesignReport, Evaluation, PerformanceReport};
 use crate::numbers::{decimals, si, si_digits};
 use crate::units::Dimension;
 use crate::verdict::Validation;
@@ -169,25 +170,58 @@ fn short(x: f64) -> String {
     }
 }
 
-/// One constraint as JSON: `name, value, limit, satisfied` and its slack.
-pub fn constraint_json(c: &ConstraintValue) -> Value {
-    json!({
-        "name": c.kind.name(),
-        "value": c.value,
-        "limit": c.limit,
-        "satisfied": c.satisfied,
-        "slack": c.slack,
-        "unit": c.kind.dimension().si_unit(),
-    })
+/// One constraint of a document: its name, value, limit, whether it is met, its slack,
+/// and the SI unit of the value and the limit.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct ConstraintRow {
+    /// The constraint's name.
+    pub name: &'static str,
+    /// Its value at the design, SI.
+    pub value: f64,
+    /// Its limit, SI.
+    pub limit: f64,
+    /// Whether the value keeps to the limit.
+    pub satisfied: bool,
+    /// The scaled slack: positive when met.
+    pub slack: f64,
+    /// The SI unit of `value` and `limit`.
+    pub unit: &'static str,
 }
 
-/// `evaluate --json`: `{"design", "performance", "constraints"}` in SI units.
-pub fn evaluation_json(e: &Evaluation) -> Value {
-    json!({
-        "design": e.design,
-        "performance": e.performance,
-        "constraints": e.constraints.iter().map(constraint_json).collect::<Vec<_>>(),
-    })
+impl ConstraintRow {
+    /// The row of `c`.
+    pub fn of(c: &ConstraintValue) -> Self {
+        Self {
+            name: c.kind.name(),
+            value: c.value,
+            limit: c.limit,
+            satisfied: c.satisfied,
+            slack: c.slack,
+            unit: c.kind.dimension().si_unit(),
+        }
+    }
+}
+
+/// A design's evaluation in SI units: the design, the formula's figures, the constraints.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct EvaluationDocument {
+    /// The design's values.
+    pub design: DesignReport,
+    /// The formula's figures.
+    pub performance: PerformanceReport,
+    /// Every constraint of the problem.
+    pub constraints: Vec<ConstraintRow>,
+}
+
+impl EvaluationDocument {
+    /// The document of `e`.
+    pub fn of(e: &Evaluation) -> Self {
+        Self {
+            design: e.design,
+            performance: e.performance,
+            constraints: e.constraints.iter().map(ConstraintRow::of).collect(),
+        }
+    }
 }
 
 /// The formula's figures of a design: name, SI unit, value; each written once for every CSV.

@@ -1,34 +1,78 @@
 //! `pareto`'s report: the front as a table, JSON, CSV columns and a chart.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::columns::{Column, all_of};
 use super::evaluation::figure_columns;
-use super::study::{answer_columns, answer_json, design_columns, verdict_cell};
+use super::study::{AnswerDocument, answer_columns, design_columns, verdict_cell};
 use super::{plot, si};
 use crate::evaluate::PerformanceReport;
 use crate::pareto::{FrontPoint, FrontRow, StudiedFront};
 use crate::problem::{Problem, SpeedModel};
 use crate::verdict::Verdict;
 
-/// `pareto --json`: `{"model", "points": [{"tau", ...answer, "kkt_residual"}], "anchors":
-/// {"fastest", "most_tolerant"}, "dropped"}`.
-pub fn front_json(f: &StudiedFront) -> Value {
-    let anchor = |p: &FrontPoint| row_json(&FrontRow::of_formula(p));
-    json!({
-        "model": f.model.name(),
-        "points": f.rows.iter().map(row_json).collect::<Vec<_>>(),
-        "anchors": {"fastest": anchor(&f.formula.fastest), "most_tolerant": anchor(&f.formula.most_tolerant)},
-        "dropped": f.dropped,
-    })
+/// One point of a front: its target `tau`, the answer, and the KKT residual of a formula
+/// optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct FrontPointDocument {
+    /// The epsilon-constraint target of `mu_max`.
+    pub tau: f64,
+    /// The answer at the target.
+    #[serde(flatten)]
+    pub answer: AnswerDocument,
+    /// The KKT residual of a formula optimum.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kkt_residual: Option<f64>,
 }
 
-fn row_json(r: &FrontRow) -> Value {
-    let mut j = answer_json(json!({"tau": r.tau}), &r.answer);
-    if let Some(k) = r.kkt_residual {
-        j["kkt_residual"] = json!(k);
+impl FrontPointDocument {
+    fn of(r: &FrontRow) -> Self {
+        Self {
+            tau: r.tau,
+            answer: AnswerDocument::of(&r.answer),
+            kkt_residual: r.kkt_residual,
+        }
     }
-    j
+}
+
+/// The formula front's two ends.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct Anchors {
+    /// The fastest design.
+    pub fastest: FrontPointDocument,
+    /// The design of the largest `mu_max`.
+    pub most_tolerant: FrontPointDocument,
+}
+
+/// `pareto --json`: the model, the points, the formula front's anchors, and the targets
+/// dropped.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct FrontDocument {
+    /// The model of the speeds.
+    pub model: &'static str,
+    /// Every point, by target.
+    pub points: Vec<FrontPointDocument>,
+    /// The formula front's ends.
+    pub anchors: Anchors,
+    /// Targets that gave no point.
+    pub dropped: usize,
+}
+
+impl FrontDocument {
+    /// The document of `f`.
+    pub fn of(f: &StudiedFront) -> Self {
+        let anchor = |p: &FrontPoint| FrontPointDocument::of(&FrontRow::of_formula(p));
+        Self {
+            model: f.model.name(),
+            points: f.rows.iter().map(FrontPointDocument::of).collect(),
+            anchors: Anchors {
+                fastest: anchor(&f.formula.fastest),
+                most_tolerant: anchor(&f.formula.most_tolerant),
+            },
+            dropped: f.dropped,
+        }
+    }
 }
 
 /// A row's formula figures.

@@ -23,5 +23,5 @@ pub use crate::numbers::{si, si_digits};
 pub(crate) use atomic::Staged;
 pub use atomic::{check_writable, write_atomic};
 pub use evaluation::{
-    constraint_json, evaluation_json, evaluation_table, simulated_evaluation_table,
+    ConstraintRow, EvaluationDocument, evaluation_table, simulated_evaluation_table,
 };

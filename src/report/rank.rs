@@ -1,10 +1,11 @@
 //! `rank`'s report: the material pairs by optimal speed as a table, JSON, CSV columns and a
 //! bar chart.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::columns::{Column, all_of};
-use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdict_cell};
+use super::study::{AnswerDocument, answer_columns, leg_columns, status_cell, verdict_cell};
 use super::{plot, si};
 use crate::problem::SpeedModel;
 use crate::rank::RankRow;
@@ -22,19 +23,50 @@ fn answer<'r>(r: &'r Placed<'_>) -> &'r Answer {
     &r.1.ranked.answer
 }
 
-/// `rank --json`: `{"model", "ranking": [{"rank", "piezo", "metal", ...answer, "own"}]}`.
-pub fn ranking_json(model: SpeedModel, rows: &[RankRow]) -> Value {
-    let rows: Vec<Value> = placed(rows)
-        .iter()
-        .map(|&(place, row)| {
-            let r = &row.ranked;
-            let head = json!({"rank": place, "piezo": r.piezo.name, "metal": r.metal.name});
-            let mut j = answer_json(head, &r.answer);
-            j["own"] = json!(row.own);
-            j
-        })
-        .collect();
-    json!({ "model": model.name(), "ranking": rows })
+/// One pair of a ranking: its place, the pair, the answer, and whether it is the problem's
+/// own pair.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct RankedDocument {
+    /// The place, 1 for the fastest.
+    pub rank: usize,
+    /// The piezo's name.
+    pub piezo: String,
+    /// The metal's name.
+    pub metal: String,
+    /// The pair's answer.
+    #[serde(flatten)]
+    pub answer: AnswerDocument,
+    /// Whether it is the problem's own pair.
+    pub own: bool,
+}
+
+/// `rank --json`: the model and the pairs, fastest first.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct RankingDocument {
+    /// The model of the speeds.
+    pub model: &'static str,
+    /// Every pair, fastest first.
+    pub ranking: Vec<RankedDocument>,
+}
+
+impl RankingDocument {
+    /// The document of the ranking `rows` in `model`.
+    pub fn of(model: SpeedModel, rows: &[RankRow]) -> Self {
+        let ranking = placed(rows)
+            .iter()
+            .map(|&(place, row)| RankedDocument {
+                rank: place,
+                piezo: row.ranked.piezo.name.clone(),
+                metal: row.ranked.metal.name.clone(),
+                answer: AnswerDocument::of(&row.ranked.answer),
+                own: row.own,
+            })
+            .collect();
+        Self {
+            model: model.name(),
+            ranking,
+        }
+    }
 }
 
 /// `rank --csv`: the place, the pair, the status and speeds, the leg, the active set, then

@@ -1,47 +1,113 @@
 //! The optimum of a robust goal beside the nominal optimum
 //! ([`crate::robust::optimize_robust`]).
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
-use super::robustness::{robustness_json, robustness_table};
+use super::robustness::robustness_table;
 use super::si;
-use super::walk::{walk_json, walk_table};
-use crate::robust::{RobustOptimum, Robustness};
+use super::walk::{WalkDocument, walk_table};
+use crate::evaluate::DesignReport;
+use crate::robust::{Quantiles, RobustOptimum, Robustness};
+
+/// The slowest sampled robot in brief: its description and speed.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct WorstCase {
+    /// What was drawn.
+    pub description: String,
+    /// Its speed, m/s.
+    pub speed: f64,
+}
 
 /// A robustness without its cases: the figures only.
-fn figures_json(r: &Robustness) -> Value {
-    json!({
-        "samples": r.samples,
-        "speed": r.speed,
-        "walks_fraction": r.walks_fraction,
-        "yield": r.yield_fraction,
-        "worst": r.worst.as_ref().map(|c| json!({
-            "description": c.draw.description, "speed": c.speed,
-        })),
-    })
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct RobustnessFigures {
+    /// The samples.
+    pub samples: usize,
+    /// The quantiles of the counted speeds.
+    pub speed: Quantiles,
+    /// The share of the samples that walk.
+    pub walks_fraction: f64,
+    /// The share that walk at the yield's speed or faster.
+    #[serde(rename = "yield")]
+    pub yield_fraction: f64,
+    /// The slowest case, if any.
+    pub worst: Option<WorstCase>,
+}
+
+impl RobustnessFigures {
+    fn of(r: &Robustness) -> Self {
+        Self {
+            samples: r.samples,
+            speed: r.speed,
+            walks_fraction: r.walks_fraction,
+            yield_fraction: r.yield_fraction,
+            worst: r.worst.as_ref().map(|c| WorstCase {
+                description: c.draw.description.clone(),
+                speed: c.speed,
+            }),
+        }
+    }
+}
+
+/// The robust search's evidence.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct RobustSearch {
+    /// Polls made.
+    pub polls: usize,
+    /// Designs rated.
+    pub ratings: usize,
+    /// Whether the search converged.
+    pub converged: bool,
+}
+
+/// The nominal optimum the robust search started from.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct NominalDocument {
+    /// Its design.
+    pub design: DesignReport,
+    /// Its simulated speed, m/s.
+    pub speed: f64,
+    /// Its robustness on the same samples.
+    pub robustness: RobustnessFigures,
+}
+
+/// `objective` of a robust optimum: the goal, whether the search's end was taken, the
+/// search's evidence and the nominal optimum.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct ObjectiveDocument {
+    /// `p10` or `yield`.
+    pub goal: &'static str,
+    /// Whether the search's end is the answer (else the nominal optimum is).
+    pub searched: bool,
+    /// The search's evidence.
+    pub search: RobustSearch,
+    /// The nominal optimum.
+    pub nominal: NominalDocument,
 }
 
 /// `optimize --objective p10|yield --json`: the answer as the simulation model reports
-/// one, its `robustness`, and `objective: {goal, searched, search, nominal}`.
-pub fn robust_json(o: &RobustOptimum) -> Value {
-    let mut v = walk_json(&o.optimum);
-    v["robustness"] = robustness_json(&o.robustness);
+/// one, its `robustness`, and its `objective`.
+pub fn robust_document(o: &RobustOptimum) -> WalkDocument {
     let n = &o.nominal;
-    v["objective"] = json!({
-        "goal": o.goal.name(),
-        "searched": o.searched,
-        "search": {
-            "polls": o.search.polls,
-            "ratings": o.search.ratings,
-            "converged": o.search.converged,
-        },
-        "nominal": {
-            "design": walk_json(n)["design"],
-            "speed": n.simulation.simulated.speed,
-            "robustness": figures_json(&o.nominal_robustness),
-        },
-    });
-    v
+    WalkDocument {
+        robustness: Some(o.robustness.clone()),
+        objective: Some(ObjectiveDocument {
+            goal: o.goal.name(),
+            searched: o.searched,
+            search: RobustSearch {
+                polls: o.search.polls,
+                ratings: o.search.ratings,
+                converged: o.search.converged,
+            },
+            nominal: NominalDocument {
+                design: n.evaluation.design,
+                speed: n.simulation.simulated.speed,
+                robustness: RobustnessFigures::of(&o.nominal_robustness),
+            },
+        }),
+        ..WalkDocument::of(&o.optimum)
+    }
 }
 
 /// The text report: the answer, its robustness, and both designs side by side.

@@ -1,17 +1,8 @@
 //! The robustness of a design in words and JSON ([`crate::robust::robustness()`]).
 
-use serde_json::Value;
-
 use super::si;
 use crate::robust::Robustness;
 use crate::verdict::SLIP_LIMIT;
-
-/// `"robustness": {"samples", "seed", "min_speed", "speed": {"min", "p10", "p50", "p90"},
-/// "walks_fraction", "yield", "worst", "cases"}`: each case with its design, section rule,
-/// friction, damping and speed, so that `simulate` can re-run it.
-pub fn robustness_json(r: &Robustness) -> Value {
-    serde_json::to_value(r).unwrap_or(Value::Null)
-}
 
 /// A share as a whole percentage.
 fn percent(x: f64) -> String {

@@ -1,14 +1,7 @@
 //! The fragility of a simulated answer in words ([`crate::robust::sensitivity()`]).
 
-use serde_json::Value;
-
 use super::si;
 use crate::robust::{FRAGILE_LOSS, Sensitivity, Variation};
-
-/// `"sensitivity": {"speed", "variations": [...], "fragile"}`.
-pub fn sensitivity_json(s: &Sensitivity) -> Value {
-    serde_json::to_value(s).unwrap_or(Value::Null)
-}
 
 /// The variation's name: `damping 0.005 (half)`, `2 modes (one fewer)`.
 fn label(v: &Variation) -> String {

@@ -1,38 +1,64 @@
 //! The parts of a study's report every study shares: an answer's speeds and verdict as JSON,
 //! CSV columns and table cells, and the verdict summary.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::columns::Column;
-use super::walk::{simulated_json, validation_json};
-use crate::evaluate::DesignReport;
+use super::walk::{SimulatedDocument, ValidationDocument};
+use crate::evaluate::{DesignReport, PerformanceReport};
 use crate::model::Variable;
 use crate::optimize::Status;
 use crate::study::Answer;
 use crate::verdict::{Validation, Verdict};
 
-/// `head` (a study's own keys: `tau`, `rank`, `value`) followed by `{"model", "status",
-/// "speed", "formula_speed", "simulated_speed", "mu_max", "design", "performance", "active",
-/// "simulated", "validation"}`: `speed` is the model's.
-pub fn answer_json(mut head: Value, a: &Answer) -> Value {
-    let q = &a.evaluation.performance;
-    let body = json!({
-        "model": a.model.name(),
-        "status": status_cell(a),
-        "speed": a.speed(),
-        "formula_speed": q.speed,
-        "simulated_speed": a.simulation.as_ref().map(|r| r.simulated.speed),
-        "mu_max": q.mu_max,
-        "design": a.evaluation.design,
-        "performance": q,
-        "active": a.active,
-        "simulated": a.simulation.as_ref().map(simulated_json),
-        "validation": a.validation().as_ref().map(validation_json),
-    });
-    for (k, v) in body.as_object().into_iter().flatten() {
-        head[k] = v.clone();
+/// A study point's answer: the model and status, the model's, the formula's and the
+/// simulated speeds, `mu_max`, the design and the formula's figures, the active set, the run
+/// from rest and the verdict (`null` where not simulated).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct AnswerDocument {
+    /// The model that chose the design.
+    pub model: &'static str,
+    /// `optimal`, `infeasible`, `not_converged`, or `evaluated` for a fixed design.
+    pub status: &'static str,
+    /// The model's speed, m/s.
+    pub speed: f64,
+    /// The formula's speed, m/s.
+    pub formula_speed: f64,
+    /// The simulated speed, m/s.
+    pub simulated_speed: Option<f64>,
+    /// The roughness tolerance `mu_max` (eq. 44).
+    pub mu_max: f64,
+    /// The design's values.
+    pub design: DesignReport,
+    /// The formula's figures.
+    pub performance: PerformanceReport,
+    /// The constraints and bounds at their limits.
+    pub active: Vec<String>,
+    /// The run from rest.
+    pub simulated: Option<SimulatedDocument>,
+    /// The simulation's verdict.
+    pub validation: Option<ValidationDocument>,
+}
+
+impl AnswerDocument {
+    /// The document of `a`.
+    pub fn of(a: &Answer) -> Self {
+        let q = &a.evaluation.performance;
+        Self {
+            model: a.model.name(),
+            status: status_cell(a),
+            speed: a.speed(),
+            formula_speed: q.speed,
+            simulated_speed: a.simulation.as_ref().map(|r| r.simulated.speed),
+            mu_max: q.mu_max,
+            design: a.evaluation.design,
+            performance: *q,
+            active: a.active.clone(),
+            simulated: a.simulation.as_ref().map(SimulatedDocument::of),
+            validation: a.validation().as_ref().map(ValidationDocument::of),
+        }
     }
-    head
 }
 
 /// The CSV columns every study's row ends with: the formula's speed and the simulation's

@@ -1,10 +1,11 @@
 //! `sweep`'s report: the steps as a table, JSON, CSV columns and a chart, with the steps
 //! where the active set changes and those that violate a constraint marked.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
 use super::columns::{Column, all_of};
-use super::study::{answer_columns, answer_json, leg_columns, status_cell, verdict_cell};
+use super::study::{AnswerDocument, answer_columns, leg_columns, status_cell, verdict_cell};
 use super::{plot, si};
 use crate::model::Variable;
 use crate::problem::SpeedModel;
@@ -96,18 +97,46 @@ fn answer<'r>(r: &'r SweepRow<'_>) -> &'r Answer {
     &r.point.answer
 }
 
-/// `sweep --json`: `{"parameter", "unit", "optimize", "points": [{"value", ...answer}]}`.
-pub fn sweep_json(param: SweepParameter, optimizing: bool, points: &[SweepPoint]) -> Value {
-    let rows: Vec<Value> = points
-        .iter()
-        .map(|p| answer_json(json!({"value": p.value}), &p.answer))
-        .collect();
-    json!({
-        "parameter": param.name(),
-        "unit": param.dimension().si_unit(),
-        "optimize": optimizing,
-        "points": rows,
-    })
+/// One value of a sweep and the answer there.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SweepPointDocument {
+    /// The parameter's value, SI.
+    pub value: f64,
+    /// The answer at it.
+    #[serde(flatten)]
+    pub answer: AnswerDocument,
+}
+
+/// `sweep --json`: the parameter, its SI unit, whether each value is optimised, the points.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SweepDocument {
+    /// The parameter's name.
+    pub parameter: &'static str,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// Whether each value is re-optimised.
+    pub optimize: bool,
+    /// Every value, in order.
+    pub points: Vec<SweepPointDocument>,
+}
+
+impl SweepDocument {
+    /// The document of the sweep of `param` at `points`.
+    pub fn of(param: SweepParameter, optimizing: bool, points: &[SweepPoint]) -> Self {
+        let points = points
+            .iter()
+            .map(|p| SweepPointDocument {
+                value: p.value,
+                answer: AnswerDocument::of(&p.answer),
+            })
+            .collect();
+        Self {
+            parameter: param.name(),
+            unit: param.dimension().si_unit(),
+            optimize: optimizing,
+            points,
+        }
+    }
 }
 
 /// A note for stderr when a whole-number parameter's steps are not the evenly spaced values

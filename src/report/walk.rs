@@ -1,23 +1,45 @@
 //! Reports of the simulation model's optimum and of the simulation's verdict on a formula
 //! answer.
 
-use serde_json::{Value, json};
+use schemars::JsonSchema;
+use serde::Serialize;
 
-use super::{constraint_json, evaluation_json, si, simulated_evaluation_table};
-use crate::simulate::report::{SimulationReport, VerticalFigures};
+use super::optimum::InfeasibilityDocument;
+use super::robust_optimum::ObjectiveDocument;
+use super::{ConstraintRow, si, simulated_evaluation_table};
+use crate::evaluate::{DesignReport, PerformanceReport};
+use crate::robust::{Robustness, Sensitivity};
+use crate::simulate::report::{Case, GaitFigures, SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
-use crate::walk::{NoDesign, WalkError, WalkOptimum, end_name};
+use crate::walk::{NoDesign, WalkError, WalkOptimum, WalkReport, end_name};
 
-/// `"vertical": {"lambda", "simulated", "min_normal_force_ratio", "lift_offs",
-/// "flight_fraction"}` (the last three `null` without the vertical model).
-pub fn vertical_json(v: &VerticalFigures) -> Value {
-    json!({
-        "lambda": v.lambda,
-        "simulated": v.simulated,
-        "min_normal_force_ratio": v.min_normal_force_ratio,
-        "lift_offs": v.lift_offs,
-        "flight_fraction": v.flight_fraction,
-    })
+/// The vertical figures: `lambda`, whether the vertical motion was simulated, and (`null`
+/// without the vertical model) the least normal force, the lift-offs and the flight.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct VerticalDocument {
+    /// `Lambda = 2 omega_c^2 delta_s / g` of the design.
+    pub lambda: f64,
+    /// Whether the vertical motion was simulated.
+    pub simulated: bool,
+    /// The least `N/(m g)`.
+    pub min_normal_force_ratio: Option<f64>,
+    /// Lift-offs per period.
+    pub lift_offs: Option<f64>,
+    /// Fraction of the period in flight.
+    pub flight_fraction: Option<f64>,
+}
+
+impl VerticalDocument {
+    /// The document of `v`.
+    pub fn of(v: &VerticalFigures) -> Self {
+        Self {
+            lambda: v.lambda,
+            simulated: v.simulated,
+            min_normal_force_ratio: v.min_normal_force_ratio,
+            lift_offs: v.lift_offs,
+            flight_fraction: v.flight_fraction,
+        }
+    }
 }
 
 /// The vertical figures in words: `Lambda 0.94; least N 0.00 m g, 2.0 lift-offs a period,
@@ -33,17 +55,37 @@ pub fn vertical_line(v: &VerticalFigures) -> String {
     s
 }
 
-/// `"validation": {"verdict", "simulated_speed", "ratio", "settled", "slip_fraction",
-/// "vertical"}`.
-pub fn validation_json(v: &Validation) -> Value {
-    json!({
-        "verdict": v.verdict.name(),
-        "simulated_speed": v.simulated_speed,
-        "ratio": v.ratio,
-        "settled": v.settled,
-        "slip_fraction": v.slip_fraction,
-        "vertical": v.vertical.as_ref().map(vertical_json),
-    })
+/// The simulation's verdict on a formula answer: the verdict, the simulated speed, its ratio
+/// to the formula's (`null` where the formula's is 0), whether it settled, the slip fraction
+/// and the vertical figures (`null` where not simulated).
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct ValidationDocument {
+    /// `walks`, `slower`, `does_not_walk` ...
+    pub verdict: &'static str,
+    /// The simulated speed, m/s.
+    pub simulated_speed: f64,
+    /// Simulated speed over the formula's.
+    pub ratio: Option<f64>,
+    /// Whether the run settled.
+    pub settled: bool,
+    /// The run's slip fraction.
+    pub slip_fraction: f64,
+    /// The vertical figures.
+    pub vertical: Option<VerticalDocument>,
+}
+
+impl ValidationDocument {
+    /// The document of `v`.
+    pub fn of(v: &Validation) -> Self {
+        Self {
+            verdict: v.verdict.name(),
+            simulated_speed: v.simulated_speed,
+            ratio: v.ratio,
+            settled: v.settled,
+            slip_fraction: v.slip_fraction,
+            vertical: v.vertical.as_ref().map(VerticalDocument::of),
+        }
+    }
 }
 
 /// One line: the verdict and the two speeds.
@@ -76,73 +118,209 @@ pub fn validation_warning(v: &Validation, what: &str) -> Option<String> {
     })
 }
 
-/// `"simulated"` of the simulation model's answers.
-pub fn simulated_json(r: &SimulationReport) -> Value {
-    let s = &r.simulated;
-    json!({
-        "speed": s.speed,
-        "step_length": s.step_length,
-        "step_spread": s.step_spread,
-        "slip_fraction": s.slip_fraction,
-        "settled": s.settled,
-        "orbit_period": s.orbit_period,
-        "periods": r.periods,
-        "vertical": vertical_json(&s.vertical),
-        "gait": s.gait,
-        "cases": r.cases.iter().map(|c| json!({
-            "damping_ratio": c.damping_ratio,
-            "speed": c.speed,
-            "settled": c.settled,
-            "slip_fraction": c.slip_fraction,
-            "gait": c.gait,
-        })).collect::<Vec<_>>(),
-    })
+/// One damping case of a simulated answer.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct CaseDocument {
+    /// The case's modal damping ratio.
+    pub damping_ratio: f64,
+    /// Its simulated speed, m/s.
+    pub speed: f64,
+    /// Whether it settled.
+    pub settled: bool,
+    /// Its slip fraction.
+    pub slip_fraction: f64,
+    /// Its steady gait, where found.
+    pub gait: Option<GaitFigures>,
 }
 
-/// `optimize --model simulation --json` without a design: `{"model", "status", "reason"}`,
-/// and the formula's `infeasibility` where no design meets the constraints.
-pub fn no_design_json(e: &NoDesign) -> Value {
-    let mut out = json!({
-        "model": "simulation",
-        "status": "infeasible",
-        "reason": WalkError::Infeasible(e.clone()).to_string(),
-    });
-    if let Some(i) = &e.infeasibility {
-        out["infeasibility"] = super::optimum::infeasibility_json(i);
+/// The simulated figures of the simulation model's answer (the worst damping case's), and
+/// each case.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SimulatedDocument {
+    /// Simulated speed, m/s.
+    pub speed: f64,
+    /// Simulated step length, m.
+    pub step_length: f64,
+    /// Relative spread of the last steps.
+    pub step_spread: f64,
+    /// Slip fraction.
+    pub slip_fraction: f64,
+    /// Whether the run settled.
+    pub settled: bool,
+    /// The period of the settled orbit, in drive periods.
+    pub orbit_period: usize,
+    /// Periods simulated.
+    pub periods: usize,
+    /// The vertical figures.
+    pub vertical: VerticalDocument,
+    /// The steady gait, where found.
+    pub gait: Option<GaitFigures>,
+    /// Every damping case.
+    pub cases: Vec<CaseDocument>,
+}
+
+impl SimulatedDocument {
+    /// The document of `r`.
+    pub fn of(r: &SimulationReport) -> Self {
+        let s = &r.simulated;
+        let case = |c: &Case| CaseDocument {
+            damping_ratio: c.damping_ratio,
+            speed: c.speed,
+            settled: c.settled,
+            slip_fraction: c.slip_fraction,
+            gait: c.gait.clone(),
+        };
+        Self {
+            speed: s.speed,
+            step_length: s.step_length,
+            step_spread: s.step_spread,
+            slip_fraction: s.slip_fraction,
+            settled: s.settled,
+            orbit_period: s.orbit_period,
+            periods: r.periods,
+            vertical: VerticalDocument::of(&s.vertical),
+            gait: s.gait.clone(),
+            cases: r.cases.iter().map(case).collect(),
+        }
     }
-    out
 }
 
-/// `optimize --model simulation --json`.
-pub fn walk_json(o: &WalkOptimum) -> Value {
-    let mut v = evaluation_json(&o.evaluation);
-    let constraints: Vec<Value> = o
-        .constraints()
-        .into_iter()
-        .map(|(c, active)| {
-            let mut j = constraint_json(c);
-            j["active"] = json!(active);
-            j
-        })
-        .collect();
-    let bounds: Vec<Value> = o
-        .bounds()
-        .into_iter()
-        .map(|(var, low, high, end)| {
-            json!({"variable": var.key(), "low": low, "high": high,
-                   "value": o.evaluation.design.get(var),
-                   "active": end.is_some(), "end": end.map(end_name)})
-        })
-        .collect();
-    let mut out = json!({ "model": "simulation", "status": o.status.name() });
-    out["design"] = v["design"].take();
-    out["performance"] = v["performance"].take();
-    out["simulated"] = simulated_json(&o.simulation);
-    out["validation"] = validation_json(&o.validation);
-    out["constraints"] = json!(constraints);
-    out["bounds"] = json!(bounds);
-    out["solver"] = serde_json::to_value(&o.solver).unwrap_or(Value::Null);
-    out
+/// The simulation model's answer when no design meets the constraints: the reason, and the
+/// formula's `infeasibility` where it found one.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct NoDesignDocument {
+    /// `simulation`.
+    pub model: &'static str,
+    /// `infeasible`.
+    pub status: &'static str,
+    /// Why there is no design.
+    pub reason: String,
+    /// What the formula's least violating point violates.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub infeasibility: Option<InfeasibilityDocument>,
+}
+
+impl NoDesignDocument {
+    /// No design, for `reason`.
+    pub fn new(reason: String) -> Self {
+        Self {
+            model: "simulation",
+            status: "infeasible",
+            reason,
+            infeasibility: None,
+        }
+    }
+
+    /// The document of `e`.
+    pub fn of(e: &NoDesign) -> Self {
+        Self {
+            infeasibility: e.infeasibility.as_ref().map(InfeasibilityDocument::of),
+            ..Self::new(WalkError::Infeasible(e.clone()).to_string())
+        }
+    }
+}
+
+/// A constraint of the simulation model's answer: its value against its limit, and whether
+/// it lies within one poll step of it.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SearchedConstraint {
+    /// The constraint's value against its limit.
+    #[serde(flatten)]
+    pub constraint: ConstraintRow,
+    /// Whether it lies within one poll step of its limit.
+    pub active: bool,
+}
+
+/// A free variable's range in the simulation model's answer.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct SearchedBound {
+    /// The variable's key.
+    pub variable: &'static str,
+    /// Lower end, SI.
+    pub low: f64,
+    /// Upper end, SI.
+    pub high: f64,
+    /// The value, SI.
+    pub value: f64,
+    /// Whether it lies within one poll step of an end.
+    pub active: bool,
+    /// That end (`lower` or `upper`), if any.
+    pub end: Option<&'static str>,
+}
+
+/// The simulation model's optimum: status, design, the formula's and the simulated figures,
+/// the verdict, constraints, bounds and the search's evidence; then how far it holds (its
+/// `robustness` over `[tolerances]`, else its fragility, `sensitivity`) and, for a robust
+/// goal, the `objective`.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct WalkDocument {
+    /// `simulation`.
+    pub model: &'static str,
+    /// `optimal` or `not_converged`.
+    pub status: &'static str,
+    /// The design's values.
+    pub design: DesignReport,
+    /// The formula's figures.
+    pub performance: PerformanceReport,
+    /// The simulated figures.
+    pub simulated: SimulatedDocument,
+    /// The verdict against the formula.
+    pub validation: ValidationDocument,
+    /// Every constraint.
+    pub constraints: Vec<SearchedConstraint>,
+    /// Every free variable's range.
+    pub bounds: Vec<SearchedBound>,
+    /// The search's evidence.
+    pub solver: WalkReport,
+    /// The spread of the speed over `[tolerances]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<Robustness>,
+    /// The speed with the damping and the modes varied.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<Sensitivity>,
+    /// The robust goal and the nominal optimum it started from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveDocument>,
+}
+
+impl WalkDocument {
+    /// The document of `o`, without the figures of how far it holds.
+    pub fn of(o: &WalkOptimum) -> Self {
+        let constraints = o
+            .constraints()
+            .into_iter()
+            .map(|(c, active)| SearchedConstraint {
+                constraint: ConstraintRow::of(c),
+                active,
+            })
+            .collect();
+        let bounds = o
+            .bounds()
+            .into_iter()
+            .map(|(var, low, high, end)| SearchedBound {
+                variable: var.key(),
+                low,
+                high,
+                value: o.evaluation.design.get(var),
+                active: end.is_some(),
+                end: end.map(end_name),
+            })
+            .collect();
+        Self {
+            model: "simulation",
+            status: o.status.name(),
+            design: o.evaluation.design,
+            performance: o.evaluation.performance,
+            simulated: SimulatedDocument::of(&o.simulation),
+            validation: ValidationDocument::of(&o.validation),
+            constraints,
+            bounds,
+            solver: o.solver.clone(),
+            robustness: None,
+            sensitivity: None,
+            objective: None,
+        }
+    }
 }
 
 /// The simulation model's performance: the simulated speed, the verdict against the

@@ -18,7 +18,7 @@ use crate::simulate::report::simulate;
 use crate::verdict::SLIP_LIMIT;
 
 /// One sampled robot and how it walks.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Case {
     /// The robot: its design, section rule, floor and damping.
     #[serde(flatten)]
@@ -38,7 +38,7 @@ pub struct Case {
 }
 
 /// The lowest speed and the 10th, 50th and 90th percentiles, m/s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Quantiles {
     /// The lowest.
     pub min: f64,
@@ -51,7 +51,7 @@ pub struct Quantiles {
 }
 
 /// The spread of a design's speed over its tolerance box.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Robustness {
     /// The samples.
     pub samples: usize,

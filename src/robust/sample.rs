@@ -31,7 +31,7 @@ pub fn latin_hypercube(dimensions: usize, count: usize, seed: u64) -> Vec<Vec<f6
 }
 
 /// One sampled robot: its legs' design and section rule, its floor and its damping.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Draw {
     /// The design, SI, the metal thickness always given.
     pub design: Design<f64>,

@@ -15,7 +15,7 @@ use crate::simulate::report::simulate;
 pub const FRAGILE_LOSS: f64 = 0.25;
 
 /// One changed setting and the speed of the design under it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Variation {
     /// `damping_ratio` or `modes`.
     pub setting: &'static str,
@@ -36,7 +36,7 @@ pub struct Variation {
 }
 
 /// The design's nominal speed and its speed under each variation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Sensitivity {
     /// The speed under the settings themselves, m/s.
     pub speed: f64,

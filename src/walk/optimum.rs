@@ -16,7 +16,7 @@ use crate::verdict::Validation;
 use super::infeasible::NoDesign;
 
 /// What the optimiser did.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct WalkReport {
     /// Starting points screened (ladder, designs near and spread).
     pub starts: usize,
