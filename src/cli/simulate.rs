@@ -13,8 +13,6 @@ use super::common::*;
 use super::paths;
 use super::{EXIT_OK, Failure, emit};
 
-/// The most frequencies one scan takes.
-
 pub fn simulate(a: &SimulateArgs, quiet: bool) -> Result<u8, Failure> {
     paths::outputs(&a.out)?;
     let problem = load(&a.problem)?;
