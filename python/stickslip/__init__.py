@@ -10,7 +10,8 @@ model and a time-domain simulation) for Python::
     sim = prob.simulate(design=opt.design)  # sim.time, sim.body, sim.tip, ...
 
 Every result carries the same fields and values as the command's ``--json`` document, all
-in SI units: its keys are attributes (a key that is a Python keyword, ``lambda``, is the
+in SI units (``stickslip schema COMMAND`` prints the document's JSON Schema, every key with
+its meaning): its keys are attributes (a key that is a Python keyword, ``lambda``, is the
 attribute ``lambda_``) and ``to_dict()`` gives the document. Long runs release the GIL and
 stop on Ctrl-C (``KeyboardInterrupt``). Bad input raises :class:`ProblemError`.
 
