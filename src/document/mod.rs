@@ -3,7 +3,6 @@
 //! keys in theirs, and [`schema::schema`] derives its JSON Schema from the same type.
 
 pub mod schema;
-mod simulated;
 
 use schemars::JsonSchema;
 use serde::Serialize;

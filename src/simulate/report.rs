@@ -1,10 +1,11 @@
 //! The simulation's figures beside the formula's: what [`simulate`](super::simulate) and
 //! [`frequency_scan`](super::frequency_scan) report.
 
+use schemars::JsonSchema;
 use serde::Serialize;
 
 /// The figures of the tip's vertical motion over the averaged periods.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
 pub struct VerticalFigures {
     /// `Lambda = 2 omega_c^2 delta_s / g` of the design ([`super::vertical::lambda`]), a
     /// validity figure of the horizontal model: reported with or without the vertical model.
@@ -49,7 +50,7 @@ impl VerticalFigures {
 }
 
 /// The steady gait the solver finds from a run's end ([`super::gait`]), beside the run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct GaitFigures {
     /// Moduli of the orbit's Floquet multipliers, largest first.
     pub floquet_multipliers: Vec<f64>,
@@ -71,7 +72,7 @@ pub struct GaitFigures {
 }
 
 /// The simulated figures (means over the last periods).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct Simulated {
     /// Average speed, m/s.
     pub speed: f64,
@@ -97,7 +98,7 @@ pub struct Simulated {
 }
 
 /// The formula's figures of the same design.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
 pub struct Analytic {
     /// Average speed `v` (eqs. 39-42; 0 without net motion), m/s.
     pub speed: f64,
@@ -108,7 +109,7 @@ pub struct Analytic {
 }
 
 /// One damping ratio's run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct Case {
     /// The modal damping ratio.
     pub damping_ratio: f64,
@@ -129,7 +130,7 @@ pub struct Case {
 }
 
 /// A simulation report: `simulate --json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct SimulationReport {
     /// Whether the step per period settled to the `settle` tolerance.
     pub settled: bool,
@@ -154,7 +155,7 @@ pub struct SimulationReport {
 }
 
 /// One frequency of a scan.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
 pub struct ScanPoint {
     /// Drive frequency, Hz.
     pub frequency: f64,
@@ -167,7 +168,7 @@ pub struct ScanPoint {
 }
 
 /// A frequency scan: `simulate --frequency-scan A B N`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct FrequencyScan {
     /// The points, by increasing frequency.
     pub points: Vec<ScanPoint>,
