@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError, SettingsError};
-use crate::study::{self, Optimise, Optimiser, Pair, Plan, Point, Seeds, StudyError, Walk};
+use crate::study::{self, Optimiser, Pair, Plan, Point, Seeds, StudyError, Walk};
 use crate::walk::WalkSettings;
 
 /// Why no ranking.

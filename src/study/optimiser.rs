@@ -1,8 +1,9 @@
 //! The optimiser of one problem of a study, in either model, and what a study offers it.
 
 use super::{Point, StudyError};
-use crate::optimize::{self, OptimizeSettings, Status, multistart};
-use crate::problem::{Problem, SpeedModel};
+use crate::model::Design;
+use crate::optimize::{self, OptimizeSettings, Optimum, Status, multistart};
+use crate::problem::{Problem, ProblemError, SpeedModel};
 use crate::walk::{self, Neighbourhood, WalkError, WalkSettings};
 
 /// What a study offers the optimiser of one of its points: designs near and the runs its
@@ -20,37 +21,88 @@ pub struct Seeds<'a> {
     pub guards: (usize, usize),
 }
 
-/// The optimiser of one problem, in either model.
+/// The optimiser of one problem, in either model: a search, and the certificate that
+/// turns what it found into the point's answer (apart, so that a study can run one point's
+/// certificate beside the next point's search).
 pub trait Optimise: Sync {
+    /// A problem's search up to its certificate, or why it found no design.
+    type Searched<'p>: Send
+    where
+        Self: 'p;
+
     /// The model whose speed it maximises.
     fn model(&self) -> SpeedModel;
 
-    /// The optimum of `problem` from what the study offers. A problem the simulation model
+    /// The search of `problem` from what the study offers, up to its certificate.
+    fn search<'p>(&self, problem: &'p Problem, seeds: &Seeds) -> Self::Searched<'p>;
+
+    /// The design `searched` found, before its certificate; none where it found none.
+    fn found(&self, searched: &Self::Searched<'_>) -> Option<Design<f64>>;
+
+    /// The answer of `problem` that `searched` certifies. A problem the simulation model
     /// finds infeasible answers with status `infeasible` and the formula's least-violating
     /// design.
-    fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError>;
+    fn certify(&self, problem: &Problem, searched: Self::Searched<'_>)
+    -> Result<Point, StudyError>;
+
+    /// The optimum of `problem` from what the study offers: its search, certified.
+    fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError> {
+        self.certify(problem, self.search(problem, seeds))
+    }
 }
 
-/// The formula's speed, by the certified SQP multistart.
+/// The formula's speed, by the certified SQP multistart (its certificate is part of its
+/// search).
 impl Optimise for OptimizeSettings {
+    type Searched<'p> = Result<Optimum, ProblemError>;
+
     fn model(&self) -> SpeedModel {
         SpeedModel::Formula
     }
 
-    fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError> {
-        let o = multistart::optimize_near(problem, self, seeds.hood.near, seeds.guards)?;
-        Ok(Point::of_optimum(o))
+    fn search<'p>(&self, problem: &'p Problem, seeds: &Seeds) -> Self::Searched<'p> {
+        multistart::optimize_near(problem, self, seeds.hood.near, seeds.guards)
+    }
+
+    fn found(&self, searched: &Self::Searched<'_>) -> Option<Design<f64>> {
+        searched
+            .as_ref()
+            .ok()
+            .filter(|o| o.status != Status::Infeasible)
+            .map(|o| o.evaluation.design.to_design())
+    }
+
+    fn certify(
+        &self,
+        _problem: &Problem,
+        searched: Self::Searched<'_>,
+    ) -> Result<Point, StudyError> {
+        Ok(Point::of_optimum(searched?))
     }
 }
 
-/// The simulated speed, by [`walk::optimize_near`].
+/// The simulated speed, by [`walk::search_near`] and [`walk::Searched::certify`].
 impl Optimise for WalkSettings {
+    type Searched<'p> = Result<walk::Searched<'p>, WalkError>;
+
     fn model(&self) -> SpeedModel {
         SpeedModel::Simulation
     }
 
-    fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError> {
-        let found = walk::optimize_near(problem, &problem.simulation, self, seeds.hood, &|| {});
+    fn search<'p>(&self, problem: &'p Problem, seeds: &Seeds) -> Self::Searched<'p> {
+        walk::search_near(problem, &problem.simulation, self, seeds.hood, &|| {})
+    }
+
+    fn found(&self, searched: &Self::Searched<'_>) -> Option<Design<f64>> {
+        searched.as_ref().ok().map(walk::Searched::design)
+    }
+
+    fn certify(
+        &self,
+        problem: &Problem,
+        searched: Self::Searched<'_>,
+    ) -> Result<Point, StudyError> {
+        let found = searched.and_then(walk::Searched::certify);
         answer_of(problem, self, found.map(Point::of_walk))
     }
 }
@@ -88,24 +140,18 @@ pub enum Optimiser {
 impl Optimiser {
     /// The model it maximises.
     pub fn model(&self) -> SpeedModel {
-        self.of_one().model()
-    }
-
-    /// The optimiser itself.
-    pub fn of_one(&self) -> &dyn Optimise {
         match self {
-            Optimiser::Formula(s) => s,
-            Optimiser::Simulation(w) => w,
+            Optimiser::Formula(s) => s.model(),
+            Optimiser::Simulation(w) => w.model(),
         }
     }
-}
 
-impl Optimise for Optimiser {
-    fn model(&self) -> SpeedModel {
-        self.of_one().model()
-    }
-
-    fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError> {
-        self.of_one().solve(problem, seeds)
+    /// The optimum of `problem` from what the study offers ([`Optimise::solve`] of either
+    /// model's optimiser).
+    pub fn solve(&self, problem: &Problem, seeds: &Seeds) -> Result<Point, StudyError> {
+        match self {
+            Optimiser::Formula(s) => s.solve(problem, seeds),
+            Optimiser::Simulation(w) => w.solve(problem, seeds),
+        }
     }
 }

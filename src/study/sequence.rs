@@ -24,9 +24,8 @@ use crate::model::Design;
 use crate::optimize::{OptimizeSettings, Optimum, Status, multistart};
 use crate::problem::Problem;
 use crate::walk::objective::{Objective, SharedRuns};
-use crate::walk::{self, Neighbourhood, Searched, WalkError, WalkSettings, starts};
+use crate::walk::{Neighbourhood, WalkSettings, starts};
 
-use super::optimiser::answer_of;
 use super::{Optimise, Point, Seeds, StudyError, secant};
 
 /// Latin-hypercube starts added to the carried branches at each point of the formula
@@ -110,7 +109,7 @@ pub fn continue_along(
             .map(Point::of_optimum)
             .collect()),
         Plan::Walk(walk) => {
-            let mut out = forward(problems, &walk, progress)?;
+            let mut out = forward(problems, &walk.settings, &walk, progress)?;
             if walk.backward {
                 let kept: Vec<bool> = (0..problems.len())
                     .map(|i| walk.given(i).is_some())
@@ -212,10 +211,12 @@ fn better(a: &Optimum, b: &Optimum) -> bool {
     }
 }
 
-/// The simulation model's forward pass: each point given, or searched from what the study
-/// offers it, its certificate run after its search or beside the next one.
-fn forward(
+/// The forward pass of the point-by-point plan, each point searched by `optimiser`: each
+/// point given, or searched from what the study offers it, its certificate run after its
+/// search or beside the next one.
+fn forward<O: Optimise>(
     problems: &[Problem],
+    optimiser: &O,
     walk: &Walk,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Point>, StudyError> {
@@ -226,24 +227,22 @@ fn forward(
         found: Vec::new(),
         progress,
     };
-    // the last point's search, whose certificate runs beside the next point's search
-    let mut pending: Option<(usize, Searched)> = None;
+    // the last point's search and its design, whose certificate runs beside the next
+    // point's search
+    let mut pending: Option<(usize, Design<f64>, O::Searched<'_>)> = None;
     for k in 0..=n {
         let mut before = done.found.clone();
-        before.extend(pending.as_ref().map(|(i, s)| (*i, s.design())));
+        before.extend(pending.as_ref().map(|(i, d, _)| (*i, *d)));
         let last = pending.take();
         let (certified, searched) = rayon::join(
-            || last.map(|(i, s)| (i, s.certify())),
+            || last.map(|(i, _, s)| (i, optimiser.certify(&problems[i], s))),
             || {
                 (k < n && walk.given(k).is_none())
-                    .then(|| walk.search(&problems[k], k, &before, &runs))
+                    .then(|| walk.search(optimiser, &problems[k], k, &before, &runs))
             },
         );
         if let Some((i, c)) = certified {
-            done.record(
-                i,
-                answer_of(&problems[i], &walk.settings, c.map(Point::of_walk))?,
-            );
+            done.record(i, c?);
         }
         match searched {
             None => {
@@ -251,11 +250,10 @@ fn forward(
                     done.record(k, a.clone());
                 }
             }
-            Some(Ok(s)) if walk.pipelined => pending = Some((k, s)),
-            Some(s) => {
-                let c = s.and_then(Searched::certify).map(Point::of_walk);
-                done.record(k, answer_of(&problems[k], &walk.settings, c)?);
-            }
+            Some(s) => match optimiser.found(&s).filter(|_| walk.pipelined) {
+                Some(d) => pending = Some((k, d, s)),
+                None => done.record(k, optimiser.certify(&problems[k], s)?),
+            },
         }
     }
     let Done { out, .. } = done;
@@ -288,37 +286,36 @@ impl Walk {
         self.given.get(k).and_then(Option::as_ref)
     }
 
-    /// The search of the `k`th point, `problem`, up to its certificate, from the designs of
-    /// the points `before` it (each one's index and design, in order); or why it found no
-    /// design.
-    fn search<'p>(
+    /// The search by `optimiser` of the `k`th point, `problem`, up to its certificate, from
+    /// the designs of the points `before` it (each one's index and design, in order).
+    fn search<'p, O: Optimise>(
         &self,
+        optimiser: &O,
         problem: &'p Problem,
         k: usize,
         before: &[(usize, Design<f64>)],
         runs: &SharedRuns,
-    ) -> Result<Searched<'p>, WalkError> {
+    ) -> O::Searched<'p> {
         let near = self.near(k, before);
         let restore = !self.shared_runs || before.is_empty();
-        let hood = |restore_spread| Neighbourhood {
-            runs: self.shared_runs.then_some(runs),
-            restore_spread,
-            ..Neighbourhood::of(&near)
-        };
-        let search = |restore| {
-            walk::search_near(
-                problem,
-                &problem.simulation,
-                &self.settings,
-                hood(restore),
-                &|| {},
-            )
+        let search = |restore_spread| {
+            let hood = Neighbourhood {
+                runs: self.shared_runs.then_some(runs),
+                restore_spread,
+                ..Neighbourhood::of(&near)
+            };
+            let seeds = Seeds {
+                hood,
+                guards: (0, 0),
+            };
+            optimiser.search(problem, &seeds)
         };
         // where no start walks without restoring the spread, searched again with it
-        match search(restore) {
-            Err(WalkError::Infeasible(_)) if !restore => search(true),
-            s => s,
+        let searched = search(restore);
+        if restore || optimiser.found(&searched).is_some() {
+            return searched;
         }
+        search(true)
     }
 
     /// The designs the `k`th point starts from besides the spread: its hint, the last
