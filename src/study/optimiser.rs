@@ -39,6 +39,16 @@ pub trait Optimise: Sync {
     /// The design `searched` found, before its certificate; none where it found none.
     fn found(&self, searched: &Self::Searched<'_>) -> Option<Design<f64>>;
 
+    /// The distinct local optima `searched` found at `problem`, best first: the branches a
+    /// study carries to its next point. By default the one design it found.
+    fn local_optima(
+        &self,
+        _problem: &Problem,
+        searched: &Self::Searched<'_>,
+    ) -> Result<Vec<Design<f64>>, StudyError> {
+        Ok(self.found(searched).into_iter().collect())
+    }
+
     /// The answer of `problem` that `searched` certifies. A problem the simulation model
     /// finds infeasible answers with status `infeasible` and the formula's least-violating
     /// design.
@@ -70,6 +80,17 @@ impl Optimise for OptimizeSettings {
             .ok()
             .filter(|o| o.status != Status::Infeasible)
             .map(|o| o.evaluation.design.to_design())
+    }
+
+    fn local_optima(
+        &self,
+        problem: &Problem,
+        searched: &Self::Searched<'_>,
+    ) -> Result<Vec<Design<f64>>, StudyError> {
+        match searched {
+            Ok(o) => Ok(multistart::distinct(problem, o)?),
+            Err(e) => Err(e.clone().into()),
+        }
     }
 
     fn certify(

@@ -19,9 +19,12 @@
 //!   those polls. Then, where it pays, back: each point searched again from its right
 //!   neighbour's design where that is faster under its own problem (a forward pass can lose
 //!   a basin that a later point finds).
+//!
+//! Both plans reach the optimiser of a point only through [`Optimise`]: its search, the
+//! design and local optima that search found, and its certificate.
 
 use crate::model::Design;
-use crate::optimize::{OptimizeSettings, Optimum, Status, multistart};
+use crate::optimize::{OptimizeSettings, Optimum, Status};
 use crate::problem::Problem;
 use crate::walk::objective::{Objective, SharedRuns};
 use crate::walk::{Neighbourhood, WalkSettings, starts};
@@ -104,10 +107,10 @@ pub fn continue_along(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Point>, StudyError> {
     match plan {
-        Plan::Branches { settings, ends } => Ok(branches(problems, &settings, *ends, progress)?
-            .into_iter()
-            .map(Point::of_optimum)
-            .collect()),
+        Plan::Branches { settings, ends } => {
+            let (first, last) = *ends;
+            branches(problems, &settings, (first.map(Ok), last.map(Ok)), progress)
+        }
         Plan::Walk(walk) => {
             let mut out = forward(problems, &walk.settings, &walk, progress)?;
             if walk.backward {
@@ -121,30 +124,32 @@ pub fn continue_along(
     }
 }
 
-/// The formula model's plan: both ends (the study's, or a full multistart), then a pass
-/// from each.
-fn branches(
-    problems: &[Problem],
-    settings: &OptimizeSettings,
-    ends: (Option<Optimum>, Option<Optimum>),
+/// The plan over branches, each point searched by `optimiser`: both ends (the study's
+/// searches, or a full search), then a pass from each.
+fn branches<'p, O: Optimise>(
+    problems: &'p [Problem],
+    optimiser: &O,
+    ends: (Option<O::Searched<'p>>, Option<O::Searched<'p>>),
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Optimum>, crate::problem::ProblemError> {
+) -> Result<Vec<Point>, StudyError> {
     let n = problems.len();
-    let full = |k: usize| crate::optimize::optimize(&problems[k], settings, &|| {});
+    let end = |k: usize, given: Option<O::Searched<'p>>| {
+        given.unwrap_or_else(|| optimiser.search(&problems[k], &Seeds::default()))
+    };
     if n <= 1 {
-        let only = problems.first().map(|_| ends.0.map_or_else(|| full(0), Ok));
+        let only = problems
+            .first()
+            .map(|p| optimiser.certify(p, end(0, ends.0)));
         progress();
         return only.into_iter().collect();
     }
-    let (first, last) = rayon::join(
-        || ends.0.map_or_else(|| full(0), Ok),
-        || ends.1.map_or_else(|| full(n - 1), Ok),
-    );
-    let (first, last) = (first?, last?);
+    let (first, last) = rayon::join(|| end(0, ends.0), || end(n - 1, ends.1));
+    let first = Branch::of(optimiser, &problems[0], first)?;
+    let last = Branch::of(optimiser, &problems[n - 1], last)?;
     progress();
     let (forward, backward) = rayon::join(
-        || pass(problems, settings, first, true, progress),
-        || pass(problems, settings, last, false, &|| {}),
+        || pass(problems, optimiser, first, true, progress),
+        || pass(problems, optimiser, last, false, &|| {}),
     );
     let (forward, backward) = (forward?, backward?);
     Ok(forward
@@ -157,57 +162,81 @@ fn branches(
         .collect())
 }
 
+/// A point's answer on a pass of branches, and the distinct local optima its search found
+/// (the branches carried to the next point).
+struct Branch {
+    answer: Point,
+    carried: Vec<Design<f64>>,
+}
+
+impl Branch {
+    /// The branch of `problem` that `searched` found by `optimiser`.
+    fn of<'p, O: Optimise>(
+        optimiser: &O,
+        problem: &'p Problem,
+        searched: O::Searched<'p>,
+    ) -> Result<Self, StudyError> {
+        let carried = optimiser.local_optima(problem, &searched)?;
+        let answer = optimiser.certify(problem, searched)?;
+        Ok(Branch { answer, carried })
+    }
+}
+
 /// One pass of branches along the sequence (forward from the first problem, or backward
 /// from the last), each point started from the branches of the one before it.
-fn pass(
+fn pass<O: Optimise>(
     problems: &[Problem],
-    settings: &OptimizeSettings,
-    anchor: Optimum,
+    optimiser: &O,
+    anchor: Branch,
     forward: bool,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<Option<Optimum>>, crate::problem::ProblemError> {
+) -> Result<Vec<Option<Point>>, StudyError> {
     let n = problems.len();
     let order: Vec<usize> = if forward {
         (0..n).collect()
     } else {
         (0..n).rev().collect()
     };
-    let mut out: Vec<Option<Optimum>> = vec![None; n];
-    let mut branches = multistart::distinct(&problems[order[0]], &anchor)?;
-    let mut previous = anchor.certificate.active_names();
-    out[order[0]] = Some(anchor);
+    let mut out: Vec<Option<Point>> = vec![None; n];
+    let mut branches = anchor.carried;
+    let mut previous = anchor.answer.active.clone();
+    out[order[0]] = Some(anchor.answer);
     progress();
     // The far end is the other pass's anchor.
     for &k in &order[1..n - 1] {
         let guards = if forward { GUARD_STARTS } else { 0 };
-        let mut o = multistart::optimize_near(&problems[k], settings, &branches, (guards, k))?;
-        let active = o.certificate.active_names();
-        if forward && (active != previous || o.status != Status::Optimal) {
-            let again = crate::optimize::optimize(&problems[k], settings, &|| {})?;
-            if better(&again, &o) {
-                o = again;
-            } else {
-                branches.extend(multistart::distinct(&problems[k], &again)?);
+        let seeds = Seeds {
+            hood: Neighbourhood {
+                near: &branches,
+                ..Neighbourhood::default()
+            },
+            guards: (guards, k),
+        };
+        let search = optimiser.search(&problems[k], &seeds);
+        let mut here = Branch::of(optimiser, &problems[k], search)?;
+        let switched = here.answer.active != previous;
+        if forward && (switched || here.answer.status != Some(Status::Optimal)) {
+            let full = optimiser.search(&problems[k], &Seeds::default());
+            let again = Branch::of(optimiser, &problems[k], full)?;
+            if better(&again.answer, &here.answer) {
+                here = again;
             }
         }
-        previous = o.certificate.active_names();
-        branches = multistart::distinct(&problems[k], &o)?;
-        out[k] = Some(o);
+        previous = here.answer.active.clone();
+        branches = here.carried;
+        out[k] = Some(here.answer);
         progress();
     }
     Ok(out)
 }
 
-/// Whether `a` is a better formula answer than `b`: feasible where `b` is not, or faster by
-/// more than rounding.
-fn better(a: &Optimum, b: &Optimum) -> bool {
-    let solved = |o: &Optimum| o.status != Status::Infeasible;
-    match (solved(a), solved(b)) {
+/// Whether `a` is a better answer than `b`: feasible where `b` is not, or faster by more
+/// than rounding.
+fn better(a: &Point, b: &Point) -> bool {
+    match (a.solved(), b.solved()) {
         (true, false) => true,
         (false, _) => false,
-        (true, true) => {
-            a.evaluation.performance.speed > b.evaluation.performance.speed * (1.0 + 1e-9)
-        }
+        (true, true) => a.speed() > b.speed() * (1.0 + 1e-9),
     }
 }
 
