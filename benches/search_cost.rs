@@ -5,11 +5,11 @@
 use std::path::Path;
 use std::time::Instant;
 
+use stickslip::direct_search::objective::Objective;
+use stickslip::direct_search::{search_settings, starts};
 use stickslip::problem::Problem;
 use stickslip::simulate::SimulationSettings;
 use stickslip::simulate::simulate;
-use stickslip::walk::objective::Objective;
-use stickslip::walk::{search_settings, starts};
 
 fn median_ms(
     problem: &Problem,

@@ -132,10 +132,11 @@ fn simulation(c: &mut Criterion) {
     // One simulation as the simulation model's search runs it, against today's fixed
     // 200-period run, at the hexapod's simulated optimum.
     let hex = problem("pzt5h_titanium_hexapod");
-    let w = stickslip::walk::WalkSettings::default();
-    let o = stickslip::walk::optimize(&hex, &hex.simulation, &w, &|| {}).expect("feasible");
+    let w = stickslip::direct_search::SearchSettings::default();
+    let o =
+        stickslip::direct_search::optimize(&hex, &hex.simulation, &w, &|| {}).expect("feasible");
     let best = o.evaluation.design.to_design();
-    let search = stickslip::walk::search_settings(&hex.simulation);
+    let search = stickslip::direct_search::search_settings(&hex.simulation);
     group.bench_function("search settings (hexapod optimum)", |b| {
         b.iter(|| simulate(&hex, &best, &search, None))
     });
@@ -156,11 +157,11 @@ fn simulation_model(c: &mut Criterion) {
     use stickslip::study::Optimiser;
     use stickslip::sweep::{SweepParameter, sweep, values};
     let p = problem("pzt4_aluminium_biped");
-    let w = stickslip::walk::WalkSettings::default();
+    let w = stickslip::direct_search::SearchSettings::default();
     let mut group = c.benchmark_group("simulation model");
     group.sample_size(10);
     group.bench_function("optimize (pzt4_aluminium_biped)", |b| {
-        b.iter(|| stickslip::walk::optimize(&p, &p.simulation, &w, &|| {}))
+        b.iter(|| stickslip::direct_search::optimize(&p, &p.simulation, &w, &|| {}))
     });
     let param = SweepParameter::from_name("friction").expect("parameter");
     let steps = values(param, 0.25, 0.35, 5);
@@ -194,8 +195,9 @@ fn vertical(c: &mut Criterion) {
         "pzt5h_titanium_hexapod",
     ] {
         let p = problem(name);
-        let w = stickslip::walk::WalkSettings::default();
-        let o = stickslip::walk::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
+        let w = stickslip::direct_search::SearchSettings::default();
+        let o =
+            stickslip::direct_search::optimize(&p, &p.simulation, &w, &|| {}).expect("feasible");
         let best = o.evaluation.design.to_design();
         let mut horizontal = p.simulation;
         horizontal.modes = 3;

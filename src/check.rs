@@ -6,11 +6,11 @@ use serde::{Deserialize, Serialize};
 mod run;
 pub use run::{CheckError, CheckReport, CheckSettings, check, problem_files};
 
+use crate::direct_search::{SearchOptimum, end_name};
 use crate::evaluate::DesignReport;
 use crate::model::Variable;
 use crate::optimize::{Optimum, Status};
 use crate::verdict::Verdict;
-use crate::walk::{WalkOptimum, end_name};
 
 /// What a problem's optimum is expected to be.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,7 +82,7 @@ impl Expected {
     }
 
     /// The expected record of the simulation model's optimum (its speed the simulated one).
-    pub fn of_walk(problem: &str, o: &WalkOptimum) -> Self {
+    pub fn of_search(problem: &str, o: &SearchOptimum) -> Self {
         let speeds = (
             o.simulation.simulated.speed,
             o.evaluation.performance.mu_max,

@@ -25,8 +25,8 @@
 //!   [`simulate::frequency_scan`]; the steady gait and its Floquet multipliers in
 //!   [`simulate::gait`] and [`simulate::damping_path`]; the vertical model in
 //!   [`simulate::vertical`].
-//! - **The simulation's verdict** on a formula answer: [`verdict::validate`].
-//! - **Optimise the simulated speed**, the fastest leg that walks: [`walk::optimize`].
+//! - **The simulation's verdict** on a formula answer: [`verdict::judge`].
+//! - **Optimise the simulated speed**, the fastest leg that walks: [`direct_search::optimize`].
 //! - **Studies**: the optimiser of one problem in either model, [`study::Optimise`], one
 //!   point type, [`study::Point`], and one driver that continues a study along its
 //!   problems, [`study::continue_along`]; **Pareto fronts** [`pareto::pareto`] (and
@@ -87,6 +87,7 @@
 pub mod cancel;
 pub mod check;
 pub mod constraints;
+pub mod direct_search;
 pub mod document;
 pub mod evaluate;
 pub mod front_end;
@@ -105,4 +106,3 @@ pub mod study;
 pub mod sweep;
 pub mod units;
 pub mod verdict;
-pub mod walk;

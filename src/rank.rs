@@ -2,11 +2,11 @@
 
 use rayon::prelude::*;
 
+use crate::direct_search::SearchSettings;
 use crate::materials::{self, Metal, Piezo};
 use crate::optimize::Status;
 use crate::problem::{Problem, ProblemError, SettingsError};
-use crate::study::{self, Optimiser, Pair, Plan, Point, Seeds, StudyError, Walk};
-use crate::walk::WalkSettings;
+use crate::study::{self, Optimiser, Pair, Plan, Point, PointByPoint, Seeds, StudyError};
 
 /// Why no ranking.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -145,8 +145,8 @@ impl<'a> Ranking<'a> {
 
 /// The simulation model's plan of a piezo's chain: each pair searched in turn from the
 /// previous metal's optimum, then back; the answers `given` stand.
-fn screening(w: &WalkSettings, given: Vec<Option<Point>>) -> Plan {
-    Plan::Walk(Walk {
+fn screening(w: &SearchSettings, given: Vec<Option<Point>>) -> Plan {
+    Plan::PointByPoint(PointByPoint {
         settings: *w,
         given,
         hints: Vec::new(),
@@ -275,7 +275,7 @@ fn optimise_each(
 fn screen(
     problem: &Problem,
     pairs: &[(Piezo, Metal)],
-    w: &WalkSettings,
+    w: &SearchSettings,
     known: &(dyn Fn(&Problem) -> Option<Point> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Rows, StudyError> {
@@ -313,7 +313,7 @@ fn library_pair(piezo: &Piezo, metal: &Metal) -> Pair {
 fn answer(problem: &Problem, optimiser: &Optimiser, validate: bool) -> Result<Point, StudyError> {
     let mut answer = optimiser.solve(problem, &Seeds::default())?;
     if validate {
-        study::validate_all(&mut [(problem, &mut answer)]);
+        study::judge_all(&mut [(problem, &mut answer)]);
     }
     Ok(answer)
 }

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use crate::model::Variable;
 use crate::problem::limits::{self, MAX_MODES, SettingsError};
 use crate::problem::{Damping, Problem, ProblemError, Range};
-use crate::study::{self, Optimiser, Plan, Point, StudyError, Walk};
+use crate::study::{self, Optimiser, Plan, Point, PointByPoint, StudyError};
 use crate::units::Dimension;
 
 /// What a sweep moves.
@@ -303,7 +303,7 @@ impl Sweep {
                 settings: *s,
                 ends: Box::default(),
             },
-            Optimiser::Simulation(w) => Plan::Walk(Walk {
+            Optimiser::Simulation(w) => Plan::PointByPoint(PointByPoint {
                 settings: *w,
                 given: Vec::new(),
                 hints: Vec::new(),
@@ -344,7 +344,7 @@ impl Sweep {
         if self.validate {
             let mut pairs: Vec<(&Problem, &mut Point)> =
                 problems.iter().zip(answers.iter_mut()).collect();
-            study::validate_all(&mut pairs);
+            study::judge_all(&mut pairs);
         }
         Ok(self
             .values

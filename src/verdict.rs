@@ -115,7 +115,7 @@ impl Validation {
 }
 
 /// Simulates `design` under `settings` and judges it.
-pub fn validate(
+pub fn judge(
     problem: &Problem,
     design: &Design<f64>,
     settings: &SimulationSettings,

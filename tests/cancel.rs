@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 mod common;
 use common::quad;
 use stickslip::cancel::{self, Cancelled};
+use stickslip::direct_search::{self, SearchSettings};
 use stickslip::optimize::{self, OptimizeSettings};
-use stickslip::walk::{self, WalkSettings};
 
 /// A pool whose workers watch `flag`, as an interactive caller builds it.
 fn pool(flag: &cancel::CancelFlag) -> rayon::ThreadPool {
@@ -70,10 +70,10 @@ fn raising_the_flag_mid_run_stops_the_simulation_model_within_a_second() {
     // after the flag: a checkpoint each simulated period, each period well under a second
     let run = catch_unwind(AssertUnwindSafe(|| {
         pool.install(|| {
-            walk::optimize(
+            direct_search::optimize(
                 &problem,
                 &problem.simulation,
-                &WalkSettings::default(),
+                &SearchSettings::default(),
                 &|| {},
             )
         })

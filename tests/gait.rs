@@ -9,12 +9,12 @@ use rayon::prelude::*;
 
 mod common;
 use common::{biped, every_shipped, quad};
+use stickslip::direct_search::objective::Objective;
 use stickslip::model::Design;
 use stickslip::problem::Problem;
 use stickslip::simulate::damping_path::gait_from_rest;
 use stickslip::simulate::gait::GaitError;
 use stickslip::simulate::{Simulator, State, simulate};
-use stickslip::walk::objective::Objective;
 
 /// `problem`'s design with `h_p`, `L`, `b`, `V0` and `f` (SI), the rest at the lower bounds.
 fn design_of(problem: &Problem, [hp, l, b, v, f]: [f64; 5]) -> Design<f64> {

@@ -11,9 +11,9 @@ use nalgebra::DVector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use stickslip::direct_search::SearchSettings;
+use stickslip::direct_search::objective::Objective;
 use stickslip::robust::{Goal, optimize_robust, robustness};
-use stickslip::walk::WalkSettings;
-use stickslip::walk::objective::Objective;
 
 /// Random feasible points: `count` over the box, then `count` within `ln 1.15` of `centre`
 /// in every log variable, each restored onto the feasible set (left out where that fails).
@@ -49,7 +49,7 @@ fn the_p10_optimum_beats_the_nominal_one_and_random_designs() {
     let p = shipped("pzt5a_brass_quad_tolerances");
     let tol = p.tolerances.clone().expect("[tolerances]");
     let s = p.simulation;
-    let w = WalkSettings::default();
+    let w = SearchSettings::default();
     let o = optimize_robust(&p, &s, (&w, &tol, Goal::P10), &|| {}).expect("an optimum");
     let (robust, nominal) = (o.robustness.speed.p10, o.nominal_robustness.speed.p10);
     // measured: 35.26 mm/s against 0 (half the nominal optimum's samples break max_field)

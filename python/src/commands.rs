@@ -1,6 +1,7 @@
 //! Each command's result as the document the command line prints with `--json`: the
 //! crate's own document types (`stickslip::document`), built by the crate's report builders.
 
+use stickslip::direct_search::{self, SearchError, SearchSettings};
 use stickslip::document::{
     CheckDocument, EvaluateDocument, FormulaOptimumDocument, MaterialsDocument, OptimizeDocument,
 };
@@ -12,16 +13,15 @@ use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
 use stickslip::report::front::FrontDocument;
 use stickslip::report::optimum::OptimumDocument;
 use stickslip::report::rank::RankingDocument;
+use stickslip::report::search::{NoDesignDocument, SearchDocument, ValidationDocument};
 use stickslip::report::sweep::SweepDocument;
-use stickslip::report::walk::{NoDesignDocument, ValidationDocument, WalkDocument};
 use stickslip::study::Optimiser;
-use stickslip::walk::{self, WalkError, WalkSettings};
 use stickslip::{check, rank, sweep, verdict};
 
 use crate::failure::Failure;
 
 /// The options of the commands that optimise (the command line's `--starts`, `--seed`,
-/// `--model`, `--no-validate`).
+/// `--model`, `--no-verdict`).
 #[derive(Debug, Clone, Copy)]
 pub struct Run {
     /// Multistart points.
@@ -48,8 +48,8 @@ impl Run {
         }
     }
 
-    fn walk(&self) -> WalkSettings {
-        WalkSettings {
+    fn walk(&self) -> SearchSettings {
+        SearchSettings {
             starts: self.starts,
             seed: self.seed,
             ..Default::default()
@@ -77,7 +77,7 @@ pub fn evaluate(
 ) -> Result<EvaluateDocument, Failure> {
     let mut out = EvaluateDocument::new(problem, &Evaluation::new(problem, design));
     if let Some(s) = settings {
-        let (v, _) = verdict::validate(problem, design, s).map_err(Failure::simulation)?;
+        let (v, _) = verdict::judge(problem, design, s).map_err(Failure::simulation)?;
         out.validation = Some(ValidationDocument::of(&v));
         if let Some(tol) = &problem.tolerances {
             out.robustness = Some(robustness(problem, design, s, tol)?);
@@ -103,8 +103,8 @@ fn robustness(
 fn how_far_it_holds(
     problem: &Problem,
     settings: &SimulationSettings,
-    o: &walk::WalkOptimum,
-    out: &mut WalkDocument,
+    o: &direct_search::SearchOptimum,
+    out: &mut SearchDocument,
 ) -> Result<(), Failure> {
     let design = o.evaluation.design.to_design();
     if let Some(tol) = &problem.tolerances {
@@ -128,15 +128,15 @@ pub fn optimize(
         let out = formula_optimum(problem, settings, run)?;
         return Ok(OptimizeDocument::Formula(Box::new(out)));
     }
-    match walk::optimize(problem, settings, &run.walk(), &|| {}) {
+    match direct_search::optimize(problem, settings, &run.walk(), &|| {}) {
         Ok(o) => {
-            let mut out = WalkDocument::of(&o);
+            let mut out = SearchDocument::of(&o);
             how_far_it_holds(problem, settings, &o, &mut out)?;
             Ok(OptimizeDocument::Simulation(Box::new(out)))
         }
-        Err(WalkError::Problem(e)) => Err(Failure::Problem(e)),
-        Err(WalkError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
-        Err(WalkError::Infeasible(e)) => Ok(OptimizeDocument::NoDesign(NoDesignDocument::of(&e))),
+        Err(SearchError::Problem(e)) => Err(Failure::Problem(e)),
+        Err(SearchError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
+        Err(SearchError::Infeasible(e)) => Ok(OptimizeDocument::NoDesign(NoDesignDocument::of(&e))),
     }
 }
 
@@ -149,7 +149,7 @@ fn formula_optimum(
     let mut out = FormulaOptimumDocument::new(OptimumDocument::of(&o));
     if run.validate && o.status != Status::Infeasible {
         let design = o.evaluation.design.to_design();
-        let (v, _) = verdict::validate(problem, &design, settings).map_err(Failure::simulation)?;
+        let (v, _) = verdict::judge(problem, &design, settings).map_err(Failure::simulation)?;
         out.validation = Some(ValidationDocument::of(&v));
     }
     Ok(out)

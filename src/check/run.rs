@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::{Change, Expected, ExpectedFile, Reading, compare};
+use crate::direct_search::{self, SearchSettings};
 use crate::document::{CheckDocument, CheckRow, VERSION};
 use crate::optimize::{self, OptimizeSettings, Status};
 use crate::problem::{Problem, SpeedModel};
 use crate::report;
 use crate::verdict;
-use crate::walk::{self, WalkSettings};
 
 /// What a check compares, and how.
 #[derive(Debug, Clone)]
@@ -23,7 +23,7 @@ pub struct CheckSettings {
     /// The formula model's multistart.
     pub optimize: OptimizeSettings,
     /// The simulation model's search.
-    pub walk: WalkSettings,
+    pub walk: SearchSettings,
     /// Rewrite the expected files that changed instead of checking them.
     pub bless: bool,
 }
@@ -191,16 +191,17 @@ fn optimum_now(problem: &Problem, settings: &CheckSettings) -> Result<ExpectedFi
                 let verdict = (o.status != Status::Infeasible)
                     .then(|| {
                         let design = o.evaluation.design.to_design();
-                        verdict::validate(problem, &design, &problem.simulation).ok()
+                        verdict::judge(problem, &design, &problem.simulation).ok()
                     })
                     .flatten()
                     .map(|(v, _)| v.verdict);
                 now.formula = Some(Expected::of(&problem.name, &o, verdict));
             }
             SpeedModel::Simulation => {
-                let o = walk::optimize(problem, &problem.simulation, &settings.walk, &|| {})
-                    .map_err(|e| e.to_string())?;
-                now.simulation = Some(Expected::of_walk(&problem.name, &o));
+                let o =
+                    direct_search::optimize(problem, &problem.simulation, &settings.walk, &|| {})
+                        .map_err(|e| e.to_string())?;
+                now.simulation = Some(Expected::of_search(&problem.name, &o));
             }
         }
     }

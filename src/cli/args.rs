@@ -111,9 +111,10 @@ pub struct EvaluateArgs {
     /// Exit 1 when a constraint is violated or the simulation's verdict is not `walks`.
     #[arg(long)]
     pub strict: bool,
-    /// Do not simulate the design for the simulation's verdict.
-    #[arg(long)]
-    pub no_validate: bool,
+    /// Do not simulate the design for the simulation's verdict (`--no-validate`, its old
+    /// name, works for one release).
+    #[arg(long, alias = "no-validate")]
+    pub no_verdict: bool,
     /// Evaluate the design of this JSON (`optimize --json` or `--out x.json`) instead of
     /// the file's [design].
     #[arg(long, value_name = "FILE.json")]
@@ -329,9 +330,10 @@ pub struct ModelArgs {
     /// (default: the file's `[optimize] model`, else simulation; pareto: formula).
     #[arg(long, value_enum, ignore_case = true)]
     pub model: Option<ModelName>,
-    /// Do not simulate formula answers for their verdict (faster).
-    #[arg(long)]
-    pub no_validate: bool,
+    /// Do not simulate formula answers for their verdict (faster; `--no-validate`, its old
+    /// name, works for one release).
+    #[arg(long, alias = "no-validate")]
+    pub no_verdict: bool,
     /// Exit 1 when a formula answer's verdict is not `walks`.
     #[arg(long)]
     pub strict: bool,

@@ -162,8 +162,8 @@ pub fn speed_model(problem: &Problem, args: &ModelArgs, default: SpeedModel) -> 
 }
 
 /// The simulation model's optimiser settings from the run options.
-pub fn walk_settings(run: &RunArgs) -> Result<stickslip::walk::WalkSettings, Failure> {
-    let w = stickslip::walk::WalkSettings {
+pub fn walk_settings(run: &RunArgs) -> Result<stickslip::direct_search::SearchSettings, Failure> {
+    let w = stickslip::direct_search::SearchSettings {
         starts: run.starts as usize,
         seed: run.seed,
         ..Default::default()

@@ -8,7 +8,7 @@ use stickslip::document::EvaluateDocument;
 use stickslip::evaluate::Evaluation;
 use stickslip::paper;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
-use stickslip::report::walk::ValidationDocument;
+use stickslip::report::search::ValidationDocument;
 use stickslip::report::{self, plot};
 
 use super::args::{EvaluateArgs, MaterialsArgs, PaperArgs, PlotFormat};
@@ -46,9 +46,9 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
     }
     let mut walks = true;
     let mut validation = None;
-    if !a.no_validate {
+    if !a.no_verdict {
         let settings = simulation_settings(&problem, &a.sim)?;
-        let v = match stickslip::verdict::validate(&problem, design, &settings) {
+        let v = match stickslip::verdict::judge(&problem, design, &settings) {
             Ok((v, _)) => v,
             Err(error) => {
                 // the formula's figures stand without the simulation: shown, then its error
@@ -63,9 +63,9 @@ pub fn evaluate(a: &EvaluateArgs) -> Result<u8, Failure> {
         json.document.validation = Some(ValidationDocument::of(&v));
         text.push_str(&format!(
             "\n{}\n",
-            report::walk::validation_line(&v, e.performance.speed)
+            report::search::validation_line(&v, e.performance.speed)
         ));
-        if let Some(w) = report::walk::validation_warning(&v, "this design") {
+        if let Some(w) = report::search::validation_warning(&v, "this design") {
             eprintln!("{w}");
             walks = false;
         }

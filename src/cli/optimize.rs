@@ -11,11 +11,11 @@ use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::columns::Column;
 use stickslip::report::evaluation::{Verdicted, verdicted_columns};
 use stickslip::report::optimum::OptimumDocument;
-use stickslip::report::walk::{NoDesignDocument, ValidationDocument, WalkDocument};
+use stickslip::report::search::{NoDesignDocument, SearchDocument, ValidationDocument};
 use stickslip::report::{self};
 use stickslip::robust::Goal;
 use stickslip::verdict::Validation;
-use stickslip::{robust, verdict, walk};
+use stickslip::{direct_search, robust, verdict};
 
 use super::args::OptimizeArgs;
 use super::common::*;
@@ -104,9 +104,9 @@ fn no_tolerances(g: Goal) -> Failure {
 }
 
 /// The progress bar of the simulation model's search: one tick a start screened.
-fn search_bar(w: &walk::WalkSettings, run: &RunArgs) -> indicatif::ProgressBar {
+fn search_bar(w: &direct_search::SearchSettings, run: &RunArgs) -> indicatif::ProgressBar {
     progress_bar(
-        (w.starts + walk::starts::LADDER.len() + 1) as u64,
+        (w.starts + direct_search::starts::LADDER.len() + 1) as u64,
         run.quiet,
         1,
     )
@@ -129,16 +129,17 @@ fn robust_answer(
     bar.finish_and_clear();
     let o = match result {
         Ok(o) => o,
-        Err(robust::RobustOptimizeError::Walk(walk::WalkError::Settings(e))) => {
+        Err(robust::RobustOptimizeError::Search(direct_search::SearchError::Settings(e))) => {
             return Err(flag_error(e));
         }
-        Err(robust::RobustOptimizeError::Walk(e @ walk::WalkError::Infeasible(_))) => {
+        Err(robust::RobustOptimizeError::Search(e @ direct_search::SearchError::Infeasible(_))) => {
             eprintln!("stickslip: {}: {e}", path.display());
             return Ok(infeasible(e.to_string()));
         }
         Err(e) => return Err(in_file(path)(e)),
     };
-    if let Some(w) = report::walk::validation_warning(&o.optimum.validation, "the robust optimum") {
+    if let Some(w) = report::search::validation_warning(&o.optimum.validation, "the robust optimum")
+    {
         eprintln!("{w}");
     }
     Ok(Answered {
@@ -201,7 +202,7 @@ fn hand_off(
         )));
     };
     let simulated = a.validation.as_ref().map_or_else(
-        || "not simulated (--no-validate)".to_string(),
+        || "not simulated (--no-verdict)".to_string(),
         |v| report::si(v.simulated_speed, "m/s"),
     );
     let header = format!(
@@ -232,15 +233,17 @@ fn simulated(
     let w = walk_settings(run)?;
     let bar = search_bar(&w, run);
     let tick = || bar.inc(1);
-    let result = with_threads(run.threads, || walk::optimize(problem, settings, &w, &tick))?;
+    let result = with_threads(run.threads, || {
+        direct_search::optimize(problem, settings, &w, &tick)
+    })?;
     bar.finish_and_clear();
     let o = match result {
         Ok(o) => o,
-        Err(walk::WalkError::Problem(e)) => return Err(in_file(path)(e)),
-        Err(walk::WalkError::Settings(e)) => return Err(flag_error(e)),
-        Err(walk::WalkError::Infeasible(no)) => {
+        Err(direct_search::SearchError::Problem(e)) => return Err(in_file(path)(e)),
+        Err(direct_search::SearchError::Settings(e)) => return Err(flag_error(e)),
+        Err(direct_search::SearchError::Infeasible(no)) => {
             let json = OptimizeDocument::NoDesign(NoDesignDocument::of(&no));
-            let e = walk::WalkError::Infeasible(no);
+            let e = direct_search::SearchError::Infeasible(no);
             eprintln!("stickslip: {}: {e}", path.display());
             return Ok(Answered {
                 text: String::new(),
@@ -252,11 +255,11 @@ fn simulated(
             });
         }
     };
-    if let Some(w) = report::walk::validation_warning(&o.validation, "the simulated optimum") {
+    if let Some(w) = report::search::validation_warning(&o.validation, "the simulated optimum") {
         eprintln!("{w}");
     }
-    let mut text = report::walk::walk_table(&o, title);
-    let mut json = WalkDocument::of(&o);
+    let mut text = report::search::search_table(&o, title);
+    let mut json = SearchDocument::of(&o);
     let block = how_far_it_holds(path, problem, (settings, tol), run, &o, &mut json)?;
     text.push_str(&block);
     Ok(Answered {
@@ -277,8 +280,8 @@ fn how_far_it_holds(
     problem: &Problem,
     (settings, tol): (&SimulationSettings, Option<&Tolerances>),
     run: &RunArgs,
-    o: &walk::WalkOptimum,
-    json: &mut WalkDocument,
+    o: &direct_search::SearchOptimum,
+    json: &mut SearchDocument,
 ) -> Result<String, Failure> {
     let design = o.evaluation.design.to_design();
     if let Some(tol) = tol {
@@ -326,16 +329,16 @@ fn formula(
     );
     let mut code = exit_code(optimum.status);
     let mut validation = None;
-    if !model.no_validate && optimum.status != Status::Infeasible {
+    if !model.no_verdict && optimum.status != Status::Infeasible {
         let design = optimum.evaluation.design.to_design();
-        let (v, _) = verdict::validate(problem, &design, settings)
+        let (v, _) = verdict::judge(problem, &design, settings)
             .map_err(|e| Failure::input(anyhow::anyhow!("simulation of the optimum: {e}")))?;
         json.validation = Some(ValidationDocument::of(&v));
         text.push_str(&format!(
             "\n{}\n",
-            report::walk::validation_line(&v, optimum.evaluation.performance.speed)
+            report::search::validation_line(&v, optimum.evaluation.performance.speed)
         ));
-        if let Some(w) = report::walk::validation_warning(&v, "the formula optimum") {
+        if let Some(w) = report::search::validation_warning(&v, "the formula optimum") {
             eprintln!("{w}");
             if model.strict && code == EXIT_OK {
                 code = EXIT_CHECK_FAILED;

@@ -21,7 +21,7 @@ pub fn pareto(a: &ParetoArgs) -> Result<u8, Failure> {
     settings.validate().map_err(flag_error)?;
     let walk = walk_settings(&a.run)?;
     let model = speed_model(&problem, &a.model, SpeedModel::Formula);
-    let validate = !a.model.no_validate;
+    let validate = !a.model.no_verdict;
     let computed = with_threads(a.run.threads, || {
         let (bar, spin) = match model {
             SpeedModel::Simulation => (progress_bar(a.points, a.run.quiet, 1), None),

@@ -19,7 +19,7 @@ pub fn rank(a: &RankArgs) -> Result<u8, Failure> {
         piezos: &a.piezo,
         metals: &a.metal,
         optimiser: &optimiser,
-        validate: !a.model.no_validate,
+        validate: !a.model.no_verdict,
     };
     let ranking = rank::Ranking::new(&request).map_err(in_file(path))?;
     let bar = progress_bar(ranking.steps() as u64, a.run.quiet, 1);

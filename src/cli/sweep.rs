@@ -26,7 +26,7 @@ pub fn sweep(a: &SweepArgs) -> Result<u8, Failure> {
     }
     let optimiser = optimiser(&problem, &a.model, SpeedModel::Simulation, &a.run)?;
     let optimising = a.optimize.then_some(&optimiser);
-    let validate = !a.model.no_validate;
+    let validate = !a.model.no_verdict;
     let study = sweep::Sweep::new(&problem, param, &values, optimising, validate)
         .map_err(|e| sweep_error(a, (from, to), e))?;
     let bar = progress_bar(study.steps() as u64, a.run.quiet, 1);

@@ -14,7 +14,7 @@ use crate::problem::Problem;
 use crate::report::EvaluationDocument;
 use crate::report::bounds::{BoundRow, bound_rows};
 use crate::report::optimum::OptimumDocument;
-use crate::report::walk::{NoDesignDocument, ValidationDocument, WalkDocument};
+use crate::report::search::{NoDesignDocument, SearchDocument, ValidationDocument};
 use crate::robust::Robustness;
 
 /// The tool's version, as every document that names it gives it.
@@ -165,7 +165,7 @@ pub enum OptimizeDocument {
     /// The formula model's optimum.
     Formula(Box<FormulaOptimumDocument>),
     /// The simulation model's optimum.
-    Simulation(Box<WalkDocument>),
+    Simulation(Box<SearchDocument>),
     /// No design meets the constraints.
     NoDesign(NoDesignDocument),
 }

@@ -4,7 +4,7 @@
 
 mod simulated;
 
-pub use simulated::{StudiedFront, studied_front, validate};
+pub use simulated::{StudiedFront, judge_front, studied_front};
 
 use crate::optimize::nlp::{Nlp, Objective};
 use crate::optimize::{self, OptimizeSettings, Optimum, Status, multistart};

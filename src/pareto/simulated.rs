@@ -5,14 +5,14 @@
 use rayon::prelude::*;
 
 use super::{Front, ParetoError, ParetoSettings, non_dominated, pareto, with_tolerance};
+use crate::direct_search::SearchSettings;
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::simulate;
-use crate::study::{self, Plan, Point, StudyError, Walk};
-use crate::walk::WalkSettings;
+use crate::study::{self, Plan, Point, PointByPoint, StudyError};
 
 /// Simulates every point and both anchors of a front (in parallel) for the simulation's
 /// verdict on each.
-pub fn validate(problem: &Problem, front: &mut Front) {
+pub fn judge_front(problem: &Problem, front: &mut Front) {
     let mut all: Vec<&mut Point<f64>> = front.points.iter_mut().collect();
     all.push(&mut front.fastest);
     all.push(&mut front.most_tolerant);
@@ -25,19 +25,19 @@ pub fn validate(problem: &Problem, front: &mut Front) {
 /// The front of the simulated speed against `mu_max` (the formula's roughness criterion),
 /// by the same epsilon-constraint targets as the formula's `front`: each point in order of
 /// `tau`, started from the formula's point there, from its neighbour's refined design and
-/// from the secant prediction of the last two ([`Walk`]'s plan), with the ladder and `w`'s
+/// from the secant prediction of the last two ([`PointByPoint`]'s plan), with the ladder and `w`'s
 /// spread starts besides; the targets differ only in a constraint, so every point's
 /// objectives share their runs from rest, and each point's certificate runs beside the next
 /// point's search. Returns the non-dominated points that go forward and the number dropped.
 fn simulated_rows(
     problem: &Problem,
     front: &Front,
-    w: &WalkSettings,
+    w: &SearchSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Result<(Vec<Point<f64>>, usize), ParetoError> {
     let taus: Vec<f64> = front.points.iter().map(|p| p.at).collect();
     let problems: Vec<Problem> = taus.iter().map(|&t| with_tolerance(problem, t)).collect();
-    let plan = Plan::Walk(Walk {
+    let plan = Plan::PointByPoint(PointByPoint {
         settings: *w,
         given: Vec::new(),
         hints: front
@@ -89,7 +89,7 @@ pub struct StudiedFront {
 pub fn studied_front(
     problem: &Problem,
     settings: &ParetoSettings,
-    (model, walk, validate): (SpeedModel, &WalkSettings, bool),
+    (model, walk, validate): (SpeedModel, &SearchSettings, bool),
     progress: &(dyn Fn() + Sync),
 ) -> Result<StudiedFront, ParetoError> {
     let mut formula = pareto(problem, settings)?;
@@ -97,7 +97,7 @@ pub fn studied_front(
         SpeedModel::Simulation => simulated_rows(problem, &formula, walk, progress)?,
         SpeedModel::Formula => {
             if validate {
-                self::validate(problem, &mut formula);
+                judge_front(problem, &mut formula);
             }
             (formula.points.clone(), formula.dropped)
         }

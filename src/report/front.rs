@@ -234,8 +234,8 @@ fn floor_line(problem: &Problem, f: &StudiedFront) -> plot::Series {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::direct_search::SearchSettings;
     use crate::pareto::{ParetoSettings, studied_front};
-    use crate::walk::WalkSettings;
 
     /// The floor's line has the floor's colour in either model's front, wherever it comes in
     /// the series (after the rings of the formula's front, second in the simulation's).
@@ -251,7 +251,7 @@ mod tests {
         let mut f = studied_front(
             &p,
             &settings,
-            (SpeedModel::Formula, &WalkSettings::default(), true),
+            (SpeedModel::Formula, &SearchSettings::default(), true),
             &|| {},
         )
         .expect("a front");

@@ -12,12 +12,12 @@ pub mod plot;
 pub mod rank;
 pub mod robust_optimum;
 pub mod robustness;
+pub mod search;
 pub mod sensitivity;
 pub mod simulation;
 pub mod simulation_plot;
 pub mod study;
 pub mod sweep;
-pub mod walk;
 
 pub use crate::numbers::{si, si_digits};
 pub(crate) use atomic::Staged;

@@ -5,8 +5,8 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::robustness::robustness_table;
+use super::search::{SearchDocument, search_table};
 use super::si;
-use super::walk::{WalkDocument, walk_table};
 use crate::evaluate::DesignReport;
 use crate::robust::{Quantiles, RobustOptimum, Robustness};
 
@@ -88,9 +88,9 @@ pub struct ObjectiveDocument {
 
 /// `optimize --objective p10|yield --json`: the answer as the simulation model reports
 /// one, its `robustness`, and its `objective`.
-pub fn robust_document(o: &RobustOptimum) -> WalkDocument {
+pub fn robust_document(o: &RobustOptimum) -> SearchDocument {
     let n = &o.nominal;
-    WalkDocument {
+    SearchDocument {
         robustness: Some(o.robustness.clone()),
         objective: Some(ObjectiveDocument {
             goal: o.goal.name(),
@@ -106,7 +106,7 @@ pub fn robust_document(o: &RobustOptimum) -> WalkDocument {
                 robustness: RobustnessFigures::of(&o.nominal_robustness),
             },
         }),
-        ..WalkDocument::of(&o.optimum)
+        ..SearchDocument::of(&o.optimum)
     }
 }
 
@@ -116,7 +116,7 @@ pub fn robust_table(o: &RobustOptimum, title: &str) -> String {
         "objective: {} over [tolerances], from the nominal optimum (figures: runs from rest)\n",
         o.goal.name()
     );
-    s.push_str(&walk_table(&o.optimum, title));
+    s.push_str(&search_table(&o.optimum, title));
     s.push_str(&robustness_table(&o.robustness));
     let (a, b) = (&o.robustness, &o.nominal_robustness);
     let row = |name: &str, x: String, y: String| format!("  {name:<24} {x:>14} {y:>14}\n");
@@ -125,7 +125,7 @@ pub fn robust_table(o: &RobustOptimum, title: &str) -> String {
         "\nbeside the nominal optimum, on the same samples\n  {:<24} {:>14} {:>14}\n",
         "", "this design", "nominal"
     ));
-    let speed = |w: &crate::walk::WalkOptimum| si(w.simulation.simulated.speed, "m/s");
+    let speed = |w: &crate::direct_search::SearchOptimum| si(w.simulation.simulated.speed, "m/s");
     s.push_str(&row(
         "speed at the design",
         speed(&o.optimum),

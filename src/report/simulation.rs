@@ -71,7 +71,7 @@ pub fn simulation_table(r: &SimulationReport) -> String {
         ),
         ("peak friction", si(s.peak_friction, "N"), String::new()),
     ];
-    let vertical = super::walk::vertical_line(&s.vertical);
+    let vertical = super::search::vertical_line(&s.vertical);
     for (name, simulated, formula) in rows {
         let line = format!("  {name:<26} {simulated:>14} {formula:>14}");
         t.push_str(line.trim_end());

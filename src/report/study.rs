@@ -5,7 +5,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use super::columns::Column;
-use super::walk::{SimulatedDocument, ValidationDocument};
+use super::search::{SimulatedDocument, ValidationDocument};
 use crate::evaluate::{DesignReport, PerformanceReport};
 use crate::model::Variable;
 use crate::optimize::Status;

@@ -1,5 +1,5 @@
 //! The simulation model's optimum of a robust goal: the nominal optimum
-//! ([`crate::walk::optimize`]), a compass search from it on the goal over the common samples
+//! ([`crate::direct_search::optimize`]), a compass search from it on the goal over the common samples
 //! ([`super::search`]), and both designs' figures from rest on the same samples. The answer
 //! is the searched design unless its goal from rest falls below the nominal optimum's, which
 //! is then the answer.
@@ -10,12 +10,12 @@ use super::goal::Goal;
 use super::robustness::{RobustError, Robustness, robustness};
 use super::search::{Compass, RobustObjective, compass};
 use super::tolerances::Tolerances;
+use crate::direct_search::objective::Objective;
+use crate::direct_search::{self, SearchError, SearchOptimum, SearchSettings, search_settings};
 use crate::evaluate::Evaluation;
 use crate::optimize::Status;
 use crate::problem::{Problem, SimulationSettings};
 use crate::simulate::SimulationError;
-use crate::walk::objective::Objective;
-use crate::walk::{self, WalkError, WalkOptimum, WalkSettings, search_settings};
 
 /// The compass search's first and last steps in the log variables, and its most polls.
 pub const STEPS: (f64, f64, usize) = (0.08, 0.01, 24);
@@ -27,11 +27,11 @@ pub struct RobustOptimum {
     pub goal: Goal,
     /// The answer, its figures runs from rest; `not_converged` where the search ran out of
     /// polls.
-    pub optimum: WalkOptimum,
+    pub optimum: SearchOptimum,
     /// The answer's robustness, from rest.
     pub robustness: Robustness,
     /// The nominal optimum.
-    pub nominal: WalkOptimum,
+    pub nominal: SearchOptimum,
     /// The nominal optimum's robustness on the same samples, from rest.
     pub nominal_robustness: Robustness,
     /// What the compass search did.
@@ -45,7 +45,7 @@ pub struct RobustOptimum {
 pub enum RobustOptimizeError {
     /// The nominal search found none.
     #[error(transparent)]
-    Walk(#[from] WalkError),
+    Search(#[from] SearchError),
     /// A sample is not a leg.
     #[error(transparent)]
     Robust(#[from] RobustError),
@@ -65,13 +65,13 @@ fn value_of(goal: Goal, r: &Robustness) -> f64 {
 pub fn optimize_robust(
     problem: &Problem,
     settings: &SimulationSettings,
-    (w, tol, goal): (&WalkSettings, &Tolerances, Goal),
+    (w, tol, goal): (&SearchSettings, &Tolerances, Goal),
     progress: &(dyn Fn() + Sync),
 ) -> Result<RobustOptimum, RobustOptimizeError> {
     let clock = Instant::now();
-    let nominal = walk::optimize(problem, settings, w, progress)?;
+    let nominal = direct_search::optimize(problem, settings, w, progress)?;
     let start = nominal.evaluation.design.to_design();
-    let bounds = problem.require_bounds().map_err(WalkError::from)?;
+    let bounds = problem.require_bounds().map_err(SearchError::from)?;
     let search = search_settings(settings);
     let objective = Objective::new(problem, bounds, search);
     let r = RobustObjective::new(&objective, search, tol, goal);
@@ -86,7 +86,7 @@ pub fn optimize_robust(
     } else {
         (start, nominal_robustness.clone())
     };
-    let (validation, simulation) = crate::verdict::validate(problem, &design, settings)?;
+    let (validation, simulation) = crate::verdict::judge(problem, &design, settings)?;
     let mut optimum = nominal.clone();
     optimum.evaluation = Evaluation::new(problem, &design);
     optimum.validation = validation;

@@ -13,11 +13,11 @@ use super::goal::Goal;
 use super::robustness::{broken, percentile};
 use super::sample::{draw, latin_hypercube};
 use super::tolerances::Tolerances;
+use crate::direct_search::objective::Objective;
 use crate::problem::{Problem, SimulationSettings};
 use crate::simulate::State;
 use crate::simulate::{Warmup, simulate_from};
 use crate::verdict::SLIP_LIMIT;
-use crate::walk::objective::Objective;
 
 /// The robust goal of a problem over its tolerance box.
 pub struct RobustObjective<'a> {

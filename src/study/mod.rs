@@ -9,7 +9,7 @@ pub mod sequence;
 
 pub use optimiser::{Optimise, Optimiser, Seeds};
 pub use point::{Pair, Point};
-pub use sequence::{Plan, Walk, continue_along};
+pub use sequence::{Plan, PointByPoint, continue_along};
 
 use rayon::prelude::*;
 
@@ -52,7 +52,7 @@ impl StudyError {
 
 /// Simulates, in parallel, each solved point that has no run yet, under its own problem's
 /// `[simulation]` (a design that cannot be simulated keeps none).
-pub fn validate_all<K: Send>(points: &mut [(&Problem, &mut Point<K>)]) {
+pub fn judge_all<K: Send>(points: &mut [(&Problem, &mut Point<K>)]) {
     points.par_iter_mut().for_each(|(problem, a)| {
         if a.simulation.is_none() && a.solved() {
             let d = a.evaluation.design.to_design();

@@ -1,10 +1,10 @@
 //! The optimiser of one problem of a study, in either model, and what a study offers it.
 
 use super::{Point, StudyError};
+use crate::direct_search::{self, Neighbourhood, SearchError, SearchSettings};
 use crate::model::Design;
 use crate::optimize::{self, OptimizeSettings, Optimum, Status, multistart};
 use crate::problem::{Problem, ProblemError, SpeedModel};
-use crate::walk::{self, Neighbourhood, WalkError, WalkSettings};
 
 /// What a study offers the optimiser of one of its points: designs near and the runs its
 /// problems share (the simulation model's [`Neighbourhood`], whose designs near the formula
@@ -102,20 +102,20 @@ impl Optimise for OptimizeSettings {
     }
 }
 
-/// The simulated speed, by [`walk::search_near`] and [`walk::Searched::certify`].
-impl Optimise for WalkSettings {
-    type Searched<'p> = Result<walk::Searched<'p>, WalkError>;
+/// The simulated speed, by [`direct_search::search_near`] and [`direct_search::Searched::certify`].
+impl Optimise for SearchSettings {
+    type Searched<'p> = Result<direct_search::Searched<'p>, SearchError>;
 
     fn model(&self) -> SpeedModel {
         SpeedModel::Simulation
     }
 
     fn search<'p>(&self, problem: &'p Problem, seeds: &Seeds) -> Self::Searched<'p> {
-        walk::search_near(problem, &problem.simulation, self, seeds.hood, &|| {})
+        direct_search::search_near(problem, &problem.simulation, self, seeds.hood, &|| {})
     }
 
     fn found(&self, searched: &Self::Searched<'_>) -> Option<Design<f64>> {
-        searched.as_ref().ok().map(walk::Searched::design)
+        searched.as_ref().ok().map(direct_search::Searched::design)
     }
 
     fn certify(
@@ -123,8 +123,8 @@ impl Optimise for WalkSettings {
         problem: &Problem,
         searched: Self::Searched<'_>,
     ) -> Result<Point, StudyError> {
-        let found = searched.and_then(walk::Searched::certify);
-        answer_of(problem, self, found.map(Point::of_walk))
+        let found = searched.and_then(direct_search::Searched::certify);
+        answer_of(problem, self, found.map(Point::of_search))
     }
 }
 
@@ -132,14 +132,14 @@ impl Optimise for WalkSettings {
 /// status `infeasible`, where no design walks.
 pub(super) fn answer_of(
     problem: &Problem,
-    w: &WalkSettings,
-    found: Result<Point, WalkError>,
+    w: &SearchSettings,
+    found: Result<Point, SearchError>,
 ) -> Result<Point, StudyError> {
     match found {
         Ok(a) => Ok(a),
-        Err(WalkError::Problem(e)) => Err(e.into()),
-        Err(WalkError::Settings(e)) => Err(e.into()),
-        Err(WalkError::Infeasible(_)) => {
+        Err(SearchError::Problem(e)) => Err(e.into()),
+        Err(SearchError::Settings(e)) => Err(e.into()),
+        Err(SearchError::Infeasible(_)) => {
             let o = optimize::optimize(problem, &w.formula, &|| {})?;
             let mut a = Point::of_optimum(o);
             a.model = SpeedModel::Simulation;
@@ -154,8 +154,8 @@ pub(super) fn answer_of(
 pub enum Optimiser {
     /// The formula's speed, by the certified SQP multistart.
     Formula(OptimizeSettings),
-    /// The simulated speed, by [`walk::optimize`].
-    Simulation(WalkSettings),
+    /// The simulated speed, by [`direct_search::optimize`].
+    Simulation(SearchSettings),
 }
 
 impl Optimiser {

@@ -2,6 +2,7 @@
 //! or a parameter's value (`Point<f64>`), a material pair (`Point<Pair>`), or nothing (a lone
 //! problem's, `Point`).
 
+use crate::direct_search::SearchOptimum;
 use crate::evaluate::Evaluation;
 use crate::materials::{Metal, Piezo};
 use crate::model::Design;
@@ -9,7 +10,6 @@ use crate::optimize::{Optimum, Status};
 use crate::problem::{Problem, SpeedModel};
 use crate::simulate::report::SimulationReport;
 use crate::verdict::Validation;
-use crate::walk::WalkOptimum;
 
 /// One point of a study: where it lies (`at`), and its answer there.
 #[derive(Debug, Clone)]
@@ -58,7 +58,7 @@ impl Point {
     }
 
     /// The simulation model's optimum.
-    pub fn of_walk(o: WalkOptimum) -> Self {
+    pub fn of_search(o: SearchOptimum) -> Self {
         Point {
             at: (),
             model: SpeedModel::Simulation,

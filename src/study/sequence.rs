@@ -10,7 +10,7 @@
 //!   Each point keeps the better of its forward and backward answers. Every answer is a
 //!   certified optimum of its own problem, started from points that depend on nothing but
 //!   the sequence, so the result is the same for any thread count.
-//! - **Walk** (the simulation model): each point searched in order with the full search of
+//! - **PointByPoint** (the simulation model): each point searched in order with the full search of
 //!   `optimize` (every start, every local search, the basin hopping), with the designs the
 //!   study offers as further candidates: the point's own hint, its neighbour's optimum and,
 //!   where the study has a parameter, the [`secant`] prediction from the last two points. Its
@@ -23,11 +23,11 @@
 //! Both plans reach the optimiser of a point only through [`Optimise`]: its search, the
 //! design and local optima that search found, and its certificate.
 
+use crate::direct_search::objective::{Objective, SharedRuns};
+use crate::direct_search::{Neighbourhood, SearchSettings, starts};
 use crate::model::Design;
 use crate::optimize::{OptimizeSettings, Optimum, Status};
 use crate::problem::Problem;
-use crate::walk::objective::{Objective, SharedRuns};
-use crate::walk::{Neighbourhood, WalkSettings, starts};
 
 use super::{Optimise, Point, Seeds, StudyError, secant};
 
@@ -47,15 +47,15 @@ pub enum Plan {
         ends: Box<(Option<Optimum>, Option<Optimum>)>,
     },
     /// The simulation model's search point after point.
-    Walk(Walk),
+    PointByPoint(PointByPoint),
 }
 
 /// The simulation model's plan: what each point's search is offered, and what runs beside
 /// it or after it.
 #[derive(Debug, Clone)]
-pub struct Walk {
+pub struct PointByPoint {
     /// The search of every point.
-    pub settings: WalkSettings,
+    pub settings: SearchSettings,
     /// Answers that stand, one entry a problem (empty: none do); such a point is not
     /// searched, in either pass.
     pub given: Vec<Option<Point>>,
@@ -86,7 +86,7 @@ impl Plan {
     pub fn steps(&self, points: usize) -> usize {
         match self {
             Plan::Branches { .. } => points.max(1),
-            Plan::Walk(w) => {
+            Plan::PointByPoint(w) => {
                 points
                     + if w.backward {
                         points.saturating_sub(1)
@@ -111,7 +111,7 @@ pub fn continue_along(
             let (first, last) = *ends;
             branches(problems, &settings, (first.map(Ok), last.map(Ok)), progress)
         }
-        Plan::Walk(walk) => {
+        Plan::PointByPoint(walk) => {
             let mut out = forward(problems, &walk.settings, &walk, progress)?;
             if walk.backward {
                 let kept: Vec<bool> = (0..problems.len())
@@ -246,7 +246,7 @@ fn better(a: &Point, b: &Point) -> bool {
 fn forward<O: Optimise>(
     problems: &[Problem],
     optimiser: &O,
-    walk: &Walk,
+    walk: &PointByPoint,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<Point>, StudyError> {
     let n = problems.len();
@@ -309,7 +309,7 @@ impl Done<'_> {
     }
 }
 
-impl Walk {
+impl PointByPoint {
     /// The study's answer at the `k`th point, where it has one.
     fn given(&self, k: usize) -> Option<&Point> {
         self.given.get(k).and_then(Option::as_ref)
@@ -373,10 +373,10 @@ fn backward_pass(
     problems: &[Problem],
     answers: &mut [Point],
     kept: &[bool],
-    w: &WalkSettings,
+    w: &SearchSettings,
     progress: &(dyn Fn() + Sync),
 ) {
-    let again = WalkSettings { starts: 0, ..*w };
+    let again = SearchSettings { starts: 0, ..*w };
     for i in (0..answers.len().saturating_sub(1)).rev() {
         if !kept[i]
             && let Some(a) = carried_back(&problems[i], &answers[i], &answers[i + 1], &again)
@@ -395,7 +395,7 @@ fn carried_back(
     problem: &Problem,
     here: &Point,
     next: &Point,
-    again: &WalkSettings,
+    again: &SearchSettings,
 ) -> Option<Point> {
     if !next.solved() || (here.solved() && here.speed() >= next.speed()) {
         return None;

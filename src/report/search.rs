@@ -7,11 +7,11 @@ use serde::Serialize;
 use super::optimum::InfeasibilityDocument;
 use super::robust_optimum::ObjectiveDocument;
 use super::{ConstraintRow, si, simulated_evaluation_table};
+use crate::direct_search::{NoDesign, SearchError, SearchOptimum, SearchReport, end_name};
 use crate::evaluate::{DesignReport, PerformanceReport};
 use crate::robust::{Robustness, Sensitivity};
 use crate::simulate::report::{Case, GaitFigures, SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
-use crate::walk::{NoDesign, WalkError, WalkOptimum, WalkReport, end_name};
 
 /// The vertical figures: `lambda`, whether the vertical motion was simulated, and (`null`
 /// without the vertical model) the least normal force, the lift-offs and the flight.
@@ -215,7 +215,7 @@ impl NoDesignDocument {
     pub fn of(e: &NoDesign) -> Self {
         Self {
             infeasibility: e.infeasibility.as_ref().map(InfeasibilityDocument::of),
-            ..Self::new(WalkError::Infeasible(e.clone()).to_string())
+            ..Self::new(SearchError::Infeasible(e.clone()).to_string())
         }
     }
 }
@@ -253,7 +253,7 @@ pub struct SearchedBound {
 /// `robustness` over `[tolerances]`, else its fragility, `sensitivity`) and, for a robust
 /// goal, the `objective`.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
-pub struct WalkDocument {
+pub struct SearchDocument {
     /// `simulation`.
     pub model: &'static str,
     /// `optimal` or `not_converged`.
@@ -271,7 +271,7 @@ pub struct WalkDocument {
     /// Every free variable's range.
     pub bounds: Vec<SearchedBound>,
     /// The search's evidence.
-    pub solver: WalkReport,
+    pub solver: SearchReport,
     /// The spread of the speed over `[tolerances]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robustness: Option<Robustness>,
@@ -283,9 +283,9 @@ pub struct WalkDocument {
     pub objective: Option<ObjectiveDocument>,
 }
 
-impl WalkDocument {
+impl SearchDocument {
     /// The document of `o`, without the figures of how far it holds.
-    pub fn of(o: &WalkOptimum) -> Self {
+    pub fn of(o: &SearchOptimum) -> Self {
         let constraints = o
             .constraints()
             .into_iter()
@@ -325,7 +325,7 @@ impl WalkDocument {
 
 /// The simulation model's performance: the simulated speed, the verdict against the
 /// formula, the simulated step and slip fraction.
-fn simulated_rows(o: &WalkOptimum) -> Vec<(&'static str, String)> {
+fn simulated_rows(o: &SearchOptimum) -> Vec<(&'static str, String)> {
     let (s, v) = (&o.simulation.simulated, &o.validation);
     let verdict = match v.ratio {
         Some(r) => format!("{} ({r:.3} of the formula)", v.verdict.name()),
@@ -340,7 +340,7 @@ fn simulated_rows(o: &WalkOptimum) -> Vec<(&'static str, String)> {
 }
 
 /// The text report of `optimize --model simulation`.
-pub fn walk_table(o: &WalkOptimum, title: &str) -> String {
+pub fn search_table(o: &SearchOptimum, title: &str) -> String {
     let mut s = format!(
         "model: simulation (the time-domain simulation's average speed)\nstatus: {}\n\n",
         o.status.name()

@@ -1,5 +1,5 @@
 //! The simulation model's optimiser settings, each limit checked once by
-//! [`WalkSettings::validate`], and the looser simulation settings its search screens with.
+//! [`SearchSettings::validate`], and the looser simulation settings its search screens with.
 
 use crate::optimize::OptimizeSettings;
 use crate::problem::limits::{self, MAX_STARTS, SettingsError};
@@ -7,7 +7,7 @@ use crate::simulate::SimulationSettings;
 
 /// Settings of the simulation model's optimiser.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WalkSettings {
+pub struct SearchSettings {
     /// Designs spread over the feasible set, besides the ladder.
     pub starts: usize,
     /// Seed of the spread starts.
@@ -31,9 +31,9 @@ pub struct WalkSettings {
     pub formula: OptimizeSettings,
 }
 
-impl Default for WalkSettings {
+impl Default for SearchSettings {
     fn default() -> Self {
-        WalkSettings {
+        SearchSettings {
             starts: 32,
             seed: 0,
             local_searches: 4,
@@ -56,7 +56,7 @@ impl Default for WalkSettings {
 /// vibration make neighbouring basins that a compass search from one side does not cross.
 pub const HOP_RADIUS: f64 = 0.15;
 
-impl WalkSettings {
+impl SearchSettings {
     /// Checks every setting against its range (no spread starts is allowed: the ladder, where
     /// a study searches it, and the designs near are then the only starts), and the ladder's
     /// formula settings.

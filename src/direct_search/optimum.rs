@@ -17,7 +17,7 @@ use super::infeasible::NoDesign;
 
 /// What the optimiser did.
 #[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
-pub struct WalkReport {
+pub struct SearchReport {
     /// Starting points screened (ladder, designs near and spread).
     pub starts: usize,
     /// Of which formula optima of the ladder.
@@ -44,7 +44,7 @@ pub struct WalkReport {
 
 /// The optimum of the simulated speed.
 #[derive(Debug, Clone)]
-pub struct WalkOptimum {
+pub struct SearchOptimum {
     /// `optimal` when the final poll found no gain above tolerance.
     pub status: Status,
     /// The formula's figures and the constraints at the design.
@@ -54,14 +54,14 @@ pub struct WalkOptimum {
     /// The verdict on the formula's speed of the same design.
     pub validation: Validation,
     /// The solver's evidence.
-    pub solver: WalkReport,
+    pub solver: SearchReport,
     /// The free variables with their bounds.
     pub bounds: Vec<(Variable, f64, f64)>,
     /// The constraints this model applies ([`super::objective::program`]).
     pub kinds: Vec<ConstraintKind>,
 }
 
-impl WalkOptimum {
+impl SearchOptimum {
     /// The constraints the model applies, each with whether it is active: within one poll
     /// step of its limit (the poll cannot resolve it more finely).
     pub fn constraints(&self) -> Vec<(&ConstraintValue, bool)> {
@@ -117,7 +117,7 @@ pub fn end_name(e: End) -> &'static str {
 
 /// Why the simulation model has no answer.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum WalkError {
+pub enum SearchError {
     /// The problem file lacks what optimising needs.
     #[error(transparent)]
     Problem(#[from] ProblemError),

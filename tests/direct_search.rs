@@ -8,11 +8,11 @@ use rayon::prelude::*;
 
 mod common;
 use common::{hexapod, quad};
+use stickslip::direct_search::objective::Objective;
+use stickslip::direct_search::{self, SearchSettings, starts};
 use stickslip::optimize::Status;
 use stickslip::problem::{Damping, Problem};
 use stickslip::verdict::Verdict;
-use stickslip::walk::objective::Objective;
-use stickslip::walk::{self, WalkSettings, starts};
 
 /// The best simulated speed of `count` seeded random feasible designs: half spread over the
 /// box, half within 15% (in each variable) of `centre`.
@@ -57,7 +57,8 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
         Err(_) => hexapod(),
     };
     let settings = p.simulation;
-    let o = walk::optimize(&p, &settings, &WalkSettings::default(), &|| {}).expect("feasible");
+    let o = direct_search::optimize(&p, &settings, &SearchSettings::default(), &|| {})
+        .expect("feasible");
     assert_eq!(o.status, Status::Optimal);
     assert!(o.simulation.settled && o.simulation.simulated.speed > 0.0);
     // it walks by stick-slip: the tip sticks for part of each period
@@ -74,7 +75,7 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
     assert_eq!(direct.simulated.speed, best);
     // at least as fast as every formula optimum of the ladder, in simulation
     let exact = Objective::new(&p, p.bounds.as_ref().expect("bounds"), settings);
-    let ladder = starts::ladder(&exact, &WalkSettings::default().formula);
+    let ladder = starts::ladder(&exact, &SearchSettings::default().formula);
     assert!(!ladder.is_empty());
     for s in &ladder {
         let v = exact.value(&s.point);
@@ -82,7 +83,7 @@ fn the_simulated_optimum_walks_and_is_not_beaten() {
     }
     // the formula's own optimum does not walk here (the reason this problem ships)
     let f = stickslip::optimize::optimize(&p, &Default::default(), &|| {}).expect("bounds");
-    let (v, _) = stickslip::verdict::validate(&p, &f.evaluation.design.to_design(), &settings)
+    let (v, _) = stickslip::verdict::judge(&p, &f.evaluation.design.to_design(), &settings)
         .expect("simulates");
     assert!(v.verdict < Verdict::Unsettled, "{v:?}");
     // a seeded random search (500 designs when STICKSLIP_RANDOM_SEARCH=500) finds nothing
@@ -134,10 +135,10 @@ fn simulated_verdicts_of_real_designs() {
     let d = f.evaluation.design.to_design();
     let mut s = p.simulation;
     s.modes = 1;
-    let (light, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
+    let (light, _) = stickslip::verdict::judge(&p, &d, &s).expect("simulates");
     assert_eq!(light.verdict, Verdict::Backwards, "{light:?}");
     s.damping_ratio = Damping::Ratio(0.3);
-    let (heavy, _) = stickslip::verdict::validate(&p, &d, &s).expect("simulates");
+    let (heavy, _) = stickslip::verdict::judge(&p, &d, &s).expect("simulates");
     assert_eq!(heavy.verdict, Verdict::Slips, "{heavy:?}");
     // a design that slips does not count as walking for the simulation model's optimiser,
     // however fast it moves
@@ -146,7 +147,7 @@ fn simulated_verdicts_of_real_designs() {
     assert!(objective.feasible(&x));
     assert_eq!(objective.value(&x), f64::NEG_INFINITY);
     let own = p.design.expect("a [design]");
-    let (walks, _) = stickslip::verdict::validate(&p, &own, &p.simulation).expect("simulates");
+    let (walks, _) = stickslip::verdict::judge(&p, &own, &p.simulation).expect("simulates");
     assert_eq!(walks.verdict, Verdict::Walks, "{walks:?}");
 }
 
@@ -190,7 +191,7 @@ fn quad_one_mode() -> Problem {
 
 /// A simulated ranking of two metals under one piezo: the second pair is screened from the
 /// first's optimum, and the leader is searched again in full, the faster answer kept, so its
-/// row is at least what `walk::optimize` gives for its pair (the same search on the same
+/// row is at least what `direct_search::optimize` gives for its pair (the same search on the same
 /// problem: no tolerance); the other row is a polled optimum of its own (`optimal`). The
 /// leader's screening alone is below its `optimize` here (57.04 against 57.11 mm/s).
 /// `progress` is called as often as the ranking says it will be, less the own pair's step.
@@ -199,7 +200,7 @@ fn quad_one_mode() -> Problem {
 fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     use stickslip::study::Optimiser;
     let p = quad_one_mode();
-    let w = WalkSettings::default();
+    let w = SearchSettings::default();
     // the file sets max_field, so every pair is held to it: the leader's problem is the file's
     // with the leader's metal
     let optimiser = Optimiser::Simulation(w);
@@ -222,7 +223,8 @@ fn a_simulation_model_rankings_leader_is_at_least_its_direct_optimum() {
     assert_eq!(calls.into_inner() + 1, steps);
     let mut leader = p.clone();
     leader.model.metal = ranked[0].at.metal.clone();
-    let direct = walk::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
+    let direct =
+        direct_search::optimize(&leader, &leader.simulation, &w, &|| {}).expect("feasible");
     let r = &ranked[0];
     assert!(r.speed() >= direct.simulation.simulated.speed);
     assert_eq!(r.status, Some(Status::Optimal));
@@ -243,7 +245,7 @@ fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
     for s in &pts {
         let mut settings = p.simulation;
         settings.modes = s.at as usize;
-        let (direct, _) = stickslip::verdict::validate(&p, &design, &settings).expect("simulates");
+        let (direct, _) = stickslip::verdict::judge(&p, &design, &settings).expect("simulates");
         assert_eq!(s.validation(), Some(direct), "modes {}", s.at);
     }
     // the formula does not see the modes: every step's formula speed is the same
@@ -253,7 +255,7 @@ fn sweep_steps_carry_the_verdict_of_their_own_simulation() {
 
 #[test]
 fn shared_runs_change_no_value_and_run_each_design_once() {
-    use stickslip::walk::objective::SharedRuns;
+    use stickslip::direct_search::objective::SharedRuns;
     let p = common::biped();
     let bounds = p.bounds.as_ref().expect("bounds");
     let alone = Objective::new(&p, bounds, p.simulation);
@@ -314,7 +316,7 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;
     let p = common::biped();
-    let w = WalkSettings::default();
+    let w = SearchSettings::default();
     let settings = ParetoSettings {
         points: 3,
         tolerance_range: None,
@@ -344,7 +346,7 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
     };
     assert_eq!(bits(&front), bits(&alone));
     let row = front.rows.last().expect("a point");
-    let own = walk::optimize(
+    let own = direct_search::optimize(
         &common::with_min_mu_max(&p, row.at),
         &p.simulation,
         &w,
@@ -371,25 +373,25 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
 /// with no design near there is no start at all.
 #[test]
 fn without_ladder_or_spread_the_design_near_is_the_only_start() {
-    use stickslip::walk::{Neighbourhood, WalkError};
+    use stickslip::direct_search::{Neighbourhood, SearchError};
     let p = common::biped();
-    let w = WalkSettings {
+    let w = SearchSettings {
         starts: 0,
-        ..WalkSettings::default()
+        ..SearchSettings::default()
     };
     let alone = Neighbourhood {
         ladder: false,
         ..Neighbourhood::default()
     };
-    let none = walk::optimize_near(&p, &p.simulation, &w, alone, &|| {});
-    assert!(matches!(none, Err(WalkError::Infeasible(_))), "{none:?}");
+    let none = direct_search::optimize_near(&p, &p.simulation, &w, alone, &|| {});
+    assert!(matches!(none, Err(SearchError::Infeasible(_))), "{none:?}");
     let near = [p.design.expect("the file's design")];
     let hood = Neighbourhood {
         ladder: false,
         ..Neighbourhood::of(&near)
     };
-    let o =
-        walk::optimize_near(&p, &p.simulation, &w, hood, &|| {}).expect("the file's design walks");
+    let o = direct_search::optimize_near(&p, &p.simulation, &w, hood, &|| {})
+        .expect("the file's design walks");
     assert_eq!((o.solver.starts, o.solver.ladder_starts), (1, 0));
     assert_eq!(o.solver.local_searches, 0);
     // the design near, or a basin hop from it
@@ -410,7 +412,7 @@ fn without_ladder_or_spread_the_design_near_is_the_only_start() {
 fn a_design_near_that_the_search_rejects_is_screened_by_its_own_run() {
     let p = common::with_min_mu_max(&hexapod(), 30.0);
     let bounds = p.bounds.as_ref().expect("bounds");
-    let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
+    let search = Objective::new(&p, bounds, direct_search::search_settings(&p.simulation));
     let exact = Objective::new(&p, bounds, p.simulation);
     let slow = starts::spread(&search, 32, 0, true)
         .into_iter()
@@ -434,7 +436,7 @@ fn no_simulated_sweep_step_is_slower_than_its_neighbours_design() {
     use stickslip::study::Optimiser;
     use stickslip::sweep::{Sweep, SweepParameter, values};
     let p = quad();
-    let optimiser = Optimiser::Simulation(WalkSettings::default());
+    let optimiser = Optimiser::Simulation(SearchSettings::default());
     let param = SweepParameter::from_name("friction").expect("param");
     let vs = values(param, 0.3, 0.35, 2);
     let calls = AtomicUsize::new(0);
@@ -493,7 +495,7 @@ fn the_secant_prediction_moves_each_variable_geometrically() {
 fn a_spread_without_restoring_is_the_full_spreads_designs_that_need_none() {
     let p = common::with_min_mu_max(&hexapod(), 30.0);
     let bounds = p.bounds.as_ref().expect("bounds");
-    let search = Objective::new(&p, bounds, walk::search_settings(&p.simulation));
+    let search = Objective::new(&p, bounds, direct_search::search_settings(&p.simulation));
     let full = starts::spread(&search, 32, 0, true);
     let kept = starts::spread(&search, 32, 0, false);
     assert_eq!(full.len(), 32);

@@ -14,8 +14,8 @@
 //!    kept, refined by a compass search with those settings (in a study, each run started
 //!    from the state the best candidate's run ends in and extrapolated toward its orbit,
 //!    [`Warmup`](crate::simulate::Warmup): it settles in far fewer periods), then
-//!    polled at [`WalkSettings::poll_step`] with those settings, from rest, until no move
-//!    along one variable gains more than [`WalkSettings::gain_tolerance`]: then `optimal`
+//!    polled at [`SearchSettings::poll_step`] with those settings, from rest, until no move
+//!    along one variable gains more than [`SearchSettings::gain_tolerance`]: then `optimal`
 //!    ([`Searched::certify`], apart so that a study can run it beside its next search).
 //!
 //! Every figure reported is that of a run from rest identical to `simulate` of the design.
@@ -31,8 +31,8 @@ pub mod starts;
 
 pub use certify::Searched;
 pub use infeasible::NoDesign;
-pub use optimum::{WalkError, WalkOptimum, WalkReport, end_name};
-pub use settings::{HOP_RADIUS, WalkSettings, search_settings};
+pub use optimum::{SearchError, SearchOptimum, SearchReport, end_name};
+pub use settings::{HOP_RADIUS, SearchSettings, search_settings};
 
 use std::time::Instant;
 
@@ -76,7 +76,7 @@ type Rated = (DVector<f64>, Vec<SimState>);
 fn local_search(
     objective: &Objective,
     (x0, near): (&DVector<f64>, &[SimState]),
-    w: &WalkSettings,
+    w: &SearchSettings,
     (first, last): (f64, f64),
 ) -> Rated {
     let leg = race::Leg::new(x0, near, w, (first, last));
@@ -84,14 +84,14 @@ fn local_search(
     (leg.x, leg.solver.centre)
 }
 
-/// Basin hopping from the best candidate `x`: [`WalkSettings::hops`] designs around it,
+/// Basin hopping from the best candidate `x`: [`SearchSettings::hops`] designs around it,
 /// screened with the search settings; from the best of them, if it beats `x` there, a
 /// compass search; its end replaces `x` if it is faster with the problem's own settings.
 fn hop(
     (search, exact): (&Objective, &Objective),
     (x, states): Rated,
     origin: String,
-    w: &WalkSettings,
+    w: &SearchSettings,
 ) -> (Rated, String) {
     if w.hops == 0 {
         return ((x, states), origin);
@@ -176,9 +176,9 @@ impl<'a> Neighbourhood<'a> {
 pub fn optimize(
     problem: &Problem,
     settings: &SimulationSettings,
-    w: &WalkSettings,
+    w: &SearchSettings,
     progress: &(dyn Fn() + Sync),
-) -> Result<WalkOptimum, WalkError> {
+) -> Result<SearchOptimum, SearchError> {
     optimize_near(problem, settings, w, Neighbourhood::default(), progress)
 }
 
@@ -187,10 +187,10 @@ pub fn optimize(
 pub fn optimize_near(
     problem: &Problem,
     settings: &SimulationSettings,
-    w: &WalkSettings,
+    w: &SearchSettings,
     hood: Neighbourhood,
     progress: &(dyn Fn() + Sync),
-) -> Result<WalkOptimum, WalkError> {
+) -> Result<SearchOptimum, SearchError> {
     search_near(problem, settings, w, hood, progress)?.certify()
 }
 
@@ -199,10 +199,10 @@ pub fn optimize_near(
 pub fn search_near<'a>(
     problem: &'a Problem,
     settings: &SimulationSettings,
-    w: &WalkSettings,
+    w: &SearchSettings,
     hood: Neighbourhood,
     progress: &(dyn Fn() + Sync),
-) -> Result<Searched<'a>, WalkError> {
+) -> Result<Searched<'a>, SearchError> {
     let clock = Instant::now();
     w.validate()?;
     settings.validate()?;
@@ -225,7 +225,7 @@ pub fn search_near<'a>(
     let restore = hood.restore_spread;
     all.extend(starts::spread(&search, w.starts, w.seed, restore));
     if all.is_empty() {
-        return Err(WalkError::Infeasible(NoDesign::no_start(
+        return Err(SearchError::Infeasible(NoDesign::no_start(
             &search.nlp,
             &w.formula,
         )));
@@ -269,7 +269,7 @@ pub fn search_near<'a>(
         .filter(|&i| exact_values[i].is_finite())
         .max_by(|&a, &b| exact_values[a].total_cmp(&exact_values[b]).then(b.cmp(&a)))
         .ok_or_else(|| {
-            WalkError::Infeasible(NoDesign::because(
+            SearchError::Infeasible(NoDesign::because(
                 "no candidate design could be simulated (or settled)",
             ))
         })?;
@@ -303,7 +303,7 @@ fn refine(
     exact: &Objective,
     bounds: &Bounds,
     (x, states): Rated,
-    w: &WalkSettings,
+    w: &SearchSettings,
     warm: bool,
 ) -> (Rated, f64, (usize, usize)) {
     let warm = (warm && !exact.gait_rated())

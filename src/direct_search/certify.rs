@@ -9,7 +9,7 @@ use nalgebra::DVector;
 
 use super::objective::Objective;
 use super::search::{Poll, poll};
-use super::{NoDesign, WalkError, WalkOptimum, WalkReport, WalkSettings};
+use super::{NoDesign, SearchError, SearchOptimum, SearchReport, SearchSettings};
 use crate::evaluate::Evaluation;
 use crate::model::{Design, Variable};
 use crate::optimize::Status;
@@ -32,7 +32,7 @@ pub struct Searched<'a> {
     pub(super) origin: String,
     pub(super) warm_simulations: usize,
     pub(super) warm_periods: usize,
-    pub(super) w: WalkSettings,
+    pub(super) w: SearchSettings,
     pub(super) clock: Instant,
 }
 
@@ -42,10 +42,10 @@ impl Searched<'_> {
         self.exact.nlp.design(&self.x)
     }
 
-    /// The refined design polled at [`WalkSettings::poll_step`] from rest until no move
-    /// gains more than [`WalkSettings::gain_tolerance`] (`optimal`; or
-    /// [`WalkSettings::max_confirmations`] rounds, `not_converged`), and its report.
-    pub fn certify(self) -> Result<WalkOptimum, WalkError> {
+    /// The refined design polled at [`SearchSettings::poll_step`] from rest until no move
+    /// gains more than [`SearchSettings::gain_tolerance`] (`optimal`; or
+    /// [`SearchSettings::max_confirmations`] rounds, `not_converged`), and its report.
+    pub fn certify(self) -> Result<SearchOptimum, SearchError> {
         let w = &self.w;
         let (x, last) = polled(
             &self.exact,
@@ -61,19 +61,19 @@ impl Searched<'_> {
         let problem = self.exact.nlp.problem;
         let design = self.exact.nlp.design(&x);
         let simulation = self.exact.report(&x).ok_or_else(|| {
-            WalkError::Infeasible(NoDesign::because("the optimum could not be simulated"))
+            SearchError::Infeasible(NoDesign::because("the optimum could not be simulated"))
         })?;
         let simulations =
             self.search.simulations() + self.exact.simulations() + self.warm_simulations;
         let periods = self.search.periods() + self.exact.periods() + self.warm_periods;
-        Ok(WalkOptimum {
+        Ok(SearchOptimum {
             status,
             evaluation: Evaluation::new(problem, &design),
             validation: Validation::of_report(&simulation),
             simulation,
             bounds: free_bounds(problem),
             kinds: self.exact.nlp.constraints.iter().map(|c| c.kind).collect(),
-            solver: WalkReport {
+            solver: SearchReport {
                 starts: self.starts,
                 ladder_starts: self.ladder_starts,
                 local_searches: self.local_searches,
@@ -95,7 +95,7 @@ fn polled(
     exact: &Objective,
     (mut x, mut states): (DVector<f64>, Vec<State>),
     mut fx: f64,
-    w: &WalkSettings,
+    w: &SearchSettings,
 ) -> (DVector<f64>, Poll) {
     let mut last = poll(exact, &x, fx, w.poll_step, &states);
     for _ in 0..w.max_confirmations {

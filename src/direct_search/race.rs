@@ -11,7 +11,7 @@ use argmin::core::{Executor, State, TerminationReason, TerminationStatus};
 use nalgebra::DVector;
 use rayon::prelude::*;
 
-use super::WalkSettings;
+use super::SearchSettings;
 use super::objective::Objective;
 use super::search::CompassSearch;
 use crate::simulate::State as SimState;
@@ -37,7 +37,7 @@ impl Leg {
     pub fn new(
         x0: &DVector<f64>,
         near: &[SimState],
-        w: &WalkSettings,
+        w: &SearchSettings,
         (first, last): (f64, f64),
     ) -> Self {
         Leg {
