@@ -13,35 +13,6 @@ use crate::robust::{Robustness, Sensitivity};
 use crate::simulate::report::{Case, GaitFigures, SimulationReport, VerticalFigures};
 use crate::verdict::{Validation, Verdict};
 
-/// The vertical figures: `lambda`, whether the vertical motion was simulated, and (`null`
-/// without the vertical model) the least normal force, the lift-offs and the flight.
-#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
-pub struct VerticalDocument {
-    /// `Lambda = 2 omega_c^2 delta_s / g` of the design.
-    pub lambda: f64,
-    /// Whether the vertical motion was simulated.
-    pub simulated: bool,
-    /// The least `N/(m g)`.
-    pub min_normal_force_ratio: Option<f64>,
-    /// Lift-offs per period.
-    pub lift_offs: Option<f64>,
-    /// Fraction of the period in flight.
-    pub flight_fraction: Option<f64>,
-}
-
-impl VerticalDocument {
-    /// The document of `v`.
-    pub fn of(v: &VerticalFigures) -> Self {
-        Self {
-            lambda: v.lambda,
-            simulated: v.simulated,
-            min_normal_force_ratio: v.min_normal_force_ratio,
-            lift_offs: v.lift_offs,
-            flight_fraction: v.flight_fraction,
-        }
-    }
-}
-
 /// The vertical figures in words: `Lambda 0.94; least N 0.00 m g, 2.0 lift-offs a period,
 /// flight 0.120 of it`.
 pub fn vertical_line(v: &VerticalFigures) -> String {
@@ -71,7 +42,7 @@ pub struct ValidationDocument {
     /// The run's slip fraction.
     pub slip_fraction: f64,
     /// The vertical figures.
-    pub vertical: Option<VerticalDocument>,
+    pub vertical: Option<VerticalFigures>,
 }
 
 impl ValidationDocument {
@@ -83,7 +54,7 @@ impl ValidationDocument {
             ratio: v.ratio,
             settled: v.settled,
             slip_fraction: v.slip_fraction,
-            vertical: v.vertical.as_ref().map(VerticalDocument::of),
+            vertical: v.vertical,
         }
     }
 }
@@ -152,7 +123,7 @@ pub struct SimulatedDocument {
     /// Periods simulated.
     pub periods: usize,
     /// The vertical figures.
-    pub vertical: VerticalDocument,
+    pub vertical: VerticalFigures,
     /// The steady gait, where found.
     pub gait: Option<GaitFigures>,
     /// Every damping case.
@@ -178,7 +149,7 @@ impl SimulatedDocument {
             settled: s.settled,
             orbit_period: s.orbit_period,
             periods: r.periods,
-            vertical: VerticalDocument::of(&s.vertical),
+            vertical: s.vertical,
             gait: s.gait.clone(),
             cases: r.cases.iter().map(case).collect(),
         }
