@@ -14,6 +14,21 @@ use nalgebra::{DMatrix, DVector, Dim, Matrix, Storage};
 /// Halvings of the exact step used to locate an event: to `h/2^52`, rounding level.
 const BISECTIONS: usize = 52;
 
+/// `y = a x` for a square `a`, by columns as nalgebra's product sums them (`y = a_0 x_0`,
+/// then `y += a_j x_j` in order, rounding alike), over contiguous slices that vectorise.
+fn product_into(a: &DMatrix<f64>, x: &DVector<f64>, y: &mut DVector<f64>) {
+    let n = x.len();
+    let (a, x, y) = (a.as_slice(), x.as_slice(), y.as_mut_slice());
+    for (yi, ai) in y.iter_mut().zip(&a[..n]) {
+        *yi = ai * x[0];
+    }
+    for (j, xj) in x.iter().enumerate().skip(1) {
+        for (yi, ai) in y.iter_mut().zip(&a[j * n..(j + 1) * n]) {
+            *yi += ai * xj;
+        }
+    }
+}
+
 /// The exact solution of one phase in one half-period.
 #[derive(Debug, Clone)]
 pub(super) struct PhaseSolution {
@@ -82,6 +97,32 @@ impl PhaseSolution {
             piece *= 0.5;
         }
         out
+    }
+
+    /// [`propagate`](Self::propagate) into `out` without allocating, by the same products:
+    /// `out` and `scratch` have `w`'s length.
+    pub fn propagate_into(
+        &self,
+        w: &DVector<f64>,
+        dt: f64,
+        out: &mut DVector<f64>,
+        scratch: &mut DVector<f64>,
+    ) {
+        if dt == self.step {
+            product_into(&self.e[0], w, out);
+            return;
+        }
+        out.copy_from(w);
+        let mut remaining = dt;
+        let mut piece = self.step;
+        for ek in &self.e {
+            if remaining >= piece {
+                product_into(ek, out, scratch);
+                std::mem::swap(out, scratch);
+                remaining -= piece;
+            }
+            piece *= 0.5;
+        }
     }
 
     /// `m` advanced by `count` full steps, `exp(A h)^count m`, by the binary digits of

@@ -3,7 +3,6 @@
 //! sub-step (the holding force reaching the static limit, the slip velocity reaching 0)
 //! ends it.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::DVector;
@@ -15,27 +14,39 @@ use super::periods::{Advanced, Observer, Stepper};
 use super::shooting::Sensitivity;
 use super::{Phase, Sample, SimulationError, Simulator, State};
 
-/// The cache key of a phase's solution: the half-period's parity and the friction's sign.
-fn key(phase: Phase, half: usize) -> (u8, i8) {
-    let h = (half % 2) as u8;
+/// The cache slot of a phase's solution: by the half-period's parity, then stick, slip
+/// with positive friction, slip with negative friction.
+fn slot(phase: Phase, half: usize) -> usize {
+    let h = 3 * (half % 2);
     match phase {
-        Phase::Stick => (h, 0),
-        Phase::Slip(f) => (h, if f > 0.0 { 1 } else { -1 }),
+        Phase::Stick => h,
+        Phase::Slip(f) if f > 0.0 => h + 1,
+        Phase::Slip(_) => h + 2,
     }
+}
+
+/// The augmented states a step works in, kept between steps.
+#[derive(Debug, Clone, Default)]
+struct Buffers {
+    w0: DVector<f64>,
+    w1: DVector<f64>,
+    scratch: DVector<f64>,
 }
 
 /// The horizontal model's stepper: the exact solutions of its phases, by half-period and
 /// friction's sign, built once each.
 #[derive(Debug, Clone, Default)]
 pub(super) struct HorizontalStepper {
-    cache: HashMap<(u8, i8), Arc<PhaseSolution>>,
+    cache: [Option<Arc<PhaseSolution>>; 6],
+    buffers: Buffers,
 }
 
 impl HorizontalStepper {
     /// The exact solution of a phase in a half-period, with its event functionals (built
     /// once per phase and half, then cached).
     fn solution(&mut self, sim: &Simulator, phase: Phase, half: usize) -> Arc<PhaseSolution> {
-        if let Some(s) = self.cache.get(&key(phase, half)) {
+        let slot = &mut self.cache[slot(phase, half)];
+        if let Some(s) = slot {
             return s.clone();
         }
         let n = sim.dynamics.modes;
@@ -58,7 +69,7 @@ impl HorizontalStepper {
         };
         let a = sim.dynamics.system(phase, drive::offset(half));
         let solution = Arc::new(PhaseSolution::new(&a, step, events));
-        self.cache.insert(key(phase, half), solution.clone());
+        *slot = Some(solution.clone());
         solution
     }
 
@@ -75,6 +86,10 @@ impl HorizontalStepper {
     ) -> Result<f64, SimulationError> {
         let mut slip_time = 0.0;
         let mut halves = HalfPeriods::new(sim.events_per_half);
+        let mut b = std::mem::take(&mut self.buffers);
+        for w in [&mut b.w0, &mut b.w1, &mut b.scratch] {
+            w.resize_vertically_mut(sim.dynamics.size(), 0.0);
+        }
         while drive::before(state.time, until) {
             let (half, tau) = sim.drive.clock(state.time);
             if halves.enters(half) {
@@ -86,15 +101,16 @@ impl HorizontalStepper {
             let phase = state.phase;
             let solution = self.solution(sim, phase, half);
             let step = solution.step.min(seg_end - state.time);
-            let w0 = sim.pack(state, tau);
-            let w1 = solution.propagate(&w0, step);
-            let (dt, next) = match solution.first_event(&w0, &w1, step) {
+            sim.pack_into(state, tau, b.w0.as_mut_slice());
+            solution.propagate_into(&b.w0, step, &mut b.w1, &mut b.scratch);
+            let dt = match solution.first_event(&b.w0, &b.w1, step) {
                 None => {
                     if let Some(s) = sensitivity.as_deref_mut() {
                         s.step(&solution, step);
                     }
                     let t1 = drive::step_end(state.time, step, seg_end);
-                    (step, sim.unpack(&w1, t1.min(half_end), phase))
+                    sim.unpack_into(&b.w1, t1.min(half_end), phase, state);
+                    step
                 }
                 Some((dt, w)) => {
                     halves.event()?;
@@ -105,16 +121,17 @@ impl HorizontalStepper {
                         let w_after = sim.pack(&next, tau + dt);
                         s.event(&solution, &w, &after, &w_after)?;
                     }
-                    (dt, next)
+                    *state = next;
+                    dt
                 }
             };
             if matches!(phase, Phase::Slip(_)) {
                 slip_time += dt;
             }
-            *state = next;
             recheck_stick(sim, state);
             observe(sim, state);
         }
+        self.buffers = b;
         Ok(slip_time)
     }
 }

@@ -3,7 +3,7 @@
 //! (`HorizontalStepper`) and the vertical model's (`VerticalStepper`), each owning its
 //! caches. The states they advance (`State`, `VerticalState`) are kept apart from both.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, DVectorView};
 
 use super::contact::{Mode, Tally, VerticalState};
 use super::coulomb::Coulomb;
@@ -18,6 +18,9 @@ use super::vertical_run::VerticalStepper;
 use super::{PeriodRecord, Sample, SimulationError, SimulationSettings, State};
 use super::{extrapolate, slip, stiff};
 use crate::model::{Design, LegModel};
+
+/// The longest augmented state packed on the stack: that of the most modes a problem asks.
+const ON_STACK: usize = 2 * crate::problem::limits::MAX_MODES + 4;
 
 /// A simulator of one design.
 #[derive(Debug, Clone)]
@@ -172,32 +175,42 @@ impl Simulator {
     /// The augmented state `(psi, psi_dot, p, p_dot, 1, tau)` of `s` at the time `tau`
     /// into its half-period.
     pub(super) fn pack(&self, s: &State, tau: f64) -> DVector<f64> {
-        let n = self.dynamics.modes;
         let mut w = DVector::zeros(self.dynamics.size());
-        w.rows_mut(0, n).copy_from(&s.psi);
-        w.rows_mut(n, n).copy_from(&s.psi_dot);
+        self.pack_into(s, tau, w.as_mut_slice());
+        w
+    }
+
+    /// [`pack`](Self::pack) into `w`, of the augmented state's length.
+    pub(super) fn pack_into(&self, s: &State, tau: f64, w: &mut [f64]) {
+        let n = self.dynamics.modes;
+        w[..n].copy_from_slice(s.psi.as_slice());
+        w[n..2 * n].copy_from_slice(s.psi_dot.as_slice());
         w[2 * n] = s.p;
         w[2 * n + 1] = s.p_dot;
         w[2 * n + 2] = 1.0;
         w[2 * n + 3] = tau;
-        w
     }
 
     /// The state of the augmented state `w` at `time` in `phase` (a stuck tip at rest).
     pub(super) fn unpack(&self, w: &DVector<f64>, time: f64, phase: Phase) -> State {
+        let mut s = self.rest();
+        self.unpack_into(w, time, phase, &mut s);
+        s
+    }
+
+    /// [`unpack`](Self::unpack) into `s`, whose modal vectors keep their storage.
+    pub(super) fn unpack_into(&self, w: &DVector<f64>, time: f64, phase: Phase, s: &mut State) {
         let n = self.dynamics.modes;
-        State {
-            psi: w.rows(0, n).into_owned(),
-            psi_dot: w.rows(n, n).into_owned(),
-            p: w[2 * n],
-            p_dot: if phase == Phase::Stick {
-                0.0
-            } else {
-                w[2 * n + 1]
-            },
-            time,
-            phase,
-        }
+        s.psi.copy_from(&w.rows(0, n));
+        s.psi_dot.copy_from(&w.rows(n, n));
+        s.p = w[2 * n];
+        s.p_dot = if phase == Phase::Stick {
+            0.0
+        } else {
+            w[2 * n + 1]
+        };
+        s.time = time;
+        s.phase = phase;
     }
 
     /// The augmented state of `s` and the half-period it is in.
@@ -208,8 +221,16 @@ impl Simulator {
 
     /// The force holding the tip in stick at a state, N.
     pub fn holding_force(&self, s: &State) -> f64 {
-        let (half, w) = self.packed(s);
-        self.hold_rows[half % 2].dot(&w)
+        let (half, tau) = self.drive.clock(s.time);
+        let size = self.dynamics.size();
+        let row = &self.hold_rows[half % 2];
+        if size > ON_STACK {
+            return row.dot(&self.pack(s, tau));
+        }
+        // packed on the stack: it is asked after every step
+        let mut w = [0.0; ON_STACK];
+        self.pack_into(s, tau, &mut w[..size]);
+        row.dot(&DVectorView::from_slice(&w[..size], size))
     }
 
     /// The friction force on the tip at a state, N.
