@@ -9,12 +9,14 @@ use stickslip::evaluate::Evaluation;
 use stickslip::model::Design;
 use stickslip::optimize::{self, OptimizeSettings, Status};
 use stickslip::pareto::{self, ParetoError, ParetoSettings};
-use stickslip::problem::{Problem, SimulationSettings, SpeedModel};
+use stickslip::problem::{Problem, SimulationSettings, SpeedModel, Tolerances};
 use stickslip::report::front::FrontDocument;
 use stickslip::report::optimum::OptimumDocument;
 use stickslip::report::rank::RankingDocument;
+use stickslip::report::robust_optimum::robust_document;
 use stickslip::report::search::{NoDesignDocument, SearchDocument, ValidationDocument};
 use stickslip::report::sweep::SweepDocument;
+use stickslip::robust::{self, Goal, RobustOptimizeError};
 use stickslip::study::Optimiser;
 use stickslip::{check, rank, sweep, verdict};
 
@@ -35,7 +37,8 @@ pub struct Run {
 }
 
 impl Run {
-    fn model(&self, problem: &Problem, default: SpeedModel) -> SpeedModel {
+    /// The model asked for, else the file's `[optimize] model`, else `default`.
+    pub fn model(&self, problem: &Problem, default: SpeedModel) -> SpeedModel {
         self.model.or(problem.speed_model).unwrap_or(default)
     }
 
@@ -69,7 +72,8 @@ pub fn materials() -> MaterialsDocument {
     MaterialsDocument::new()
 }
 
-/// `evaluate --json` of `design`; with `settings`, the simulation's verdict too.
+/// `evaluate --json` of `design`; with `settings`, the simulation's verdict too, and the
+/// `robustness` over the problem's `tolerances` (the file's, or those of the call).
 pub fn evaluate(
     problem: &Problem,
     design: &Design<f64>,
@@ -86,8 +90,7 @@ pub fn evaluate(
     Ok(out)
 }
 
-/// The `robustness` of `design` over the file's `[tolerances]`, as `evaluate` and `optimize`
-/// report it.
+/// The `robustness` of `design` over `tol`, as `evaluate` and `optimize` report it.
 fn robustness(
     problem: &Problem,
     design: &Design<f64>,
@@ -99,7 +102,7 @@ fn robustness(
 }
 
 /// How far the simulated optimum `o` holds, as `optimize` reports it: its `robustness` over
-/// the file's `[tolerances]`, else its fragility (`sensitivity`), set in `out`.
+/// the problem's `tolerances`, else its fragility (`sensitivity`), set in `out`.
 fn how_far_it_holds(
     problem: &Problem,
     settings: &SimulationSettings,
@@ -118,15 +121,20 @@ fn how_far_it_holds(
     Ok(())
 }
 
-/// `optimize --json` in the run's model (default: simulation).
+/// `optimize --json` in the run's model (default: simulation); with a robust objective
+/// over its tolerances (`robust`), `optimize --objective GOAL --json`.
 pub fn optimize(
     problem: &Problem,
     settings: &SimulationSettings,
     run: &Run,
+    robust: Option<(Goal, &Tolerances)>,
 ) -> Result<OptimizeDocument, Failure> {
     if run.model(problem, SpeedModel::Simulation) == SpeedModel::Formula {
         let out = formula_optimum(problem, settings, run)?;
         return Ok(OptimizeDocument::Formula(Box::new(out)));
+    }
+    if let Some((goal, tol)) = robust {
+        return robust_optimum(problem, settings, run, (goal, tol));
     }
     match direct_search::optimize(problem, settings, &run.walk(), &|| {}) {
         Ok(o) => {
@@ -137,6 +145,27 @@ pub fn optimize(
         Err(SearchError::Problem(e)) => Err(Failure::Problem(e)),
         Err(SearchError::Settings(e)) => Err(Failure::input(Some(e.key), e)),
         Err(SearchError::Infeasible(e)) => Ok(OptimizeDocument::NoDesign(NoDesignDocument::of(&e))),
+    }
+}
+
+/// The simulation model's optimum of a robust `goal` over `tol`, as `optimize --objective
+/// GOAL --json` reports it.
+fn robust_optimum(
+    problem: &Problem,
+    settings: &SimulationSettings,
+    run: &Run,
+    (goal, tol): (Goal, &Tolerances),
+) -> Result<OptimizeDocument, Failure> {
+    match robust::optimize_robust(problem, settings, (&run.walk(), tol, goal), &|| {}) {
+        Ok(o) => Ok(OptimizeDocument::Simulation(Box::new(robust_document(&o)))),
+        Err(RobustOptimizeError::Search(SearchError::Problem(e))) => Err(Failure::Problem(e)),
+        Err(RobustOptimizeError::Search(SearchError::Settings(e))) => {
+            Err(Failure::input(Some(e.key), e))
+        }
+        Err(RobustOptimizeError::Search(e @ SearchError::Infeasible(_))) => Ok(
+            OptimizeDocument::NoDesign(NoDesignDocument::new(e.to_string())),
+        ),
+        Err(e) => Err(Failure::input(None, e)),
     }
 }
 

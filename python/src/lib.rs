@@ -15,6 +15,7 @@ mod commands;
 mod convert;
 mod failure;
 mod options;
+mod robust;
 mod run;
 
 use std::path::PathBuf;
@@ -26,7 +27,7 @@ use pyo3::types::PyDict;
 use serde::Serialize;
 use stickslip::document::Stamped;
 use stickslip::front_end::{TrajectoryError, trajectory_fits};
-use stickslip::problem::{Problem, limits};
+use stickslip::problem::{Problem, SpeedModel, limits};
 use stickslip::simulate as simulation;
 use stickslip::units::Dimension;
 
@@ -71,12 +72,14 @@ impl NativeProblem {
         self.problem.name.clone()
     }
 
-    #[pyo3(signature = (*, design=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[pyo3(signature = (*, design=None, tolerances=None, samples=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
     #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
         design: Option<Bound<'py, PyAny>>,
+        tolerances: Option<Bound<'py, PyAny>>,
+        samples: Option<Bound<'py, PyAny>>,
         validate: Option<Bound<'py, PyAny>>,
         threads: Option<Bound<'py, PyAny>>,
         modes: Option<Bound<'py, PyAny>>,
@@ -92,14 +95,15 @@ impl NativeProblem {
         rayleigh_ratios: Option<Bound<'py, PyAny>>,
         rayleigh_frequencies: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let o = keywords!(py; design, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
+        let o = keywords!(py; design, tolerances, samples, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let design = o.design(&self.problem)?;
         let settings = o
             .run()?
             .validate
             .then(|| o.simulation(&self.problem))
             .transpose()?;
-        let problem = self.problem.clone();
+        // the tolerances are sampled only with the simulation's verdict, as on the command line
+        let problem = self.with_tolerances(&o, settings.is_some())?;
         self.document(
             py,
             run::run(py, o.threads()?, move || {
@@ -108,12 +112,15 @@ impl NativeProblem {
         )
     }
 
-    #[pyo3(signature = (*, model=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
+    #[pyo3(signature = (*, model=None, objective=None, tolerances=None, samples=None, starts=None, seed=None, validate=None, threads=None, modes=None, damping_ratio=None, static_friction=None, kinetic_friction=None, cycles=None, max_cycles=None, settle=None, require_settled=None, vertical=None, damping_model=None, rayleigh_ratios=None, rayleigh_frequencies=None))]
     #[expect(clippy::too_many_arguments, reason = "one argument a keyword")]
     fn optimize<'py>(
         &self,
         py: Python<'py>,
         model: Option<Bound<'py, PyAny>>,
+        objective: Option<Bound<'py, PyAny>>,
+        tolerances: Option<Bound<'py, PyAny>>,
+        samples: Option<Bound<'py, PyAny>>,
         starts: Option<Bound<'py, PyAny>>,
         seed: Option<Bound<'py, PyAny>>,
         validate: Option<Bound<'py, PyAny>>,
@@ -131,13 +138,17 @@ impl NativeProblem {
         rayleigh_ratios: Option<Bound<'py, PyAny>>,
         rayleigh_frequencies: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let o = keywords!(py; model, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
+        let o = keywords!(py; model, objective, tolerances, samples, starts, seed, validate, threads, modes, damping_ratio, static_friction, kinetic_friction, cycles, max_cycles, settle, require_settled, vertical, damping_model, rayleigh_ratios, rayleigh_frequencies);
         let (settings, r) = (o.simulation(&self.problem)?, o.run()?);
-        let problem = self.problem.clone();
+        // the formula model samples no tolerances, as on the command line
+        let chosen = r.model(&self.problem, SpeedModel::Simulation);
+        let problem = self.with_tolerances(&o, chosen == SpeedModel::Simulation)?;
+        let robust = o.goal(&problem, chosen)?;
         self.document(
             py,
             run::run(py, o.threads()?, move || {
-                commands::optimize(&problem, &settings, &r)
+                let robust = robust.as_ref().map(|(goal, tol)| (*goal, tol));
+                commands::optimize(&problem, &settings, &r, robust)
             }),
         )
     }
@@ -393,6 +404,15 @@ impl NativeProblem {
         v: PyResult<T>,
     ) -> PyResult<Bound<'py, PyAny>> {
         document_to_python(py, &self.stamp(v?))
+    }
+
+    /// The problem with the call's tolerances (`tolerances`, else the file's `[tolerances]`),
+    /// sampled `samples` times where the command samples them (`sampling`).
+    fn with_tolerances(&self, o: &Options<'_>, sampling: bool) -> PyResult<Problem> {
+        let tol = o.tolerances(&self.problem)?;
+        let mut problem = self.problem.clone();
+        problem.tolerances = if sampling { o.sampled(tol)? } else { tol };
+        Ok(problem)
     }
 
     /// The problem of a study: its `[simulation]` overridden by the arguments.

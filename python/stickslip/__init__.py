@@ -212,6 +212,7 @@ class Problem:
         return f"Problem({self.name!r})"
 
     def evaluate(self, *, design: Optional[Dict[str, Quantity]] = None, validate: bool = True,
+                 tolerances: Optional[Dict[str, Any]] = None, samples: Optional[int] = None,
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                  static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
                  cycles: Optional[int] = None, max_cycles: Optional[int] = None,
@@ -223,10 +224,16 @@ class Problem:
         ``performance``, ``constraints``, ``feasible``, and with ``validate`` the
         simulation's ``validation`` (verdict). ``design`` is a dict of design variables in
         SI or as texts with units (``{"leg_length": "10 mm"}``); omitted ones come from
-        the problem's ``[design]`` or what it fixes. Default: the problem's ``[design]``."""
+        the problem's ``[design]`` or what it fixes. Default: the problem's ``[design]``.
+        With ``validate`` and tolerances (the file's ``[tolerances]``, or ``tolerances``, a
+        dict of that table's keys that replaces it: ``{"leg_length": "2%", "friction":
+        [0.25, 0.35]}``), also ``robustness`` over their sample; ``samples`` overrides its
+        count (``--samples``) and needs tolerances."""
         return Result(self._native.evaluate(**_options(locals())))
 
-    def optimize(self, *, model: Optional[str] = None, starts: int = 32, seed: int = 0,
+    def optimize(self, *, model: Optional[str] = None, objective: Optional[str] = None,
+                 tolerances: Optional[Dict[str, Any]] = None, samples: Optional[int] = None,
+                 starts: int = 32, seed: int = 0,
                  validate: bool = True, threads: Optional[int] = None,
                  modes: Optional[int] = None, damping_ratio: Optional[Damping] = None,
                  static_friction: Optional[float] = None, kinetic_friction: Optional[float] = None,
@@ -240,7 +247,14 @@ class Problem:
         simulated speed, ``"formula"`` the closed-form one with its KKT certificate.
         Fields: ``status`` (``optimal``, ``infeasible``, ``not_converged``), ``design``,
         ``performance``, ``constraints``, ``bounds``, ``solver``; the simulation model adds
-        ``simulated``; both ``validation`` (the formula's unless ``validate=False``)."""
+        ``simulated``; both ``validation`` (the formula's unless ``validate=False``).
+        With tolerances (the file's ``[tolerances]``, or ``tolerances`` as for
+        :meth:`evaluate`, ``samples`` overriding their count) the simulated optimum adds
+        ``robustness``, without them ``sensitivity``. ``objective`` (``--objective``;
+        default: the file's ``[optimize] objective``, else ``"nominal"``) ``"p10"`` or
+        ``"yield"`` maximises the tenth-percentile speed or the yield over the tolerances
+        instead, in the simulation model only, and adds ``objective`` (the nominal
+        optimum's figures beside)."""
         return Result(self._native.optimize(**_options(locals())))
 
     def pareto(self, *, points: int = 25, tolerance_range: Optional[Tuple[float, float]] = None,

@@ -28,6 +28,8 @@ CALLS = [
     ("threads", LIMITS, "MAX_THREADS", lambda p, n: p.optimize(model="formula", threads=n)),
     ("steps", LIMITS, "MAX_STEPS", lambda p, n: p.sweep("friction", 0.2, 0.3, steps=n)),
     ("count", LIMITS, "MAX_SCAN_POINTS", lambda p, n: p.frequency_scan(100, 200, n)),
+    # checked before the problem's tolerances are looked for (the biped has none)
+    ("samples", LIMITS, "MAX_SAMPLES", lambda p, n: p.evaluate(samples=n)),
     ("points", "src/pareto/mod.rs", "MAX_POINTS", lambda p, n: p.pareto(points=n)),
 ]
 

@@ -56,6 +56,8 @@ pub const MAX_THREADS: usize = 1024;
 pub const MAX_STEPS: usize = 100_000;
 /// The most frequencies of a frequency scan.
 pub const MAX_SCAN_POINTS: usize = 10_000;
+/// The most samples of `[tolerances]` one robustness figure takes.
+pub const MAX_SAMPLES: usize = 4096;
 
 /// The rule of a whole number from `low` to `high`.
 pub fn whole_rule(low: impl Display, high: impl Display) -> String {

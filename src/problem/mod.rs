@@ -184,11 +184,7 @@ impl Problem {
                 format!("not valid TOML: {}", e.message().trim()),
             )
         })?;
-        let raw: RawProblem = toml::from_str(source).map_err(|e| {
-            let span = e.span().unwrap_or(0..0);
-            let key = read::key_at(source, span.start);
-            ProblemError::at(source, span, key, e.message().trim().to_string())
-        })?;
+        let raw: RawProblem = toml::from_str(source).map_err(|e| read::shape_error(source, &e))?;
         read::Reader { source }.problem(raw, default_name)
     }
 

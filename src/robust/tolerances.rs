@@ -5,10 +5,10 @@ use serde::Serialize;
 
 use crate::model::{Design, LegModel, ThicknessRule, Variable};
 
+pub use crate::problem::limits::MAX_SAMPLES;
+
 /// The default number of samples.
 pub const DEFAULT_SAMPLES: usize = 64;
-/// The most samples one figure takes.
-pub const MAX_SAMPLES: usize = 4096;
 /// The default seed of the sample.
 pub const DEFAULT_SEED: u64 = 1;
 

@@ -196,6 +196,14 @@ impl Reader<'_> {
     }
 }
 
+/// A TOML document `source` that does not have the shape of its struct (an unknown key, a
+/// table where a value goes): the error at its key and line.
+pub(super) fn shape_error(source: &str, e: &toml::de::Error) -> ProblemError {
+    let span = e.span().unwrap_or(0..0);
+    let key = key_at(source, span.start);
+    ProblemError::at(source, span, key, e.message().trim().to_string())
+}
+
 /// A top-level table the file must have; its error points at the file's `end`.
 fn required<T>(table: Option<T>, name: &str, end: Location) -> Result<T, ProblemError> {
     table.ok_or_else(|| {

@@ -3,9 +3,10 @@
 //! yield's speed and the sample; a half-width that could make a dimension zero or negative
 //! at the design or the lower bounds is refused on its line.
 
+use serde::Deserialize;
 use toml::{Spanned, Value};
 
-use super::Reader;
+use super::{Reader, shape_error};
 use crate::model::{Design, Variable};
 use crate::problem::limits;
 use crate::problem::raw::{Item, RawTolerances};
@@ -14,6 +15,32 @@ use crate::robust::tolerances::{
     DEFAULT_SAMPLES, DEFAULT_SEED, FloorSpread, MAX_SAMPLES, Spread, Tolerances,
 };
 use crate::units::Dimension;
+
+/// A document of one table, `[tolerances]`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TolerancesOnly {
+    tolerances: Spanned<RawTolerances>,
+}
+
+impl Problem {
+    /// `table` (the keys of a `[tolerances]` table) checked by the rules of the file's
+    /// `[tolerances]`, against this problem's floor, damping model, design and bounds. An
+    /// error names the key (`tolerances.friction`) and the value as the file's would, with
+    /// no line: the table is in no file.
+    pub fn tolerances_from_table(&self, table: &toml::Table) -> Result<Tolerances, ProblemError> {
+        let document = toml::Table::from_iter([("tolerances".to_string(), table.clone().into())]);
+        let source = toml::to_string(&document)
+            .map_err(|e| ProblemError::nowhere("tolerances", e.to_string()))?;
+        let nowhere = |e: ProblemError| ProblemError::nowhere(e.key, e.message);
+        let raw: TolerancesOnly =
+            toml::from_str(&source).map_err(|e| nowhere(shape_error(&source, &e)))?;
+        let reader = Reader { source: &source };
+        reader
+            .tolerance_table(&raw.tolerances, self)
+            .map_err(nowhere)
+    }
+}
 
 impl Reader<'_> {
     /// `"5%"` as 0.05, if `item` is a percentage: above 0% and below 100%.
@@ -86,7 +113,15 @@ impl Reader<'_> {
         raw: Option<&Spanned<RawTolerances>>,
         p: &Problem,
     ) -> Result<Option<Tolerances>, ProblemError> {
-        let Some(raw) = raw else { return Ok(None) };
+        raw.map(|raw| self.tolerance_table(raw, p)).transpose()
+    }
+
+    /// The table `raw`, checked against `p` (its floor, damping model, design and bounds).
+    fn tolerance_table(
+        &self,
+        raw: &Spanned<RawTolerances>,
+        p: &Problem,
+    ) -> Result<Tolerances, ProblemError> {
         let t = raw.get_ref();
         let mut variables = Vec::new();
         for (v, item) in Variable::ALL.into_iter().zip(t.variables()) {
@@ -133,7 +168,7 @@ impl Reader<'_> {
             ));
         }
         self.positive_samples(t, &tol, p)?;
-        Ok(Some(tol))
+        Ok(tol)
     }
 
     /// A number of `dim` at least zero.
@@ -177,5 +212,55 @@ impl Reader<'_> {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::problem::Problem;
+
+    const QUAD: &str = "[materials]\npiezo = \"PZT-5A\"\nmetal = \"brass\"\n[robot]\nlegs = 4\n\
+        body_mass = \"2 g\"\n[substrate]\nfriction = 0.3\n[design]\npiezo_thickness = \"127 um\"\n\
+        leg_length = \"10 mm\"\nleg_width = \"2 mm\"\nvoltage = \"30 V\"\nfrequency = \"1 kHz\"\n";
+
+    const TABLE: &str = "piezo_thickness = \"5%\"\nleg_length = \"0.1 mm\"\n\
+        friction = [0.25, 0.35]\ndamping_ratio = [0.005, 0.02]\nmin_speed = \"20 mm/s\"\n\
+        samples = 16\nseed = 3\n";
+
+    #[test]
+    fn a_table_reads_as_the_files_table() {
+        let in_file = Problem::from_toml(&format!("{QUAD}[tolerances]\n{TABLE}"), "t")
+            .expect("valid")
+            .tolerances
+            .expect("[tolerances]");
+        let p = Problem::from_toml(QUAD, "t").expect("valid");
+        let table: toml::Table = TABLE.parse().expect("toml");
+        assert_eq!(p.tolerances_from_table(&table), Ok(in_file));
+    }
+
+    #[test]
+    fn a_bad_table_names_its_key_and_no_line() {
+        let p = Problem::from_toml(QUAD, "t").expect("valid");
+        let bad = [
+            (
+                "friction = [0.35, 0.25]",
+                "tolerances.friction",
+                "[0.35, 0.25]",
+            ),
+            (
+                "frction = [0.25, 0.35]",
+                "tolerances.frction",
+                "unknown field",
+            ),
+            ("leg_width = \"2%\"\nsamples = 0", "tolerances.samples", "0"),
+            ("seed = 2", "tolerances", "gives no spread"),
+        ];
+        for (text, key, says) in bad {
+            let table: toml::Table = text.parse().expect("toml");
+            let e = p.tolerances_from_table(&table).expect_err(text);
+            assert_eq!(e.key, key, "{text}: {e}");
+            assert!(e.message.contains(says), "{text}: {}", e.message);
+            assert_eq!(e.location, None, "{text}: {e}");
+        }
     }
 }
