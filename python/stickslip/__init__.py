@@ -27,6 +27,11 @@ the bending leg, lift-off, flight and touchdown), ``damping_model`` (``"modal"``
 replaces the file's damping of either model. ``threads`` is the number of worker threads
 (default: all cores).
 
+Robust keywords of ``evaluate`` and ``optimize``, the command line's flags: ``tolerances``
+(a dict of a ``[tolerances]`` table's keys, which replaces the file's table), ``samples``
+(``--samples``), and of ``optimize`` ``objective`` (``"nominal"``, ``"p10"`` or
+``"yield"``, ``--objective``).
+
 Every document starts, as the command line's, with ``problem`` (``name``, and ``file`` as
 given to :meth:`Problem.load`, ``None`` from :meth:`Problem.from_toml`) and ``version``.
 """

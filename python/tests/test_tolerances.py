@@ -4,6 +4,8 @@ give the command line's `--json` document of `--samples`, of a file with that
 seeded sample; only `wall_time` differs), and bad input is refused naming its keyword or key
 and value. Samples are few (4) and the searches cheap, so that each call takes seconds."""
 
+import subprocess
+
 import pytest
 
 import stickslip as ss
@@ -74,15 +76,19 @@ def test_optimize_samples_is_the_clis_flag():
     assert got.robustness["samples"] == 4
 
 
-def test_optimize_p10_is_the_clis_robust_optimum():
-    got = ss.Problem.load(TOLERANT).optimize(objective="p10", samples=4, **SEARCH_KW)
-    want = cli_json("optimize", str(TOLERANT), "--objective", "p10", "--samples", "4",
+@pytest.mark.parametrize("goal, figure", [
+    ("p10", lambda r: r["speed"]["p10"]),
+    ("yield", lambda r: r["yield"]),
+], ids=["p10", "yield"])
+def test_optimize_objective_is_the_clis_robust_optimum(goal, figure):
+    got = ss.Problem.load(TOLERANT).optimize(objective=goal, samples=4, **SEARCH_KW)
+    want = cli_json("optimize", str(TOLERANT), "--objective", goal, "--samples", "4",
                     *SEARCH_FLAGS)
     same(got, want)
-    assert got.objective["goal"] == "p10"
-    # the robust optimum's p10 is at least the nominal optimum's on the same samples (the
-    # search keeps the nominal optimum otherwise)
-    assert got.robustness["speed"]["p10"] >= got.objective["nominal"]["robustness"]["speed"]["p10"]
+    assert got.objective["goal"] == goal
+    # the robust optimum's figure is at least the nominal optimum's on the same samples
+    # (the search keeps the nominal optimum otherwise)
+    assert figure(got.robustness) >= figure(got.objective["nominal"]["robustness"])
 
 
 @pytest.mark.parametrize("entry, key, value", [
@@ -117,7 +123,6 @@ def test_samples_without_tolerances_is_the_clis_error():
     assert "has no [tolerances] table to sample" in str(e.value) and "4" in str(e.value)
     exe = binary()
     if exe.exists():
-        import subprocess
         out = subprocess.run([str(exe), "evaluate", str(PLAIN), "--samples", "4"],
                              capture_output=True, text=True, cwd=ROOT)
         assert out.returncode == 2
