@@ -510,3 +510,41 @@ fn a_spread_without_restoring_is_the_full_spreads_designs_that_need_none() {
         assert!(search.feasible(&s.point));
     }
 }
+
+/// The screening leaves a quasi-static spread start (driven below half the leg's natural
+/// frequency) unsimulated while enough other starts walk, and simulates it where they do
+/// not. On the hexapod, with the search's seed-0 spread of 32: a start with `f < f0/2` and
+/// two driven above it; asking for one walking start gives the slow one minus infinity,
+/// asking for three gives it its own screening speed, to the bit.
+#[test]
+fn a_quasi_static_start_is_screened_only_where_too_few_others_walk() {
+    let p = hexapod();
+    let bounds = p.bounds.as_ref().expect("bounds");
+    let search = Objective::new(&p, bounds, direct_search::search_settings(&p.simulation));
+    let exact = Objective::new(&p, bounds, p.simulation);
+    let spread = starts::spread(&search, 32, 0, true);
+    let (slow, quick): (Vec<_>, Vec<_>) = spread
+        .into_iter()
+        .partition(|s| starts::quasi_static(&search, &s.point));
+    let slow = slow
+        .into_iter()
+        .next()
+        .expect("a quasi-static spread start");
+    let design = search.nlp.design(&slow.point);
+    let f0 = p.model.evaluate(&design, p.friction).natural_frequency;
+    assert!(design.frequency < starts::QUASI_STATIC * f0);
+    let walking: Vec<_> = quick
+        .into_iter()
+        .filter(|s| search.value(&s.point).is_finite())
+        .take(2)
+        .collect();
+    assert_eq!(walking.len(), 2, "two walking starts driven above f0/2");
+    let all = [walking[0].clone(), slow.clone(), walking[1].clone()];
+    let screen =
+        |wanted| starts::screen_quick_first(&search, &exact, &all, (0..0, 0..3), wanted, &|| {});
+    let enough = screen(1);
+    assert_eq!(enough[1], f64::NEG_INFINITY);
+    assert_eq!(enough[0].to_bits(), search.value(&all[0].point).to_bits());
+    let too_few = screen(3);
+    assert_eq!(too_few[1].to_bits(), search.value(&slow.point).to_bits());
+}

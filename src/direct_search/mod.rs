@@ -223,6 +223,7 @@ pub fn search_near<'a>(
     let near_count = near_starts.len();
     all.extend(near_starts);
     let restore = hood.restore_spread;
+    let spread_from = all.len();
     all.extend(starts::spread(&search, w.starts, w.seed, restore));
     if all.is_empty() {
         return Err(SearchError::Infeasible(NoDesign::no_start(
@@ -231,7 +232,9 @@ pub fn search_near<'a>(
         )));
     }
     let near_range = ladder_starts..ladder_starts + near_count;
-    let values = starts::screen(&search, &exact, &all, near_range.clone(), progress);
+    let ranges = (near_range.clone(), spread_from..all.len());
+    let values =
+        starts::screen_quick_first(&search, &exact, &all, ranges, w.local_searches, progress);
     // a design near is a candidate as it is, and takes no local search's place
     let spread_values: Vec<f64> = (0..all.len())
         .map(|i| match near_range.contains(&i) {

@@ -188,3 +188,59 @@ pub fn screen(
         })
         .collect()
 }
+
+/// The drive frequency, as a fraction of the leg's natural frequency, below which a spread
+/// start is screened last ([`screen_quick_first`]): a leg driven that slowly moves
+/// quasi-statically, its fastest mode ringing through hundreds of exact steps a
+/// half-period, so that its run costs tens of times another's.
+pub const QUASI_STATIC: f64 = 0.5;
+
+/// Whether the design at `x` is driven below [`QUASI_STATIC`] of its natural frequency.
+pub fn quasi_static(objective: &Objective, x: &DVector<f64>) -> bool {
+    let p = objective.nlp.problem;
+    let d = objective.nlp.design(x);
+    d.frequency < QUASI_STATIC * p.model.evaluate(&d, p.friction).natural_frequency
+}
+
+/// The screening values of `all` as [`screen`] gives them, except that the quasi-static
+/// starts among the spread ones (`spread`, after the designs near) are screened only where
+/// fewer than `wanted` other starts (not near) have a finite value: minus infinity
+/// otherwise, as they would not be among the `wanted` best (a quasi-static leg walks by the
+/// stroke of its static deflection a period, slower than a leg driven near resonance).
+pub fn screen_quick_first(
+    search: &Objective,
+    exact: &Objective,
+    all: &[Start],
+    (near, spread): (Range<usize>, Range<usize>),
+    wanted: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<f64> {
+    let slow: Vec<bool> = (0..all.len())
+        .map(|i| spread.contains(&i) && quasi_static(search, &all[i].point))
+        .collect();
+    let pick = |want: bool| -> Vec<Start> {
+        (0..all.len())
+            .filter(|&i| slow[i] == want)
+            .map(|i| all[i].clone())
+            .collect()
+    };
+    // the slow starts are spread ones, after every design near: `near` stays in place
+    let quick = screen(search, exact, &pick(false), near.clone(), progress);
+    let walking = (0..quick.len())
+        .filter(|&i| !near.contains(&i) && quick[i].is_finite())
+        .count();
+    let slow_starts = pick(true);
+    let slow_values = if walking < wanted {
+        screen(search, exact, &slow_starts, 0..0, progress)
+    } else {
+        slow_starts.iter().for_each(|_| progress());
+        vec![f64::NEG_INFINITY; slow_starts.len()]
+    };
+    let (mut q, mut s) = (quick.into_iter(), slow_values.into_iter());
+    slow.iter()
+        .map(|&is_slow| {
+            let next = if is_slow { s.next() } else { q.next() };
+            next.unwrap_or(f64::NEG_INFINITY)
+        })
+        .collect()
+}

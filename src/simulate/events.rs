@@ -15,10 +15,27 @@ use nalgebra::{DMatrix, DVector, Dim, Matrix, Storage};
 const BISECTIONS: usize = 52;
 
 /// `y = a x` for a square `a`, by columns as nalgebra's product sums them (`y = a_0 x_0`,
-/// then `y += a_j x_j` in order, rounding alike), over contiguous slices that vectorise.
+/// then `y += a_j x_j` in order, rounding alike), over contiguous slices that vectorise; of
+/// a fixed length for the augmented states of 1 to 10 modes.
 fn product_into(a: &DMatrix<f64>, x: &DVector<f64>, y: &mut DVector<f64>) {
-    let n = x.len();
     let (a, x, y) = (a.as_slice(), x.as_slice(), y.as_mut_slice());
+    match x.len() {
+        6 => product_fixed::<6>(a, x, y),
+        8 => product_fixed::<8>(a, x, y),
+        10 => product_fixed::<10>(a, x, y),
+        12 => product_fixed::<12>(a, x, y),
+        14 => product_fixed::<14>(a, x, y),
+        16 => product_fixed::<16>(a, x, y),
+        18 => product_fixed::<18>(a, x, y),
+        20 => product_fixed::<20>(a, x, y),
+        22 => product_fixed::<22>(a, x, y),
+        24 => product_fixed::<24>(a, x, y),
+        n => product_columns(n, a, x, y),
+    }
+}
+
+/// [`product_into`] of any length `n`.
+fn product_columns(n: usize, a: &[f64], x: &[f64], y: &mut [f64]) {
     for (yi, ai) in y.iter_mut().zip(&a[..n]) {
         *yi = ai * x[0];
     }
@@ -27,6 +44,21 @@ fn product_into(a: &DMatrix<f64>, x: &DVector<f64>, y: &mut DVector<f64>) {
             *yi += ai * xj;
         }
     }
+}
+
+/// [`product_into`] of length `N`, its sums kept in registers.
+fn product_fixed<const N: usize>(a: &[f64], x: &[f64], y: &mut [f64]) {
+    let mut acc = [0.0; N];
+    for (i, v) in acc.iter_mut().enumerate() {
+        *v = a[i] * x[0];
+    }
+    for j in 1..N {
+        let col = &a[j * N..(j + 1) * N];
+        for i in 0..N {
+            acc[i] += col[i] * x[j];
+        }
+    }
+    y[..N].copy_from_slice(&acc);
 }
 
 /// The exact solution of one phase in one half-period.
@@ -175,16 +207,17 @@ impl PhaseSolution {
         holds: impl Fn(&DVector<f64>) -> bool,
     ) -> (f64, DVector<f64>) {
         let (mut lo, mut w_lo) = (0.0, w0.clone());
+        let mut w_mid = w0.clone();
         let mut piece = self.step;
         for ek in &self.e[1..] {
             piece *= 0.5;
             if lo + piece > bound {
                 continue;
             }
-            let w_mid = ek * &w_lo;
+            product_into(ek, &w_lo, &mut w_mid);
             if holds(&w_mid) {
                 lo += piece;
-                w_lo = w_mid;
+                std::mem::swap(&mut w_lo, &mut w_mid);
             }
         }
         (lo, w_lo)
