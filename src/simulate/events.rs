@@ -48,14 +48,17 @@ fn product_columns(n: usize, a: &[f64], x: &[f64], y: &mut [f64]) {
 
 /// [`product_into`] of length `N`, its sums kept in registers.
 fn product_fixed<const N: usize>(a: &[f64], x: &[f64], y: &mut [f64]) {
+    let x: [f64; N] = std::array::from_fn(|i| x[i]);
+    let mut columns = a.chunks_exact(N).filter_map(|c| <&[f64; N]>::try_from(c).ok());
     let mut acc = [0.0; N];
-    for (i, v) in acc.iter_mut().enumerate() {
-        *v = a[i] * x[0];
-    }
-    for j in 1..N {
-        let col = &a[j * N..(j + 1) * N];
+    if let Some(first) = columns.next() {
         for i in 0..N {
-            acc[i] += col[i] * x[j];
+            acc[i] = first[i] * x[0];
+        }
+    }
+    for (col, xj) in columns.zip(&x[1..]) {
+        for i in 0..N {
+            acc[i] += col[i] * xj;
         }
     }
     y[..N].copy_from_slice(&acc);
