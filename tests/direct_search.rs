@@ -309,10 +309,12 @@ fn shared_runs_change_no_value_and_run_each_design_once() {
     }
 }
 
-/// (And the front is the same on one thread as on several.)
+/// A simulated front is the same on one thread as on several (each point's certificate
+/// runs beside the next point's search). That each point is at least its own `optimize` is
+/// `tests/front_points.rs`.
 #[test]
-#[ignore = "exhaustive: a simulated front on one thread and on several, and each point's own search; .ci/run runs it with --ignored"]
-fn a_simulated_front_point_is_at_least_its_own_optimum() {
+#[ignore = "exhaustive: a simulated front on one thread and on several; .ci/run runs it with --ignored"]
+fn a_simulated_front_is_the_same_on_one_thread_as_on_several() {
     use stickslip::pareto::{ParetoSettings, studied_front};
     use stickslip::problem::SpeedModel;
     let p = common::biped();
@@ -345,26 +347,6 @@ fn a_simulated_front_point_is_at_least_its_own_optimum() {
             .collect()
     };
     assert_eq!(bits(&front), bits(&alone));
-    let row = front.rows.last().expect("a point");
-    let own = direct_search::optimize(
-        &common::with_min_mu_max(&p, row.at),
-        &p.simulation,
-        &w,
-        &|| {},
-    )
-    .expect("feasible");
-    assert_eq!(row.status, Some(Status::Optimal));
-    assert_eq!(own.status, Status::Optimal);
-    // The front's point is a lighter search than `optimize` (one compass search, no basin
-    // hopping), so nothing forces the two onto one local optimum: on the biped they are
-    // (docs/src/limits.md records its fronts equal to their own optimize to 1e-6), and 1e-3, the
-    // polls' gain tolerance, is the least gap that says the front's search stopped short.
-    let (front_speed, own_speed) = (row.speed(), own.simulation.simulated.speed);
-    assert!(
-        front_speed >= own_speed * (1.0 - w.gain_tolerance),
-        "front {front_speed} against its own optimum {own_speed} at tau {}",
-        row.at
-    );
 }
 
 /// A continuation's backward pass searches from the carried design alone: without the ladder

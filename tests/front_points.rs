@@ -53,11 +53,17 @@ fn a_simulated_front_point_is_at_least_its_own_optimize() {
             )
             .expect("feasible");
             let (speed, own_speed) = (row.speed(), own.simulation.simulated.speed);
-            println!("{name} tau {:.4}: front {speed:.6e}, own {own_speed:.6e}", row.at);
+            println!(
+                "{name} tau {:.4}: front {speed:.6e}, own {own_speed:.6e}",
+                row.at
+            );
             if speed < own_speed * (1.0 - w.gain_tolerance) {
                 short.push(format!("{name} at tau {}: {speed} < {own_speed}", row.at));
             }
         }
     }
-    assert!(short.is_empty(), "points below their own optimize: {short:#?}");
+    assert!(
+        short.is_empty(),
+        "points below their own optimize: {short:#?}"
+    );
 }

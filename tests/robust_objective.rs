@@ -52,7 +52,7 @@ fn the_p10_optimum_beats_the_nominal_one_and_random_designs() {
     let w = SearchSettings::default();
     let o = optimize_robust(&p, &s, (&w, &tol, Goal::P10), &|| {}).expect("an optimum");
     let (robust, nominal) = (o.robustness.speed.p10, o.nominal_robustness.speed.p10);
-    // measured: 35.26 mm/s against 0 (half the nominal optimum's samples break max_field)
+    // measured: 38.26 mm/s against 0 (half the nominal optimum's samples break max_field)
     assert!(robust >= nominal, "{robust} vs {nominal}");
     assert!(robust > 0.03, "{robust}");
     let fresh = stickslip::problem::Tolerances {
@@ -70,6 +70,7 @@ fn the_p10_optimum_beats_the_nominal_one_and_random_designs() {
         .speed
         .p10;
     assert!(a >= b, "a fresh sample: {a} vs {b}");
+    println!("p10: robust {robust}, nominal {nominal}; fresh sample (seed 2): {a} vs {b}");
     let count = std::env::var("STICKSLIP_ROBUST_DESIGNS")
         .ok()
         .and_then(|v| v.parse::<usize>().ok())
@@ -77,12 +78,16 @@ fn the_p10_optimum_beats_the_nominal_one_and_random_designs() {
     let bounds = p.require_bounds().expect("bounds");
     let objective = Objective::new(&p, bounds, s);
     let centre = objective.nlp.point(&design);
-    for x in random_points(&objective, &centre, count) {
-        let d = objective.nlp.design(&x);
+    let mut best = f64::NEG_INFINITY;
+    let points = random_points(&objective, &centre, count);
+    for x in &points {
+        let d = objective.nlp.design(x);
         let r = robustness(&p, &d, &s, &tol).expect("samples").speed.p10;
+        best = best.max(r);
         assert!(
             robust >= r,
             "a random design's p10 {r} beats {robust}: {d:?}"
         );
     }
+    println!("{} random designs: the best p10 {best}", points.len());
 }

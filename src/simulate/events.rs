@@ -49,7 +49,9 @@ fn product_columns(n: usize, a: &[f64], x: &[f64], y: &mut [f64]) {
 /// [`product_into`] of length `N`, its sums kept in registers.
 fn product_fixed<const N: usize>(a: &[f64], x: &[f64], y: &mut [f64]) {
     let x: [f64; N] = std::array::from_fn(|i| x[i]);
-    let mut columns = a.chunks_exact(N).filter_map(|c| <&[f64; N]>::try_from(c).ok());
+    let mut columns = a
+        .chunks_exact(N)
+        .filter_map(|c| <&[f64; N]>::try_from(c).ok());
     let mut acc = [0.0; N];
     if let Some(first) = columns.next() {
         for i in 0..N {
