@@ -120,20 +120,25 @@ impl PhaseSolution {
     where
         nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<nalgebra::Dyn, C>,
     {
-        if dt == self.step {
-            return &self.e[0] * w;
-        }
         let mut out = w.clone_owned();
-        let mut remaining = dt;
-        let mut piece = self.step;
-        for ek in &self.e {
-            if remaining >= piece {
-                out = ek * out;
+        for ek in self.factors(dt) {
+            out = ek * out;
+        }
+        out
+    }
+
+    /// The exponentials whose product advances a state by `dt <= h`, in the order they
+    /// apply: `exp(A h/2^k)` for each binary digit `k` of `dt/h` that is set.
+    fn factors(&self, dt: f64) -> impl Iterator<Item = &DMatrix<f64>> {
+        let (mut remaining, mut piece) = (dt, self.step);
+        self.e.iter().filter(move |_| {
+            let set = remaining >= piece;
+            if set {
                 remaining -= piece;
             }
             piece *= 0.5;
-        }
-        out
+            set
+        })
     }
 
     /// [`propagate`](Self::propagate) into `out` without allocating, by the same products:
@@ -145,20 +150,10 @@ impl PhaseSolution {
         out: &mut DVector<f64>,
         scratch: &mut DVector<f64>,
     ) {
-        if dt == self.step {
-            product_into(&self.e[0], w, out);
-            return;
-        }
         out.copy_from(w);
-        let mut remaining = dt;
-        let mut piece = self.step;
-        for ek in &self.e {
-            if remaining >= piece {
-                product_into(ek, out, scratch);
-                std::mem::swap(out, scratch);
-                remaining -= piece;
-            }
-            piece *= 0.5;
+        for ek in self.factors(dt) {
+            product_into(ek, out, scratch);
+            std::mem::swap(out, scratch);
         }
     }
 
